@@ -1,0 +1,78 @@
+cmake_minimum_required(VERSION 3.25)
+project(gpcddp VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "Receding-horizon DDP under parametric uncertainty (generalized polynomial chaos)")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(GPCDDP_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(GPCDDP_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(GPCDDP_BUILD_APPS "Build the applications" ON)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(TBB REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+
+# Common warning set for every target of the project (not exported).
+add_library(gpcddp_warnings INTERFACE)
+target_compile_options(gpcddp_warnings INTERFACE -Wall -Wextra -Wpedantic)
+
+# Adds a module library gpcddp::<name> with include/ and src/ below <dir>.
+function(gpcddp_add_module name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(gpcddp_${name} ${ARG_SOURCES})
+  add_library(gpcddp::${name} ALIAS gpcddp_${name})
+  set_target_properties(gpcddp_${name} PROPERTIES EXPORT_NAME ${name} OUTPUT_NAME gpcddp_${name})
+  target_include_directories(gpcddp_${name} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(gpcddp_${name} PUBLIC ${ARG_PUBLIC_DEPS}
+                        PRIVATE ${ARG_PRIVATE_DEPS} $<BUILD_INTERFACE:gpcddp_warnings>)
+  target_compile_features(gpcddp_${name} PUBLIC cxx_std_20)
+  install(TARGETS gpcddp_${name} EXPORT gpcddpTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endfunction()
+
+add_subdirectory(uq)
+
+if(GPCDDP_BUILD_APPS)
+  find_package(HDF5 REQUIRED COMPONENTS C CXX)
+  find_package(CLI11 REQUIRED)
+  find_package(nlohmann_json 3 REQUIRED)
+  add_subdirectory(apps)
+endif()
+
+if(GPCDDP_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(GPCDDP_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()
+
+# Exported CMake package: find_package(gpcddp) then link gpcddp::uq, ...
+install(EXPORT gpcddpTargets NAMESPACE gpcddp:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gpcddp)
+configure_package_config_file(cmake/gpcddpConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/gpcddpConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gpcddp)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/gpcddpConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/gpcddpConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/gpcddpConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gpcddp)

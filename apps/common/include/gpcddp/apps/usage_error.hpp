@@ -1,0 +1,26 @@
+#pragma once
+// Bad input to an application: reported as one line naming the field and its allowed range,
+// exit status kUsageExitCode, and no output file.
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+namespace gpcddp::apps {
+
+inline constexpr int kUsageExitCode = 2;
+
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Throws UsageError unless the output path's directory exists and is writable, and the path is
+/// not itself a directory. `option` names the flag (e.g. "--out").
+void requireWritableOutput(const std::string& option, const std::filesystem::path& path);
+
+/// Runs body(); a UsageError or CLI11 parse error prints "<program>: error: <message>" to stderr
+/// and returns kUsageExitCode; any other exception prints the message and returns 1.
+int runGuarded(const std::string& program, int (*body)(int, char**), int argc, char** argv);
+
+}  // namespace gpcddp::apps

@@ -1,0 +1,78 @@
+#pragma once
+// The one HDF5 writing layer of the project.
+//
+// A writer creates "<final>.partial-<pid>" beside the final path, and only commit() renames it
+// to the final name: a run that crashes or is killed never leaves a half-written file under the
+// final name, and the destructor of an uncommitted writer removes its temporary file.
+//
+// Conventions: dataset and attribute paths are absolute ("/group/sub/name"); missing groups are
+// created. Matrices and N-d arrays are stored row-major (C order, as h5py and HDFView show them):
+// an Eigen matrix of r rows and c columns becomes an r x c dataset. float64 for reals, int64 for
+// integers, variable-length UTF-8 strings.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace gpcddp::io {
+
+/// Any HDF5 failure, with the file and object named in the message.
+class H5Error : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class H5Writer {
+ public:
+  /// Throws H5Error if the temporary file cannot be created (e.g. unwritable directory).
+  explicit H5Writer(std::filesystem::path finalPath);
+  ~H5Writer();
+  H5Writer(const H5Writer&) = delete;
+  H5Writer& operator=(const H5Writer&) = delete;
+
+  const std::filesystem::path& finalPath() const { return finalPath_; }
+  const std::filesystem::path& temporaryPath() const { return temporaryPath_; }
+
+  void createGroup(const std::string& path);
+
+  void writeVector(const std::string& path, const Eigen::Ref<const Eigen::VectorXd>& v);
+  void writeMatrix(const std::string& path, const Eigen::Ref<const Eigen::MatrixXd>& m);
+  void writeIntegers(const std::string& path, const std::vector<std::int64_t>& values);
+  void writeIntegerMatrix(const std::string& path,
+                          const Eigen::Ref<const Eigen::Matrix<int, Eigen::Dynamic, Eigen::Dynamic,
+                                                               Eigen::RowMajor>>& m);
+  /// N-d float64 array of the given dimensions from row-major data (prod(dims) values).
+  void writeArray(const std::string& path, const std::vector<std::size_t>& dims,
+                  const double* rowMajorData);
+  void writeStrings(const std::string& path, const std::vector<std::string>& values);
+
+  /// Attributes on an existing group or dataset ("/" is the root group).
+  void setAttribute(const std::string& objectPath, const std::string& name, double value);
+  void setAttribute(const std::string& objectPath, const std::string& name, std::int64_t value);
+  void setAttribute(const std::string& objectPath, const std::string& name, int value) {
+    setAttribute(objectPath, name, static_cast<std::int64_t>(value));
+  }
+  void setAttribute(const std::string& objectPath, const std::string& name,
+                    const std::string& value);
+  void setAttribute(const std::string& objectPath, const std::string& name, const char* value) {
+    setAttribute(objectPath, name, std::string(value));
+  }
+  void setAttribute(const std::string& objectPath, const std::string& name,
+                    const Eigen::Ref<const Eigen::VectorXd>& values);
+
+  /// Flushes, closes and renames the file to its final name. No writes after this.
+  void commit();
+
+ private:
+  struct Impl;
+  std::filesystem::path finalPath_;
+  std::filesystem::path temporaryPath_;
+  std::unique_ptr<Impl> impl_;
+  bool committed_ = false;
+};
+
+}  // namespace gpcddp::io

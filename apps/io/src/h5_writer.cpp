@@ -1,0 +1,172 @@
+#include "gpcddp/io/h5_writer.hpp"
+
+#include <H5Cpp.h>
+#include <unistd.h>
+
+#include <system_error>
+
+#include "h5_detail.hpp"
+
+namespace gpcddp::io {
+
+struct H5Writer::Impl {
+  H5::H5File file;
+};
+
+namespace {
+
+std::filesystem::path temporaryNameFor(const std::filesystem::path& finalPath) {
+  std::filesystem::path tmp = finalPath;
+  tmp += ".partial-" + std::to_string(::getpid());
+  return tmp;
+}
+
+}  // namespace
+
+H5Writer::H5Writer(std::filesystem::path finalPath)
+    : finalPath_(std::move(finalPath)), temporaryPath_(temporaryNameFor(finalPath_)) {
+  detail::silenceHdf5();
+  try {
+    impl_ = std::make_unique<Impl>(Impl{H5::H5File(temporaryPath_.string(), H5F_ACC_TRUNC)});
+  } catch (const H5::Exception&) {
+    throw H5Error("cannot create HDF5 file '" + temporaryPath_.string() +
+                  "' (is the directory of '" + finalPath_.string() + "' writable?)");
+  }
+}
+
+H5Writer::~H5Writer() {
+  if (committed_) return;
+  try {
+    if (impl_) impl_->file.close();
+  } catch (...) {
+  }
+  std::error_code ignored;
+  std::filesystem::remove(temporaryPath_, ignored);
+}
+
+void H5Writer::createGroup(const std::string& path) {
+  detail::ensureGroups(impl_->file, path, /*includeLast=*/true);
+}
+
+void H5Writer::writeArray(const std::string& path, const std::vector<std::size_t>& dims,
+                          const double* rowMajorData) {
+  detail::guard(finalPath_, path, [&] {
+    detail::ensureGroups(impl_->file, path, /*includeLast=*/false);
+    const std::vector<hsize_t> hdims(dims.begin(), dims.end());
+    H5::DataSpace space(static_cast<int>(hdims.size()), hdims.data());
+    H5::DataSet ds = impl_->file.createDataSet(path, H5::PredType::NATIVE_DOUBLE, space);
+    std::size_t count = 1;
+    for (auto d : dims) count *= d;
+    if (count > 0) ds.write(rowMajorData, H5::PredType::NATIVE_DOUBLE);
+  });
+}
+
+void H5Writer::writeVector(const std::string& path, const Eigen::Ref<const Eigen::VectorXd>& v) {
+  const Eigen::VectorXd copy = v;  // contiguous
+  writeArray(path, {static_cast<std::size_t>(copy.size())}, copy.data());
+}
+
+void H5Writer::writeMatrix(const std::string& path, const Eigen::Ref<const Eigen::MatrixXd>& m) {
+  const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rowMajor = m;
+  writeArray(path, {static_cast<std::size_t>(m.rows()), static_cast<std::size_t>(m.cols())},
+             rowMajor.data());
+}
+
+void H5Writer::writeIntegers(const std::string& path, const std::vector<std::int64_t>& values) {
+  detail::guard(finalPath_, path, [&] {
+    detail::ensureGroups(impl_->file, path, false);
+    const hsize_t dims[1] = {values.size()};
+    H5::DataSpace space(1, dims);
+    H5::DataSet ds = impl_->file.createDataSet(path, H5::PredType::NATIVE_INT64, space);
+    if (!values.empty()) ds.write(values.data(), H5::PredType::NATIVE_INT64);
+  });
+}
+
+void H5Writer::writeIntegerMatrix(
+    const std::string& path,
+    const Eigen::Ref<const Eigen::Matrix<int, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>&
+        m) {
+  detail::guard(finalPath_, path, [&] {
+    detail::ensureGroups(impl_->file, path, false);
+    const Eigen::Matrix<std::int64_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> wide =
+        m.cast<std::int64_t>();
+    const hsize_t dims[2] = {static_cast<hsize_t>(m.rows()), static_cast<hsize_t>(m.cols())};
+    H5::DataSpace space(2, dims);
+    H5::DataSet ds = impl_->file.createDataSet(path, H5::PredType::NATIVE_INT64, space);
+    if (wide.size() > 0) ds.write(wide.data(), H5::PredType::NATIVE_INT64);
+  });
+}
+
+void H5Writer::writeStrings(const std::string& path, const std::vector<std::string>& values) {
+  detail::guard(finalPath_, path, [&] {
+    detail::ensureGroups(impl_->file, path, false);
+    std::vector<const char*> pointers;
+    for (const auto& s : values) pointers.push_back(s.c_str());
+    const hsize_t dims[1] = {values.size()};
+    H5::DataSpace space(1, dims);
+    const H5::StrType type = detail::variableString();
+    H5::DataSet ds = impl_->file.createDataSet(path, type, space);
+    if (!values.empty()) ds.write(pointers.data(), type);
+  });
+}
+
+void H5Writer::setAttribute(const std::string& objectPath, const std::string& name, double value) {
+  detail::guard(finalPath_, objectPath + "@" + name, [&] {
+    detail::withObject(impl_->file, objectPath, [&](H5::H5Object& object) {
+      H5::Attribute a = object.createAttribute(name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace());
+      a.write(H5::PredType::NATIVE_DOUBLE, &value);
+    });
+  });
+}
+
+void H5Writer::setAttribute(const std::string& objectPath, const std::string& name,
+                            std::int64_t value) {
+  detail::guard(finalPath_, objectPath + "@" + name, [&] {
+    detail::withObject(impl_->file, objectPath, [&](H5::H5Object& object) {
+      H5::Attribute a = object.createAttribute(name, H5::PredType::NATIVE_INT64, H5::DataSpace());
+      a.write(H5::PredType::NATIVE_INT64, &value);
+    });
+  });
+}
+
+void H5Writer::setAttribute(const std::string& objectPath, const std::string& name,
+                            const std::string& value) {
+  detail::guard(finalPath_, objectPath + "@" + name, [&] {
+    detail::withObject(impl_->file, objectPath, [&](H5::H5Object& object) {
+      const H5::StrType type = detail::variableString();
+      H5::Attribute a = object.createAttribute(name, type, H5::DataSpace());
+      a.write(type, value);
+    });
+  });
+}
+
+void H5Writer::setAttribute(const std::string& objectPath, const std::string& name,
+                            const Eigen::Ref<const Eigen::VectorXd>& values) {
+  detail::guard(finalPath_, objectPath + "@" + name, [&] {
+    detail::withObject(impl_->file, objectPath, [&](H5::H5Object& object) {
+      const Eigen::VectorXd copy = values;
+      const hsize_t dims[1] = {static_cast<hsize_t>(copy.size())};
+      H5::Attribute a =
+          object.createAttribute(name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(1, dims));
+      a.write(H5::PredType::NATIVE_DOUBLE, copy.data());
+    });
+  });
+}
+
+void H5Writer::commit() {
+  if (committed_) throw H5Error("H5Writer::commit called twice for '" + finalPath_.string() + "'");
+  detail::guard(finalPath_, "/", [&] {
+    impl_->file.flush(H5F_SCOPE_GLOBAL);
+    impl_->file.close();
+  });
+  std::error_code error;
+  std::filesystem::rename(temporaryPath_, finalPath_, error);
+  if (error) {
+    std::filesystem::remove(temporaryPath_, error);
+    throw H5Error("cannot rename '" + temporaryPath_.string() + "' to '" + finalPath_.string() +
+                  "'");
+  }
+  committed_ = true;
+}
+
+}  // namespace gpcddp::io

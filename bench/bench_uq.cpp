@@ -1,0 +1,31 @@
+// uq benchmarks: Golub–Welsch rule generation and multivariate basis evaluation.
+#include <benchmark/benchmark.h>
+
+#include "gpcddp/uq/gauss_quadrature.hpp"
+#include "gpcddp/uq/polynomial_basis.hpp"
+
+using namespace gpcddp::uq;
+
+static void BM_GaussRule(benchmark::State& state, PolynomialFamily family) {
+  const int n = static_cast<int>(state.range(0));
+  for (auto _ : state) benchmark::DoNotOptimize(gaussQuadrature(family, n));
+}
+BENCHMARK_CAPTURE(BM_GaussRule, hermite, PolynomialFamily::hermite())->DenseRange(5, 40, 5);
+BENCHMARK_CAPTURE(BM_GaussRule, legendre, PolynomialFamily::legendre())->Arg(5)->Arg(20)->Arg(40);
+BENCHMARK_CAPTURE(BM_GaussRule, laguerre, PolynomialFamily::laguerre(0.5))->Arg(5)->Arg(20)->Arg(40);
+BENCHMARK_CAPTURE(BM_GaussRule, jacobi, PolynomialFamily::jacobi(1.5, -0.5))->Arg(5)->Arg(20)->Arg(40);
+
+static void BM_BasisEvaluate(benchmark::State& state) {
+  const int r = static_cast<int>(state.range(0)), d = static_cast<int>(state.range(1));
+  const PolynomialBasis basis(std::vector<PolynomialFamily>(d, PolynomialFamily::hermite()), r);
+  Eigen::VectorXd xi = Eigen::VectorXd::LinSpaced(d, -0.5, 0.8), phi(basis.size());
+  for (auto _ : state) {
+    basis.evaluate(xi, phi);
+    benchmark::DoNotOptimize(phi.data());
+    xi[0] += 1e-9;
+  }
+  state.counters["K+1"] = basis.size();
+}
+BENCHMARK(BM_BasisEvaluate)->Args({2, 3})->Args({4, 6});
+
+BENCHMARK_MAIN();

@@ -1,0 +1,30 @@
+include(GoogleTest)
+
+# gpcddp_add_test(name SOURCES ... LIBS ...): one GoogleTest executable, its tests found by ctest.
+function(gpcddp_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main gpcddp_warnings)
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+gpcddp_add_test(test_uq
+  SOURCES uq/test_polynomial_family.cpp uq/test_gauss_quadrature.cpp uq/test_basis.cpp
+          uq/test_projection_moments.cpp uq/test_random_variable.cpp
+  LIBS gpcddp::uq)
+
+if(GPCDDP_BUILD_APPS)
+  gpcddp_add_test(test_apps_io
+    SOURCES apps/test_h5io.cpp apps/test_uq_quadrature_tool.cpp
+    LIBS gpcddp::uq gpcddp::h5io)
+  target_compile_definitions(test_apps_io PRIVATE
+    GPCDDP_UQ_QUADRATURE_PATH="$<TARGET_FILE:uq_quadrature>")
+  add_dependencies(test_apps_io uq_quadrature)
+endif()
+
+add_test(NAME install_and_find_package
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR}
+          -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+          -DWORK_DIR=${CMAKE_BINARY_DIR}/consumer_test
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)

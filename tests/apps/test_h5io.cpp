@@ -1,0 +1,91 @@
+// The HDF5 layer: round trip of every kind of object, and no file under the final name unless
+// committed.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "gpcddp/io/h5_reader.hpp"
+#include "gpcddp/io/h5_writer.hpp"
+
+namespace fs = std::filesystem;
+using namespace gpcddp::io;
+
+namespace {
+fs::path scratch(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / "gpcddp_test_h5io";
+  fs::create_directories(dir);
+  fs::remove(dir / name);
+  return dir / name;
+}
+}  // namespace
+
+TEST(H5Io, RoundTripsVectorsMatricesArraysStringsAndAttributes) {
+  const fs::path path = scratch("roundtrip.h5");
+  Eigen::MatrixXd m(2, 3);
+  m << 1, 2, 3, 4, 5, 6;
+  std::vector<double> cube(2 * 3 * 4);
+  for (std::size_t i = 0; i < cube.size(); ++i) cube[i] = 0.5 * i;
+  {
+    H5Writer w(path);
+    w.writeVector("/a/b/v", Eigen::Vector3d(1.5, -2, 1e-300));
+    w.writeMatrix("/a/m", m);
+    w.writeArray("/cube", {2, 3, 4}, cube.data());
+    w.writeStrings("/names", {"d", "r_R", "r_L"});
+    w.writeIntegers("/ints", {-3, 7});
+    Eigen::Matrix<int, 2, 2, Eigen::RowMajor> im;
+    im << 1, 2, 3, 4;
+    w.writeIntegerMatrix("/im", im);
+    w.createGroup("/empty/group");
+    w.setAttribute("/", "model", "robot");
+    w.setAttribute("/a", "dt", 0.02);
+    w.setAttribute("/a/m", "N", 60);
+    w.setAttribute("/a", "rule", Eigen::Vector3d(3, 3, 3));
+    EXPECT_FALSE(fs::exists(path)) << "final name must not appear before commit";
+    w.commit();
+  }
+  ASSERT_TRUE(fs::exists(path));
+  const H5Reader r(path);
+  EXPECT_EQ(r.readVector("/a/b/v"), Eigen::Vector3d(1.5, -2, 1e-300));
+  EXPECT_EQ(r.readMatrix("/a/m"), m);
+  EXPECT_EQ(r.shape("/cube"), (std::vector<std::size_t>{2, 3, 4}));
+  EXPECT_EQ(r.readFlat("/cube"), cube);
+  EXPECT_EQ(r.readStrings("/names"), (std::vector<std::string>{"d", "r_R", "r_L"}));
+  EXPECT_EQ(r.readIntegers("/ints"), (std::vector<std::int64_t>{-3, 7}));
+  EXPECT_EQ(r.readIntegers("/im"), (std::vector<std::int64_t>{1, 2, 3, 4}));
+  EXPECT_TRUE(r.exists("/empty/group"));
+  EXPECT_FALSE(r.exists("/missing/thing"));
+  EXPECT_EQ(r.readStringAttribute("/", "model"), "robot");
+  EXPECT_DOUBLE_EQ(r.readDoubleAttribute("/a", "dt"), 0.02);
+  EXPECT_EQ(r.readIntegerAttribute("/a/m", "N"), 60);
+  EXPECT_TRUE(r.hasAttribute("/a", "rule"));
+  EXPECT_FALSE(r.hasAttribute("/a", "nothing"));
+}
+
+TEST(H5Io, UncommittedWriterLeavesNoFileAtAll) {
+  const fs::path path = scratch("abandoned.h5");
+  fs::path temporary;
+  {
+    H5Writer w(path);
+    temporary = w.temporaryPath();
+    w.writeVector("/v", Eigen::Vector2d(1, 2));
+    EXPECT_TRUE(fs::exists(temporary));
+  }  // destroyed without commit, as when an exception unwinds a run
+  EXPECT_FALSE(fs::exists(path));
+  EXPECT_FALSE(fs::exists(temporary));
+}
+
+TEST(H5Io, UnwritableDirectoryIsAClearError) {
+  try {
+    H5Writer w("/nonexistent-dir-gpcddp/out.h5");
+    FAIL() << "expected H5Error";
+  } catch (const H5Error& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent-dir-gpcddp/out.h5"), std::string::npos);
+  }
+}
+
+TEST(H5Io, DuplicateDatasetIsReportedNotCrashed) {
+  const fs::path path = scratch("dup.h5");
+  H5Writer w(path);
+  w.writeVector("/v", Eigen::Vector2d(1, 2));
+  EXPECT_THROW(w.writeVector("/v", Eigen::Vector2d(1, 2)), H5Error);
+}

@@ -1,0 +1,94 @@
+// The uq_quadrature tool end to end: output file contents, and bad arguments (exit 2, no file).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include "gpcddp/io/h5_reader.hpp"
+#include "gpcddp/uq/gauss_quadrature.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path kTool = GPCDDP_UQ_QUADRATURE_PATH;
+
+fs::path scratchDir() {
+  const fs::path dir = fs::temp_directory_path() / "gpcddp_test_uq_tool";
+  fs::create_directories(dir);
+  return dir;
+}
+
+struct Outcome {
+  int status;
+  std::string stderrText;
+};
+
+Outcome runTool(const std::string& args) {
+  const fs::path err = scratchDir() / "stderr.txt";
+  const std::string cmd = kTool.string() + " " + args + " >/dev/null 2>" + err.string();
+  const int raw = std::system(cmd.c_str());
+  std::ifstream in(err);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, text};
+}
+
+}  // namespace
+
+TEST(UqQuadratureTool, WritesTheRuleAndAttributes) {
+  const fs::path out = scratchDir() / "jacobi.h5";
+  fs::remove(out);
+  const Outcome o = runTool("--family jacobi --order 7 --alpha 1.5 --beta -0.5 --out " + out.string());
+  ASSERT_EQ(o.status, 0) << o.stderrText;
+  const gpcddp::io::H5Reader r(out);
+  const auto rule = gpcddp::uq::gaussQuadrature(gpcddp::uq::PolynomialFamily::jacobi(1.5, -0.5), 7);
+  EXPECT_EQ(r.readVector("/nodes"), rule.nodes);
+  EXPECT_EQ(r.readVector("/weights"), rule.weights);
+  EXPECT_NEAR(r.readVector("/weights").sum(), 1.0, 1e-15);
+  EXPECT_EQ(r.readStringAttribute("/", "family"), "jacobi");
+  EXPECT_EQ(r.readIntegerAttribute("/", "order"), 7);
+  EXPECT_DOUBLE_EQ(r.readDoubleAttribute("/", "alpha"), 1.5);
+  EXPECT_DOUBLE_EQ(r.readDoubleAttribute("/", "beta"), -0.5);
+  // Legendre 2-point rule is +-1/sqrt(3), weights 1/2: a published value.
+  const fs::path leg = scratchDir() / "legendre.h5";
+  fs::remove(leg);
+  ASSERT_EQ(runTool("--family legendre --order 2 --out " + leg.string()).status, 0);
+  const Eigen::VectorXd nodes = gpcddp::io::H5Reader(leg).readVector("/nodes");
+  EXPECT_NEAR(nodes[0], -1 / std::sqrt(3.0), 2.3e-16);
+  EXPECT_NEAR(nodes[1], 1 / std::sqrt(3.0), 2.3e-16);
+}
+
+TEST(UqQuadratureTool, BadArgumentsExitTwoNamingTheArgumentAndWriteNothing) {
+  const fs::path out = scratchDir() / "bad.h5";
+  const struct {
+    std::string args;
+    std::string mentions;
+  } cases[] = {
+      {"--family chebyshev --order 5", "--family"},
+      {"--family hermite --order 0", "--order"},
+      {"--family hermite --order -3", "--order"},
+      {"--family hermite --order abc", "--order"},
+      {"--family laguerre --order 4 --alpha -1", "--alpha"},
+      {"--family jacobi --order 4 --alpha 0 --beta -2.5", "--beta"},
+      {"--family jacobi --order 4 --beta nan", "--beta"},
+      {"--family hermite --order 4 --alpha 1", "--alpha"},
+      {"--order 4", "--family"},
+  };
+  for (const auto& c : cases) {
+    fs::remove(out);
+    const Outcome o = runTool(c.args + " --out " + out.string());
+    EXPECT_EQ(o.status, 2) << c.args;
+    EXPECT_NE(o.stderrText.find(c.mentions), std::string::npos) << c.args << ": " << o.stderrText;
+    EXPECT_EQ(std::count(o.stderrText.begin(), o.stderrText.end(), '\n'), 1) << o.stderrText;
+    EXPECT_FALSE(fs::exists(out)) << c.args;
+  }
+  const Outcome o = runTool("--family hermite --order 3 --out /nonexistent-dir-gpcddp/x.h5");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.stderrText.find("--out"), std::string::npos) << o.stderrText;
+  EXPECT_FALSE(fs::exists("/nonexistent-dir-gpcddp/x.h5"));
+  // No stray temporary files are left in the scratch directory.
+  for (const auto& entry : fs::directory_iterator(scratchDir()))
+    EXPECT_EQ(entry.path().string().find(".partial-"), std::string::npos) << entry.path();
+}

@@ -1,0 +1,11 @@
+gpcddp_add_module(uq
+  SOURCES
+    src/polynomial_family.cpp
+    src/gauss_quadrature.cpp
+    src/random_variable.cpp
+    src/multi_index_set.cpp
+    src/polynomial_basis.cpp
+    src/tensor_quadrature.cpp
+    src/galerkin_projection.cpp
+    src/moments.cpp
+  PUBLIC_DEPS Eigen3::Eigen Boost::headers)
