@@ -12,6 +12,7 @@ endfunction()
 gpcddp_add_test(test_uq
   SOURCES uq/test_polynomial_family.cpp uq/test_gauss_quadrature.cpp uq/test_basis.cpp
           uq/test_projection_moments.cpp uq/test_random_variable.cpp
+          uq/test_readme_example.cpp
   LIBS gpcddp::uq)
 
 if(GPCDDP_BUILD_APPS)
