@@ -47,6 +47,7 @@ function(gpcddp_add_module name)
 endfunction()
 
 add_subdirectory(uq)
+add_subdirectory(ddp)
 
 if(GPCDDP_BUILD_APPS)
   find_package(HDF5 REQUIRED COMPONENTS C CXX)

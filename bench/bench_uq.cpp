@@ -12,8 +12,14 @@ static void BM_GaussRule(benchmark::State& state, PolynomialFamily family) {
 }
 BENCHMARK_CAPTURE(BM_GaussRule, hermite, PolynomialFamily::hermite())->DenseRange(5, 40, 5);
 BENCHMARK_CAPTURE(BM_GaussRule, legendre, PolynomialFamily::legendre())->Arg(5)->Arg(20)->Arg(40);
-BENCHMARK_CAPTURE(BM_GaussRule, laguerre, PolynomialFamily::laguerre(0.5))->Arg(5)->Arg(20)->Arg(40);
-BENCHMARK_CAPTURE(BM_GaussRule, jacobi, PolynomialFamily::jacobi(1.5, -0.5))->Arg(5)->Arg(20)->Arg(40);
+BENCHMARK_CAPTURE(BM_GaussRule, laguerre, PolynomialFamily::laguerre(0.5))
+    ->Arg(5)
+    ->Arg(20)
+    ->Arg(40);
+BENCHMARK_CAPTURE(BM_GaussRule, jacobi, PolynomialFamily::jacobi(1.5, -0.5))
+    ->Arg(5)
+    ->Arg(20)
+    ->Arg(40);
 
 static void BM_BasisEvaluate(benchmark::State& state) {
   const int r = static_cast<int>(state.range(0)), d = static_cast<int>(state.range(1));

@@ -15,6 +15,13 @@ gpcddp_add_test(test_uq
           uq/test_readme_example.cpp
   LIBS gpcddp::uq)
 
+gpcddp_add_test(test_ddp
+  SOURCES ddp/test_models.cpp ddp/test_box_qp.cpp ddp/test_lq.cpp ddp/test_nonlinear.cpp
+  LIBS gpcddp::ddp)
+
+# Counts heap allocations with a replaced global operator new: its own executable.
+gpcddp_add_test(test_ddp_allocations SOURCES ddp/test_allocations.cpp LIBS gpcddp::ddp)
+
 if(GPCDDP_BUILD_APPS)
   gpcddp_add_test(test_apps_io
     SOURCES apps/test_h5io.cpp apps/test_uq_quadrature_tool.cpp

@@ -1,0 +1,34 @@
+#pragma once
+// Deterministic keep-out ball (circle in 2-D, sphere in 3-D) on selected state coordinates:
+//   g(x) = (r + margin)^2 - ||z - c||^2 <= 0,  z = (x[i_1], ..., x[i_d]).
+// A pure state constraint (imposed at knots 1..N). Used by the deterministic MPC CDDP baseline
+// and the nonlinear solver tests; the gPC chance constraint lives in the gpc module.
+
+#include <vector>
+
+#include "gpcddp/ddp/constraint.hpp"
+
+namespace gpcddp::ddp {
+
+class BallObstacleConstraint final : public Constraint {
+ public:
+  /// positionIndices: which state coordinates form z (2 or 3 of them); center: same size.
+  BallObstacleConstraint(std::vector<int> positionIndices, VectorXd center, double radius);
+
+  int count() const override { return 1; }
+  bool dependsOnControl() const override { return false; }
+  void evaluate(int k, const ConstVectorRef& x, const ConstVectorRef& u,
+                VectorRef g) const override;
+  void derivatives(int k, const ConstVectorRef& x, const ConstVectorRef& u,
+                   ConstraintDerivatives& d) const override;
+
+  const VectorXd& center() const { return center_; }
+  double radius() const { return radius_; }
+
+ private:
+  std::vector<int> indices_;
+  VectorXd center_;
+  double radius_;
+};
+
+}  // namespace gpcddp::ddp

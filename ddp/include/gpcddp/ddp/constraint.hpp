@@ -1,0 +1,49 @@
+#pragma once
+// Inequality constraints g(x_k, u_k) <= 0 (any number of rows per knot) with gradients and
+// Hessians, handled by the augmented-Lagrangian outer loop of the solver.
+//
+// Knots: a constraint that depends on the control is imposed at k = 0..N-1 on (x_k, u_k); a
+// pure state constraint (dependsOnControl() == false) at k = 1..N on x_k (x_0 is given and
+// cannot be changed by the optimizer); u is then a zero vector and gu, guu, gux must be zero.
+
+#include <vector>
+
+#include "gpcddp/ddp/dynamics_model.hpp"
+
+namespace gpcddp::ddp {
+
+struct ConstraintDerivatives {
+  ConstraintDerivatives(int count, int n, int m);
+  MatrixXd gx;                ///< count x n
+  MatrixXd gu;                ///< count x m
+  std::vector<MatrixXd> gxx;  ///< one n x n Hessian per row
+  std::vector<MatrixXd> guu;  ///< one m x m Hessian per row
+  std::vector<MatrixXd> gux;  ///< one m x n mixed Hessian per row
+};
+
+class Constraint {
+ public:
+  virtual ~Constraint() = default;
+
+  /// Number of rows of g.
+  virtual int count() const = 0;
+  virtual bool dependsOnControl() const { return true; }
+
+  /// g(x, u) at knot k. Must not allocate.
+  virtual void evaluate(int k, const ConstVectorRef& x, const ConstVectorRef& u,
+                        VectorRef g) const = 0;
+  /// Overwrites every block of d at knot k. Must not allocate.
+  virtual void derivatives(int k, const ConstVectorRef& x, const ConstVectorRef& u,
+                           ConstraintDerivatives& d) const = 0;
+
+  /// Called by the solver each time it accepts a new nominal trajectory (states N+1 columns,
+  /// controls N columns), before the derivatives along it are evaluated: a constraint whose
+  /// constants depend on the trajectory (e.g. the chance-constraint scaling s(p)) refreshes
+  /// them here, and keeps them fixed during the derivatives and the line search that follow.
+  virtual void onNominalTrajectory(const ConstMatrixRef& states, const ConstMatrixRef& controls) {
+    (void)states;
+    (void)controls;
+  }
+};
+
+}  // namespace gpcddp::ddp

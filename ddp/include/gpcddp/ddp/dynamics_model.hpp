@@ -1,0 +1,51 @@
+#pragma once
+// Discrete-time dynamics x_{k+1} = f(x_k, u_k) with Jacobians, split into a model (constant
+// description, shared, const) and per-knot data (workspace created once by the model), after
+// Crocoddyl's model/data pattern: the solver owns one data object per knot, so evaluations at
+// different knots never share scratch memory and can run in parallel.
+
+#include <Eigen/Core>
+#include <memory>
+
+namespace gpcddp::ddp {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+using ConstVectorRef = Eigen::Ref<const Eigen::VectorXd>;
+using ConstMatrixRef = Eigen::Ref<const Eigen::MatrixXd>;
+using VectorRef = Eigen::Ref<Eigen::VectorXd>;
+using MatrixRef = Eigen::Ref<Eigen::MatrixXd>;
+
+/// Results of one knot's evaluation. Derived models may extend it with their own scratch.
+struct DynamicsData {
+  DynamicsData(int stateSize, int controlSize)
+      : xNext(VectorXd::Zero(stateSize)),
+        fx(MatrixXd::Zero(stateSize, stateSize)),
+        fu(MatrixXd::Zero(stateSize, controlSize)) {}
+  virtual ~DynamicsData() = default;
+
+  VectorXd xNext;  ///< f(x, u)
+  MatrixXd fx;     ///< df/dx, n x n
+  MatrixXd fu;     ///< df/du, n x m
+};
+
+class DynamicsModel {
+ public:
+  virtual ~DynamicsModel() = default;
+
+  virtual int stateSize() const = 0;
+  virtual int controlSize() const = 0;
+
+  /// Allocates a workspace for one knot (the only allocation a model may make).
+  virtual std::unique_ptr<DynamicsData> createData() const {
+    return std::make_unique<DynamicsData>(stateSize(), controlSize());
+  }
+
+  /// data.xNext = f(x, u). Must not allocate.
+  virtual void calc(DynamicsData& data, const ConstVectorRef& x, const ConstVectorRef& u) const = 0;
+  /// data.xNext, data.fx, data.fu at (x, u). Must not allocate.
+  virtual void calcDiff(DynamicsData& data, const ConstVectorRef& x,
+                        const ConstVectorRef& u) const = 0;
+};
+
+}  // namespace gpcddp::ddp

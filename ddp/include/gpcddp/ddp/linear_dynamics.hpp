@@ -1,0 +1,24 @@
+#pragma once
+// x_{k+1} = A x_k + B u_k + c: linear-quadratic test problems and linearized models.
+
+#include "gpcddp/ddp/dynamics_model.hpp"
+
+namespace gpcddp::ddp {
+
+class LinearDynamics final : public DynamicsModel {
+ public:
+  LinearDynamics(MatrixXd a, MatrixXd b, VectorXd c);
+  LinearDynamics(MatrixXd a, MatrixXd b);
+
+  int stateSize() const override { return static_cast<int>(a_.rows()); }
+  int controlSize() const override { return static_cast<int>(b_.cols()); }
+  void calc(DynamicsData& data, const ConstVectorRef& x, const ConstVectorRef& u) const override;
+  void calcDiff(DynamicsData& data, const ConstVectorRef& x,
+                const ConstVectorRef& u) const override;
+
+ private:
+  MatrixXd a_, b_;
+  VectorXd c_;
+};
+
+}  // namespace gpcddp::ddp

@@ -1,0 +1,54 @@
+#pragma once
+// A discrete-time model with explicit physical parameters: x_{k+1} = f(x_k, u_k; zeta).
+// The same code gives the nominal model (mean parameters), every Monte Carlo realization, and
+// the integrand of the gPC Galerkin projection.
+
+#include <string>
+#include <vector>
+
+#include "gpcddp/ddp/dynamics_model.hpp"
+
+namespace gpcddp::ddp {
+
+class ParametricModel {
+ public:
+  virtual ~ParametricModel() = default;
+
+  virtual int stateSize() const = 0;
+  virtual int controlSize() const = 0;
+  virtual int parameterSize() const = 0;
+  /// Names of the parameters, in the order of zeta.
+  virtual std::vector<std::string> parameterNames() const = 0;
+  /// Names of the states, in the order of x.
+  virtual std::vector<std::string> stateNames() const = 0;
+
+  /// xNext = f(x, u; zeta). Must not allocate.
+  virtual void step(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& zeta,
+                    VectorRef xNext) const = 0;
+  /// df/dx (n x n), df/du (n x m) and df/dzeta (n x p) at (x, u; zeta). Must not allocate.
+  virtual void stepJacobians(const ConstVectorRef& x, const ConstVectorRef& u,
+                             const ConstVectorRef& zeta, MatrixRef fx, MatrixRef fu,
+                             MatrixRef fzeta) const = 0;
+};
+
+/// The parametric model with the parameters fixed (e.g. at their means) as a DynamicsModel.
+class FixedParameterDynamics final : public DynamicsModel {
+ public:
+  FixedParameterDynamics(std::shared_ptr<const ParametricModel> model, VectorXd parameters);
+
+  int stateSize() const override { return model_->stateSize(); }
+  int controlSize() const override { return model_->controlSize(); }
+  std::unique_ptr<DynamicsData> createData() const override;
+  void calc(DynamicsData& data, const ConstVectorRef& x, const ConstVectorRef& u) const override;
+  void calcDiff(DynamicsData& data, const ConstVectorRef& x,
+                const ConstVectorRef& u) const override;
+
+  const VectorXd& parameters() const { return parameters_; }
+
+ private:
+  struct Data;
+  std::shared_ptr<const ParametricModel> model_;
+  VectorXd parameters_;
+};
+
+}  // namespace gpcddp::ddp

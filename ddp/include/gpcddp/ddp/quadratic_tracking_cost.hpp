@@ -1,0 +1,36 @@
+#pragma once
+// The paper's tracking cost (Section II-B):
+//   l(x_k, u_k) = 1/2 (x_k - xd_k)^T A (x_k - xd_k) + 1/2 u_k^T R u_k,
+//   phi(x_N)    = 1/2 (x_N - xd_N)^T A_f (x_N - xd_N),
+// A >= 0, A_f >= 0, R > 0 symmetric. The desired trajectory is one column per knot (N+1 columns)
+// or a single column used at every knot.
+
+#include "gpcddp/ddp/cost.hpp"
+
+namespace gpcddp::ddp {
+
+class QuadraticTrackingCost final : public Cost {
+ public:
+  /// Throws std::invalid_argument on inconsistent sizes or non-symmetric weights.
+  QuadraticTrackingCost(MatrixXd a, MatrixXd aFinal, MatrixXd r, MatrixXd desired);
+
+  double running(int k, const ConstVectorRef& x, const ConstVectorRef& u) const override;
+  void runningDerivatives(int k, const ConstVectorRef& x, const ConstVectorRef& u,
+                          CostDerivatives& d) const override;
+  double terminal(const ConstVectorRef& x) const override;
+  void terminalDerivatives(const ConstVectorRef& x, CostDerivatives& d) const override;
+
+  /// Replaces the desired trajectory (same number of rows; 1 or N+1 columns).
+  void setDesired(MatrixXd desired);
+  const MatrixXd& desired() const { return desired_; }
+  const MatrixXd& stateWeight() const { return a_; }
+  const MatrixXd& terminalWeight() const { return aFinal_; }
+  const MatrixXd& controlWeight() const { return r_; }
+
+ private:
+  /// Column of the desired trajectory used at knot k (k = N for the terminal cost).
+  Eigen::Index desiredColumn(int k) const { return desired_.cols() == 1 ? 0 : k; }
+  MatrixXd a_, aFinal_, r_, desired_;
+};
+
+}  // namespace gpcddp::ddp

@@ -1,0 +1,49 @@
+#pragma once
+// What a constrained DDP solve returns.
+
+#include <string>
+#include <vector>
+
+#include "gpcddp/ddp/dynamics_model.hpp"
+
+namespace gpcddp::ddp {
+
+enum class SolverStatus {
+  Converged,      ///< inner loop converged and every constraint within tolerance
+  MaxIterations,  ///< iteration budget spent before convergence
+  NoDescent,      ///< no step reduced the objective, even at the largest regularization
+  Infeasible,     ///< constraints still violated with the penalty at its maximum
+  NumericalError  ///< a model, cost or constraint returned a non-finite number
+};
+
+std::string toString(SolverStatus status);
+
+/// Per-iteration report passed to the optional callback.
+struct IterationInfo {
+  int iteration = 0;  ///< total DDP iterations so far
+  int outerIteration = 0;
+  double cost = 0.0;   ///< objective without penalty
+  double merit = 0.0;  ///< objective with the augmented-Lagrangian penalty
+  double maxViolation = 0.0;
+  double regularization = 0.0;
+  double stepSize = 0.0;  ///< accepted line-search step (0 if rejected)
+  double expectedReduction = 0.0;
+};
+
+struct SolverResult {
+  SolverStatus status = SolverStatus::MaxIterations;
+  MatrixXd states;              ///< n x (N+1)
+  MatrixXd controls;            ///< m x N
+  std::vector<MatrixXd> gains;  ///< N feedback gains K_k (m x n), zero rows where clamped
+  MatrixXd feedforward;         ///< m x N feedforward terms of the last backward pass
+  MatrixXd multipliers;         ///< constraint rows x (N+1), lambda >= 0 (0 where unused)
+  MatrixXd penalties;           ///< constraint rows x (N+1), mu > 0
+  int iterations = 0;           ///< total DDP iterations
+  int outerIterations = 0;
+  std::vector<double> costHistory;  ///< objective after each DDP iteration
+  double cost = 0.0;                ///< objective at the solution (without penalty)
+  double maxViolation = 0.0;        ///< max over knots and rows of max(g, 0)
+  double wallTime = 0.0;            ///< seconds
+};
+
+}  // namespace gpcddp::ddp

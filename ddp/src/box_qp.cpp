@@ -1,0 +1,127 @@
+#include "gpcddp/ddp/box_qp.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace gpcddp::ddp {
+
+BoxQpSolver::BoxQpSolver(int size)
+    : n_(size),
+      free_(Eigen::VectorXd::Ones(size)),
+      gradient_(size),
+      direction_(size),
+      candidate_(size),
+      reduced_(size, size),
+      llt_(size) {}
+
+double BoxQpSolver::objective(const Eigen::Ref<const Eigen::MatrixXd>& h,
+                              const Eigen::Ref<const Eigen::VectorXd>& q,
+                              const Eigen::Ref<const Eigen::VectorXd>& x) const {
+  return 0.5 * x.dot(h.lazyProduct(x)) + q.dot(x);
+}
+
+void BoxQpSolver::solveFree(Eigen::Ref<Eigen::MatrixXd> rhs) const {
+  for (int i = 0; i < n_; ++i)
+    if (free_[i] == 0.0) rhs.row(i).setZero();
+  llt_.solveInPlace(rhs);
+}
+
+BoxQpResult BoxQpSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& h,
+                               const Eigen::Ref<const Eigen::VectorXd>& q,
+                               const Eigen::Ref<const Eigen::VectorXd>& lower,
+                               const Eigen::Ref<const Eigen::VectorXd>& upper,
+                               Eigen::Ref<Eigen::VectorXd> x) {
+  BoxQpResult result;
+  x = x.cwiseMax(lower).cwiseMin(upper);
+  double value = objective(h, q, x);
+  Eigen::VectorXd& previousFree = candidate_;  // reused below only after the free set is known
+  bool factorized = false;
+
+  for (int iter = 0; iter < maxIterations; ++iter) {
+    result.iterations = iter + 1;
+    gradient_ = q;
+    gradient_.noalias() += h * x;
+    // Clamped: at a bound with the gradient pointing out of the box.
+    int freeCount = 0;
+    bool freeSetChanged = !factorized;
+    for (int i = 0; i < n_; ++i) {
+      const bool clamped =
+          (x[i] <= lower[i] && gradient_[i] > 0.0) || (x[i] >= upper[i] && gradient_[i] < 0.0);
+      const double f = clamped ? 0.0 : 1.0;
+      if (factorized && f != free_[i]) freeSetChanged = true;
+      free_[i] = f;
+      freeCount += clamped ? 0 : 1;
+    }
+    if (freeCount == 0) {
+      // Factorize the identity so that solveFree() gives zero gains.
+      reduced_.setIdentity();
+      llt_.compute(reduced_);
+      result.status = BoxQpResult::Status::AllClamped;
+      return result;
+    }
+    if (freeSetChanged) {
+      for (int i = 0; i < n_; ++i)
+        for (int j = 0; j < n_; ++j)
+          reduced_(i, j) = (free_[i] != 0.0 && free_[j] != 0.0) ? h(i, j) : (i == j ? 1.0 : 0.0);
+      llt_.compute(reduced_);
+      if (llt_.info() != Eigen::Success) {
+        result.status = BoxQpResult::Status::HessianNotPositiveDefinite;
+        return result;
+      }
+      factorized = true;
+    }
+    double freeGradientNorm = 0.0;
+    for (int i = 0; i < n_; ++i)
+      if (free_[i] != 0.0) freeGradientNorm = std::max(freeGradientNorm, std::abs(gradient_[i]));
+    if (freeGradientNorm < gradientTolerance) {
+      result.status = BoxQpResult::Status::Converged;
+      return result;
+    }
+    // Newton step on the free variables; clamped ones stay.
+    direction_ = -gradient_.cwiseProduct(free_);
+    llt_.solveInPlace(direction_);
+    direction_ = direction_.cwiseProduct(free_);
+    const double slope = gradient_.dot(direction_);
+    if (slope >= 0.0) {
+      result.status = BoxQpResult::Status::Converged;
+      return result;
+    }
+    double step = 1.0, newValue = value;
+    bool accepted = false;
+    while (step > minStep) {
+      previousFree = (x + step * direction_).cwiseMax(lower).cwiseMin(upper);
+      newValue = objective(h, q, previousFree);
+      if (newValue - value <= armijo * step * slope) {
+        accepted = true;
+        break;
+      }
+      step *= 0.5;
+    }
+    if (!accepted) {
+      result.status = BoxQpResult::Status::Converged;
+      return result;
+    }
+    x = previousFree;
+    const double improvement = value - newValue;
+    value = newValue;
+    if (improvement < 1e-14 * (1.0 + std::abs(value))) {
+      // Recompute the free set at the new point before returning.
+      gradient_ = q;
+      gradient_.noalias() += h * x;
+      bool changed = false;
+      for (int i = 0; i < n_; ++i) {
+        const bool clamped =
+            (x[i] <= lower[i] && gradient_[i] > 0.0) || (x[i] >= upper[i] && gradient_[i] < 0.0);
+        if ((clamped ? 0.0 : 1.0) != free_[i]) changed = true;
+      }
+      if (!changed) {
+        result.status = BoxQpResult::Status::Converged;
+        return result;
+      }
+    }
+  }
+  result.status = BoxQpResult::Status::MaxIterations;
+  return result;
+}
+
+}  // namespace gpcddp::ddp

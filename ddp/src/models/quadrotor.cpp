@@ -1,0 +1,134 @@
+#include "gpcddp/ddp/models/quadrotor.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace gpcddp::ddp {
+namespace {
+
+// Continuous-time quantities shared by step() and stepJacobians().
+struct QuadrotorTerms {
+  QuadrotorTerms(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& zeta) {
+    kd = zeta[0];
+    kl = zeta[1];
+    sphi = std::sin(x[3]);
+    cphi = std::cos(x[3]);
+    sth = std::sin(x[4]);
+    cth = std::cos(x[4]);
+    spsi = std::sin(x[5]);
+    cpsi = std::cos(x[5]);
+    sumU = u[0] + u[1] + u[2] + u[3];
+    liftScale = kl / Quadrotor::kMeanLift;
+    dragScale = kd / Quadrotor::kMeanLift;
+    thrust = liftScale * sumU;
+    tauPhi = Quadrotor::kArm * liftScale * (u[3] - u[1]);
+    tauTheta = Quadrotor::kArm * liftScale * (u[2] - u[0]);
+    tauPsi = dragScale * (u[0] - u[1] + u[2] - u[3]);
+    // R(eta) e_z for ZYX Euler angles
+    rez[0] = cpsi * sth * cphi + spsi * sphi;
+    rez[1] = spsi * sth * cphi - cpsi * sphi;
+    rez[2] = cth * cphi;
+  }
+  double kd, kl, sphi, cphi, sth, cth, spsi, cpsi, sumU, liftScale, dragScale;
+  double thrust, tauPhi, tauTheta, tauPsi;
+  double rez[3];
+};
+
+}  // namespace
+
+Quadrotor::Quadrotor(double dt) : dt_(dt) {
+  if (!std::isfinite(dt) || dt <= 0.0)
+    throw std::invalid_argument("Quadrotor: dt must be finite and > 0");
+}
+
+std::vector<std::string> Quadrotor::stateNames() const {
+  return {"x", "y", "z", "phi", "theta", "psi", "xdot", "ydot", "zdot", "p", "q", "r"};
+}
+
+void Quadrotor::step(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& zeta,
+                     VectorRef xNext) const {
+  const QuadrotorTerms t(x, u, zeta);
+  const double p = x[9], q = x[10], r = x[11];
+  const double tth = t.sth / t.cth;
+  double f[12];
+  f[0] = x[6];
+  f[1] = x[7];
+  f[2] = x[8];
+  f[3] = p + t.sphi * tth * q + t.cphi * tth * r;
+  f[4] = t.cphi * q - t.sphi * r;
+  f[5] = (t.sphi * q + t.cphi * r) / t.cth;
+  for (int i = 0; i < 3; ++i)
+    f[6 + i] = t.thrust / kMass * t.rez[i] - kLinearDrag / kMass * x[6 + i];
+  f[8] -= kGravity;
+  f[9] = (t.tauPhi - (kIzz - kIyy) * q * r) / kIxx;
+  f[10] = (t.tauTheta - (kIxx - kIzz) * p * r) / kIyy;
+  f[11] = (t.tauPsi - (kIyy - kIxx) * p * q) / kIzz;
+  for (int i = 0; i < 12; ++i) xNext[i] = x[i] + dt_ * f[i];
+}
+
+void Quadrotor::stepJacobians(const ConstVectorRef& x, const ConstVectorRef& u,
+                              const ConstVectorRef& zeta, MatrixRef fx, MatrixRef fu,
+                              MatrixRef fzeta) const {
+  const QuadrotorTerms t(x, u, zeta);
+  const double p = x[9], q = x[10], r = x[11];
+  const double tth = t.sth / t.cth, sec2 = 1.0 / (t.cth * t.cth);
+  fx.setZero();
+  fu.setZero();
+  fzeta.setZero();
+  // Continuous-time Jacobian A = df/dx, then fx = I + dt A.
+  for (int i = 0; i < 3; ++i) fx(i, 6 + i) = 1.0;
+  // Euler-angle rates eta' = W^{-1} nu
+  fx(3, 3) = t.cphi * tth * q - t.sphi * tth * r;
+  fx(3, 4) = (t.sphi * q + t.cphi * r) * sec2;
+  fx(3, 9) = 1.0;
+  fx(3, 10) = t.sphi * tth;
+  fx(3, 11) = t.cphi * tth;
+  fx(4, 3) = -t.sphi * q - t.cphi * r;
+  fx(4, 10) = t.cphi;
+  fx(4, 11) = -t.sphi;
+  fx(5, 3) = (t.cphi * q - t.sphi * r) / t.cth;
+  fx(5, 4) = (t.sphi * q + t.cphi * r) * t.sth * sec2;
+  fx(5, 10) = t.sphi / t.cth;
+  fx(5, 11) = t.cphi / t.cth;
+  // Translational acceleration: d(R e_z)/d(phi, theta, psi)
+  const double dPhi[3] = {-t.cpsi * t.sth * t.sphi + t.spsi * t.cphi,
+                          -t.spsi * t.sth * t.sphi - t.cpsi * t.cphi, -t.cth * t.sphi};
+  const double dTheta[3] = {t.cpsi * t.cth * t.cphi, t.spsi * t.cth * t.cphi, -t.sth * t.cphi};
+  const double dPsi[3] = {-t.spsi * t.sth * t.cphi + t.cpsi * t.sphi,
+                          t.cpsi * t.sth * t.cphi + t.spsi * t.sphi, 0.0};
+  const double tm = t.thrust / kMass;
+  for (int i = 0; i < 3; ++i) {
+    fx(6 + i, 3) = tm * dPhi[i];
+    fx(6 + i, 4) = tm * dTheta[i];
+    fx(6 + i, 5) = tm * dPsi[i];
+    fx(6 + i, 6 + i) = -kLinearDrag / kMass;
+    for (int j = 0; j < 4; ++j) fu(6 + i, j) = t.liftScale / kMass * t.rez[i];
+    fzeta(6 + i, 1) = t.sumU / (kMeanLift * kMass) * t.rez[i];
+  }
+  // Body rates: I nu' = tau - nu x I nu
+  fx(9, 10) = -(kIzz - kIyy) * r / kIxx;
+  fx(9, 11) = -(kIzz - kIyy) * q / kIxx;
+  fx(10, 9) = -(kIxx - kIzz) * r / kIyy;
+  fx(10, 11) = -(kIxx - kIzz) * p / kIyy;
+  fx(11, 9) = -(kIyy - kIxx) * q / kIzz;
+  fx(11, 10) = -(kIyy - kIxx) * p / kIzz;
+  const double armLift = kArm * t.liftScale;
+  fu(9, 1) = -armLift / kIxx;
+  fu(9, 3) = armLift / kIxx;
+  fu(10, 0) = -armLift / kIyy;
+  fu(10, 2) = armLift / kIyy;
+  fu(11, 0) = t.dragScale / kIzz;
+  fu(11, 1) = -t.dragScale / kIzz;
+  fu(11, 2) = t.dragScale / kIzz;
+  fu(11, 3) = -t.dragScale / kIzz;
+  fzeta(9, 1) = kArm * (u[3] - u[1]) / (kMeanLift * kIxx);
+  fzeta(10, 1) = kArm * (u[2] - u[0]) / (kMeanLift * kIyy);
+  fzeta(11, 0) = (u[0] - u[1] + u[2] - u[3]) / (kMeanLift * kIzz);
+  // Discretize.
+  fx *= dt_;
+  fx.diagonal().array() += 1.0;
+  fu *= dt_;
+  fzeta *= dt_;
+}
+
+}  // namespace gpcddp::ddp

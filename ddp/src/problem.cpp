@@ -1,0 +1,33 @@
+#include "gpcddp/ddp/problem.hpp"
+
+#include <stdexcept>
+#include <string>
+
+namespace gpcddp::ddp {
+
+int OptimalControlProblem::constraintRows() const {
+  int rows = 0;
+  for (const auto& c : constraints) rows += c->count();
+  return rows;
+}
+
+void OptimalControlProblem::validate() const {
+  if (!dynamics) throw std::invalid_argument("problem: dynamics is null");
+  if (!cost) throw std::invalid_argument("problem: cost is null");
+  if (horizon < 1)
+    throw std::invalid_argument("problem: horizon " + std::to_string(horizon) +
+                                " is out of range: must be >= 1");
+  const int m = controlSize();
+  if (controlLower.size() != m || controlUpper.size() != m)
+    throw std::invalid_argument("problem: control bounds must have size " + std::to_string(m));
+  for (int i = 0; i < m; ++i)
+    if (!(controlLower[i] <= controlUpper[i]))
+      throw std::invalid_argument("problem: control bound " + std::to_string(i) +
+                                  " has lower > upper (or NaN)");
+  for (const auto& c : constraints) {
+    if (!c) throw std::invalid_argument("problem: a constraint is null");
+    if (c->count() < 1) throw std::invalid_argument("problem: a constraint has no rows");
+  }
+}
+
+}  // namespace gpcddp::ddp

@@ -1,0 +1,90 @@
+// Proves that a solve allocates nothing on the heap once the solver is constructed: the global
+// operator new is replaced by a counting one for this executable only.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "gpcddp/ddp/ball_obstacle_constraint.hpp"
+#include "gpcddp/ddp/constrained_ddp_solver.hpp"
+#include "gpcddp/ddp/models/quadrotor.hpp"
+#include "gpcddp/ddp/models/wheeled_robot.hpp"
+#include "gpcddp/ddp/quadratic_tracking_cost.hpp"
+
+namespace {
+std::atomic<long> allocations{0};
+std::atomic<bool> counting{false};
+}  // namespace
+
+void* operator new(std::size_t size) {
+  if (counting.load()) ++allocations;
+  if (void* p = std::malloc(size ? size : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) {
+  return operator new(size);
+}
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  std::free(p);
+}
+
+using namespace gpcddp::ddp;
+
+namespace {
+long countAllocationsDuringSolve(ConstrainedDdpSolver& solver, const VectorXd& x0,
+                                 const MatrixXd& u0) {
+  allocations = 0;
+  counting = true;
+  const SolverResult& res = solver.solve(x0, u0);
+  counting = false;
+  EXPECT_GT(res.iterations, 3) << "the solve must actually iterate";
+  return allocations.load();
+}
+}  // namespace
+
+TEST(Allocations, RobotSolveWithObstaclesAllocatesNothing) {
+  auto model = std::make_shared<WheeledRobot>(0.02);
+  OptimalControlProblem p;
+  p.dynamics = std::make_shared<FixedParameterDynamics>(model, Eigen::Vector3d(0.2, 0.2, 0.2));
+  p.cost = std::make_shared<QuadraticTrackingCost>(
+      MatrixXd(Eigen::Vector3d(1, 1, 0).asDiagonal()),
+      MatrixXd(Eigen::Vector3d(1000, 1000, 10).asDiagonal()), 1e-4 * MatrixXd::Identity(2, 2),
+      Eigen::Vector3d(3, 3, 0));
+  p.constraints.push_back(std::make_shared<BallObstacleConstraint>(std::vector<int>{0, 1},
+                                                                   Eigen::Vector2d(1.5, 1.5), 0.5));
+  p.controlLower = VectorXd::Constant(2, -100);
+  p.controlUpper = VectorXd::Constant(2, 100);
+  p.horizon = 60;
+  ConstrainedDdpSolver solver(p);
+  EXPECT_EQ(countAllocationsDuringSolve(solver, Eigen::Vector3d::Zero(), MatrixXd::Zero(2, 60)), 0);
+  EXPECT_LE(solver.result().maxViolation, 1e-4);
+}
+
+TEST(Allocations, QuadrotorSolveAllocatesNothing) {
+  auto model = std::make_shared<Quadrotor>(0.02);
+  OptimalControlProblem p;
+  p.dynamics = std::make_shared<FixedParameterDynamics>(
+      model, Eigen::Vector2d(Quadrotor::kMeanDrag, Quadrotor::kMeanLift));
+  VectorXd wEnd = VectorXd::Constant(12, 100.0);
+  wEnd.head(3).setConstant(1000.0);
+  p.cost = std::make_shared<QuadraticTrackingCost>(
+      MatrixXd::Identity(12, 12), MatrixXd(wEnd.asDiagonal()), 0.1 * MatrixXd::Identity(4, 4),
+      VectorXd::Zero(12));
+  p.controlLower = VectorXd::Zero(4);
+  p.controlUpper = VectorXd::Constant(4, 3.0);
+  p.horizon = 100;
+  VectorXd x0 = VectorXd::Zero(12);
+  x0.head(3) << 1, -1, 1;
+  ConstrainedDdpSolver solver(p);
+  EXPECT_EQ(countAllocationsDuringSolve(solver, x0, MatrixXd::Constant(4, 100, 1.0)), 0);
+}

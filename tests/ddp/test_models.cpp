@@ -1,0 +1,116 @@
+// Robot and quadrotor models: analytic Jacobians against central differences, closed-form steps.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "finite_difference.hpp"
+#include "gpcddp/ddp/models/quadrotor.hpp"
+#include "gpcddp/ddp/models/wheeled_robot.hpp"
+
+using namespace gpcddp::ddp;
+using gpcddp::testing::centralDifference;
+
+namespace {
+
+void expectJacobiansMatchFiniteDifferences(const ParametricModel& model, const VectorXd& x,
+                                           const VectorXd& u, const VectorXd& zeta, double tol) {
+  const int n = model.stateSize(), m = model.controlSize(), p = model.parameterSize();
+  MatrixXd fx(n, n), fu(n, m), fz(n, p);
+  model.stepJacobians(x, u, zeta, fx, fu, fz);
+  const MatrixXd fdX = centralDifference(
+      [&](const VectorXd& xx, VectorXd& out) { model.step(xx, u, zeta, out); }, x, n, 1e-6);
+  const MatrixXd fdU = centralDifference(
+      [&](const VectorXd& uu, VectorXd& out) { model.step(x, uu, zeta, out); }, u, n, 1e-6);
+  // Parameters are tiny for the quadrotor (1e-7): step relative to each parameter.
+  MatrixXd fdZ(n, p);
+  for (int j = 0; j < p; ++j) {
+    VectorXd zp = zeta, zm = zeta, a(n), b(n);
+    const double h = 1e-6 * std::abs(zeta[j]);
+    zp[j] += h;
+    zm[j] -= h;
+    model.step(x, u, zp, a);
+    model.step(x, u, zm, b);
+    fdZ.col(j) = (a - b) / (2 * h);
+  }
+  EXPECT_LT((fx - fdX).cwiseAbs().maxCoeff(), tol) << "fx\n" << fx << "\nfd\n" << fdX;
+  EXPECT_LT((fu - fdU).cwiseAbs().maxCoeff(), tol) << "fu\n" << fu << "\nfd\n" << fdU;
+  for (int j = 0; j < p; ++j) {
+    const double scale = std::max(1.0, fdZ.col(j).cwiseAbs().maxCoeff());
+    EXPECT_LT((fz.col(j) - fdZ.col(j)).cwiseAbs().maxCoeff(), tol * scale) << "fzeta col " << j;
+  }
+}
+
+}  // namespace
+
+TEST(WheeledRobot, StepMatchesPaperEquations) {
+  const WheeledRobot robot(0.02);
+  const Eigen::Vector3d x(0.5, -0.2, 0.3), zeta(0.21, 0.19, 0.2);
+  const Eigen::Vector2d u(30, 20);
+  Eigen::VectorXd next(3);
+  robot.step(x, u, zeta, next);
+  const double v = (0.19 * 30 + 0.2 * 20) / 2, w = (0.19 * 30 - 0.2 * 20) / (2 * 0.21);
+  EXPECT_NEAR(next[0], 0.5 + v * std::cos(0.3) * 0.02, 1e-15);
+  EXPECT_NEAR(next[1], -0.2 + v * std::sin(0.3) * 0.02, 1e-15);
+  EXPECT_NEAR(next[2], 0.3 + w * 0.02, 1e-15);
+}
+
+TEST(WheeledRobot, JacobiansMatchFiniteDifferences) {
+  const WheeledRobot robot(0.02);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> U(-1, 1);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Eigen::Vector3d x(U(rng), U(rng), 3 * U(rng));
+    const Eigen::Vector2d u(100 * U(rng), 100 * U(rng));
+    const Eigen::Vector3d zeta(0.2 + 0.05 * U(rng), 0.2 + 0.05 * U(rng), 0.2 + 0.05 * U(rng));
+    expectJacobiansMatchFiniteDifferences(robot, x, u, zeta, 1e-7);
+  }
+}
+
+TEST(Quadrotor, HoverIsAnEquilibriumAtNominalParameters) {
+  const Quadrotor quad(0.02);
+  VectorXd x = VectorXd::Zero(12);
+  x.head(3) << 3, -3, 3;
+  const VectorXd u = VectorXd::Constant(4, Quadrotor::hoverForce());
+  const Eigen::Vector2d zeta(Quadrotor::kMeanDrag, Quadrotor::kMeanLift);
+  VectorXd next(12);
+  quad.step(x, u, zeta, next);
+  EXPECT_LT((next - x).cwiseAbs().maxCoeff(), 1e-15);
+  // 10 % more lift: vertical acceleration 0.1 g, nothing else moves.
+  quad.step(x, u, Eigen::Vector2d(Quadrotor::kMeanDrag, 1.1 * Quadrotor::kMeanLift), next);
+  EXPECT_NEAR(next[8], 0.1 * 9.81 * 0.02, 1e-14);
+  // Differential rotor 3 vs 1: pitch acceleration l dF / Iyy; yaw from drag k_d/k_l (u1 + u3 - u2 -
+  // u4).
+  VectorXd uPitch = u;
+  uPitch[2] += 0.1;
+  uPitch[0] -= 0.1;
+  quad.step(x, uPitch, zeta, next);
+  EXPECT_NEAR(next[10], 0.225 * 0.2 / 4.856e-3 * 0.02, 1e-13);
+  EXPECT_NEAR(next[11], 0.0, 1e-15);
+  VectorXd uYaw = u;
+  uYaw[0] += 0.1;
+  uYaw[1] -= 0.1;
+  uYaw[2] += 0.1;
+  uYaw[3] -= 0.1;
+  quad.step(x, uYaw, zeta, next);
+  EXPECT_NEAR(next[11], (1.140e-7 / 2.980e-6) * 0.4 / 8.801e-3 * 0.02, 1e-13);
+}
+
+TEST(Quadrotor, JacobiansMatchFiniteDifferences) {
+  const Quadrotor quad(0.02);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> U(-1, 1);
+  for (int trial = 0; trial < 20; ++trial) {
+    VectorXd x(12), u(4);
+    for (int i = 0; i < 12; ++i) x[i] = U(rng);
+    x.segment(3, 3) *= 0.6;  // angles away from the theta = pi/2 singularity
+    for (int i = 0; i < 4; ++i) u[i] = 1.5 + 1.5 * U(rng);
+    const Eigen::Vector2d zeta(Quadrotor::kMeanDrag * (1 + 0.3 * U(rng)),
+                               Quadrotor::kMeanLift * (1 + 0.3 * U(rng)));
+    expectJacobiansMatchFiniteDifferences(quad, x, u, zeta, 1e-7);
+  }
+}
+
+TEST(Models, RejectBadTimeStep) {
+  EXPECT_THROW(WheeledRobot(0.0), std::invalid_argument);
+  EXPECT_THROW(Quadrotor(-0.1), std::invalid_argument);
+}
