@@ -9,3 +9,6 @@ add_executable(uq_quadrature tools/uq_quadrature.cpp)
 target_link_libraries(uq_quadrature PRIVATE gpcddp::uq gpcddp::h5io gpcddp::app_common
                       CLI11::CLI11 gpcddp_warnings)
 install(TARGETS uq_quadrature RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+add_executable(gpc_quadrature_study tools/gpc_quadrature_study.cpp)
+target_link_libraries(gpc_quadrature_study PRIVATE gpcddp::ddp gpcddp::app_common CLI11::CLI11 gpcddp_warnings)

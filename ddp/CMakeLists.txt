@@ -11,4 +11,9 @@ gpcddp_add_module(ddp
     src/constrained_ddp_solver.cpp
     src/models/wheeled_robot.cpp
     src/models/quadrotor.cpp
-  PUBLIC_DEPS Eigen3::Eigen TBB::tbb)
+    src/gpc/gpc_system.cpp
+    src/gpc/gpc_dynamics.cpp
+    src/gpc/gpc_cost.cpp
+    src/gpc/confidence_scaling.cpp
+    src/gpc/chance_constraint.cpp
+  PUBLIC_DEPS gpcddp::uq Eigen3::Eigen TBB::tbb)

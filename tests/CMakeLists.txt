@@ -17,6 +17,8 @@ gpcddp_add_test(test_uq
 
 gpcddp_add_test(test_ddp
   SOURCES ddp/test_models.cpp ddp/test_box_qp.cpp ddp/test_lq.cpp ddp/test_nonlinear.cpp
+          ddp/test_gpc_dynamics.cpp ddp/test_gpc_propagation.cpp ddp/test_chance_constraint.cpp
+          ddp/test_gpc_cddp.cpp
   LIBS gpcddp::ddp)
 
 # Counts heap allocations with a replaced global operator new: its own executable.

@@ -436,7 +436,11 @@ const SolverResult& ConstrainedDdpSolver::solve(const ConstVectorRef& x0,
         merit = evaluateMerit(w.X, w.U, w.G);  // constants of the constraints may have changed
         computeDerivatives();
         if (!finiteDerivatives()) return finish(SolverStatus::NumericalError, merit);
-        decreaseRegularization();
+        // A short accepted step means the quadratic model overreaches: damp the next one.
+        if (accepted < o.shortStep)
+          increaseRegularization();
+        else
+          decreaseRegularization();
         r.costHistory.push_back(merit.cost);
         info.stepSize = accepted;
         info.cost = merit.cost;

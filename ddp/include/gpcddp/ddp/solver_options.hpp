@@ -22,6 +22,9 @@ struct SolverOptions {
   int lineSearchSteps = 12;
   double lineSearchDecrease = 0.5;
   double acceptanceRatio = 1e-4;  ///< accept if actual/expected reduction > this
+  /// An accepted step below this raises the regularization instead of lowering it (0: off; it can
+  /// help strongly nonlinear problems but can also stall progress, so it is off by default).
+  double shortStep = 0.0;
   // Outer loop: augmented Lagrangian with the PHR penalty (Birgin & Martinez).
   int maxOuterIterations = 30;
   double constraintTolerance = 1e-4;  ///< max g allowed at convergence

@@ -1,0 +1,100 @@
+#pragma once
+// The gPC description of a parametric model under uncertainty (paper, Section II-A.2).
+//
+// Germs xi = (xi^p, xi^0): one per uncertain parameter (every model parameter is a random
+// variable, in the model's parameter order; a deterministic one is Normal(mean, 0)), then one per
+// uncertain initial state. Basis: total degree r over the families of those germs.
+//
+// Expanded state layout (the paper's): X = (x_10, ..., x_1K, x_20, ..., x_nK), i.e. coefficient
+// j of state i sits at index i (K+1) + j; viewed as an n x (K+1) row-major matrix C, row i holds
+// the expansion of state i. Mean of x_i: C(i, 0); covariance: sum_{j>=1} C(i,j) C(g,j) gamma_j.
+
+#include <memory>
+#include <vector>
+
+#include "gpcddp/ddp/parametric_model.hpp"
+#include "gpcddp/uq/galerkin_projection.hpp"
+#include "gpcddp/uq/polynomial_basis.hpp"
+#include "gpcddp/uq/random_variable.hpp"
+#include "gpcddp/uq/tensor_quadrature.hpp"
+
+namespace gpcddp::ddp {
+
+struct UncertainInitialState {
+  int stateIndex;
+  uq::RandomVariable variable;
+};
+
+struct GpcSettings {
+  int degree = 2;  ///< total degree r
+  /// Gauss points per germ dimension (empty: defaultQuadraturePoints in every dimension).
+  std::vector<int> quadraturePoints;
+  /// Default chosen by the convergence study in the README (robot position std at knot 60).
+  static constexpr int kDefaultQuadraturePoints = 5;
+};
+
+class GpcSystem {
+ public:
+  using CoefficientMap =
+      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>;
+  using ConstCoefficientMap =
+      Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>;
+
+  /// Throws std::invalid_argument on a parameter count that differs from the model's, an initial
+  /// state index out of range or repeated, degree < 0, or quadrature points < 1.
+  GpcSystem(std::shared_ptr<const ParametricModel> model,
+            std::vector<uq::RandomVariable> parameters,
+            std::vector<UncertainInitialState> initialStates, GpcSettings settings);
+
+  const ParametricModel& model() const { return *model_; }
+  std::shared_ptr<const ParametricModel> modelPointer() const { return model_; }
+  const std::vector<uq::RandomVariable>& parameters() const { return parameters_; }
+  const std::vector<UncertainInitialState>& initialStates() const { return initialStates_; }
+  const uq::PolynomialBasis& basis() const { return basis_; }
+  const uq::TensorQuadrature& quadrature() const { return quadrature_; }
+  const uq::GalerkinProjector& projector() const { return projector_; }
+  const GpcSettings& settings() const { return settings_; }
+
+  int stateSize() const { return model_->stateSize(); }
+  int controlSize() const { return model_->controlSize(); }
+  int terms() const { return basis_.size(); }  ///< K + 1
+  int expandedSize() const { return stateSize() * terms(); }
+  int germDimension() const { return basis_.dimension(); }
+  int index(int state, int term) const { return state * terms() + term; }
+
+  /// Physical parameters at every quadrature node: p x Q.
+  const Eigen::MatrixXd& parametersAtNodes() const { return parameterNodes_; }
+  /// Physical parameters for a germ (d entries; the first d_p are used).
+  Eigen::VectorXd parametersAt(const Eigen::Ref<const Eigen::VectorXd>& germ) const;
+  /// Mean parameters (the nominal model).
+  Eigen::VectorXd meanParameters() const;
+
+  /// X_0: x0 in the mean terms, the uncertain initial states' two-term expansions.
+  Eigen::VectorXd initialCoefficients(const Eigen::Ref<const Eigen::VectorXd>& x0) const;
+  /// X with the given state as mean and every higher coefficient zero (an MPC reset).
+  Eigen::VectorXd deterministicCoefficients(const Eigen::Ref<const Eigen::VectorXd>& x) const;
+
+  ConstCoefficientMap coefficients(const Eigen::Ref<const Eigen::VectorXd>& X) const {
+    return ConstCoefficientMap(X.data(), stateSize(), terms());
+  }
+  Eigen::VectorXd mean(const Eigen::Ref<const Eigen::VectorXd>& X) const;
+  Eigen::MatrixXd covariance(const Eigen::Ref<const Eigen::VectorXd>& X) const;
+  /// Covariance of the selected states only.
+  Eigen::MatrixXd covariance(const Eigen::Ref<const Eigen::VectorXd>& X,
+                             const std::vector<int>& states) const;
+  /// The state realization x(xi) = C Phi(xi).
+  Eigen::VectorXd stateAt(const Eigen::Ref<const Eigen::VectorXd>& X,
+                          const Eigen::Ref<const Eigen::VectorXd>& germ) const;
+
+ private:
+  std::shared_ptr<const ParametricModel> model_;
+  std::vector<uq::RandomVariable> parameters_;
+  std::vector<UncertainInitialState> initialStates_;
+  GpcSettings settings_;
+  uq::PolynomialBasis basis_;
+  uq::TensorQuadrature quadrature_;
+  uq::GalerkinProjector projector_;
+  Eigen::MatrixXd parameterNodes_;
+};
+
+}  // namespace gpcddp::ddp

@@ -1,0 +1,99 @@
+#include "gpcddp/ddp/gpc/gpc_dynamics.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <stdexcept>
+
+namespace gpcddp::ddp {
+
+struct GpcDynamics::Data final : DynamicsData {
+  Data(const GpcSystem& s)
+      : DynamicsData(s.expandedSize(), s.controlSize()),
+        nodeStates(s.stateSize(), s.quadrature().size()),
+        nodeNext(s.stateSize(), s.quadrature().size()),
+        nodeFx(s.quadrature().size(), s.stateSize() * s.stateSize()),
+        nodeFu(s.quadrature().size(), s.stateSize() * s.controlSize()),
+        blocksX(s.terms() * s.terms(), s.stateSize() * s.stateSize()),
+        blocksU(s.terms(), s.stateSize() * s.controlSize()),
+        nodeJx(s.quadrature().size(), MatrixXd(s.stateSize(), s.stateSize())),
+        nodeJu(s.quadrature().size(), MatrixXd(s.stateSize(), s.controlSize())),
+        nodeJzeta(s.quadrature().size(), MatrixXd(s.stateSize(), s.model().parameterSize())) {}
+  MatrixXd nodeStates, nodeNext;  // n x Q
+  MatrixXd nodeFx;                // Q x n^2: row q = vec(df/dx at node q), column-major
+  MatrixXd nodeFu;                // Q x n m
+  MatrixXd blocksX;               // (K+1)^2 x n^2
+  MatrixXd blocksU;               // (K+1) x n m
+  std::vector<MatrixXd> nodeJx, nodeJu, nodeJzeta;  // per-node Jacobians (parallel-safe)
+};
+
+GpcDynamics::GpcDynamics(std::shared_ptr<const GpcSystem> system, bool parallelNodes)
+    : system_(std::move(system)), parallel_(parallelNodes) {
+  if (!system_) throw std::invalid_argument("GpcDynamics: null system");
+  const auto& phi = system_->projector().phiAtNodes();  // Q x (K+1)
+  const auto& proj = system_->projector().projector();  // Q x (K+1)
+  const int Q = static_cast<int>(phi.rows()), K1 = system_->terms();
+  phiT_ = phi.transpose();
+  outerFlat_.resize(K1 * K1, Q);
+  for (int q = 0; q < Q; ++q)
+    for (int h = 0; h < K1; ++h)
+      for (int j = 0; j < K1; ++j) outerFlat_(j + K1 * h, q) = proj(q, j) * phi(q, h);
+}
+
+std::unique_ptr<DynamicsData> GpcDynamics::createData() const {
+  return std::make_unique<Data>(*system_);
+}
+
+void GpcDynamics::evaluateNodes(Data& d, const ConstVectorRef& X, const ConstVectorRef& u,
+                                bool jacobians) const {
+  const GpcSystem& s = *system_;
+  const int n = s.stateSize(), m = s.controlSize(), Q = s.quadrature().size();
+  d.nodeStates.noalias() = s.coefficients(X) * phiT_;  // x(xi_q) for every node
+  const ParametricModel& model = s.model();
+  const MatrixXd& zeta = s.parametersAtNodes();
+  auto node = [&](int q) {
+    model.step(d.nodeStates.col(q), u, zeta.col(q), d.nodeNext.col(q));
+    if (jacobians) {
+      model.stepJacobians(d.nodeStates.col(q), u, zeta.col(q), d.nodeJx[q], d.nodeJu[q],
+                          d.nodeJzeta[q]);
+      d.nodeFx.row(q) = Eigen::Map<const Eigen::RowVectorXd>(d.nodeJx[q].data(), n * n);
+      d.nodeFu.row(q) = Eigen::Map<const Eigen::RowVectorXd>(d.nodeJu[q].data(), n * m);
+    }
+  };
+  if (parallel_) {
+    tbb::parallel_for(tbb::blocked_range<int>(0, Q, 8), [&](const tbb::blocked_range<int>& r) {
+      for (int q = r.begin(); q != r.end(); ++q) node(q);
+    });
+  } else {
+    for (int q = 0; q < Q; ++q) node(q);
+  }
+}
+
+void GpcDynamics::calc(DynamicsData& data, const ConstVectorRef& X, const ConstVectorRef& u) const {
+  auto& d = static_cast<Data&>(data);
+  evaluateNodes(d, X, u, false);
+  GpcSystem::CoefficientMap(d.xNext.data(), system_->stateSize(), system_->terms()).noalias() =
+      d.nodeNext * system_->projector().projector();
+}
+
+void GpcDynamics::calcDiff(DynamicsData& data, const ConstVectorRef& X,
+                           const ConstVectorRef& u) const {
+  auto& d = static_cast<Data&>(data);
+  evaluateNodes(d, X, u, true);
+  const int n = system_->stateSize(), m = system_->controlSize(), K1 = system_->terms();
+  GpcSystem::CoefficientMap(d.xNext.data(), n, K1).noalias() =
+      d.nodeNext * system_->projector().projector();
+  // blocksX(j + K1 h, i + n g) = sum_q P_qj Phi_qh df_i/dx_g(q)
+  d.blocksX.noalias() = outerFlat_ * d.nodeFx;
+  d.blocksU.noalias() = system_->projector().projector().transpose() * d.nodeFu;
+  for (int g = 0; g < n; ++g)
+    for (int i = 0; i < n; ++i)
+      for (int h = 0; h < K1; ++h)
+        for (int j = 0; j < K1; ++j)
+          d.fx(i * K1 + j, g * K1 + h) = d.blocksX(j + K1 * h, i + n * g);
+  for (int l = 0; l < m; ++l)
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < K1; ++j) d.fu(i * K1 + j, l) = d.blocksU(j, i + n * l);
+}
+
+}  // namespace gpcddp::ddp

@@ -1,0 +1,126 @@
+#include "gpcddp/ddp/gpc/gpc_system.hpp"
+
+#include <set>
+#include <stdexcept>
+#include <string>
+
+#include "gpcddp/uq/moments.hpp"
+
+namespace gpcddp::ddp {
+namespace {
+
+std::vector<uq::PolynomialFamily> germFamilies(const std::vector<uq::RandomVariable>& parameters,
+                                               const std::vector<UncertainInitialState>& initial) {
+  std::vector<uq::PolynomialFamily> families;
+  for (const auto& p : parameters) families.push_back(p.family());
+  for (const auto& s : initial) families.push_back(s.variable.family());
+  return families;
+}
+
+std::vector<int> pointsFor(const GpcSettings& settings, int dimension) {
+  if (settings.quadraturePoints.empty())
+    return std::vector<int>(dimension, GpcSettings::kDefaultQuadraturePoints);
+  if (static_cast<int>(settings.quadraturePoints.size()) != dimension)
+    throw std::invalid_argument("GpcSystem: quadrature points given for " +
+                                std::to_string(settings.quadraturePoints.size()) +
+                                " dimensions, the system has " + std::to_string(dimension));
+  return settings.quadraturePoints;
+}
+
+const std::shared_ptr<const ParametricModel>& checked(
+    const std::shared_ptr<const ParametricModel>& m,
+    const std::vector<uq::RandomVariable>& params) {
+  if (!m) throw std::invalid_argument("GpcSystem: null model");
+  if (static_cast<int>(params.size()) != m->parameterSize())
+    throw std::invalid_argument("GpcSystem: " + std::to_string(params.size()) +
+                                " random variables for a model with " +
+                                std::to_string(m->parameterSize()) + " parameters");
+  return m;
+}
+
+}  // namespace
+
+GpcSystem::GpcSystem(std::shared_ptr<const ParametricModel> model,
+                     std::vector<uq::RandomVariable> parameters,
+                     std::vector<UncertainInitialState> initialStates, GpcSettings settings)
+    : model_(checked(model, parameters)),
+      parameters_(std::move(parameters)),
+      initialStates_(std::move(initialStates)),
+      settings_(std::move(settings)),
+      basis_(germFamilies(parameters_, initialStates_), settings_.degree),
+      quadrature_(
+          germFamilies(parameters_, initialStates_),
+          pointsFor(settings_, static_cast<int>(parameters_.size() + initialStates_.size()))),
+      projector_(basis_, quadrature_) {
+  std::set<int> seen;
+  for (const auto& s : initialStates_) {
+    if (s.stateIndex < 0 || s.stateIndex >= model_->stateSize() ||
+        !seen.insert(s.stateIndex).second)
+      throw std::invalid_argument("GpcSystem: uncertain initial state index " +
+                                  std::to_string(s.stateIndex) + " is out of range or repeated");
+  }
+  parameterNodes_.resize(model_->parameterSize(), quadrature_.size());
+  for (int q = 0; q < quadrature_.size(); ++q)
+    parameterNodes_.col(q) = parametersAt(quadrature_.nodes().col(q));
+}
+
+Eigen::VectorXd GpcSystem::parametersAt(const Eigen::Ref<const Eigen::VectorXd>& germ) const {
+  Eigen::VectorXd zeta(model_->parameterSize());
+  for (int i = 0; i < zeta.size(); ++i) zeta[i] = parameters_[i].toPhysical(germ[i]);
+  return zeta;
+}
+
+Eigen::VectorXd GpcSystem::meanParameters() const {
+  Eigen::VectorXd zeta(model_->parameterSize());
+  for (int i = 0; i < zeta.size(); ++i) zeta[i] = parameters_[i].mean();
+  return zeta;
+}
+
+Eigen::VectorXd GpcSystem::deterministicCoefficients(
+    const Eigen::Ref<const Eigen::VectorXd>& x) const {
+  if (x.size() != stateSize()) throw std::invalid_argument("GpcSystem: state has the wrong size");
+  Eigen::VectorXd X = Eigen::VectorXd::Zero(expandedSize());
+  for (int i = 0; i < stateSize(); ++i) X[index(i, 0)] = x[i];
+  return X;
+}
+
+Eigen::VectorXd GpcSystem::initialCoefficients(const Eigen::Ref<const Eigen::VectorXd>& x0) const {
+  Eigen::VectorXd X = deterministicCoefficients(x0);
+  const int dp = static_cast<int>(parameters_.size());
+  for (std::size_t l = 0; l < initialStates_.size(); ++l) {
+    const auto& s = initialStates_[l];
+    // The degree-1 basis term in germ dimension dp + l.
+    int term = -1;
+    for (int j = 0; j < terms(); ++j) {
+      int total = 0;
+      for (int k = 0; k < germDimension(); ++k) total += basis_.multiIndices()(j, k);
+      if (total == 1 && basis_.multiIndices()(j, dp + static_cast<int>(l)) == 1) term = j;
+    }
+    X[index(s.stateIndex, 0)] = s.variable.coefficient0();
+    if (term >= 0) X[index(s.stateIndex, term)] = s.variable.coefficient1();
+  }
+  return X;
+}
+
+Eigen::VectorXd GpcSystem::mean(const Eigen::Ref<const Eigen::VectorXd>& X) const {
+  return coefficients(X).col(0);
+}
+
+Eigen::MatrixXd GpcSystem::covariance(const Eigen::Ref<const Eigen::VectorXd>& X) const {
+  return uq::expansionCovariance(coefficients(X), basis_.norms());
+}
+
+Eigen::MatrixXd GpcSystem::covariance(const Eigen::Ref<const Eigen::VectorXd>& X,
+                                      const std::vector<int>& states) const {
+  const auto c = coefficients(X);
+  Eigen::MatrixXd sub(states.size(), terms());
+  for (std::size_t a = 0; a < states.size(); ++a) sub.row(a) = c.row(states[a]);
+  return uq::expansionCovariance(sub, basis_.norms());
+}
+
+Eigen::VectorXd GpcSystem::stateAt(const Eigen::Ref<const Eigen::VectorXd>& X,
+                                   const Eigen::Ref<const Eigen::VectorXd>& germ) const {
+  return coefficients(X) * basis_.evaluate(germ);
+}
+
+}  // namespace gpcddp::ddp

@@ -1,0 +1,176 @@
+// Chance constraint G = (r + sqrt(s lambda_max + eps^2))^2 - |zbar - c|^2: value against an
+// independent 2x2 / 3x3 closed form, gradient and Hessian against finite differences, and the
+// degenerate cases (Sigma = 0, near zero, repeated eigenvalues).
+#include <gtest/gtest.h>
+
+#include <Eigen/LU>
+#include <random>
+
+#include "finite_difference.hpp"
+#include "gpcddp/ddp/gpc/chance_constraint.hpp"
+#include "gpcddp/ddp/models/quadrotor.hpp"
+#include "gpcddp/ddp/models/wheeled_robot.hpp"
+
+using namespace gpcddp::ddp;
+using gpcddp::testing::centralDifference;
+using gpcddp::uq::RandomVariable;
+
+namespace {
+
+std::shared_ptr<GpcSystem> robotSystem() {
+  return std::make_shared<GpcSystem>(
+      std::make_shared<WheeledRobot>(0.02),
+      std::vector<RandomVariable>(3, RandomVariable::normalFromVariance(0.2, 1.5e-3)),
+      std::vector<UncertainInitialState>{}, GpcSettings{2, {3, 3, 3}});
+}
+
+GpcChanceConstraints robotConstraints(const std::shared_ptr<GpcSystem>& system, double eps = 1e-4) {
+  return GpcChanceConstraints(system, {0, 1},
+                              {{Eigen::Vector2d(1.0, 0.5), 0.3}, {Eigen::Vector2d(-0.5, 0.2), 0.2}},
+                              0.95, std::make_shared<GaussianScaling>(), 10, eps);
+}
+
+VectorXd randomCoefficients(const GpcSystem& system, std::mt19937& rng, double spread) {
+  std::normal_distribution<double> N01;
+  VectorXd X(system.expandedSize());
+  for (int i = 0; i < X.size(); ++i) X[i] = (i % system.terms() == 0 ? 1.0 : spread) * N01(rng);
+  return X;
+}
+
+void expectDerivativesMatch(const GpcChanceConstraints& c, const VectorXd& X, double h,
+                            double tolGrad, double tolHess) {
+  const int n = static_cast<int>(X.size()), rows = c.count();
+  const VectorXd u = VectorXd::Zero(2);
+  ConstraintDerivatives d(rows, n, 2);
+  c.derivatives(3, X, u, d);
+  const MatrixXd fd = centralDifference(
+      [&](const VectorXd& xx, VectorXd& g) { c.evaluate(3, xx, u, g); }, X, rows, h);
+  EXPECT_LT((d.gx - fd).cwiseAbs().maxCoeff(), tolGrad) << "analytic\n" << d.gx << "\nfd\n" << fd;
+  for (int row = 0; row < rows; ++row) {
+    const MatrixXd fdH = centralDifference(
+        [&](const VectorXd& xx, VectorXd& grad) {
+          ConstraintDerivatives dd(rows, n, 2);
+          c.derivatives(3, xx, u, dd);
+          grad = dd.gx.row(row).transpose();
+        },
+        X, n, h);
+    EXPECT_LT((d.gxx[row] - fdH).cwiseAbs().maxCoeff(), tolHess) << "row " << row;
+    EXPECT_LT((d.gxx[row] - d.gxx[row].transpose()).cwiseAbs().maxCoeff(), 1e-12);
+  }
+}
+
+}  // namespace
+
+TEST(ChanceConstraint, ValueMatchesClosedFormEigenvalue) {
+  const auto system = robotSystem();
+  const auto c = robotConstraints(system);
+  std::mt19937 rng(1);
+  const VectorXd X = randomCoefficients(*system, rng, 0.1);
+  const MatrixXd sigma = system->covariance(X, {0, 1});
+  // 2x2 largest eigenvalue in closed form.
+  const double tr = sigma.trace(), det = sigma.determinant();
+  const double lambda = 0.5 * tr + std::sqrt(0.25 * tr * tr - det);
+  const double s = GaussianScaling::chiSquareQuantile(0.95, 2);
+  EXPECT_NEAR(s, 5.991464547107979, 1e-12);  // published chi2inv(0.95, 2)
+  const double rho = std::sqrt(s * lambda + 1e-8);
+  VectorXd g(2);
+  c.evaluate(3, X, VectorXd::Zero(2), g);
+  const Eigen::Vector2d mean(X[system->index(0, 0)], X[system->index(1, 0)]);
+  EXPECT_NEAR(g[0], std::pow(0.3 + rho, 2) - (mean - Eigen::Vector2d(1.0, 0.5)).squaredNorm(),
+              1e-12);
+  EXPECT_NEAR(g[1], std::pow(0.2 + rho, 2) - (mean - Eigen::Vector2d(-0.5, 0.2)).squaredNorm(),
+              1e-12);
+  EXPECT_NEAR(c.confidenceRadius(3, X), rho, 1e-14);
+}
+
+TEST(ChanceConstraint, GradientAndHessianMatchFiniteDifferences) {
+  const auto system = robotSystem();
+  const auto c = robotConstraints(system);
+  std::mt19937 rng(2);
+  for (int trial = 0; trial < 5; ++trial)
+    expectDerivativesMatch(c, randomCoefficients(*system, rng, 0.1), 1e-6, 1e-7, 1e-5);
+}
+
+TEST(ChanceConstraint, NearZeroCovarianceStillMatchesFiniteDifferences) {
+  // Sigma ~ 1e-8: rho is dominated by the eps smoothing, derivatives stay bounded and exact.
+  const auto system = robotSystem();
+  const auto c = robotConstraints(system);
+  std::mt19937 rng(3);
+  const VectorXd X = randomCoefficients(*system, rng, 1e-4);
+  expectDerivativesMatch(c, X, 1e-8, 1e-6, 1e-3);
+}
+
+TEST(ChanceConstraint, ZeroCovarianceIsFiniteAndConservative) {
+  const auto system = robotSystem();
+  const auto c = robotConstraints(system);
+  const VectorXd X = system->deterministicCoefficients(Eigen::Vector3d(0.2, 0.1, 0.0));
+  VectorXd g(2);
+  c.evaluate(1, X, VectorXd::Zero(2), g);
+  EXPECT_NEAR(g[0],
+              std::pow(0.3 + 1e-4, 2) -
+                  (Eigen::Vector2d(0.2, 0.1) - Eigen::Vector2d(1.0, 0.5)).squaredNorm(),
+              1e-15);
+  ConstraintDerivatives d(2, system->expandedSize(), 2);
+  c.derivatives(1, X, VectorXd::Zero(2), d);
+  EXPECT_TRUE(d.gx.allFinite());
+  EXPECT_TRUE(d.gxx[0].allFinite() && d.gxx[1].allFinite());
+  // Only the means move G at Sigma = 0 (first order): gradient on the higher terms is zero.
+  for (int j = 1; j < system->terms(); ++j) EXPECT_EQ(d.gx(0, system->index(0, j)), 0.0);
+  EXPECT_NEAR(d.gx(0, system->index(0, 0)), -2 * (0.2 - 1.0), 1e-15);
+}
+
+TEST(ChanceConstraint, RepeatedEigenvalueGivesASubgradientAndBoundedHessian) {
+  // Sigma = sigma^2 I: the direction X -> (1 + t) X (higher terms only) scales lambda smoothly
+  // by (1 + t)^2, so the directional derivative is exact there.
+  const auto system = robotSystem();
+  const auto c = robotConstraints(system);
+  VectorXd X = system->deterministicCoefficients(Eigen::Vector3d(0.2, 0.1, 0.0));
+  X[system->index(0, 1)] = 0.05;  // x along xi_1
+  X[system->index(1, 2)] = 0.05;  // y along xi_2: Sigma = 0.0025 I
+  const MatrixXd sigma = system->covariance(X, {0, 1});
+  ASSERT_NEAR(sigma(0, 0), sigma(1, 1), 1e-16);
+  ASSERT_NEAR(sigma(0, 1), 0.0, 1e-16);
+  ConstraintDerivatives d(2, system->expandedSize(), 2);
+  c.derivatives(2, X, VectorXd::Zero(2), d);
+  EXPECT_TRUE(d.gx.allFinite());
+  EXPECT_TRUE(d.gxx[0].allFinite());
+  EXPECT_LT(d.gxx[0].cwiseAbs().maxCoeff(), 1e8);
+  VectorXd direction = VectorXd::Zero(X.size());
+  for (int i = 0; i < 2; ++i)
+    for (int j = 1; j < system->terms(); ++j)
+      direction[system->index(i, j)] = X[system->index(i, j)];
+  const double h = 1e-6;
+  VectorXd gp(2), gm(2);
+  c.evaluate(2, X + h * direction, VectorXd::Zero(2), gp);
+  c.evaluate(2, X - h * direction, VectorXd::Zero(2), gm);
+  EXPECT_NEAR(d.gx.row(0).dot(direction), (gp[0] - gm[0]) / (2 * h), 1e-7);
+}
+
+TEST(ChanceConstraint, SphericalObstacleForTheQuadrotor) {
+  const double kd = Quadrotor::kMeanDrag, kl = Quadrotor::kMeanLift;
+  const auto system = std::make_shared<GpcSystem>(
+      std::make_shared<Quadrotor>(0.02),
+      std::vector<RandomVariable>{RandomVariable::uniformAround(kd, kd / 3),
+                                  RandomVariable::uniformAround(kl, kl / 3)},
+      std::vector<UncertainInitialState>{}, GpcSettings{2, {3, 3}});
+  GpcChanceConstraints c(system, {0, 1, 2}, {{Eigen::Vector3d(1.0, -1.0, 1.0), 0.4}}, 0.95,
+                         std::make_shared<GaussianScaling>(), 10);
+  EXPECT_NEAR(c.scalingPerKnot()[0], 7.814727903251178, 1e-12);  // chi2inv(0.95, 3)
+  std::mt19937 rng(4);
+  expectDerivativesMatch(c, randomCoefficients(*system, rng, 0.1), 1e-6, 1e-7, 1e-5);
+}
+
+TEST(ChanceConstraint, RejectsBadConfiguration) {
+  const auto system = robotSystem();
+  auto scaling = std::make_shared<GaussianScaling>();
+  EXPECT_THROW(
+      GpcChanceConstraints(system, {0, 1}, {{Eigen::Vector2d(1, 1), 0.3}}, 1.0, scaling, 10),
+      std::invalid_argument);
+  EXPECT_THROW(
+      GpcChanceConstraints(system, {0, 1}, {{Eigen::Vector2d(1, 1), -0.3}}, 0.9, scaling, 10),
+      std::invalid_argument);
+  EXPECT_THROW(
+      GpcChanceConstraints(system, {0, 1}, {{Eigen::Vector3d(1, 1, 1), 0.3}}, 0.9, scaling, 10),
+      std::invalid_argument);
+  EXPECT_THROW(GpcChanceConstraints(system, {0, 1}, {}, 0.9, scaling, 10), std::invalid_argument);
+}

@@ -1,0 +1,234 @@
+// gPC-expanded dynamics: Jacobians against finite differences, closed-form moment propagation
+// (exact where the expansion is exact), thread-count independence.
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <boost/math/special_functions/binomial.hpp>
+#include <random>
+
+#include "finite_difference.hpp"
+#include "gpcddp/ddp/gpc/gpc_dynamics.hpp"
+#include "gpcddp/ddp/linear_dynamics.hpp"
+#include "gpcddp/ddp/models/quadrotor.hpp"
+#include "gpcddp/ddp/models/wheeled_robot.hpp"
+
+using namespace gpcddp::ddp;
+using gpcddp::testing::centralDifference;
+using gpcddp::uq::RandomVariable;
+
+namespace {
+
+std::shared_ptr<GpcSystem> robotSystem(int degree, int points) {
+  std::vector<RandomVariable> params(3, RandomVariable::normalFromVariance(0.2, 1.5e-3));
+  return std::make_shared<GpcSystem>(std::make_shared<WheeledRobot>(0.02), params,
+                                     std::vector<UncertainInitialState>{},
+                                     GpcSettings{degree, std::vector<int>(3, points)});
+}
+
+// x_{k+1} = x_k + dt * (-b x_k): one state, no control effect, parameter b.
+class Decay final : public ParametricModel {
+ public:
+  explicit Decay(double dt) : dt_(dt) {}
+  int stateSize() const override { return 1; }
+  int controlSize() const override { return 1; }
+  int parameterSize() const override { return 1; }
+  std::vector<std::string> parameterNames() const override { return {"beta"}; }
+  std::vector<std::string> stateNames() const override { return {"u"}; }
+  void step(const ConstVectorRef& x, const ConstVectorRef&, const ConstVectorRef& z,
+            VectorRef next) const override {
+    next[0] = x[0] * (1.0 - z[0] * dt_);
+  }
+  void stepJacobians(const ConstVectorRef& x, const ConstVectorRef&, const ConstVectorRef& z,
+                     MatrixRef fx, MatrixRef fu, MatrixRef fz) const override {
+    fx(0, 0) = 1.0 - z[0] * dt_;
+    fu(0, 0) = 0.0;
+    fz(0, 0) = -x[0] * dt_;
+  }
+
+ private:
+  double dt_;
+};
+
+void expectJacobiansMatch(const GpcDynamics& f, const VectorXd& X, const VectorXd& u, double tol) {
+  auto data = f.createData();
+  f.calcDiff(*data, X, u);
+  const int n = f.stateSize();
+  auto other = f.createData();
+  const MatrixXd fdX = centralDifference(
+      [&](const VectorXd& xx, VectorXd& out) {
+        f.calc(*other, xx, u);
+        out = other->xNext;
+      },
+      X, n, 1e-6);
+  const MatrixXd fdU = centralDifference(
+      [&](const VectorXd& uu, VectorXd& out) {
+        f.calc(*other, X, uu);
+        out = other->xNext;
+      },
+      u, n, 1e-6);
+  EXPECT_LT((data->fx - fdX).cwiseAbs().maxCoeff(), tol);
+  EXPECT_LT((data->fu - fdU).cwiseAbs().maxCoeff(), tol);
+  f.calc(*other, X, u);
+  EXPECT_EQ(other->xNext, data->xNext) << "calc and calcDiff must agree on F";
+}
+
+}  // namespace
+
+TEST(GpcDynamics, RobotJacobiansMatchFiniteDifferences) {
+  const auto system = robotSystem(2, 4);
+  const GpcDynamics f(system);
+  std::mt19937 rng(5);
+  std::normal_distribution<double> N01;
+  for (int trial = 0; trial < 5; ++trial) {
+    VectorXd X = system->deterministicCoefficients(Eigen::Vector3d(N01(rng), N01(rng), N01(rng)));
+    for (int i = 0; i < X.size(); ++i)
+      if (i % system->terms() != 0) X[i] = 0.05 * N01(rng);
+    const Eigen::Vector2d u(40 * N01(rng), 40 * N01(rng));
+    expectJacobiansMatch(f, X, u, 1e-7);
+  }
+}
+
+TEST(GpcDynamics, QuadrotorJacobiansMatchFiniteDifferences) {
+  const double kd = Quadrotor::kMeanDrag, kl = Quadrotor::kMeanLift;
+  std::vector<RandomVariable> params = {RandomVariable::uniformAround(kd, kd / 3),
+                                        RandomVariable::uniformAround(kl, kl / 3)};
+  const auto system =
+      std::make_shared<GpcSystem>(std::make_shared<Quadrotor>(0.02), params,
+                                  std::vector<UncertainInitialState>{}, GpcSettings{2, {5, 5}});
+  ASSERT_EQ(system->expandedSize(), 72);
+  const GpcDynamics f(system);
+  std::mt19937 rng(9);
+  std::normal_distribution<double> N01;
+  VectorXd x(12);
+  for (int i = 0; i < 12; ++i) x[i] = 0.3 * N01(rng);
+  VectorXd X = system->deterministicCoefficients(x);
+  for (int i = 0; i < X.size(); ++i)
+    if (i % system->terms() != 0) X[i] = 0.02 * N01(rng);
+  expectJacobiansMatch(f, X, Eigen::Vector4d(1.0, 1.3, 0.9, 1.2), 1e-7);
+}
+
+TEST(GpcDynamics, DecayWithMixedHermiteLegendreMatchesClosedForm) {
+  // u' = -beta u, u(0) = alpha, alpha ~ N(1.5, 0.2), beta ~ U(0.1, 0.2); Euler steps of dt:
+  // u_k = alpha (1 - beta dt)^k, so E[u_k] = E[alpha] E[c^k] and E[u_k^2] = E[alpha^2] E[c^2k]
+  // with c = 1 - beta dt, E[c^j] = ((1 - 0.1 dt)^{j+1} - (1 - 0.2 dt)^{j+1}) / (0.1 dt (j+1)).
+  const double dt = 0.5;
+  auto ec = [dt](int j) {
+    return (std::pow(1 - 0.1 * dt, j + 1) - std::pow(1 - 0.2 * dt, j + 1)) / (0.1 * dt * (j + 1));
+  };
+  const RandomVariable alpha = RandomVariable::normal(1.5, 0.2);
+  const RandomVariable beta = RandomVariable::uniform(0.1, 0.2);
+  const int steps = 40;
+  double previousError = std::numeric_limits<double>::infinity();
+  for (int r : {1, 2, 3, 4}) {
+    const auto system = std::make_shared<GpcSystem>(
+        std::make_shared<Decay>(dt), std::vector<RandomVariable>{beta},
+        std::vector<UncertainInitialState>{{0, alpha}}, GpcSettings{r, {r + 2, r + 2}});
+    EXPECT_EQ(system->basis().families()[0].kind(), gpcddp::uq::FamilyKind::Legendre);
+    EXPECT_EQ(system->basis().families()[1].kind(), gpcddp::uq::FamilyKind::Hermite);
+    const GpcDynamics f(system);
+    auto data = f.createData();
+    VectorXd X = system->initialCoefficients(VectorXd::Constant(1, 0.0));
+    EXPECT_NEAR(system->mean(X)[0], 1.5, 1e-15);
+    EXPECT_NEAR(system->covariance(X)(0, 0), 0.04, 1e-15);
+    double worst = 0.0;
+    for (int k = 1; k <= steps; ++k) {
+      f.calc(*data, X, VectorXd::Zero(1));
+      X = data->xNext;
+      const double mean = 1.5 * ec(k);
+      const double variance = (1.5 * 1.5 + 0.04) * ec(2 * k) - mean * mean;
+      const double errMean = std::abs(system->mean(X)[0] - mean);
+      const double errVar = std::abs(system->covariance(X)(0, 0) - variance);
+      if (k + 1 <= r) {  // u_k has total degree k + 1 <= r: the expansion is exact
+        EXPECT_LT(errMean, 1e-12) << "r=" << r << " k=" << k;
+        EXPECT_LT(errVar, 1e-12) << "r=" << r << " k=" << k;
+      }
+      worst = std::max(worst, errVar / variance);
+    }
+    EXPECT_LT(worst, previousError) << "truncation error must fall with r";
+    previousError = worst;
+  }
+  EXPECT_LT(previousError, 1e-4);  // r = 4 over 40 steps
+}
+
+TEST(GpcDynamics, LinearSystemWithGaussianParameterMatchesClosedForm) {
+  // x+ = (1 + a dt) x, a ~ N(-0.5, 0.3): x_k = x0 c^k, c = 1 + a dt ~ N(m, s^2),
+  // E[c^j] = sum_{i even} binom(j, i) m^{j-i} s^i (i-1)!!.
+  class Scale final : public ParametricModel {
+   public:
+    int stateSize() const override { return 1; }
+    int controlSize() const override { return 1; }
+    int parameterSize() const override { return 1; }
+    std::vector<std::string> parameterNames() const override { return {"a"}; }
+    std::vector<std::string> stateNames() const override { return {"x"}; }
+    void step(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& z,
+              VectorRef n) const override {
+      n[0] = (1 + 0.1 * z[0]) * x[0] + 0.1 * u[0];
+    }
+    void stepJacobians(const ConstVectorRef& x, const ConstVectorRef&, const ConstVectorRef& z,
+                       MatrixRef fx, MatrixRef fu, MatrixRef fz) const override {
+      fx(0, 0) = 1 + 0.1 * z[0];
+      fu(0, 0) = 0.1;
+      fz(0, 0) = 0.1 * x[0];
+    }
+  };
+  const double m = 1 - 0.05, s = 0.03;
+  auto moment = [&](int j) {
+    double sum = 0, dfact = 1;
+    for (int i = 0; i <= j; i += 2) {
+      if (i >= 2) dfact *= (i - 1);
+      sum += boost::math::binomial_coefficient<double>(j, i) * std::pow(m, j - i) * std::pow(s, i) *
+             dfact;
+    }
+    return sum;
+  };
+  const int r = 6;
+  const auto system = std::make_shared<GpcSystem>(
+      std::make_shared<Scale>(), std::vector<RandomVariable>{RandomVariable::normal(-0.5, 0.3)},
+      std::vector<UncertainInitialState>{}, GpcSettings{r, {r + 2}});
+  const GpcDynamics f(system);
+  auto data = f.createData();
+  VectorXd X = system->initialCoefficients(VectorXd::Constant(1, 2.0));
+  for (int k = 1; k <= 30; ++k) {
+    f.calc(*data, X, VectorXd::Zero(1));
+    X = data->xNext;
+    const double mean = 2 * moment(k), var = 4 * moment(2 * k) - mean * mean;
+    if (k <= r) {
+      EXPECT_NEAR(system->mean(X)[0], mean, 1e-12) << k;
+      EXPECT_NEAR(system->covariance(X)(0, 0), var, 1e-12) << k;
+    } else {
+      EXPECT_NEAR(system->mean(X)[0], mean, 1e-9 * mean) << k;
+      EXPECT_NEAR(system->covariance(X)(0, 0), var, 1e-4 * var) << k;
+    }
+  }
+}
+
+TEST(GpcDynamics, ParallelNodesAreBitwiseIdenticalForAnyThreadCount) {
+  const auto system = robotSystem(2, 8);
+  const GpcDynamics serial(system, false), parallel(system, true);
+  VectorXd X = system->deterministicCoefficients(Eigen::Vector3d(0.3, 0.1, 0.7));
+  for (int i = 0; i < X.size(); ++i)
+    if (i % system->terms() != 0) X[i] = 0.01 * (i % 7);
+  const Eigen::Vector2d u(30, 25);
+  auto ref = serial.createData();
+  serial.calcDiff(*ref, X, u);
+  for (int threads : {1, 2, 8}) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    auto d = parallel.createData();
+    parallel.calcDiff(*d, X, u);
+    EXPECT_EQ(d->xNext, ref->xNext) << threads;
+    EXPECT_EQ(d->fx, ref->fx) << threads;
+    EXPECT_EQ(d->fu, ref->fu) << threads;
+  }
+}
+
+TEST(GpcSystem, RejectsInconsistentSpecifications) {
+  std::vector<RandomVariable> two(2, RandomVariable::normal(0.2, 0.01));
+  EXPECT_THROW(GpcSystem(std::make_shared<WheeledRobot>(0.02), two, {}, GpcSettings{}),
+               std::invalid_argument);
+  std::vector<RandomVariable> three(3, RandomVariable::normal(0.2, 0.01));
+  EXPECT_THROW(GpcSystem(std::make_shared<WheeledRobot>(0.02), three,
+                         {{5, RandomVariable::normal(0, 1)}}, GpcSettings{}),
+               std::invalid_argument);
+  EXPECT_THROW(GpcSystem(std::make_shared<WheeledRobot>(0.02), three, {}, GpcSettings{2, {3, 3}}),
+               std::invalid_argument);
+}

@@ -1,0 +1,118 @@
+// The robot's gPC mean and covariance under a fixed control sequence against a brute-force Monte
+// Carlo of the true model (2 * 10^5 samples), over 60 steps; the error falls with the degree r.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "gpcddp/ddp/gpc/gpc_dynamics.hpp"
+#include "gpcddp/ddp/models/wheeled_robot.hpp"
+
+using namespace gpcddp::ddp;
+using gpcddp::uq::RandomVariable;
+
+namespace {
+
+constexpr int kSteps = 60;
+constexpr int kSamples = 200000;
+
+struct Moments {
+  std::vector<Eigen::Vector3d> mean;
+  std::vector<Eigen::Matrix3d> cov;
+};
+
+// About 2 m/s with a slowly varying turn rate: the spread reaches decimetres by knot 60.
+Eigen::Vector2d control(int k) {
+  return Eigen::Vector2d(10.5 + 1.0 * std::sin(0.1 * k), 9.5);
+}
+
+Moments monteCarlo(const WheeledRobot& robot, const RandomVariable& p) {
+  std::mt19937_64 engine(2024);
+  Moments m;
+  m.mean.assign(kSteps + 1, Eigen::Vector3d::Zero());
+  m.cov.assign(kSteps + 1, Eigen::Matrix3d::Zero());
+  std::vector<Eigen::Vector3d> sum(kSteps + 1, Eigen::Vector3d::Zero());
+  std::vector<Eigen::Matrix3d> sum2(kSteps + 1, Eigen::Matrix3d::Zero());
+  for (int i = 0; i < kSamples; ++i) {
+    const Eigen::Vector3d zeta(p.sample(engine), p.sample(engine), p.sample(engine));
+    Eigen::VectorXd x = Eigen::Vector3d::Zero(), next(3);
+    for (int k = 1; k <= kSteps; ++k) {
+      robot.step(x, control(k - 1), zeta, next);
+      x = next;
+      sum[k] += x;
+      sum2[k] += x * x.transpose();
+    }
+  }
+  for (int k = 1; k <= kSteps; ++k) {
+    m.mean[k] = sum[k] / kSamples;
+    m.cov[k] = sum2[k] / kSamples - m.mean[k] * m.mean[k].transpose();
+  }
+  return m;
+}
+
+Moments gpc(int degree, int points) {
+  const RandomVariable p = RandomVariable::normalFromVariance(0.2, 1.5e-3);
+  const auto system = std::make_shared<GpcSystem>(
+      std::make_shared<WheeledRobot>(0.02), std::vector<RandomVariable>(3, p),
+      std::vector<UncertainInitialState>{}, GpcSettings{degree, std::vector<int>(3, points)});
+  const GpcDynamics f(system);
+  auto data = f.createData();
+  Eigen::VectorXd X = system->initialCoefficients(Eigen::Vector3d::Zero());
+  Moments m;
+  m.mean.assign(kSteps + 1, Eigen::Vector3d::Zero());
+  m.cov.assign(kSteps + 1, Eigen::Matrix3d::Zero());
+  for (int k = 1; k <= kSteps; ++k) {
+    f.calc(*data, X, control(k - 1));
+    X = data->xNext;
+    m.mean[k] = system->mean(X);
+    m.cov[k] = system->covariance(X);
+  }
+  return m;
+}
+
+}  // namespace
+
+TEST(GpcPropagation, RobotMomentsAgreeWithBruteForceMonteCarloAndImproveWithDegree) {
+  const WheeledRobot robot(0.02);
+  const Moments mc = monteCarlo(robot, RandomVariable::normalFromVariance(0.2, 1.5e-3));
+  std::vector<Moments> byDegree;
+  for (int r = 1; r <= 4; ++r) byDegree.push_back(gpc(r, 8));
+  // Position-std error at the last knot, relative, for r = 1..3.
+  std::vector<double> stdError;
+  for (int r = 1; r <= 3; ++r) {
+    const Moments& g = byDegree[r - 1];
+    double worst = 0;
+    for (int i = 0; i < 2; ++i)
+      worst = std::max(
+          worst, std::abs(std::sqrt(g.cov[kSteps](i, i)) / std::sqrt(mc.cov[kSteps](i, i)) - 1));
+    stdError.push_back(worst);
+  }
+  for (int r = 1; r <= 3; ++r)
+    std::printf("r = %d: position-std error at knot 60 = %.4f\n", r, stdError[r - 1]);
+  EXPECT_LT(stdError[1], stdError[0]);
+  EXPECT_LT(stdError[2], stdError[1]);
+  // r = 3 within the statistical error plus the truncation error (estimated by r = 4 - r = 3)
+  // at every knot, for mean and covariance entries.
+  const Moments& g3 = byDegree[2];
+  const Moments& g4 = byDegree[3];
+  for (int k = 1; k <= kSteps; ++k) {
+    for (int i = 0; i < 3; ++i) {
+      const double se = std::sqrt(mc.cov[k](i, i) / kSamples);
+      EXPECT_LE(std::abs(g3.mean[k][i] - mc.mean[k][i]),
+                4 * se + 2 * std::abs(g4.mean[k][i] - g3.mean[k][i]) + 1e-12)
+          << "mean k=" << k << " i=" << i;
+      for (int j = 0; j < 3; ++j) {
+        // Standard error of a sample covariance ~ sqrt((S_ii S_jj + S_ij^2) / M) for near-Gaussian
+        // data, doubled for the heavier tails here.
+        const double seCov =
+            2 * std::sqrt((mc.cov[k](i, i) * mc.cov[k](j, j) + mc.cov[k](i, j) * mc.cov[k](i, j)) /
+                          kSamples);
+        EXPECT_LE(std::abs(g3.cov[k](i, j) - mc.cov[k](i, j)),
+                  4 * seCov + 2 * std::abs(g4.cov[k](i, j) - g3.cov[k](i, j)) + 1e-14)
+            << "cov k=" << k << " (" << i << "," << j << ")";
+      }
+    }
+  }
+  // And the bound means something: by knot 60 the spread is large.
+  EXPECT_GT(std::sqrt(mc.cov[kSteps](0, 0)), 0.05);
+  EXPECT_LT(stdError[2], 0.10);
+}
