@@ -48,6 +48,7 @@ endfunction()
 
 add_subdirectory(uq)
 add_subdirectory(ddp)
+add_subdirectory(montecarlo)
 
 if(GPCDDP_BUILD_APPS)
   find_package(HDF5 REQUIRED COMPONENTS C CXX)

@@ -38,3 +38,5 @@ add_test(NAME install_and_find_package
           -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
           -DWORK_DIR=${CMAKE_BINARY_DIR}/consumer_test
           -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
+
+gpcddp_add_test(test_montecarlo SOURCES montecarlo/test_montecarlo.cpp LIBS gpcddp::montecarlo)

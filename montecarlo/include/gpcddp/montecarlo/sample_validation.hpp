@@ -1,0 +1,111 @@
+#pragma once
+// Sample validation: simulate R realizations of the true model, each with its own parameters
+// drawn from their distributions, under a policy (an open-loop control sequence or a closed-loop
+// controller such as the receding-horizon loop), in parallel and reproducibly; then compare the
+// realizations with what the gPC model predicted.
+
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "gpcddp/ddp/parametric_model.hpp"
+#include "gpcddp/montecarlo/clopper_pearson.hpp"
+#include "gpcddp/uq/random_variable.hpp"
+
+namespace gpcddp::montecarlo {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+/// The controller of one realization; it sees only the measured state, never the parameters.
+class ControllerInstance {
+ public:
+  virtual ~ControllerInstance() = default;
+  /// Writes the control for knot k at measured state x into u; returns the seconds spent.
+  virtual double control(int k, const VectorXd& x, VectorXd& u) = 0;
+  /// Outcome code of the controller's solver over the run (0 = every solve converged).
+  virtual int status() const { return 0; }
+};
+
+class Policy {
+ public:
+  virtual ~Policy() = default;
+  /// A fresh controller for realization r (called from worker threads: must be thread-safe).
+  virtual std::unique_ptr<ControllerInstance> start(int realization) const = 0;
+};
+
+/// Applies a fixed m x N control sequence.
+class OpenLoopPolicy final : public Policy {
+ public:
+  explicit OpenLoopPolicy(MatrixXd controls) : controls_(std::move(controls)) {}
+  std::unique_ptr<ControllerInstance> start(int realization) const override;
+
+ private:
+  MatrixXd controls_;
+};
+
+struct SimulationSetup {
+  std::shared_ptr<const ddp::ParametricModel> model;
+  std::vector<uq::RandomVariable> parameters;  ///< one per model parameter
+  VectorXd x0;
+  int horizon = 0;  ///< N
+};
+
+/// Realization status codes (the /M/realizations/status dataset).
+enum class RealizationStatus : int { Ok = 0, SolverIssue = 1, NonFiniteState = 2 };
+
+struct Realization {
+  VectorXd parameters;  ///< true parameters, physical units
+  MatrixXd states;      ///< n x (N+1)
+  MatrixXd controls;    ///< m x N
+  VectorXd solveTime;   ///< N, seconds per applied control
+  RealizationStatus status = RealizationStatus::Ok;
+  int controllerStatus = 0;
+};
+
+/// The parameters of realization r for a run with seed S (its own RandomStream).
+VectorXd sampleParameters(const std::vector<uq::RandomVariable>& parameters, std::uint64_t seed,
+                          int realization);
+
+/// Simulates one realization with the given true parameters.
+Realization simulateRealization(const SimulationSetup& setup, const Policy& policy, int realization,
+                                const VectorXd& parameters);
+
+/// R realizations, in parallel when `parallel`; bitwise identical for any thread count.
+std::vector<Realization> simulate(const SimulationSetup& setup, const Policy& policy, int count,
+                                  std::uint64_t seed, bool parallel = true);
+
+/// Keep-out balls in the constrained coordinates (for collision statistics).
+struct ObstacleSet {
+  std::vector<int> positions;     ///< state indices of z
+  std::vector<VectorXd> centers;  ///< one per obstacle
+  std::vector<double> radii;
+};
+
+/// What the gPC model predicted for a trajectory, per knot 0..N.
+struct Prediction {
+  std::vector<VectorXd> mean;        ///< n each
+  std::vector<MatrixXd> covariance;  ///< n x n each
+  VectorXd scaling;                  ///< s(p) per knot (for coverage); empty: no coverage
+};
+
+struct ValidationStatistics {
+  int realizations = 0;        ///< all of them
+  int finiteRealizations = 0;  ///< those in the statistics (finite states)
+  std::vector<VectorXd> mean;  ///< empirical, per knot
+  std::vector<MatrixXd> covariance;
+  VectorXd meanError;          ///< per knot: max_i |mean_gpc - mean_emp| / max(std_emp_i, tiny)
+  VectorXd stdRelativeError;   ///< per knot: max_i |std_gpc_i / std_emp_i - 1| (states with spread)
+  MatrixXd collisions;         ///< R x (N+1) indicators (1 inside an obstacle)
+  VectorXd knotCollisionRate;  ///< per knot
+  VectorXd trajectoryCollided;              ///< R indicators
+  ProportionInterval collisionProbability;  ///< trajectory level, Clopper–Pearson 95 %
+  VectorXd coverage;  ///< per knot: fraction inside the predicted confidence ellipsoid
+};
+
+/// Statistics of realizations against an optional prediction (mean/cov and s(p)). Non-finite
+/// realizations are counted but never enter means, covariances or rates.
+ValidationStatistics validate(const std::vector<Realization>& realizations,
+                              const ObstacleSet& obstacles, const Prediction* prediction = nullptr);
+
+}  // namespace gpcddp::montecarlo

@@ -1,0 +1,283 @@
+// montecarlo: random streams, order statistics, Clopper–Pearson, the s(p) estimator against
+// closed forms, thread-count independence, and sample validation of the robot's gPC prediction.
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <algorithm>
+#include <boost/math/distributions/chi_squared.hpp>
+#include <boost/random/uniform_01.hpp>
+#include <cmath>
+
+#include "gpcddp/ddp/gpc/gpc_dynamics.hpp"
+#include "gpcddp/ddp/models/wheeled_robot.hpp"
+#include "gpcddp/montecarlo/clopper_pearson.hpp"
+#include "gpcddp/montecarlo/monte_carlo_scaling.hpp"
+#include "gpcddp/montecarlo/random_stream.hpp"
+#include "gpcddp/montecarlo/sample_validation.hpp"
+
+using namespace gpcddp::montecarlo;
+using gpcddp::ddp::GpcSettings;
+using gpcddp::ddp::GpcSystem;
+using gpcddp::ddp::UncertainInitialState;
+using gpcddp::uq::RandomVariable;
+
+namespace {
+
+double chi2inv(double p, int dim) {
+  return boost::math::quantile(boost::math::chi_squared_distribution<double>(dim), p);
+}
+
+// One-state model whose only role is to carry a germ of a chosen family.
+class Carrier final : public gpcddp::ddp::ParametricModel {
+ public:
+  int stateSize() const override { return 1; }
+  int controlSize() const override { return 1; }
+  int parameterSize() const override { return 1; }
+  std::vector<std::string> parameterNames() const override { return {"p"}; }
+  std::vector<std::string> stateNames() const override { return {"z"}; }
+  void step(const gpcddp::ddp::ConstVectorRef& x, const gpcddp::ddp::ConstVectorRef&,
+            const gpcddp::ddp::ConstVectorRef&, gpcddp::ddp::VectorRef n) const override {
+    n = x;
+  }
+  void stepJacobians(const gpcddp::ddp::ConstVectorRef&, const gpcddp::ddp::ConstVectorRef&,
+                     const gpcddp::ddp::ConstVectorRef&, gpcddp::ddp::MatrixRef fx,
+                     gpcddp::ddp::MatrixRef fu, gpcddp::ddp::MatrixRef fz) const override {
+    fx.setIdentity();
+    fu.setZero();
+    fz.setZero();
+  }
+};
+
+std::shared_ptr<GpcSystem> robotSystem() {
+  return std::make_shared<GpcSystem>(
+      std::make_shared<gpcddp::ddp::WheeledRobot>(0.02),
+      std::vector<RandomVariable>(3, RandomVariable::normalFromVariance(0.2, 1.5e-3)),
+      std::vector<UncertainInitialState>{}, GpcSettings{2, {}});
+}
+
+}  // namespace
+
+TEST(RandomStream, DependsOnlyOnSeedAndIndex) {
+  RandomStream a(42, 7), b(42, 7), c(42, 8), d(43, 7);
+  bool differC = false, differD = false;
+  for (int i = 0; i < 100; ++i) {
+    const auto x = a(), y = b(), z = c(), w = d();
+    EXPECT_EQ(x, y);
+    differC |= x != z;
+    differD |= x != w;
+  }
+  EXPECT_TRUE(differC);
+  EXPECT_TRUE(differD);
+  // Uniform(0,1) through Boost: mean 1/2 and variance 1/12 within 5 standard errors.
+  RandomStream s(1, 0);
+  boost::random::uniform_01<double> u01;
+  const int n = 200000;
+  double sum = 0, sum2 = 0;
+  for (int i = 0; i < n; ++i) {
+    const double v = u01(s);
+    sum += v;
+    sum2 += v * v;
+  }
+  EXPECT_NEAR(sum / n, 0.5, 5 * std::sqrt(1.0 / 12 / n));
+  EXPECT_NEAR(sum2 / n - std::pow(sum / n, 2), 1.0 / 12, 5 * std::sqrt(1.0 / 180 / n));
+}
+
+TEST(OrderStatistics, QuantileIsTheExactOrderStatisticWithBinomialRanks) {
+  std::vector<double> x(1000);
+  for (int i = 0; i < 1000; ++i) x[i] = std::fmod(i * 0.618033988749895, 1.0);
+  std::vector<double> sorted = x;
+  std::sort(sorted.begin(), sorted.end());
+  const QuantileEstimate q = sampleQuantile(x, 0.95, 0.95);
+  EXPECT_EQ(q.value, sorted[949]);  // k = ceil(0.95 * 1000) = 950 (1-based)
+  // Ranks from an explicit binomial sum (log-space pmf), independent of Boost's cdf.
+  auto cdf = [](long m, double p, long j) {
+    double sum = 0;
+    for (long i = 0; i <= j; ++i)
+      sum += std::exp(std::lgamma(m + 1.0) - std::lgamma(i + 1.0) - std::lgamma(m - i + 1.0) +
+                      i * std::log(p) + (m - i) * std::log1p(-p));
+    return sum;
+  };
+  const RankInterval ranks = quantileRankInterval(1000, 0.95, 0.95);
+  EXPECT_LE(cdf(1000, 0.95, ranks.lower - 1), 0.025);
+  EXPECT_GT(cdf(1000, 0.95, ranks.lower), 0.025);
+  EXPECT_GE(cdf(1000, 0.95, ranks.upper - 1), 0.975);
+  EXPECT_LT(cdf(1000, 0.95, ranks.upper - 2), 0.975);
+  EXPECT_EQ(q.lower, sorted[ranks.lower - 1]);
+  EXPECT_EQ(q.upper, sorted[ranks.upper - 1]);
+  std::vector<double> bad = {1.0, NAN};
+  EXPECT_THROW(sampleQuantile(bad, 0.5), std::invalid_argument);
+}
+
+TEST(ClopperPearson, MatchesTabulatedIntervals) {
+  const ProportionInterval zero = clopperPearson(0, 100);
+  EXPECT_EQ(zero.lower, 0.0);
+  EXPECT_NEAR(zero.upper, 1 - std::pow(0.025, 0.01), 1e-12);  // closed form for x = 0
+  EXPECT_NEAR(zero.upper, 0.0362, 5e-5);
+  const ProportionInterval five = clopperPearson(5, 100);
+  EXPECT_NEAR(five.estimate, 0.05, 1e-15);
+  EXPECT_NEAR(five.lower, 0.0164, 5e-5);
+  EXPECT_NEAR(five.upper, 0.1128, 5e-5);
+  const ProportionInterval all = clopperPearson(100, 100);
+  EXPECT_EQ(all.upper, 1.0);
+  EXPECT_NEAR(all.lower, std::pow(0.025, 0.01), 1e-12);
+  EXPECT_THROW(clopperPearson(5, 4), std::invalid_argument);
+}
+
+TEST(MonteCarloScaling, GaussianPositionGivesChiSquareQuantile) {
+  const auto system = robotSystem();
+  MonteCarloScaling scaling(*system, 200000, 11);
+  // z linear in the Gaussian germs: x = 0.1 xi_1 + 0.05 xi_2, y = -0.02 xi_1 + 0.08 xi_3.
+  Eigen::VectorXd X = system->deterministicCoefficients(Eigen::Vector3d(1, 2, 0));
+  X[system->index(0, 1)] = 0.1;
+  X[system->index(0, 2)] = 0.05;
+  X[system->index(1, 1)] = -0.02;
+  X[system->index(1, 3)] = 0.08;
+  const ScalingEstimate e = scaling.estimate(*system, {0, 1}, X, 0.95);
+  EXPECT_EQ(e.rank, 2);
+  EXPECT_NEAR(e.gaussian, 5.991464547107979, 1e-12);
+  EXPECT_LE(e.quantile.lower, chi2inv(0.95, 2));
+  EXPECT_GE(e.quantile.upper, chi2inv(0.95, 2));
+  EXPECT_LT(e.quantile.upper - e.quantile.lower, 0.2);
+}
+
+TEST(MonteCarloScaling, NonGaussianClosedForms) {
+  // z = xi^2 with xi ~ N(0,1): z = He_0 + He_2, mean 1, variance 2, D = (xi^2 - 1)^2 / 2, and
+  // P(D <= s) = P(xi^2 <= 1 + sqrt(2 s)) for sqrt(2 s) >= 1: s(p) = (chi2inv(p, 1) - 1)^2 / 2.
+  {
+    const auto system = std::make_shared<GpcSystem>(
+        std::make_shared<Carrier>(), std::vector<RandomVariable>{RandomVariable::normal(0, 1)},
+        std::vector<UncertainInitialState>{}, GpcSettings{2, {3}});
+    MonteCarloScaling scaling(*system, 200000, 5);
+    const Eigen::Vector3d X(1.0, 0.0, 1.0);
+    const ScalingEstimate e = scaling.estimate(*system, {0}, X, 0.95);
+    const double exact = std::pow(chi2inv(0.95, 1) - 1, 2) / 2;
+    EXPECT_LE(e.quantile.lower, exact);
+    EXPECT_GE(e.quantile.upper, exact);
+    EXPECT_NEAR(e.gaussian, chi2inv(0.95, 1), 1e-12);
+  }
+  // z = xi with xi ~ U[-1, 1]: D = 3 xi^2, s(p) = 3 p^2.
+  {
+    const auto system = std::make_shared<GpcSystem>(
+        std::make_shared<Carrier>(), std::vector<RandomVariable>{RandomVariable::uniform(-1, 1)},
+        std::vector<UncertainInitialState>{}, GpcSettings{1, {2}});
+    MonteCarloScaling scaling(*system, 200000, 6);
+    const Eigen::Vector2d X(0.5, 1.0);
+    const ScalingEstimate e = scaling.estimate(*system, {0}, X, 0.9);
+    EXPECT_LE(e.quantile.lower, 3 * 0.81);
+    EXPECT_GE(e.quantile.upper, 3 * 0.81);
+    EXPECT_LT(e.quantile.upper - e.quantile.lower, 0.05);
+  }
+}
+
+TEST(MonteCarloScaling, SingularAndZeroCovariance) {
+  const auto system = robotSystem();
+  MonteCarloScaling scaling(*system, 50000, 3);
+  Eigen::VectorXd X = system->deterministicCoefficients(Eigen::Vector3d(0, 0, 0));
+  const ScalingEstimate zero = scaling.estimate(*system, {0, 1}, X, 0.95);
+  EXPECT_EQ(zero.rank, 0);
+  EXPECT_EQ(zero.quantile.value, 0.0);
+  X[system->index(0, 1)] = 0.1;  // only x spreads: rank 1, D = xi_1^2 ~ chi2(1)
+  X[system->index(1, 1)] = 0.2;  // y = 2 x: still rank 1
+  const ScalingEstimate one = scaling.estimate(*system, {0, 1}, X, 0.95);
+  EXPECT_EQ(one.rank, 1);
+  EXPECT_TRUE(std::isfinite(one.quantile.value));
+  EXPECT_LE(one.quantile.lower, chi2inv(0.95, 1));
+  EXPECT_GE(one.quantile.upper, chi2inv(0.95, 1));
+}
+
+TEST(MonteCarlo, BitwiseIdenticalForOneTwoAndEightThreads) {
+  const auto system = robotSystem();
+  Eigen::MatrixXd states(system->expandedSize(), 5);
+  for (int k = 0; k < 5; ++k) {
+    states.col(k) = system->deterministicCoefficients(Eigen::Vector3d(k, 1, 0));
+    for (int j = 1; j < system->terms(); ++j) {
+      states(system->index(0, j), k) = 0.01 * (k + 1) * std::sin(j);
+      states(system->index(1, j), k) = 0.02 * std::cos(j * k);
+    }
+  }
+  const gpcddp::ddp::WheeledRobot robot(0.02);
+  SimulationSetup setup{std::make_shared<gpcddp::ddp::WheeledRobot>(0.02), system->parameters(),
+                        Eigen::Vector3d::Zero(), 30};
+  const OpenLoopPolicy policy(Eigen::MatrixXd::Constant(2, 30, 15.0));
+  std::vector<Eigen::VectorXd> s;
+  std::vector<std::vector<Realization>> runs;
+  for (int threads : {1, 2, 8}) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    MonteCarloScaling scaling(*system, 30000, 99, true);
+    Eigen::VectorXd out(5);
+    scaling.compute(*system, {0, 1}, states, 0.95, out);
+    s.push_back(out);
+    runs.push_back(simulate(setup, policy, 64, 1234, true));
+  }
+  for (int t = 1; t < 3; ++t) {
+    EXPECT_EQ(s[t], s[0]);
+    for (int i = 0; i < 64; ++i) {
+      EXPECT_EQ(runs[t][i].states, runs[0][i].states);
+      EXPECT_EQ(runs[t][i].parameters, runs[0][i].parameters);
+    }
+  }
+  // And serial equals parallel.
+  MonteCarloScaling serial(*system, 30000, 99, false);
+  Eigen::VectorXd out(5);
+  serial.compute(*system, {0, 1}, states, 0.95, out);
+  EXPECT_EQ(out, s[0]);
+}
+
+TEST(SampleValidation, RobotOpenLoopMomentsMatchGpcPrediction) {
+  const RandomVariable p = RandomVariable::normalFromVariance(0.2, 1.5e-3);
+  const auto system = std::make_shared<GpcSystem>(
+      std::make_shared<gpcddp::ddp::WheeledRobot>(0.02), std::vector<RandomVariable>(3, p),
+      std::vector<UncertainInitialState>{}, GpcSettings{3, {8, 8, 8}});
+  const int N = 60, R = 20000;
+  Eigen::MatrixXd controls(2, N);
+  for (int k = 0; k < N; ++k) controls.col(k) = Eigen::Vector2d(10.5 + std::sin(0.1 * k), 9.5);
+  // gPC prediction
+  const gpcddp::ddp::GpcDynamics f(system);
+  auto data = f.createData();
+  Eigen::VectorXd X = system->initialCoefficients(Eigen::Vector3d::Zero());
+  Prediction prediction;
+  MonteCarloScaling scaling(*system, 50000, 8);
+  prediction.scaling.resize(N + 1);
+  for (int k = 0; k <= N; ++k) {
+    prediction.mean.push_back(system->mean(X));
+    prediction.covariance.push_back(system->covariance(X));
+    prediction.scaling[k] = scaling.estimate(*system, {0, 1}, X, 0.95).quantile.value;
+    if (k < N) {
+      f.calc(*data, X, controls.col(k));
+      X = data->xNext;
+    }
+  }
+  SimulationSetup setup{system->modelPointer(), system->parameters(), Eigen::Vector3d::Zero(), N};
+  const auto runs = simulate(setup, OpenLoopPolicy(controls), R, 77);
+  // An obstacle right on the mean path at knot 30: most realizations pass through it.
+  ObstacleSet obstacles{{0, 1}, {prediction.mean[30].head(2)}, {0.2}};
+  const ValidationStatistics st = validate(runs, obstacles, &prediction);
+  EXPECT_EQ(st.finiteRealizations, R);
+  for (int k = 1; k <= N; ++k) {
+    EXPECT_LT(st.meanError[k], 0.1) << k;         // in units of the empirical std
+    EXPECT_LT(st.stdRelativeError[k], 0.1) << k;  // the propagation test's tolerance for r = 3
+    // Coverage of the predicted 95 % region: >= p within 4 binomial standard errors while the
+    // expansion is accurate (k <= 20); later the r = 3 truncation (the std is a few per cent
+    // low by knot 60, see the propagation test) costs a few points of coverage.
+    if (k <= 20) {
+      EXPECT_GT(st.coverage[k], 0.95 - 4 * std::sqrt(0.95 * 0.05 / R)) << k;
+    } else {
+      EXPECT_GT(st.coverage[k], 0.90) << k;
+    }
+  }
+  int inside30 = 0, anyKnot = 0;
+  for (const auto& r : runs) {
+    inside30 += (r.states.col(30).head(2) - prediction.mean[30].head(2)).norm() < 0.2;
+    bool hit = false;
+    for (int k = 0; k <= N; ++k)
+      hit |= (r.states.col(k).head(2) - prediction.mean[30].head(2)).norm() < 0.2;
+    anyKnot += hit;
+  }
+  EXPECT_GT(inside30, R / 20);
+  EXPECT_DOUBLE_EQ(st.knotCollisionRate[30], static_cast<double>(inside30) / R);
+  EXPECT_DOUBLE_EQ(st.collisionProbability.estimate, static_cast<double>(anyKnot) / R);
+  EXPECT_EQ(st.knotCollisionRate[0], 0.0);
+  EXPECT_GE(st.collisionProbability.estimate, st.knotCollisionRate.maxCoeff());
+  EXPECT_LE(st.collisionProbability.lower, st.collisionProbability.estimate);
+  EXPECT_GE(st.collisionProbability.upper, st.collisionProbability.estimate);
+}
