@@ -49,6 +49,7 @@ endfunction()
 add_subdirectory(uq)
 add_subdirectory(ddp)
 add_subdirectory(montecarlo)
+add_subdirectory(mpc)
 
 if(GPCDDP_BUILD_APPS)
   find_package(HDF5 REQUIRED COMPONENTS C CXX)

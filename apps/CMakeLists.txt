@@ -5,6 +5,20 @@ add_library(gpcddp::app_common ALIAS gpcddp_app_common)
 target_include_directories(gpcddp_app_common PUBLIC common/include)
 target_link_libraries(gpcddp_app_common PRIVATE gpcddp_warnings)
 
+# The experiment layer shared by wheeled_robot and quadrotor (scenario files, runner, HDF5 output).
+add_library(gpcddp_experiment common/src/scenario.cpp common/src/experiment.cpp common/src/experiment_cli.cpp
+            common/src/progress_bar.cpp)
+add_library(gpcddp::experiment ALIAS gpcddp_experiment)
+target_link_libraries(gpcddp_experiment PUBLIC gpcddp::mpc gpcddp::h5io gpcddp::app_common
+                      PRIVATE nlohmann_json::nlohmann_json CLI11::CLI11 gpcddp_warnings)
+
+foreach(app wheeled_robot quadrotor)
+  add_executable(${app} experiments/${app}.cpp)
+  target_link_libraries(${app} PRIVATE gpcddp::experiment gpcddp_warnings)
+  target_compile_definitions(${app} PRIVATE GPCDDP_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+  install(TARGETS ${app} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endforeach()
+
 add_executable(uq_quadrature tools/uq_quadrature.cpp)
 target_link_libraries(uq_quadrature PRIVATE gpcddp::uq gpcddp::h5io gpcddp::app_common
                       CLI11::CLI11 gpcddp_warnings)

@@ -71,7 +71,8 @@ Realization simulateRealization(const SimulationSetup& setup, const Policy& poli
 }
 
 std::vector<Realization> simulate(const SimulationSetup& setup, const Policy& policy, int count,
-                                  std::uint64_t seed, bool parallel) {
+                                  std::uint64_t seed, bool parallel,
+                                  const std::function<void()>& onDone) {
   if (!setup.model) throw std::invalid_argument("simulate: null model");
   if (count < 0) throw std::invalid_argument("simulate: negative realization count");
   if (setup.x0.size() != setup.model->stateSize())
@@ -80,6 +81,7 @@ std::vector<Realization> simulate(const SimulationSetup& setup, const Policy& po
   auto run = [&](int i) {
     out[static_cast<std::size_t>(i)] =
         simulateRealization(setup, policy, i, sampleParameters(setup.parameters, seed, i));
+    if (onDone) onDone();
   };
   if (parallel)
     tbb::parallel_for(tbb::blocked_range<int>(0, count, 1), [&](const tbb::blocked_range<int>& r) {

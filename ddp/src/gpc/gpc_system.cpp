@@ -96,7 +96,7 @@ Eigen::VectorXd GpcSystem::initialCoefficients(const Eigen::Ref<const Eigen::Vec
       for (int k = 0; k < germDimension(); ++k) total += basis_.multiIndices()(j, k);
       if (total == 1 && basis_.multiIndices()(j, dp + static_cast<int>(l)) == 1) term = j;
     }
-    X[index(s.stateIndex, 0)] = s.variable.coefficient0();
+    X[index(s.stateIndex, 0)] += s.variable.coefficient0();  // x0_i + zeta^0
     if (term >= 0) X[index(s.stateIndex, term)] = s.variable.coefficient1();
   }
   return X;

@@ -71,9 +71,11 @@ VectorXd sampleParameters(const std::vector<uq::RandomVariable>& parameters, std
 Realization simulateRealization(const SimulationSetup& setup, const Policy& policy, int realization,
                                 const VectorXd& parameters);
 
+/// onDone (optional, thread-safe) runs after each realization, e.g. for a progress bar.
 /// R realizations, in parallel when `parallel`; bitwise identical for any thread count.
 std::vector<Realization> simulate(const SimulationSetup& setup, const Policy& policy, int count,
-                                  std::uint64_t seed, bool parallel = true);
+                                  std::uint64_t seed, bool parallel = true,
+                                  const std::function<void()>& onDone = {});
 
 /// Keep-out balls in the constrained coordinates (for collision statistics).
 struct ObstacleSet {

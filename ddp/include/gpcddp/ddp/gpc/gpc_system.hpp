@@ -69,7 +69,8 @@ class GpcSystem {
   /// Mean parameters (the nominal model).
   Eigen::VectorXd meanParameters() const;
 
-  /// X_0: x0 in the mean terms, the uncertain initial states' two-term expansions.
+  /// X_0 of x(0) = x0 + zeta^0: x0 in the mean terms plus, for each uncertain initial state, the
+  /// two-term expansion of its random variable (so Normal(0, sigma) models a measurement error).
   Eigen::VectorXd initialCoefficients(const Eigen::Ref<const Eigen::VectorXd>& x0) const;
   /// X with the given state as mean and every higher coefficient zero (an MPC reset).
   Eigen::VectorXd deterministicCoefficients(const Eigen::Ref<const Eigen::VectorXd>& x) const;

@@ -1,0 +1,30 @@
+#pragma once
+// Scenario files (JSON): everything that defines an experiment, read with nlohmann::json and
+// validated field by field. Any problem throws UsageError naming the field and its allowed range
+// (the apps then exit with status 2 and write nothing). The format is documented in the README
+// and by data/wheeled_robot.json, data/quadrotor.json.
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+#include "gpcddp/apps/usage_error.hpp"
+#include "gpcddp/mpc/experiment_spec.hpp"
+
+namespace gpcddp::apps {
+
+struct Scenario {
+  mpc::ExperimentSpec spec;
+  int realizations = 100;
+  std::uint64_t seed = 1;
+  std::filesystem::path source;
+};
+
+/// Reads and validates a scenario file; expectedModel ("wheeled_robot" / "quadrotor") must match
+/// its "model" field.
+Scenario readScenario(const std::filesystem::path& path, const std::string& expectedModel);
+/// The same from JSON text (for tests and fuzzing); `origin` names it in messages.
+Scenario parseScenario(const std::string& text, const std::string& expectedModel,
+                       const std::string& origin);
+
+}  // namespace gpcddp::apps

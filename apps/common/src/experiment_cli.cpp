@@ -1,0 +1,92 @@
+#include "gpcddp/apps/experiment_cli.hpp"
+
+#include <tbb/global_control.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "gpcddp/apps/experiment.hpp"
+
+namespace gpcddp::apps {
+namespace {
+
+struct Options {
+  std::string config, method = "all", out;
+  int realizations = -1, threads = 0;
+  long long seed = -1;
+  bool overwrite = false;
+};
+
+int run(int argc, char** argv, const std::string& model, const std::string& defaultConfig) {
+  CLI::App app{"gpcddp: the paper's " + model + " experiment (gPC CDDP, gPC MPC CDDP, MPC CDDP)"};
+  Options o;
+  o.config = defaultConfig;
+  o.out = "results/" + model + ".h5";
+  app.add_option("--config", o.config, "scenario file (JSON)")->capture_default_str();
+  app.add_option("--method", o.method, "all | gpc_cddp | gpc_mpc_cddp | mpc_cddp")
+      ->capture_default_str();
+  app.add_option("--realizations", o.realizations,
+                 "closed-loop realizations R >= 1 (default: the scenario's)");
+  app.add_option("--seed", o.seed, "random seed S >= 0 (default: the scenario's)");
+  app.add_option("--threads", o.threads, "worker threads T >= 1 (default: all cores)");
+  app.add_option("--out", o.out, "output HDF5 file")->capture_default_str();
+  app.add_flag("--overwrite", o.overwrite, "replace an existing output file");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    std::cout << app.help();
+    return 0;
+  } catch (const CLI::ParseError& e) {
+    throw UsageError(e.what());
+  }
+  std::vector<std::string> methods;
+  if (o.method == "all")
+    methods = allMethods();
+  else if (std::find(allMethods().begin(), allMethods().end(), o.method) != allMethods().end())
+    methods = {o.method};
+  else
+    throw UsageError("--method '" + o.method +
+                     "' is unknown: allowed all, gpc_cddp, gpc_mpc_cddp, mpc_cddp");
+  if (app.count("--realizations") && o.realizations < 1)
+    throw UsageError("--realizations " + std::to_string(o.realizations) +
+                     " is out of range: must be >= 1");
+  if (app.count("--seed") && o.seed < 0) throw UsageError("--seed must be >= 0");
+  if (app.count("--threads") && o.threads < 1)
+    throw UsageError("--threads " + std::to_string(o.threads) + " is out of range: must be >= 1");
+  requireWritableOutput("--out", o.out);
+  if (!o.overwrite && std::filesystem::exists(o.out))
+    throw UsageError("--out '" + o.out + "' exists: pass --overwrite to replace it");
+
+  const Scenario scenario = readScenario(o.config, model);
+  const int realizations = o.realizations > 0 ? o.realizations : scenario.realizations;
+  const std::uint64_t seed = o.seed >= 0 ? static_cast<std::uint64_t>(o.seed) : scenario.seed;
+
+  std::unique_ptr<tbb::global_control> limit;
+  if (o.threads > 0)
+    limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                  static_cast<std::size_t>(o.threads));
+  const ExperimentResult result = runExperiment(scenario, methods, realizations, seed, true);
+  writeResults(o.out, result);
+  std::cout << summaryTable(result) << "wrote " << o.out << "\n";
+  return 0;
+}
+
+}  // namespace
+
+int experimentMain(int argc, char** argv, const std::string& model,
+                   const std::string& defaultConfig) {
+  try {
+    return run(argc, argv, model, defaultConfig);
+  } catch (const UsageError& e) {
+    std::cerr << model << ": error: " << e.what() << "\n";
+    return kUsageExitCode;
+  } catch (const std::exception& e) {
+    std::cerr << model << ": failed: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace gpcddp::apps

@@ -1,0 +1,270 @@
+#include "gpcddp/apps/scenario.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "gpcddp/ddp/models/quadrotor.hpp"
+#include "gpcddp/ddp/models/wheeled_robot.hpp"
+
+namespace gpcddp::apps {
+namespace {
+
+using nlohmann::json;
+
+std::string str(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+// Field access with messages that name the field path and what is allowed.
+class Reader {
+ public:
+  Reader(const json& root, std::string origin) : root_(root), origin_(std::move(origin)) {}
+
+  [[noreturn]] void fail(const std::string& field, const std::string& what) const {
+    throw UsageError(origin_ + ": field '" + field + "' " + what);
+  }
+  const json& at(const json& obj, const std::string& key, const std::string& path) const {
+    if (!obj.is_object()) fail(path, "must be inside an object");
+    const auto it = obj.find(key);
+    if (it == obj.end()) fail(path, "is missing");
+    return *it;
+  }
+  bool has(const json& obj, const std::string& key) const {
+    return obj.is_object() && obj.contains(key);
+  }
+
+  double number(const json& obj, const std::string& key, const std::string& path, double lo,
+                double hi, bool loOpen = false, bool hiOpen = false) const {
+    const json& v = at(obj, key, path);
+    if (!v.is_number()) fail(path, "must be a number");
+    const double x = v.get<double>();
+    if (!std::isfinite(x)) fail(path, "must be finite");
+    const bool okLo = loOpen ? x > lo : x >= lo, okHi = hiOpen ? x < hi : x <= hi;
+    if (!okLo || !okHi)
+      fail(path, "= " + str(x) + " is out of range: allowed " + (loOpen ? "(" : "[") + str(lo) +
+                     ", " + str(hi) + (hiOpen ? ")" : "]"));
+    return x;
+  }
+  int integer(const json& obj, const std::string& key, const std::string& path, long lo,
+              long hi) const {
+    const json& v = at(obj, key, path);
+    if (!v.is_number_integer()) fail(path, "must be an integer");
+    const long x = v.get<long>();
+    if (x < lo || x > hi)
+      fail(path, "= " + std::to_string(x) + " is out of range: allowed [" + std::to_string(lo) +
+                     ", " + std::to_string(hi) + "]");
+    return static_cast<int>(x);
+  }
+  std::string text(const json& obj, const std::string& key, const std::string& path) const {
+    const json& v = at(obj, key, path);
+    if (!v.is_string()) fail(path, "must be a string");
+    return v.get<std::string>();
+  }
+  Eigen::VectorXd vector(const json& obj, const std::string& key, const std::string& path,
+                         long size, double lo = -1e300, double hi = 1e300) const {
+    const json& v = at(obj, key, path);
+    if (!v.is_array()) fail(path, "must be an array of " + std::to_string(size) + " numbers");
+    if (static_cast<long>(v.size()) != size)
+      fail(path, "has " + std::to_string(v.size()) + " entries, expected " + std::to_string(size));
+    Eigen::VectorXd out(size);
+    for (long i = 0; i < size; ++i) {
+      const std::string p = path + "[" + std::to_string(i) + "]";
+      if (!v[i].is_number()) fail(p, "must be a number");
+      out[i] = v[i].get<double>();
+      if (!std::isfinite(out[i])) fail(p, "must be finite");
+      if (out[i] < lo || out[i] > hi)
+        fail(p,
+             "= " + str(out[i]) + " is out of range: allowed [" + str(lo) + ", " + str(hi) + "]");
+    }
+    return out;
+  }
+
+ private:
+  const json& root_;
+  std::string origin_;
+};
+
+}  // namespace
+
+Scenario parseScenario(const std::string& textIn, const std::string& expectedModel,
+                       const std::string& origin) {
+  json root;
+  try {
+    root = json::parse(textIn);
+  } catch (const json::parse_error& e) {
+    throw UsageError(origin + ": not valid JSON (" + std::string(e.what()) + ")");
+  }
+  Reader in(root, origin);
+  if (!root.is_object()) in.fail("(root)", "must be a JSON object");
+  Scenario sc;
+  mpc::ExperimentSpec& s = sc.spec;
+  s.modelName = in.text(root, "model", "model");
+  if (s.modelName != expectedModel)
+    in.fail("model", "is '" + s.modelName + "': this program runs '" + expectedModel + "'");
+  s.dt = in.number(root, "dt", "dt", 0.0, 1.0, true);
+  s.horizon = in.integer(root, "N", "N", 1, 100000);
+  s.predictionHorizon = in.integer(root, "H", "H", 1, s.horizon);
+  s.degree = in.integer(root, "order", "order", 0, 6);
+  s.probability = in.number(root, "p", "p", 0.0, 1.0, true, true);
+
+  std::shared_ptr<const ddp::ParametricModel> model;
+  if (s.modelName == "wheeled_robot") {
+    model = std::make_shared<ddp::WheeledRobot>(s.dt);
+    s.positions = {0, 1};
+  } else if (s.modelName == "quadrotor") {
+    model = std::make_shared<ddp::Quadrotor>(s.dt);
+    s.positions = {0, 1, 2};
+  } else {
+    in.fail("model", "is unknown: allowed wheeled_robot, quadrotor");
+  }
+  s.model = model;
+  const int n = model->stateSize(), m = model->controlSize(), dp = model->parameterSize();
+  const int dim = static_cast<int>(s.positions.size());
+
+  // Uncertain parameters, in the model's order.
+  const json& params = in.at(root, "parameters", "parameters");
+  if (!params.is_array() || static_cast<int>(params.size()) != dp)
+    in.fail("parameters", "must be an array of " + std::to_string(dp) + " parameter objects");
+  const auto names = model->parameterNames();
+  for (int i = 0; i < dp; ++i) {
+    const std::string path = "parameters[" + std::to_string(i) + "]";
+    const json& p = params[static_cast<std::size_t>(i)];
+    const std::string name = in.text(p, "name", path + ".name");
+    if (name != names[static_cast<std::size_t>(i)])
+      in.fail(path + ".name",
+              "is '" + name + "', expected '" + names[static_cast<std::size_t>(i)] + "'");
+    const std::string dist = in.text(p, "distribution", path + ".distribution");
+    if (dist == "normal") {
+      const double mean = in.number(p, "mean", path + ".mean", -1e300, 1e300);
+      double std = 0;
+      if (in.has(p, "variance"))
+        std = std::sqrt(in.number(p, "variance", path + ".variance", 0.0, 1e300));
+      else
+        std = in.number(p, "std", path + ".std", 0.0, 1e300);
+      s.parameters.push_back(uq::RandomVariable::normal(mean, std));
+    } else if (dist == "uniform") {
+      double low, high;
+      if (in.has(p, "delta")) {
+        const double mean = in.number(p, "mean", path + ".mean", -1e300, 1e300);
+        const double delta = in.number(p, "delta", path + ".delta", 0.0, 1e300);
+        low = mean - delta;
+        high = mean + delta;
+      } else {
+        low = in.number(p, "low", path + ".low", -1e300, 1e300);
+        high = in.number(p, "high", path + ".high", low, 1e300);
+      }
+      s.parameters.push_back(uq::RandomVariable::uniform(low, high));
+    } else {
+      in.fail(path + ".distribution", "is '" + dist + "': allowed normal, uniform");
+    }
+  }
+  const int germs = dp;
+  if (in.has(root, "quadrature_points")) {
+    const int q = in.integer(root, "quadrature_points", "quadrature_points", 1, 40);
+    s.quadraturePoints.assign(static_cast<std::size_t>(germs), q);
+  } else {
+    s.quadraturePoints.assign(static_cast<std::size_t>(germs),
+                              ddp::GpcSettings::kDefaultQuadraturePoints);
+  }
+
+  s.x0 = in.vector(root, "x0", "x0", n);
+  s.goal = in.vector(root, "x_goal", "x_goal", n);
+
+  const json& obstacles = in.at(root, "obstacles", "obstacles");
+  if (!obstacles.is_array() || obstacles.empty())
+    in.fail("obstacles", "must be a non-empty array of obstacles");
+  for (std::size_t o = 0; o < obstacles.size(); ++o) {
+    const std::string path = "obstacles[" + std::to_string(o) + "]";
+    ddp::BallObstacle b;
+    b.center = in.vector(obstacles[o], "center", path + ".center", dim);
+    b.radius = in.number(obstacles[o], "radius", path + ".radius", 0.0, 1e6, true);
+    Eigen::VectorXd start(dim), goal(dim);
+    for (int a = 0; a < dim; ++a) {
+      start[a] = s.x0[s.positions[static_cast<std::size_t>(a)]];
+      goal[a] = s.goal[s.positions[static_cast<std::size_t>(a)]];
+    }
+    if ((start - b.center).norm() <= b.radius)
+      in.fail(path, "contains the start x0: no collision-free start");
+    if ((goal - b.center).norm() <= b.radius)
+      in.fail(path, "contains the goal x_goal: the task cannot be completed");
+    s.obstacles.push_back(b);
+  }
+
+  const json& cost = in.at(root, "cost", "cost");
+  s.stateWeight = in.vector(cost, "state_weight", "cost.state_weight", n, 0.0).asDiagonal();
+  s.terminalWeight =
+      in.vector(cost, "terminal_weight", "cost.terminal_weight", n, 0.0).asDiagonal();
+  const Eigen::VectorXd r = in.vector(cost, "control_weight", "cost.control_weight", m, 0.0);
+  if ((r.array() <= 0.0).any())
+    in.fail("cost.control_weight", "entries must be > 0 (R positive definite)");
+  s.controlWeight = r.asDiagonal();
+
+  const json& bounds = in.at(root, "control_bounds", "control_bounds");
+  s.controlLower = in.vector(bounds, "lower", "control_bounds.lower", m);
+  s.controlUpper = in.vector(bounds, "upper", "control_bounds.upper", m);
+  for (int i = 0; i < m; ++i)
+    if (s.controlLower[i] > s.controlUpper[i])
+      in.fail("control_bounds.upper[" + std::to_string(i) + "]", "must be >= control_bounds.lower");
+  s.initialControl = in.has(root, "initial_control")
+                         ? in.vector(root, "initial_control", "initial_control", m)
+                         : Eigen::VectorXd::Zero(m);
+  s.initialControl = s.initialControl.cwiseMax(s.controlLower).cwiseMin(s.controlUpper);
+
+  if (in.has(root, "solver")) {
+    const json& sv = root["solver"];
+    if (in.has(sv, "open_loop_max_iterations"))
+      s.openLoopSolver.maxIterations =
+          in.integer(sv, "open_loop_max_iterations", "solver.open_loop_max_iterations", 1, 100000);
+    if (in.has(sv, "mpc_max_iterations"))
+      s.mpcSolver.maxIterations =
+          in.integer(sv, "mpc_max_iterations", "solver.mpc_max_iterations", 1, 100000);
+    if (in.has(sv, "mpc_first_max_iterations"))
+      s.mpcFirstMaxIterations =
+          in.integer(sv, "mpc_first_max_iterations", "solver.mpc_first_max_iterations", 1, 100000);
+    if (in.has(sv, "constraint_tolerance")) {
+      const double tol =
+          in.number(sv, "constraint_tolerance", "solver.constraint_tolerance", 0.0, 1.0, true);
+      s.openLoopSolver.constraintTolerance = s.mpcSolver.constraintTolerance = tol;
+    }
+  }
+  if (in.has(root, "scaling")) {
+    const json& sp = root["scaling"];
+    const std::string source = in.text(sp, "source", "scaling.source");
+    if (source == "gaussian")
+      s.scaling = mpc::ScalingSource::Gaussian;
+    else if (source == "monte_carlo")
+      s.scaling = mpc::ScalingSource::MonteCarlo;
+    else
+      in.fail("scaling.source", "is '" + source + "': allowed gaussian, monte_carlo");
+    if (in.has(sp, "samples"))
+      s.scalingSamples = in.integer(sp, "samples", "scaling.samples", 100, 10000000);
+  }
+  s.measurementNoiseStd =
+      in.has(root, "measurement_noise_std")
+          ? in.vector(root, "measurement_noise_std", "measurement_noise_std", n, 0.0)
+          : Eigen::VectorXd::Zero(n);
+  if (in.has(root, "goal_tolerance"))
+    s.goalTolerance = in.number(root, "goal_tolerance", "goal_tolerance", 0.0, 1e6, true);
+  if (in.has(root, "realizations"))
+    sc.realizations = in.integer(root, "realizations", "realizations", 1, 100000000);
+  if (in.has(root, "seed"))
+    sc.seed = static_cast<std::uint64_t>(in.integer(root, "seed", "seed", 0, 2147483647));
+  return sc;
+}
+
+Scenario readScenario(const std::filesystem::path& path, const std::string& expectedModel) {
+  std::ifstream file(path);
+  if (!file) throw UsageError("--config '" + path.string() + "' cannot be read");
+  std::stringstream buffer;
+  buffer << file.rdbuf();
+  if (file.bad()) throw UsageError("--config '" + path.string() + "' cannot be read");
+  Scenario s = parseScenario(buffer.str(), expectedModel, path.string());
+  s.source = path;
+  return s;
+}
+
+}  // namespace gpcddp::apps

@@ -1,0 +1,47 @@
+#pragma once
+// Everything that defines one of the paper's experiments (model, uncertainty, task, obstacles,
+// cost, solver budget): built by the apps from a scenario file, consumed by the planners and
+// controllers of this module.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "gpcddp/ddp/gpc/chance_constraint.hpp"
+#include "gpcddp/ddp/gpc/gpc_system.hpp"
+#include "gpcddp/ddp/parametric_model.hpp"
+#include "gpcddp/ddp/solver_options.hpp"
+
+namespace gpcddp::mpc {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+enum class ScalingSource { Gaussian, MonteCarlo };
+
+struct ExperimentSpec {
+  std::string modelName;  ///< "wheeled_robot" or "quadrotor"
+  std::shared_ptr<const ddp::ParametricModel> model;
+  std::vector<uq::RandomVariable> parameters;  ///< true-parameter distributions
+  double dt = 0.02;
+  int horizon = 60;                   ///< N
+  int predictionHorizon = 10;         ///< H
+  int degree = 2;                     ///< r
+  std::vector<int> quadraturePoints;  ///< per germ dimension
+  double probability = 0.95;          ///< p
+  VectorXd x0, goal;
+  std::vector<int> positions;  ///< state indices of the position
+  std::vector<ddp::BallObstacle> obstacles;
+  MatrixXd stateWeight, terminalWeight, controlWeight;  ///< A, A_f, R (deterministic units)
+  VectorXd controlLower, controlUpper;
+  VectorXd initialControl;            ///< warm start of every solve from scratch
+  ddp::SolverOptions openLoopSolver;  ///< gPC CDDP over N
+  ddp::SolverOptions mpcSolver;       ///< each receding-horizon solve
+  int mpcFirstMaxIterations = 200;    ///< the first (cold-started) MPC solve
+  ScalingSource scaling = ScalingSource::Gaussian;
+  long scalingSamples = 20000;   ///< M for the Monte Carlo s(p)
+  VectorXd measurementNoiseStd;  ///< per state; empty or zeros: exact state
+  double goalTolerance = 0.1;    ///< final position error counted as reached [m]
+};
+
+}  // namespace gpcddp::mpc

@@ -1,0 +1,99 @@
+#pragma once
+// The receding-horizon controllers (paper, Section III-C) and their policies for the Monte Carlo
+// validation:
+//  * gPC MPC CDDP: at every step solve gPC CDDP over H from the measured state, warm-started from
+//    the previous solution shifted by one knot (controls and multipliers); apply the first control;
+//    reset the gPC coefficients (mean := measurement, higher terms := 0, or the measurement-noise
+//    terms when noise is on).
+//  * MPC CDDP: the same loop on the deterministic model with the mean parameters and the plain
+//    obstacle radii (no uncertainty).
+
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "gpcddp/ddp/constrained_ddp_solver.hpp"
+#include "gpcddp/montecarlo/sample_validation.hpp"
+#include "gpcddp/mpc/experiment_spec.hpp"
+#include "gpcddp/mpc/gpc_planner.hpp"
+
+namespace gpcddp::mpc {
+
+/// The prediction of one MPC cycle: mean (n x (H+1)), covariance (H+1 matrices n x n) and the
+/// s(p) the chance constraints used (H+1).
+struct CyclePrediction {
+  MatrixXd mean;
+  std::vector<MatrixXd> covariance;
+  VectorXd scaling;
+  int solverStatus = 0;  ///< ddp::SolverStatus of the cycle's solve
+};
+
+/// Status bits of a controller run (montecarlo::ControllerInstance::status()).
+enum ControllerStatusBits : int { kSolverFailure = 1, kConstraintViolated = 2 };
+
+class GpcMpcController final : public montecarlo::ControllerInstance {
+ public:
+  /// cycles: if set, each cycle's prediction is appended there (the paper's Figure 2c).
+  GpcMpcController(const ExperimentSpec& spec, std::uint64_t seed, int realization,
+                   std::vector<CyclePrediction>* cycles = nullptr);
+  double control(int k, const VectorXd& x, VectorXd& u) override;
+  int status() const override { return status_; }
+
+ private:
+  const ExperimentSpec& spec_;
+  std::shared_ptr<ddp::GpcSystem> system_;
+  GpcPlanner planner_;
+  std::vector<CyclePrediction>* cycles_;
+  bool noisy_;
+  std::uint64_t seed_;
+  int realization_;
+  MatrixXd controls_, multipliers_, penalties_;
+  bool warm_ = false;
+  int status_ = 0;
+};
+
+class DeterministicMpcController final : public montecarlo::ControllerInstance {
+ public:
+  explicit DeterministicMpcController(const ExperimentSpec& spec);
+  double control(int k, const VectorXd& x, VectorXd& u) override;
+  int status() const override { return status_; }
+
+ private:
+  ddp::ConstrainedDdpSolver solver_;
+  int maxIterations_, firstMaxIterations_;
+  MatrixXd controls_, multipliers_, penalties_;
+  bool warm_ = false;
+  int status_ = 0;
+};
+
+/// Factories over realizations (each realization gets its own controller and solver).
+class GpcMpcPolicy final : public montecarlo::Policy {
+ public:
+  /// cyclesOfFirst: if set, realization 0 records its cycles' predictions there.
+  GpcMpcPolicy(const ExperimentSpec& spec, std::uint64_t seed,
+               std::vector<CyclePrediction>* cyclesOfFirst = nullptr)
+      : spec_(spec), seed_(seed), cycles_(cyclesOfFirst) {}
+  std::unique_ptr<montecarlo::ControllerInstance> start(int realization) const override;
+
+ private:
+  const ExperimentSpec& spec_;
+  std::uint64_t seed_;
+  std::vector<CyclePrediction>* cycles_;
+};
+
+class DeterministicMpcPolicy final : public montecarlo::Policy {
+ public:
+  explicit DeterministicMpcPolicy(const ExperimentSpec& spec) : spec_(spec) {}
+  std::unique_ptr<montecarlo::ControllerInstance> start(int realization) const override;
+
+ private:
+  const ExperimentSpec& spec_;
+};
+
+/// The deterministic MPC CDDP problem (nominal model, plain radii) over the spec's H.
+ddp::OptimalControlProblem makeDeterministicProblem(const ExperimentSpec& spec, int horizon);
+
+/// spec.initialControl repeated over the horizon.
+MatrixXd initialControls(const ExperimentSpec& spec, int horizon);
+
+}  // namespace gpcddp::mpc
