@@ -10,12 +10,29 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(GPCDDP_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(GPCDDP_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(GPCDDP_BUILD_APPS "Build the applications" ON)
+# Everything is built from source on the machine that runs it (the set-up scripts do so), so
+# tuning for the build machine's CPU is safe; it lets Eigen use AVX2 and FMA (about 3x on the
+# DDP's matrix products). AVX-512 stays off: GCC 12 reports false -Wmaybe-uninitialized warnings
+# in its AVX-512 intrinsics under Eigen, and it gains little at these matrix sizes. Turn the
+# option off to build portable binaries.
+option(GPCDDP_NATIVE "Compile for the build machine's CPU (-march=native, no AVX-512)" ON)
+if(GPCDDP_NATIVE)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag("-march=native" GPCDDP_HAS_MARCH_NATIVE)
+  if(GPCDDP_HAS_MARCH_NATIVE)
+    # Also a PUBLIC usage requirement of every module (see gpcddp_add_module): Eigen's object
+    # layout depends on the vector width, so consumers must compile with the same flags.
+    set(GPCDDP_ARCH_FLAGS -march=native -mno-avx512f)
+    add_compile_options(${GPCDDP_ARCH_FLAGS})
+  endif()
+endif()
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -40,6 +57,7 @@ function(gpcddp_add_module name)
   target_link_libraries(gpcddp_${name} PUBLIC ${ARG_PUBLIC_DEPS}
                         PRIVATE ${ARG_PRIVATE_DEPS} $<BUILD_INTERFACE:gpcddp_warnings>)
   target_compile_features(gpcddp_${name} PUBLIC cxx_std_20)
+  target_compile_options(gpcddp_${name} PUBLIC ${GPCDDP_ARCH_FLAGS})
   install(TARGETS gpcddp_${name} EXPORT gpcddpTargets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
           LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

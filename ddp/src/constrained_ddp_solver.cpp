@@ -64,7 +64,7 @@ struct ConstrainedDdpSolver::Workspace {
     upperDu = VectorXd::Zero(m);
     u = VectorXd::Zero(m);
     zeroControl = VectorXd::Zero(m);
-    previousRowViolation = VectorXd::Zero(rows);
+    previousG = MatrixXd::Zero(rows, horizon + 1);
   }
 
   int n, m, horizon, rows;
@@ -75,7 +75,8 @@ struct ConstrainedDdpSolver::Workspace {
   MatrixXd X, Xtrial, U, Utrial, G, Gtrial, lambda, mu;
   std::vector<MatrixXd> gains;
   MatrixXd feedforward;
-  VectorXd Vx, Qx, Qu, tmpM, du, lowerDu, upperDu, u, zeroControl, previousRowViolation;
+  VectorXd Vx, Qx, Qu, tmpM, du, lowerDu, upperDu, u, zeroControl;
+  MatrixXd previousG;  // constraint values at the previous outer iteration
   MatrixXd Vxx, Qxx, Quu, QuuReg, Qux, VxxFx, VxxFu, KtQux, QuuK;
   BoxQpSolver qp;
   double regularization = 0.0, regularizationStep = 1.0;
@@ -487,8 +488,9 @@ const SolverResult& ConstrainedDdpSolver::solve(const ConstVectorRef& x0,
       status = SolverStatus::MaxIterations;  // inner budget spent without convergence
       break;
     }
-    // Multiplier and penalty update (PHR): lambda <- max(0, lambda + mu g); raise mu on rows
-    // whose violation did not shrink enough.
+    // Multiplier and penalty update (PHR, Birgin & Martinez): lambda <- max(0, lambda + mu g);
+    // raise mu only on the rows whose own violation did not shrink enough since the last outer
+    // iteration. Infeasible: violated rows all at the maximum penalty and no progress overall.
     bool penaltyMaxed = true;
     for (std::size_t c = 0; c < p.constraints.size(); ++c)
       for (int k = 0; k <= N; ++k) {
@@ -497,13 +499,14 @@ const SolverResult& ConstrainedDdpSolver::solve(const ConstVectorRef& x0,
           const double g = w.G(i, k);
           w.lambda(i, k) = PhrPenalty::gradient(w.lambda(i, k), w.mu(i, k), g);
           if (g > o.constraintTolerance) {
-            if (violation > o.violationDecrease * previousViolation)
+            if (outer == 0 || g > o.violationDecrease * w.previousG(i, k))
               w.mu(i, k) = std::min(o.penaltyMax, w.mu(i, k) * o.penaltyScale);
             if (w.mu(i, k) < o.penaltyMax) penaltyMaxed = false;
           }
         }
       }
-    if (violation > o.constraintTolerance && penaltyMaxed) {
+    w.previousG = w.G;
+    if (violation > o.constraintTolerance && penaltyMaxed && violation >= previousViolation) {
       status = SolverStatus::Infeasible;
       break;
     }

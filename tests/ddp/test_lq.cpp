@@ -24,10 +24,13 @@ LqData makeLq() {
   d.a << 1.0, 0.1, 0.0, 0.0, 1.0, 0.1, 0.05, 0.0, 0.98;
   d.b.resize(3, 2);
   d.b << 0.0, 0.01, 0.1, 0.0, 0.02, 0.1;
-  d.q = Eigen::Vector3d(1.0, 0.5, 0.2).asDiagonal();
+  d.q = MatrixXd::Zero(3, 3);
+  d.q.diagonal() << 1.0, 0.5, 0.2;
   d.qf = 10 * MatrixXd::Identity(3, 3);
-  d.r = Eigen::Vector2d(0.1, 0.2).asDiagonal();
-  d.x0 = Eigen::Vector3d(1.0, -2.0, 0.5);
+  d.r = MatrixXd::Zero(2, 2);
+  d.r.diagonal() << 0.1, 0.2;
+  d.x0 = VectorXd(3);
+  d.x0 << 1.0, -2.0, 0.5;
   d.horizon = 25;
   return d;
 }

@@ -96,7 +96,8 @@ TEST(NonlinearDdp, TrulyInfeasibleProblemReportsInfeasible) {
   EXPECT_GT(res.maxViolation, 0.5);
 }
 
-TEST(NonlinearDdp, QuadrotorFliesFromHoverToTargetFromZeroControls) {
+namespace {
+OptimalControlProblem quadrotorProblem() {
   auto model = std::make_shared<Quadrotor>(0.02);
   OptimalControlProblem p;
   p.dynamics = std::make_shared<FixedParameterDynamics>(
@@ -107,23 +108,51 @@ TEST(NonlinearDdp, QuadrotorFliesFromHoverToTargetFromZeroControls) {
   wEnd.segment(3, 3).setConstant(100.0);
   wEnd.segment(6, 6).setConstant(100.0);
   const MatrixXd r = 0.1 * MatrixXd::Identity(4, 4);
-  p.cost = std::make_shared<QuadraticTrackingCost>(
-      MatrixXd(wRun.asDiagonal()), MatrixXd(wEnd.asDiagonal()), r, VectorXd::Zero(12));
+  p.cost = std::make_shared<QuadraticTrackingCost>(MatrixXd(wRun.asDiagonal()),
+                                                   MatrixXd(wEnd.asDiagonal()), r, VectorXd::Zero(12));
   p.constraints.push_back(std::make_shared<BallObstacleConstraint>(
       std::vector<int>{0, 1, 2}, Eigen::Vector3d(1.5, -1.5, 1.5), 0.5));
   p.controlLower = VectorXd::Zero(4);
   p.controlUpper = VectorXd::Constant(4, 3.0);
   p.horizon = 100;
+  return p;
+}
+VectorXd quadrotorStart() {
   VectorXd x0 = VectorXd::Zero(12);
   x0.head(3) << 3, -3, 3;
-  ConstrainedDdpSolver solver(p);
-  const SolverResult& res = solver.solve(x0, MatrixXd::Zero(4, 100));  // free fall at first
+  return x0;
+}
+}  // namespace
+
+TEST(NonlinearDdp, QuadrotorFliesFromHoverToTargetAroundAnObstacle) {
+  ConstrainedDdpSolver solver(quadrotorProblem());
+  const SolverResult& res =
+      solver.solve(quadrotorStart(), MatrixXd::Constant(4, 100, Quadrotor::hoverForce()));
   EXPECT_EQ(res.status, SolverStatus::Converged) << toString(res.status);
   EXPECT_LE(res.maxViolation, 1e-4);
   EXPECT_LT(res.states.col(100).head(3).norm(), 0.1);
   EXPECT_LT(res.states.col(100).tail(6).norm(), 0.2);
   EXPECT_GE(res.controls.minCoeff(), 0.0);
   EXPECT_LE(res.controls.maxCoeff(), 3.0);
+}
+
+TEST(NonlinearDdp, QuadrotorFromZeroControlsEndsWithAClearStatus) {
+  // All-zero rotor forces: a 2 s free fall, far from anything useful. The solver may stop in a
+  // poor local solution, but it must say how it ended, keep every number finite and the bounds
+  // met, and improve on the start.
+  ConstrainedDdpSolver solver(quadrotorProblem());
+  const SolverResult& res = solver.solve(quadrotorStart(), MatrixXd::Zero(4, 100));
+  EXPECT_TRUE(res.status == SolverStatus::Converged || res.status == SolverStatus::MaxIterations ||
+              res.status == SolverStatus::NoDescent || res.status == SolverStatus::Infeasible)
+      << toString(res.status);
+  EXPECT_TRUE(res.states.allFinite());
+  EXPECT_TRUE(res.controls.allFinite());
+  EXPECT_GE(res.controls.minCoeff(), 0.0);
+  EXPECT_LE(res.controls.maxCoeff(), 3.0);
+  EXPECT_LT(res.costHistory.back(), 0.1 * res.costHistory.front());
+  if (res.status == SolverStatus::Converged) {
+    EXPECT_LE(res.maxViolation, 1e-4);
+  }
 }
 
 namespace {

@@ -27,7 +27,10 @@ Eigen::MatrixXd expansionCovariance(const Eigen::Ref<const Eigen::MatrixXd>& coe
   checkSizes(coefficients, norms);
   const Eigen::Index k = norms.size() - 1;
   const auto higher = coefficients.rightCols(k);
-  return higher * norms.tail(k).asDiagonal() * higher.transpose();
+  Eigen::MatrixXd cov = higher * norms.tail(k).asDiagonal() * higher.transpose();
+  // Exactly symmetric (fused multiply-adds can make the two triangles differ in the last bit).
+  cov.triangularView<Eigen::StrictlyUpper>() = cov.transpose().triangularView<Eigen::StrictlyUpper>();
+  return cov;
 }
 
 }  // namespace gpcddp::uq
