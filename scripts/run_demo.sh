@@ -1,15 +1,11 @@
 #!/usr/bin/env bash
-# One command from a fresh machine: install what is missing, build, run the main job.
+# One command from a fresh machine: install what is missing, build, and run the main demo — the
+# paper's wheeled-robot experiment with all three methods (gPC CDDP, gPC MPC CDDP, MPC CDDP) on
+# 100 realizations — writing results/wheeled_robot.h5 and its figures results/wheeled_robot_*.png.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install_deps.sh
 scripts/build.sh
 mkdir -p results
-build/bin/uq_quadrature --family hermite --order 8 --out results/hermite8.h5
-/usr/bin/python3 - <<'PY'
-import h5py
-with h5py.File("results/hermite8.h5") as f:
-    print("family", f.attrs["family"], "order", f.attrs["order"])
-    for x, w in zip(f["nodes"][:], f["weights"][:]):
-        print(f"  node {x:+.15f}  weight {w:.15e}")
-PY
+build/bin/wheeled_robot --config data/wheeled_robot.json --out results/wheeled_robot.h5 --overwrite "$@"
+/usr/bin/python3 apps/plot_results.py results/wheeled_robot.h5

@@ -31,6 +31,14 @@ if(GPCDDP_BUILD_APPS)
   target_compile_definitions(test_apps_io PRIVATE
     GPCDDP_UQ_QUADRATURE_PATH="$<TARGET_FILE:uq_quadrature>")
   add_dependencies(test_apps_io uq_quadrature)
+
+  gpcddp_add_test(test_experiment_apps SOURCES apps/test_experiment_apps.cpp
+                  LIBS gpcddp::ddp gpcddp::h5io nlohmann_json::nlohmann_json)
+  target_compile_definitions(test_experiment_apps PRIVATE
+    GPCDDP_WHEELED_ROBOT_PATH="$<TARGET_FILE:wheeled_robot>"
+    GPCDDP_QUADROTOR_PATH="$<TARGET_FILE:quadrotor>"
+    GPCDDP_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+  add_dependencies(test_experiment_apps wheeled_robot quadrotor)
 endif()
 
 add_test(NAME install_and_find_package

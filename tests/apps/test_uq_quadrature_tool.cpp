@@ -40,7 +40,8 @@ Outcome runTool(const std::string& args) {
 TEST(UqQuadratureTool, WritesTheRuleAndAttributes) {
   const fs::path out = scratchDir() / "jacobi.h5";
   fs::remove(out);
-  const Outcome o = runTool("--family jacobi --order 7 --alpha 1.5 --beta -0.5 --out " + out.string());
+  const Outcome o =
+      runTool("--family jacobi --order 7 --alpha 1.5 --beta -0.5 --out " + out.string());
   ASSERT_EQ(o.status, 0) << o.stderrText;
   const gpcddp::io::H5Reader r(out);
   const auto rule = gpcddp::uq::gaussQuadrature(gpcddp::uq::PolynomialFamily::jacobi(1.5, -0.5), 7);
