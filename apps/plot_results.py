@@ -117,6 +117,19 @@ def setup_3d(f, title):
     return fig, ax
 
 
+def equal_axes(ax, f, method):
+    """Same scale on x, y and z so that spheres look like spheres."""
+    pts = [f[f"{method}/realizations/x"][:, :, :3].reshape(-1, 3)]
+    for row in f["scenario/obstacles"][:]:
+        pts.append(np.array([row[:3] - row[3], row[:3] + row[3]]))
+    pts = np.vstack(pts)
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    ax.set_xlim(lo[0], hi[0])
+    ax.set_ylim(lo[1], hi[1])
+    ax.set_zlim(lo[2], hi[2])
+    ax.set_box_aspect(tuple(np.maximum(hi - lo, 1e-3)))
+
+
 def quadrotor_figures(f, prefix, k_max):
     out = []
     if "gpc_cddp" in f:
@@ -128,12 +141,14 @@ def quadrotor_figures(f, prefix, k_max):
         ax.plot(mean[:, 0], mean[:, 1], mean[:, 2], color="#0b1f44", lw=2)
         for k in range(0, mean.shape[0], 20):
             sphere(ax, mean[k, :3], confidence_radius(cov[k, :3, :3], s[k]), "#4a7ab7", 0.12)
+        equal_axes(ax, f, "gpc_cddp")
         out.append(save(fig, prefix + "_a_gpc_cddp.png"))
     if "gpc_mpc_cddp" in f:
         fig, ax = setup_3d(f, "(b) gPC MPC CDDP: realizations\n" + summary_text(f, "gpc_mpc_cddp"))
         x = f["gpc_mpc_cddp/realizations/x"]
         for r in range(min(k_max, x.shape[0])):
             ax.plot(x[r, :, 0], x[r, :, 1], x[r, :, 2], color="#2e8b57", lw=0.6, alpha=0.6)
+        equal_axes(ax, f, "gpc_mpc_cddp")
         out.append(save(fig, prefix + "_b_gpc_mpc_cddp.png"))
     return out
 
