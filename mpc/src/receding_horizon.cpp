@@ -48,7 +48,7 @@ double GpcMpcController::control(int k, const VectorXd& x, VectorXd& u) {
   }
   // Reset: mean := measurement, higher coefficients := 0 (or the measurement-noise terms).
   const VectorXd X0 = system_->initialCoefficients(measured);
-  if (warm_) planner_.warmStart(multipliers_, penalties_);
+  if (warm_ && spec_.mpcWarmStartMultipliers) planner_.warmStart(multipliers_, penalties_);
   // The first solve starts cold and gets a larger budget; later ones are warm-started.
   planner_.solver().options().maxIterations =
       warm_ ? spec_.mpcSolver.maxIterations : spec_.mpcFirstMaxIterations;
@@ -96,10 +96,11 @@ DeterministicMpcController::DeterministicMpcController(const ExperimentSpec& spe
     : solver_(makeDeterministicProblem(spec, spec.predictionHorizon), spec.mpcSolver),
       maxIterations_(spec.mpcSolver.maxIterations),
       firstMaxIterations_(spec.mpcFirstMaxIterations),
+      warmMultipliers_(spec.mpcWarmStartMultipliers),
       controls_(initialControls(spec, spec.predictionHorizon)) {}
 
 double DeterministicMpcController::control(int, const VectorXd& x, VectorXd& u) {
-  if (warm_) solver_.warmStartMultipliers(multipliers_, penalties_);
+  if (warm_ && warmMultipliers_) solver_.warmStartMultipliers(multipliers_, penalties_);
   solver_.options().maxIterations = warm_ ? maxIterations_ : firstMaxIterations_;
   const ddp::SolverResult& r = solver_.solve(x, controls_);
   if (!usable(r, solver_.options().constraintTolerance)) status_ |= kSolverFailure;

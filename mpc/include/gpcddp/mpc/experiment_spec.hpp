@@ -38,6 +38,11 @@ struct ExperimentSpec {
   ddp::SolverOptions openLoopSolver;  ///< gPC CDDP over N
   ddp::SolverOptions mpcSolver;       ///< each receding-horizon solve
   int mpcFirstMaxIterations = 200;    ///< the first (cold-started) MPC solve
+  /// Warm-start the AL multipliers and penalties of each MPC solve from the previous cycle (the
+  /// controls always are). Off by default: measured on the robot, the shifted multipliers of the
+  /// previous cycle (a different problem after the gPC reset) cut the reach rate from 95-100 %
+  /// to 75-85 %.
+  bool mpcWarmStartMultipliers = false;
   ScalingSource scaling = ScalingSource::Gaussian;
   long scalingSamples = 20000;   ///< M for the Monte Carlo s(p)
   VectorXd measurementNoiseStd;  ///< per state; empty or zeros: exact state

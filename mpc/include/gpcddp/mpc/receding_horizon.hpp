@@ -2,7 +2,8 @@
 // The receding-horizon controllers (paper, Section III-C) and their policies for the Monte Carlo
 // validation:
 //  * gPC MPC CDDP: at every step solve gPC CDDP over H from the measured state, warm-started from
-//    the previous solution shifted by one knot (controls and multipliers); apply the first control;
+//    the previous solution shifted by one knot (controls always; multipliers and penalties when
+//    ExperimentSpec::mpcWarmStartMultipliers is set); apply the first control;
 //    reset the gPC coefficients (mean := measurement, higher terms := 0, or the measurement-noise
 //    terms when noise is on).
 //  * MPC CDDP: the same loop on the deterministic model with the mean parameters and the plain
@@ -61,6 +62,7 @@ class DeterministicMpcController final : public montecarlo::ControllerInstance {
  private:
   ddp::ConstrainedDdpSolver solver_;
   int maxIterations_, firstMaxIterations_;
+  bool warmMultipliers_;
   MatrixXd controls_, multipliers_, penalties_;
   bool warm_ = false;
   int status_ = 0;

@@ -1,0 +1,93 @@
+// Receding-horizon building blocks: warm-start shifting, the gPC reset of each cycle, and the
+// first control of a cycle against an independent gPC CDDP solve of the same problem.
+#include <gtest/gtest.h>
+
+#include <initializer_list>
+
+#include "gpcddp/ddp/models/wheeled_robot.hpp"
+#include "gpcddp/mpc/gpc_planner.hpp"
+#include "gpcddp/mpc/receding_horizon.hpp"
+
+using namespace gpcddp;
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+namespace {
+// Dynamic vectors from a list (assigning fixed-size temporaries to VectorXd trips a GCC 12
+// -Warray-bounds false positive under AVX).
+VectorXd vec(std::initializer_list<double> values) {
+  VectorXd v(static_cast<Eigen::Index>(values.size()));
+  Eigen::Index i = 0;
+  for (double x : values) v[i++] = x;
+  return v;
+}
+
+mpc::ExperimentSpec robotSpec() {
+  mpc::ExperimentSpec s;
+  s.modelName = "wheeled_robot";
+  s.model = std::make_shared<ddp::WheeledRobot>(0.02);
+  s.parameters.assign(3, uq::RandomVariable::normalFromVariance(0.2, 1.5e-3));
+  s.horizon = 20;
+  s.predictionHorizon = 10;
+  s.degree = 2;
+  s.quadraturePoints = {3, 3, 3};
+  s.x0 = VectorXd::Zero(3);
+  s.goal = vec({3, 3, 0});
+  s.positions = {0, 1};
+  s.obstacles = {{vec({1.0, 0.6}), 0.3}};
+  s.stateWeight = Eigen::Vector3d(10, 10, 0).asDiagonal();
+  s.terminalWeight = Eigen::Vector3d(100, 100, 0).asDiagonal();
+  s.controlWeight = 5e-3 * MatrixXd::Identity(2, 2);
+  s.controlLower = VectorXd::Constant(2, -100);
+  s.controlUpper = VectorXd::Constant(2, 100);
+  s.initialControl = VectorXd::Zero(2);
+  return s;
+}
+}  // namespace
+
+TEST(RecedingHorizon, ShiftColumnsDropsTheFirstAndRepeatsTheLast) {
+  MatrixXd m(2, 3);
+  m << 1, 2, 3, 4, 5, 6;
+  MatrixXd expected(2, 3);
+  expected << 2, 3, 3, 5, 6, 6;
+  EXPECT_EQ(mpc::shiftColumns(m), expected);
+}
+
+TEST(RecedingHorizon, FirstCycleMatchesAnIndependentGpcCddpSolveAndResetsTheSpread) {
+  const mpc::ExperimentSpec spec = robotSpec();
+  std::vector<mpc::CyclePrediction> cycles;
+  mpc::GpcMpcController controller(spec, 5, 0, &cycles);
+  VectorXd u(2);
+  const VectorXd x = vec({0.1, -0.05, 0.2});
+  controller.control(0, x, u);
+  // The same problem solved directly.
+  auto system = mpc::makeGpcSystem(spec, false);
+  mpc::GpcPlanner planner(spec, system, spec.predictionHorizon, spec.mpcSolver, 5);
+  planner.solver().options().maxIterations = spec.mpcFirstMaxIterations;
+  const ddp::SolverResult& r = planner.solve(system->deterministicCoefficients(x), MatrixXd::Zero(2, 10));
+  EXPECT_EQ(u, r.controls.col(0));
+  ASSERT_EQ(cycles.size(), 1u);
+  // The reset: the prediction starts at the measurement with no spread.
+  EXPECT_EQ(cycles[0].mean.col(0), x);
+  EXPECT_EQ(cycles[0].covariance[0].norm(), 0.0);
+  EXPECT_GT(cycles[0].covariance[10].trace(), 0.0);
+  // Second cycle from a new measurement: again zero spread at its start.
+  controller.control(1, vec({0.15, -0.04, 0.25}), u);
+  ASSERT_EQ(cycles.size(), 2u);
+  EXPECT_EQ(cycles[1].covariance[0].norm(), 0.0);
+  EXPECT_EQ(cycles[1].mean.col(0), vec({0.15, -0.04, 0.25}));
+}
+
+TEST(RecedingHorizon, MeasurementNoiseResetCarriesTheNoiseCovariance) {
+  mpc::ExperimentSpec spec = robotSpec();
+  spec.measurementNoiseStd = vec({0.01, 0.02, 0.0});
+  std::vector<mpc::CyclePrediction> cycles;
+  mpc::GpcMpcController controller(spec, 5, 0, &cycles);
+  VectorXd u(2);
+  controller.control(0, vec({0.1, 0.1, 0.3}), u);
+  ASSERT_EQ(cycles.size(), 1u);
+  EXPECT_NEAR(cycles[0].covariance[0](0, 0), 1e-4, 1e-15);
+  EXPECT_NEAR(cycles[0].covariance[0](1, 1), 4e-4, 1e-15);
+  EXPECT_EQ(cycles[0].covariance[0](2, 2), 0.0);
+  EXPECT_TRUE(u.allFinite());
+}
