@@ -51,14 +51,7 @@ int run(int argc, char** argv) {
   double speed = 2.0;
   app.add_option("--degree", degree, "total degree r (1..4)");
   app.add_option("--speed", speed, "forward speed [m/s] (0.1..6)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp&) {
-    std::printf("%s", app.help().c_str());
-    return 0;
-  } catch (const CLI::ParseError& e) {
-    throw gpcddp::apps::UsageError(e.what());
-  }
+  if (!gpcddp::apps::parseCommandLine(app, argc, argv)) return 0;
   if (degree < 1 || degree > 4) throw gpcddp::apps::UsageError("--degree must be in 1..4");
   if (!(speed >= 0.1 && speed <= 6.0))
     throw gpcddp::apps::UsageError("--speed must be in [0.1, 6]");
@@ -82,5 +75,5 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return gpcddp::apps::runGuarded("gpc_quadrature_study", run, argc, argv);
+  return gpcddp::apps::runGuarded("gpc_quadrature_study", [&] { return run(argc, argv); });
 }

@@ -36,14 +36,7 @@ int run(int argc, char** argv) {
   auto* alphaOption = app.add_option("--alpha", alpha, "Laguerre alpha or Jacobi alpha (> -1)");
   auto* betaOption = app.add_option("--beta", beta, "Jacobi beta (> -1)");
   app.add_option("--out", out, "output HDF5 file")->required();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp&) {
-    std::cout << app.help();
-    return 0;
-  } catch (const CLI::ParseError& e) {
-    throw UsageError(e.what());
-  }
+  if (!gpcddp::apps::parseCommandLine(app, argc, argv)) return 0;
 
   if (family != "hermite" && family != "legendre" && family != "laguerre" && family != "jacobi")
     throw UsageError("--family '" + family +
@@ -84,5 +77,5 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return gpcddp::apps::runGuarded("uq_quadrature", run, argc, argv);
+  return gpcddp::apps::runGuarded("uq_quadrature", [&] { return run(argc, argv); });
 }

@@ -34,14 +34,7 @@ int run(int argc, char** argv, const std::string& model, const std::string& defa
   app.add_option("--threads", o.threads, "worker threads T >= 1 (default: all cores)");
   app.add_option("--out", o.out, "output HDF5 file")->capture_default_str();
   app.add_flag("--overwrite", o.overwrite, "replace an existing output file");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp&) {
-    std::cout << app.help();
-    return 0;
-  } catch (const CLI::ParseError& e) {
-    throw UsageError(e.what());
-  }
+  if (!parseCommandLine(app, argc, argv)) return 0;
   std::vector<std::string> methods;
   if (o.method == "all")
     methods = allMethods();
@@ -78,15 +71,7 @@ int run(int argc, char** argv, const std::string& model, const std::string& defa
 
 int experimentMain(int argc, char** argv, const std::string& model,
                    const std::string& defaultConfig) {
-  try {
-    return run(argc, argv, model, defaultConfig);
-  } catch (const UsageError& e) {
-    std::cerr << model << ": error: " << e.what() << "\n";
-    return kUsageExitCode;
-  } catch (const std::exception& e) {
-    std::cerr << model << ": failed: " << e.what() << "\n";
-    return 1;
-  }
+  return runGuarded(model, [&] { return run(argc, argv, model, defaultConfig); });
 }
 
 }  // namespace gpcddp::apps

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <iostream>
 
 namespace gpcddp::apps {
@@ -21,9 +22,21 @@ void requireWritableOutput(const std::string& option, const std::filesystem::pat
                      "' is not writable");
 }
 
-int runGuarded(const std::string& program, int (*body)(int, char**), int argc, char** argv) {
+bool parseCommandLine(CLI::App& app, int argc, char** argv) {
   try {
-    return body(argc, argv);
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    std::cout << app.help();
+    return false;
+  } catch (const CLI::ParseError& e) {
+    throw UsageError(e.what());
+  }
+  return true;
+}
+
+int runGuarded(const std::string& program, const std::function<int()>& body) {
+  try {
+    return body();
   } catch (const UsageError& e) {
     std::cerr << program << ": error: " << e.what() << "\n";
     return kUsageExitCode;

@@ -3,8 +3,13 @@
 // exit status kUsageExitCode, and no output file.
 
 #include <filesystem>
+#include <functional>
 #include <stdexcept>
 #include <string>
+
+namespace CLI {
+class App;
+}
 
 namespace gpcddp::apps {
 
@@ -19,8 +24,12 @@ class UsageError : public std::runtime_error {
 /// not itself a directory. `option` names the flag (e.g. "--out").
 void requireWritableOutput(const std::string& option, const std::filesystem::path& path);
 
-/// Runs body(); a UsageError or CLI11 parse error prints "<program>: error: <message>" to stderr
-/// and returns kUsageExitCode; any other exception prints the message and returns 1.
-int runGuarded(const std::string& program, int (*body)(int, char**), int argc, char** argv);
+/// Runs body(); a UsageError prints "<program>: error: <message>" to stderr and returns
+/// kUsageExitCode; any other exception prints the message and returns 1.
+int runGuarded(const std::string& program, const std::function<int()>& body);
+
+/// Parses the command line; false when --help was asked for (the help is printed, exit 0).
+/// A parse error throws UsageError with CLI11's message (it names the option).
+bool parseCommandLine(CLI::App& app, int argc, char** argv);
 
 }  // namespace gpcddp::apps
