@@ -4,6 +4,7 @@
 
 #include "gpcddp/ddp/ball_obstacle_constraint.hpp"
 #include "gpcddp/ddp/constrained_ddp_solver.hpp"
+#include "gpcddp/ddp/gpc/gpc_dynamics.hpp"
 #include "gpcddp/ddp/models/quadrotor.hpp"
 #include "gpcddp/ddp/models/wheeled_robot.hpp"
 #include "gpcddp/ddp/quadratic_tracking_cost.hpp"
@@ -70,5 +71,29 @@ static void BM_QuadrotorSolve(benchmark::State& state) {
   runSolve(state, quadrotor(), x0);
 }
 BENCHMARK(BM_QuadrotorSolve)->Unit(benchmark::kMillisecond);
+
+// The gPC-expanded robot dynamics and Jacobians at one knot, serial or with the quadrature nodes
+// under oneTBB: measures where node parallelism pays.
+static void BM_GpcRobotCalcDiff(benchmark::State& state) {
+  const int points = static_cast<int>(state.range(0));
+  const bool parallel = state.range(1) != 0;
+  const auto system = std::make_shared<GpcSystem>(
+      std::make_shared<WheeledRobot>(0.02),
+      std::vector<gpcddp::uq::RandomVariable>(
+          3, gpcddp::uq::RandomVariable::normalFromVariance(0.2, 1.5e-3)),
+      std::vector<UncertainInitialState>{}, GpcSettings{2, std::vector<int>(3, points)});
+  const GpcDynamics f(system, parallel);
+  auto data = f.createData();
+  VectorXd X = system->deterministicCoefficients(Eigen::Vector3d(0.5, 0.4, 0.7));
+  for (int i = 0; i < X.size(); ++i)
+    if (i % system->terms() != 0) X[i] = 0.01 * (i % 5);
+  const Eigen::Vector2d u(20, 15);
+  for (auto _ : state) {
+    f.calcDiff(*data, X, u);
+    benchmark::DoNotOptimize(data->fx.data());
+  }
+  state.counters["nodes"] = system->quadrature().size();
+}
+BENCHMARK(BM_GpcRobotCalcDiff)->ArgsProduct({{3, 5, 8}, {0, 1}})->UseRealTime();
 
 BENCHMARK_MAIN();

@@ -95,3 +95,42 @@ TEST(GpcCddp, QuadrotorWithUniformLiftAndDragMeetsChanceConstraints) {
   EXPECT_GE(res.controls.minCoeff(), 0.0);
   EXPECT_LE(res.controls.maxCoeff(), 3.0);
 }
+
+TEST(GpcCost, BothExpectedCostFormsMatchTheirDefinitions) {
+  const auto system = std::make_shared<GpcSystem>(
+      std::make_shared<WheeledRobot>(0.02),
+      std::vector<RandomVariable>(3, RandomVariable::normalFromVariance(0.2, 1.5e-3)),
+      std::vector<UncertainInitialState>{}, GpcSettings{2, {3, 3, 3}});
+  const int K1 = system->terms();
+  VectorXd X(system->expandedSize());
+  for (int i = 0; i < X.size(); ++i) X[i] = 0.1 * std::sin(1.0 + i);
+  const Eigen::Vector3d goal(3, 3, 0);
+  const Eigen::Matrix3d A = Eigen::Vector3d(2.0, 3.0, 0.5).asDiagonal();
+  const MatrixXd R = 1e-2 * MatrixXd::Identity(2, 2);
+  const Eigen::Vector2d u(4, -2);
+  // E[1/2 (x - xd)^T A (x - xd)] from the mean and covariance: 1/2 (m - xd)^T A (m - xd) + 1/2 tr(A
+  // Sigma).
+  const VectorXd mean = system->mean(X);
+  const MatrixXd cov = system->covariance(X);
+  const double expected =
+      0.5 * (mean - goal).dot(A * (mean - goal)) + 0.5 * (A * cov).trace() + 0.5 * u.dot(R * u);
+  const auto cost = makeExpectedCost(*system, A, A, R, goal);
+  EXPECT_NEAR(cost->running(0, X, u), expected, 1e-12);
+  // Per-moment weights a_ij: 1/2 sum_ij a_ij (X_ij - Xd_ij)^2 gamma_j.
+  MatrixXd a(3, K1);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < K1; ++j) a(i, j) = 1.0 + i + 0.5 * j;
+  double moment = 0.5 * u.dot(R * u);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < K1; ++j) {
+      const double e = X[system->index(i, j)] - (j == 0 ? goal[i] : 0.0);
+      moment += 0.5 * a(i, j) * e * e * system->basis().norms()[j];
+    }
+  const auto weighted = makeMomentWeightedCost(*system, a, a, R, goal);
+  EXPECT_NEAR(weighted->running(0, X, u), moment, 1e-12);
+  // With a_ij = A_ii for every j the two forms agree (A diagonal).
+  MatrixXd same(3, K1);
+  for (int i = 0; i < 3; ++i) same.row(i).setConstant(A(i, i));
+  EXPECT_NEAR(makeMomentWeightedCost(*system, same, same, R, goal)->running(0, X, u), expected,
+              1e-12);
+}

@@ -108,8 +108,8 @@ OptimalControlProblem quadrotorProblem() {
   wEnd.segment(3, 3).setConstant(100.0);
   wEnd.segment(6, 6).setConstant(100.0);
   const MatrixXd r = 0.1 * MatrixXd::Identity(4, 4);
-  p.cost = std::make_shared<QuadraticTrackingCost>(MatrixXd(wRun.asDiagonal()),
-                                                   MatrixXd(wEnd.asDiagonal()), r, VectorXd::Zero(12));
+  p.cost = std::make_shared<QuadraticTrackingCost>(
+      MatrixXd(wRun.asDiagonal()), MatrixXd(wEnd.asDiagonal()), r, VectorXd::Zero(12));
   p.constraints.push_back(std::make_shared<BallObstacleConstraint>(
       std::vector<int>{0, 1, 2}, Eigen::Vector3d(1.5, -1.5, 1.5), 0.5));
   p.controlLower = VectorXd::Zero(4);

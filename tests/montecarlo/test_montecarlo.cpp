@@ -8,6 +8,7 @@
 #include <boost/random/uniform_01.hpp>
 #include <cmath>
 
+#include "gpcddp/ddp/gpc/chance_constraint.hpp"
 #include "gpcddp/ddp/gpc/gpc_dynamics.hpp"
 #include "gpcddp/ddp/models/wheeled_robot.hpp"
 #include "gpcddp/montecarlo/clopper_pearson.hpp"
@@ -230,7 +231,10 @@ TEST(SampleValidation, RobotOpenLoopMomentsMatchGpcPrediction) {
       std::vector<UncertainInitialState>{}, GpcSettings{3, {8, 8, 8}});
   const int N = 60, R = 20000;
   Eigen::MatrixXd controls(2, N);
-  for (int k = 0; k < N; ++k) controls.col(k) = Eigen::Vector2d(10.5 + std::sin(0.1 * k), 9.5);
+  for (int k = 0; k < N; ++k) {
+    controls(0, k) = 10.5 + std::sin(0.1 * k);
+    controls(1, k) = 9.5;
+  }
   // gPC prediction
   const gpcddp::ddp::GpcDynamics f(system);
   auto data = f.createData();
@@ -280,4 +284,40 @@ TEST(SampleValidation, RobotOpenLoopMomentsMatchGpcPrediction) {
   EXPECT_GE(st.collisionProbability.estimate, st.knotCollisionRate.maxCoeff());
   EXPECT_LE(st.collisionProbability.lower, st.collisionProbability.estimate);
   EXPECT_GE(st.collisionProbability.upper, st.collisionProbability.estimate);
+}
+
+TEST(MonteCarloScaling, PlugsIntoTheChanceConstraintsAndRefreshesOnEachNominal) {
+  const auto system = std::make_shared<GpcSystem>(
+      std::make_shared<gpcddp::ddp::WheeledRobot>(0.02),
+      std::vector<RandomVariable>(3, RandomVariable::normalFromVariance(0.2, 1.5e-3)),
+      std::vector<UncertainInitialState>{}, GpcSettings{2, {3, 3, 3}});
+  auto scaling = std::make_shared<MonteCarloScaling>(*system, 20000, 4, true);
+  gpcddp::ddp::GpcChanceConstraints constraints(system, {0, 1}, {{Eigen::Vector2d(1.0, 0.6), 0.3}},
+                                                0.95, scaling, 20);
+  // A nominal trajectory: the gPC rollout of constant controls.
+  const gpcddp::ddp::GpcDynamics f(system);
+  auto data = f.createData();
+  Eigen::MatrixXd states(system->expandedSize(), 21),
+      controls = Eigen::MatrixXd::Constant(2, 20, 15.0);
+  controls.row(1).setConstant(12.0);
+  states.col(0) = system->initialCoefficients(Eigen::Vector3d::Zero());
+  for (int k = 0; k < 20; ++k) {
+    f.calc(*data, states.col(k), controls.col(k));
+    states.col(k + 1) = data->xNext;
+  }
+  constraints.onNominalTrajectory(states, controls);
+  const Eigen::VectorXd s = constraints.scalingPerKnot();  // a copy: the next refresh overwrites it
+  EXPECT_EQ(s[0], 0.0);                                    // Sigma = 0 at the start
+  for (int k = 2; k <= 20; ++k) {
+    const ScalingEstimate e = scaling->estimate(*system, {0, 1}, states.col(k), 0.95);
+    EXPECT_EQ(s[k], e.quantile.value) << k;
+    EXPECT_GT(s[k], 0.0);
+    EXPECT_NE(s[k], chi2inv(0.95, 2));  // the position is not Gaussian
+  }
+  // A different nominal gives different s(p).
+  Eigen::MatrixXd scaled = states;
+  for (int k = 0; k <= 20; ++k)
+    for (int j = 2; j < system->terms(); ++j) scaled(system->index(0, j), k) *= 3.0;
+  constraints.onNominalTrajectory(scaled, controls);
+  EXPECT_NE(constraints.scalingPerKnot()[20], s[20]);
 }

@@ -64,7 +64,8 @@ TEST(RecedingHorizon, FirstCycleMatchesAnIndependentGpcCddpSolveAndResetsTheSpre
   auto system = mpc::makeGpcSystem(spec, false);
   mpc::GpcPlanner planner(spec, system, spec.predictionHorizon, spec.mpcSolver, 5);
   planner.solver().options().maxIterations = spec.mpcFirstMaxIterations;
-  const ddp::SolverResult& r = planner.solve(system->deterministicCoefficients(x), MatrixXd::Zero(2, 10));
+  const ddp::SolverResult& r =
+      planner.solve(system->deterministicCoefficients(x), MatrixXd::Zero(2, 10));
   EXPECT_EQ(u, r.controls.col(0));
   ASSERT_EQ(cycles.size(), 1u);
   // The reset: the prediction starts at the measurement with no spread.
