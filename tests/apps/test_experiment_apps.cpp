@@ -253,3 +253,29 @@ TEST(ExperimentApps, QuadrotorMpcEndsCloserWithLessSpreadThanOpenLoop) {
   for (const char* m : {"gpc_cddp", "gpc_mpc_cddp", "mpc_cddp"})
     expectRealizationsReproducible(r, m, quad);
 }
+
+TEST(ExperimentApps, InterruptedRunsLeaveNoOutputUnderTheFinalName) {
+  for (const std::string signal : {"INT", "KILL"}) {
+    const fs::path out = scratch() / ("interrupted_" + signal + ".h5");
+    const fs::path status = scratch() / "status.txt";
+    fs::remove(out);
+    // Start a run, signal it mid-way (the robot run takes ~20 s), and record its exit status.
+    const std::string script = "(" + kRobot + " --out " + out.string() + " >/dev/null 2>" +
+                               (scratch() / "int_err.txt").string() + " & pid=$!; sleep 3; kill -" +
+                               signal + " $pid; wait $pid; echo $? >" + status.string() + ")";
+    ASSERT_EQ(std::system(("bash -c '" + script + "'").c_str()), 0);
+    std::ifstream in(status);
+    int code = -1;
+    in >> code;
+    EXPECT_FALSE(fs::exists(out)) << signal;
+    if (signal == "INT") {
+      EXPECT_EQ(code, 130);
+      std::ifstream err(scratch() / "int_err.txt");
+      const std::string text((std::istreambuf_iterator<char>(err)),
+                             std::istreambuf_iterator<char>());
+      EXPECT_NE(text.find("interrupted"), std::string::npos) << text;
+    } else {
+      EXPECT_EQ(code, 128 + 9);
+    }
+  }
+}

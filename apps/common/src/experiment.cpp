@@ -69,7 +69,8 @@ const std::vector<std::string>& allMethods() {
 }
 
 ExperimentResult runExperiment(const Scenario& scenario, const std::vector<std::string>& methods,
-                               int realizations, std::uint64_t seed, bool progress) {
+                               int realizations, std::uint64_t seed, bool progress,
+                               const std::atomic<bool>* stop) {
   const auto start = Clock::now();
   const mpc::ExperimentSpec& spec = scenario.spec;
   ExperimentResult out;
@@ -85,6 +86,7 @@ ExperimentResult runExperiment(const Scenario& scenario, const std::vector<std::
     m.name = name;
     std::unique_ptr<ProgressBar> bar;
     auto tick = [&] {
+      if (stop && stop->load()) throw Interrupted("interrupted");  // unwinds the TBB loop
       if (bar) bar->advance();
     };
     if (name == "gpc_cddp") {

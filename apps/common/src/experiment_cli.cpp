@@ -4,6 +4,8 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <atomic>
+#include <csignal>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -12,6 +14,14 @@
 
 namespace gpcddp::apps {
 namespace {
+
+// SIGINT only sets this flag; the experiment polls it after each realization and stops cleanly
+// (no output file). A second SIGINT falls back to the default action.
+std::atomic<bool> interruptRequested{false};
+extern "C" void onInterrupt(int) {
+  interruptRequested.store(true);
+  std::signal(SIGINT, SIG_DFL);
+}
 
 struct Options {
   std::string config, method = "all", out;
@@ -61,7 +71,9 @@ int run(int argc, char** argv, const std::string& model, const std::string& defa
   if (o.threads > 0)
     limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
                                                   static_cast<std::size_t>(o.threads));
-  const ExperimentResult result = runExperiment(scenario, methods, realizations, seed, true);
+  std::signal(SIGINT, onInterrupt);
+  const ExperimentResult result =
+      runExperiment(scenario, methods, realizations, seed, true, &interruptRequested);
   writeResults(o.out, result);
   std::cout << summaryTable(result) << "wrote " << o.out << "\n";
   return 0;
@@ -71,7 +83,14 @@ int run(int argc, char** argv, const std::string& model, const std::string& defa
 
 int experimentMain(int argc, char** argv, const std::string& model,
                    const std::string& defaultConfig) {
-  return runGuarded(model, [&] { return run(argc, argv, model, defaultConfig); });
+  return runGuarded(model, [&] {
+    try {
+      return run(argc, argv, model, defaultConfig);
+    } catch (const Interrupted&) {
+      std::cerr << model << ": interrupted (SIGINT): stopped, no output written\n";
+      return 130;
+    }
+  });
 }
 
 }  // namespace gpcddp::apps

@@ -6,7 +6,9 @@
 // each run on R closed-loop realizations of the true model (parameters sampled per realization,
 // the same parameters for every method), with the statistics the summary and the HDF5 file hold.
 
+#include <atomic>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -51,9 +53,17 @@ struct ExperimentResult {
   double totalTime = 0.0;
 };
 
+/// Thrown by runExperiment when `stop` became true (e.g. on SIGINT): nothing is written.
+class Interrupted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 /// Runs the methods (names from allMethods()). progress: draw progress bars on a terminal.
+/// stop (optional) is polled after every realization; when set, Interrupted is thrown.
 ExperimentResult runExperiment(const Scenario& scenario, const std::vector<std::string>& methods,
-                               int realizations, std::uint64_t seed, bool progress);
+                               int realizations, std::uint64_t seed, bool progress,
+                               const std::atomic<bool>* stop = nullptr);
 
 /// Writes the HDF5 layout documented in the README (atomically: temporary name, then rename).
 void writeResults(const std::string& path, const ExperimentResult& result);
