@@ -225,6 +225,9 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
     if (in.has(sv, "mpc_first_max_iterations"))
       s.mpcFirstMaxIterations =
           in.integer(sv, "mpc_first_max_iterations", "solver.mpc_first_max_iterations", 1, 100000);
+    if (in.has(sv, "mpc_cost_tolerance"))
+      s.mpcSolver.costTolerance =
+          in.number(sv, "mpc_cost_tolerance", "solver.mpc_cost_tolerance", 0.0, 1.0, true);
     if (in.has(sv, "mpc_warm_start_multipliers")) {
       const json& v = sv["mpc_warm_start_multipliers"];
       if (!v.is_boolean()) in.fail("solver.mpc_warm_start_multipliers", "must be true or false");
