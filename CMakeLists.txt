@@ -34,6 +34,13 @@ if(GPCDDP_NATIVE)
   endif()
 endif()
 
+# AddressSanitizer + UndefinedBehaviorSanitizer for the whole build (tests included).
+option(GPCDDP_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(GPCDDP_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
