@@ -41,11 +41,14 @@ if(GPCDDP_BUILD_APPS)
   add_dependencies(test_experiment_apps wheeled_robot quadrotor)
 endif()
 
+# The consumer is built without sanitizer flags, so it cannot link a sanitized install.
+if(NOT GPCDDP_SANITIZE)
 add_test(NAME install_and_find_package
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR}
           -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
           -DWORK_DIR=${CMAKE_BINARY_DIR}/consumer_test
           -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
+endif()
 
 gpcddp_add_test(test_montecarlo SOURCES montecarlo/test_montecarlo.cpp LIBS gpcddp::montecarlo)
 
