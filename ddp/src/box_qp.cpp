@@ -34,7 +34,7 @@ BoxQpResult BoxQpSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& h,
   BoxQpResult result;
   x = x.cwiseMax(lower).cwiseMin(upper);
   double value = objective(h, q, x);
-  Eigen::VectorXd& previousFree = candidate_;  // reused below only after the free set is known
+  Eigen::VectorXd& candidate = candidate_;  // trial point of the projected line search
   bool factorized = false;
 
   for (int iter = 0; iter < maxIterations; ++iter) {
@@ -89,8 +89,8 @@ BoxQpResult BoxQpSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& h,
     double step = 1.0, newValue = value;
     bool accepted = false;
     while (step > minStep) {
-      previousFree = (x + step * direction_).cwiseMax(lower).cwiseMin(upper);
-      newValue = objective(h, q, previousFree);
+      candidate = (x + step * direction_).cwiseMax(lower).cwiseMin(upper);
+      newValue = objective(h, q, candidate);
       if (newValue - value <= armijo * step * slope) {
         accepted = true;
         break;
@@ -101,7 +101,7 @@ BoxQpResult BoxQpSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& h,
       result.status = BoxQpResult::Status::Converged;
       return result;
     }
-    x = previousFree;
+    x = candidate;
     const double improvement = value - newValue;
     value = newValue;
     if (improvement < 1e-14 * (1.0 + std::abs(value))) {

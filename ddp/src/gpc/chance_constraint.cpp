@@ -13,6 +13,20 @@ constexpr int kMax = GpcChanceConstraints::kMaxDimension;
 using SmallMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMax, kMax>;
 using SmallVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMax, 1>;
 
+// Covariance of the constrained coordinates from the coefficients X: sum_{j>=1} gamma_j Z_j Z_j^T.
+SmallMatrix positionCovariance(const GpcSystem& system, const std::vector<int>& positions,
+                               const ConstVectorRef& X) {
+  const int dim = static_cast<int>(positions.size()), K1 = system.terms();
+  const auto& gamma = system.basis().norms();
+  SmallMatrix sigma = SmallMatrix::Zero(dim, dim);
+  for (int a = 0; a < dim; ++a)
+    for (int b = 0; b < dim; ++b)
+      for (int j = 1; j < K1; ++j)
+        sigma(a, b) +=
+            gamma[j] * X[system.index(positions[a], j)] * X[system.index(positions[b], j)];
+  return sigma;
+}
+
 }  // namespace
 
 GpcChanceConstraints::GpcChanceConstraints(std::shared_ptr<const GpcSystem> system,
@@ -61,14 +75,8 @@ void GpcChanceConstraints::onNominalTrajectory(const ConstMatrixRef& states,
 }
 
 double GpcChanceConstraints::confidenceRadius(int k, const ConstVectorRef& X) const {
-  const int dim = static_cast<int>(positions_.size()), K1 = system_->terms();
-  const auto& gamma = system_->basis().norms();
-  SmallMatrix sigma = SmallMatrix::Zero(dim, dim);
-  for (int a = 0; a < dim; ++a)
-    for (int b = 0; b < dim; ++b)
-      for (int j = 1; j < K1; ++j)
-        sigma(a, b) +=
-            gamma[j] * X[system_->index(positions_[a], j)] * X[system_->index(positions_[b], j)];
+  const int dim = static_cast<int>(positions_.size());
+  const SmallMatrix sigma = positionCovariance(*system_, positions_, X);
   Eigen::SelfAdjointEigenSolver<SmallMatrix> eig(sigma, Eigen::EigenvaluesOnly);
   const double lambda = std::max(0.0, eig.eigenvalues()[dim - 1]);
   return std::sqrt(s_[k] * lambda + epsilon_ * epsilon_);
@@ -95,12 +103,8 @@ void GpcChanceConstraints::derivatives(int k, const ConstVectorRef& X, const Con
   const auto& gamma = system_->basis().norms();
   const double s = s_[k];
   // Position coefficients Z (dim x K1) and covariance.
-  SmallMatrix sigma = SmallMatrix::Zero(dim, dim);
   auto z = [&](int a, int j) { return X[system_->index(positions_[a], j)]; };
-  for (int a = 0; a < dim; ++a)
-    for (int b = 0; b < dim; ++b)
-      for (int j = 1; j < K1; ++j) sigma(a, b) += gamma[j] * z(a, j) * z(b, j);
-  Eigen::SelfAdjointEigenSolver<SmallMatrix> eig(sigma);
+  Eigen::SelfAdjointEigenSolver<SmallMatrix> eig(positionCovariance(*system_, positions_, X));
   const double lambda = std::max(0.0, eig.eigenvalues()[dim - 1]);
   const SmallVector v = eig.eigenvectors().col(dim - 1);
   const double rho = std::sqrt(s * lambda + epsilon_ * epsilon_);
@@ -156,6 +160,12 @@ void GpcChanceConstraints::derivatives(int k, const ConstVectorRef& X, const Con
   }
   // rho = sqrt(s lambda + eps^2)
   for (int p = 0; p < nLocal; ++p) gradRho[p] = s * gradLambda[p] / (2.0 * rho);
+  // Hessian of rho, once for all obstacles, in place of the Hessian of lambda.
+  double* hessRho = hessLambda;
+  for (int p = 0; p < nLocal; ++p)
+    for (int q = 0; q < nLocal; ++q)
+      hessRho[p * nLocal + q] = s * hessLambda[p * nLocal + q] / (2.0 * rho) -
+                                s * s * gradLambda[p] * gradLambda[q] / (4.0 * rho * rho * rho);
 
   for (std::size_t o = 0; o < obstacles_.size(); ++o) {
     const double reach = obstacles_[o].radius + rho;
@@ -170,9 +180,7 @@ void GpcChanceConstraints::derivatives(int k, const ConstVectorRef& X, const Con
         for (int b = 0; b < dim; ++b)
           for (int h = 0; h < K1; ++h) {
             const int q = b * K1 + h;
-            const double hessRho = s * hessLambda[p * nLocal + q] / (2.0 * rho) -
-                                   s * s * gradLambda[p] * gradLambda[q] / (4.0 * rho * rho * rho);
-            double value = 2.0 * gradRho[p] * gradRho[q] + 2.0 * reach * hessRho;
+            double value = 2.0 * gradRho[p] * gradRho[q] + 2.0 * reach * hessRho[p * nLocal + q];
             if (j == 0 && h == 0 && a == b) value -= 2.0;
             hess(local(a, j), local(b, h)) = value;
           }
