@@ -17,6 +17,8 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(GPCDDP_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(GPCDDP_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(GPCDDP_BUILD_APPS "Build the applications" ON)
+option(GPCDDP_BUILD_IPOPT_BASELINE
+       "Build bench/ipopt_vs_gpc_cddp (needs coinor-libipopt-dev and the apps)" OFF)
 # Everything is built from source on the machine that runs it (the set-up scripts do so), so
 # tuning for the build machine's CPU is safe; it lets Eigen use AVX2 and FMA (about 3x on the
 # DDP's matrix products). AVX-512 stays off: GCC 12 reports false -Wmaybe-uninitialized warnings
@@ -34,10 +36,16 @@ if(GPCDDP_NATIVE)
   endif()
 endif()
 
-# AddressSanitizer + UndefinedBehaviorSanitizer for the whole build (tests included).
+# AddressSanitizer + UndefinedBehaviorSanitizer for the whole build (tests included). -O1 keeps
+# the instrumented suite fast enough for CI; clang builds it about twice as fast as GCC, and
+# full -g makes GCC's sanitized compile several times slower, so only line tables are kept.
 option(GPCDDP_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 if(GPCDDP_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_compile_options(-O1 -fno-omit-frame-pointer -fsanitize=address,undefined
+                      -fno-sanitize-recover=all)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    add_compile_options(-gline-tables-only)
+  endif()
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -6,7 +6,8 @@ target_include_directories(gpcddp_app_common PUBLIC common/include)
 target_link_libraries(gpcddp_app_common PRIVATE CLI11::CLI11 gpcddp_warnings)
 
 # The experiment layer shared by wheeled_robot and quadrotor (scenario files, runner, HDF5 output).
-add_library(gpcddp_experiment common/src/scenario.cpp common/src/experiment.cpp common/src/experiment_cli.cpp
+add_library(gpcddp_experiment common/src/scenario.cpp common/src/experiment.cpp common/src/experiment_writer.cpp
+            common/src/experiment_cli.cpp
             common/src/progress_bar.cpp)
 add_library(gpcddp::experiment ALIAS gpcddp_experiment)
 target_link_libraries(gpcddp_experiment PUBLIC gpcddp::mpc gpcddp::h5io gpcddp::app_common

@@ -4,4 +4,6 @@ gpcddp_add_module(montecarlo
     src/clopper_pearson.cpp
     src/monte_carlo_scaling.cpp
     src/sample_validation.cpp
+    src/validation_accumulator.cpp
+    src/running_median.cpp
   PUBLIC_DEPS gpcddp::ddp gpcddp::uq Eigen3::Eigen TBB::tbb)

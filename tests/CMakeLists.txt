@@ -50,6 +50,8 @@ add_test(NAME install_and_find_package
           -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
 endif()
 
-gpcddp_add_test(test_montecarlo SOURCES montecarlo/test_montecarlo.cpp LIBS gpcddp::montecarlo)
+gpcddp_add_test(test_montecarlo
+  SOURCES montecarlo/test_montecarlo.cpp montecarlo/test_streaming_statistics.cpp
+  LIBS gpcddp::montecarlo)
 
 gpcddp_add_test(test_mpc SOURCES mpc/test_mpc.cpp LIBS gpcddp::mpc)

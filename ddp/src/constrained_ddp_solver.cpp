@@ -140,6 +140,7 @@ const SolverResult& ConstrainedDdpSolver::solve(const ConstVectorRef& x0,
   r.costHistory.clear();
   r.iterations = 0;
   r.outerIterations = 0;
+  r.timing = SolverTiming{};
   if (!w.warmMultipliers) {
     w.lambda.setZero();
     w.mu.setConstant(o.penaltyInit);
@@ -235,7 +236,12 @@ const SolverResult& ConstrainedDdpSolver::solve(const ConstVectorRef& x0,
       }
     }
   };
+  auto secondsSince = [](Clock::time_point t0) {
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+  };
   auto computeDerivatives = [&] {
+    const auto t0 = Clock::now();
+    ++r.timing.derivativeEvaluations;
     if (o.parallelDerivatives) {
       tbb::parallel_for(tbb::blocked_range<int>(0, N + 1),
                         [&](const tbb::blocked_range<int>& range) {
@@ -244,6 +250,7 @@ const SolverResult& ConstrainedDdpSolver::solve(const ConstVectorRef& x0,
     } else {
       for (int k = 0; k <= N; ++k) derivativesAt(k);
     }
+    r.timing.derivatives += secondsSince(t0);
   };
   auto finiteDerivatives = [&] {
     for (int k = 0; k <= N; ++k) {
@@ -284,7 +291,7 @@ const SolverResult& ConstrainedDdpSolver::solve(const ConstVectorRef& x0,
     if (w.regularization < o.regularizationMin) w.regularization = 0.0;
   };
   // Backward pass with the box QP; false if Q_uu (regularized) is not positive definite.
-  auto backwardPass = [&] {
+  auto backwardPassUntimed = [&] {
     w.expected1 = w.expected2 = 0.0;
     w.Vx = w.derivatives[N].lx;
     w.Vxx = w.derivatives[N].lxx;
@@ -337,6 +344,13 @@ const SolverResult& ConstrainedDdpSolver::solve(const ConstVectorRef& x0,
           w.Vxx(a, b) = w.Vxx(b, a) = 0.5 * (w.Vxx(a, b) + w.Vxx(b, a));
     }
     return true;
+  };
+  auto backwardPass = [&] {
+    const auto t0 = Clock::now();
+    ++r.timing.backwardPasses;
+    const bool ok = backwardPassUntimed();
+    r.timing.backwardPass += secondsSince(t0);
+    return ok;
   };
   auto notifyNominal = [&] {
     for (const auto& c : p.constraints) c->onNominalTrajectory(w.X, w.U);
@@ -412,9 +426,12 @@ const SolverResult& ConstrainedDdpSolver::solve(const ConstVectorRef& x0,
       double alpha = 1.0, accepted = 0.0, expected = 0.0;
       MeritValue trialMerit;
       for (int s = 0; s < o.lineSearchSteps; ++s, alpha *= o.lineSearchDecrease) {
-        if (!rollout(alpha, true)) continue;
-        trialMerit = evaluateMerit(w.Xtrial, w.Utrial, w.Gtrial);
-        if (!std::isfinite(trialMerit.total())) continue;
+        const auto t0 = Clock::now();
+        ++r.timing.rollouts;
+        const bool finite = rollout(alpha, true);
+        if (finite) trialMerit = evaluateMerit(w.Xtrial, w.Utrial, w.Gtrial);
+        r.timing.forwardPass += secondsSince(t0);
+        if (!finite || !std::isfinite(trialMerit.total())) continue;
         expected = -(alpha * w.expected1 + alpha * alpha * w.expected2);
         const double actual = merit.total() - trialMerit.total();
         const bool ok = expected > 0.0 ? actual / expected > o.acceptanceRatio : actual > 0.0;

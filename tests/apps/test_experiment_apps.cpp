@@ -255,10 +255,13 @@ TEST(ExperimentApps, QuadrotorMpcEndsCloserWithLessSpreadThanOpenLoop) {
 }
 
 TEST(ExperimentApps, InterruptedRunsLeaveNoOutputUnderTheFinalName) {
+  // Its own directory: the run streams into "<out>.partial-<pid>" while it runs.
+  const fs::path dir = scratch() / "interrupted";
   for (const std::string signal : {"INT", "KILL"}) {
-    const fs::path out = scratch() / ("interrupted_" + signal + ".h5");
-    const fs::path status = scratch() / "status.txt";
-    fs::remove(out);
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const fs::path out = dir / ("interrupted_" + signal + ".h5");
+    const fs::path status = scratch() / ("status_" + signal + ".txt");
     // Start a run, signal it mid-way (the robot run takes ~20 s), and record its exit status.
     const std::string script = "(" + kRobot + " --out " + out.string() + " >/dev/null 2>" +
                                (scratch() / "int_err.txt").string() + " & pid=$!; sleep 3; kill -" +
@@ -274,8 +277,15 @@ TEST(ExperimentApps, InterruptedRunsLeaveNoOutputUnderTheFinalName) {
       const std::string text((std::istreambuf_iterator<char>(err)),
                              std::istreambuf_iterator<char>());
       EXPECT_NE(text.find("interrupted"), std::string::npos) << text;
+      // A clean stop removes its temporary file too.
+      EXPECT_TRUE(fs::is_empty(dir)) << fs::directory_iterator(dir)->path();
     } else {
       EXPECT_EQ(code, 128 + 9);
+      // A killed run cannot clean up: at most its temporary file is left, never the final name.
+      for (const auto& e : fs::directory_iterator(dir))
+        EXPECT_NE(e.path().filename().string().find(".h5.partial-"), std::string::npos)
+            << e.path();
     }
   }
+  fs::remove_all(dir);
 }

@@ -89,3 +89,34 @@ TEST(H5Io, DuplicateDatasetIsReportedNotCrashed) {
   w.writeVector("/v", Eigen::Vector2d(1, 2));
   EXPECT_THROW(w.writeVector("/v", Eigen::Vector2d(1, 2)), H5Error);
 }
+
+TEST(H5Io, RowStreamsAppendInChunksAndReadBackAsOneDataset) {
+  const fs::path path = scratch("stream.h5");
+  std::vector<double> all;
+  std::vector<std::int64_t> codes;
+  {
+    H5Writer w(path);
+    w.createRowStream("/g/x", {3, 2}, H5Writer::Element::Float64, 4);
+    w.createRowStream("/g/status", {}, H5Writer::Element::Int64, 4);
+    int row = 0;
+    for (std::size_t rows : {5u, 0u, 3u, 9u}) {  // chunk boundaries not aligned with appends
+      std::vector<double> block;
+      std::vector<std::int64_t> status;
+      for (std::size_t r = 0; r < rows; ++r, ++row) {
+        for (int v = 0; v < 6; ++v) block.push_back(100.0 * row + v);
+        status.push_back(row % 3);
+      }
+      w.appendRows("/g/x", rows, block.data());
+      w.appendRows("/g/status", rows, status.data());
+      all.insert(all.end(), block.begin(), block.end());
+      codes.insert(codes.end(), status.begin(), status.end());
+    }
+    EXPECT_THROW(w.appendRows("/g/missing", 1, all.data()), H5Error);
+    EXPECT_THROW(w.appendRows("/g/status", 1, all.data()), H5Error);  // wrong element type
+    w.commit();
+  }
+  const H5Reader r(path);
+  EXPECT_EQ(r.shape("/g/x"), (std::vector<std::size_t>{17, 3, 2}));
+  EXPECT_EQ(r.readFlat("/g/x"), all);
+  EXPECT_EQ(r.readIntegers("/g/status"), codes);
+}

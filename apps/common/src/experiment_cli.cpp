@@ -11,6 +11,7 @@
 #include <memory>
 
 #include "gpcddp/apps/experiment.hpp"
+#include "gpcddp/apps/experiment_writer.hpp"
 
 namespace gpcddp::apps {
 namespace {
@@ -72,9 +73,10 @@ int run(int argc, char** argv, const std::string& model, const std::string& defa
     limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
                                                   static_cast<std::size_t>(o.threads));
   std::signal(SIGINT, onInterrupt);
+  ExperimentWriter writer(o.out, scenario, realizations, seed);
   const ExperimentResult result =
-      runExperiment(scenario, methods, realizations, seed, true, &interruptRequested);
-  writeResults(o.out, result);
+      runExperiment(scenario, methods, realizations, seed, true, &interruptRequested, &writer);
+  writer.finish(result);
   std::cout << summaryTable(result) << "wrote " << o.out << "\n";
   return 0;
 }

@@ -22,7 +22,7 @@ std::string str(double v) {
 // Field access with messages that name the field path and what is allowed.
 class Reader {
  public:
-  Reader(const json& root, std::string origin) : root_(root), origin_(std::move(origin)) {}
+  explicit Reader(std::string origin) : origin_(std::move(origin)) {}
 
   [[noreturn]] void fail(const std::string& field, const std::string& what) const {
     throw UsageError(origin_ + ": field '" + field + "' " + what);
@@ -84,7 +84,6 @@ class Reader {
   }
 
  private:
-  const json& root_;
   std::string origin_;
 };
 
@@ -98,7 +97,7 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
   } catch (const json::parse_error& e) {
     throw UsageError(origin + ": not valid JSON (" + std::string(e.what()) + ")");
   }
-  Reader in(root, origin);
+  Reader in(origin);
   if (!root.is_object()) in.fail("(root)", "must be a JSON object");
   Scenario sc;
   mpc::ExperimentSpec& s = sc.spec;

@@ -3,6 +3,7 @@
 #include <H5Cpp.h>
 #include <unistd.h>
 
+#include <map>
 #include <system_error>
 
 #include "h5_detail.hpp"
@@ -10,7 +11,14 @@
 namespace gpcddp::io {
 
 struct H5Writer::Impl {
+  struct RowStream {
+    H5::DataSet dataset;
+    std::vector<hsize_t> dims;  // current dimensions, rows first
+    Element element;
+  };
+  explicit Impl(const std::string& path) : file(path, H5F_ACC_TRUNC) {}
   H5::H5File file;
+  std::map<std::string, RowStream> streams;
 };
 
 namespace {
@@ -27,7 +35,7 @@ H5Writer::H5Writer(std::filesystem::path finalPath)
     : finalPath_(std::move(finalPath)), temporaryPath_(temporaryNameFor(finalPath_)) {
   detail::silenceHdf5();
   try {
-    impl_ = std::make_unique<Impl>(Impl{H5::H5File(temporaryPath_.string(), H5F_ACC_TRUNC)});
+    impl_ = std::make_unique<Impl>(temporaryPath_.string());
   } catch (const H5::Exception&) {
     throw H5Error("cannot create HDF5 file '" + temporaryPath_.string() +
                   "' (is the directory of '" + finalPath_.string() + "' writable?)");
@@ -59,6 +67,62 @@ void H5Writer::writeArray(const std::string& path, const std::vector<std::size_t
     for (auto d : dims) count *= d;
     if (count > 0) ds.write(rowMajorData, H5::PredType::NATIVE_DOUBLE);
   });
+}
+
+void H5Writer::createRowStream(const std::string& path, const std::vector<std::size_t>& rowShape,
+                               Element element, std::size_t chunkRows) {
+  detail::guard(finalPath_, path, [&] {
+    detail::ensureGroups(impl_->file, path, /*includeLast=*/false);
+    std::vector<hsize_t> dims{0}, maxDims{H5S_UNLIMITED}, chunk{std::max<hsize_t>(1, chunkRows)};
+    for (std::size_t d : rowShape) {
+      dims.push_back(d);
+      maxDims.push_back(d);
+      chunk.push_back(std::max<hsize_t>(1, d));
+    }
+    const int rank = static_cast<int>(dims.size());
+    H5::DataSpace space(rank, dims.data(), maxDims.data());
+    H5::DSetCreatPropList properties;
+    properties.setChunk(rank, chunk.data());
+    properties.setShuffle();
+    properties.setDeflate(4);
+    const H5::PredType& type =
+        element == Element::Float64 ? H5::PredType::NATIVE_DOUBLE : H5::PredType::NATIVE_INT64;
+    impl_->streams[path] =
+        Impl::RowStream{impl_->file.createDataSet(path, type, space, properties), dims, element};
+  });
+}
+
+template <class T>
+void H5Writer::appendRowsOf(const std::string& path, std::size_t rows, const T* data,
+                            Element element) {
+  detail::guard(finalPath_, path, [&] {
+    auto it = impl_->streams.find(path);
+    if (it == impl_->streams.end()) throw H5Error("'" + path + "' is not a row stream of this writer");
+    auto& s = it->second;
+    if (s.element != element)
+      throw H5Error("'" + path + "': appended values of the wrong element type");
+    if (rows == 0) return;
+    std::vector<hsize_t> offset(s.dims.size(), 0), count = s.dims;
+    offset[0] = s.dims[0];
+    count[0] = rows;
+    s.dims[0] += rows;
+    s.dataset.extend(s.dims.data());
+    H5::DataSpace fileSpace = s.dataset.getSpace();
+    fileSpace.selectHyperslab(H5S_SELECT_SET, count.data(), offset.data());
+    H5::DataSpace memorySpace(static_cast<int>(count.size()), count.data());
+    const H5::PredType& type =
+        element == Element::Float64 ? H5::PredType::NATIVE_DOUBLE : H5::PredType::NATIVE_INT64;
+    s.dataset.write(data, type, memorySpace, fileSpace);
+  });
+}
+
+void H5Writer::appendRows(const std::string& path, std::size_t rows, const double* rowMajorData) {
+  appendRowsOf(path, rows, rowMajorData, Element::Float64);
+}
+
+void H5Writer::appendRows(const std::string& path, std::size_t rows,
+                          const std::int64_t* rowMajorData) {
+  appendRowsOf(path, rows, rowMajorData, Element::Int64);
 }
 
 void H5Writer::writeVector(const std::string& path, const Eigen::Ref<const Eigen::VectorXd>& v) {
@@ -156,6 +220,7 @@ void H5Writer::setAttribute(const std::string& objectPath, const std::string& na
 void H5Writer::commit() {
   if (committed_) throw H5Error("H5Writer::commit called twice for '" + finalPath_.string() + "'");
   detail::guard(finalPath_, "/", [&] {
+    impl_->streams.clear();  // close the streamed datasets before the file
     impl_->file.flush(H5F_SCOPE_GLOBAL);
     impl_->file.close();
   });

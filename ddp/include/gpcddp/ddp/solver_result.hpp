@@ -30,6 +30,17 @@ struct IterationInfo {
   double expectedReduction = 0.0;
 };
 
+/// Where a solve's wall time went (seconds, summed over the solve), for profiling and the
+/// component benchmarks. Per-knot figures: divide by the count and by N (or N + 1).
+struct SolverTiming {
+  double derivatives = 0.0;   ///< dynamics, cost and constraint derivatives along the nominal
+  double backwardPass = 0.0;  ///< every backward pass, including those repeated for regularization
+  double forwardPass = 0.0;   ///< line-search rollouts with their merit evaluations
+  int derivativeEvaluations = 0;  ///< along the whole trajectory (knots 0..N each)
+  int backwardPasses = 0;
+  int rollouts = 0;
+};
+
 struct SolverResult {
   SolverStatus status = SolverStatus::MaxIterations;
   MatrixXd states;              ///< n x (N+1)
@@ -44,6 +55,7 @@ struct SolverResult {
   double cost = 0.0;                ///< objective at the solution (without penalty)
   double maxViolation = 0.0;        ///< max over knots and rows of max(g, 0)
   double wallTime = 0.0;            ///< seconds
+  SolverTiming timing;
 };
 
 }  // namespace gpcddp::ddp

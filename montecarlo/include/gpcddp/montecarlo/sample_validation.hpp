@@ -76,6 +76,12 @@ Realization simulateRealization(const SimulationSetup& setup, const Policy& poli
 std::vector<Realization> simulate(const SimulationSetup& setup, const Policy& policy, int count,
                                   std::uint64_t seed, bool parallel = true,
                                   const std::function<void()>& onDone = {});
+/// Realizations first .. first + count - 1 (the same numbers as in a full simulate()): lets a
+/// campaign run chunk by chunk in bounded memory.
+std::vector<Realization> simulateRange(const SimulationSetup& setup, const Policy& policy,
+                                       int first, int count, std::uint64_t seed,
+                                       bool parallel = true,
+                                       const std::function<void()>& onDone = {});
 
 /// Keep-out balls in the constrained coordinates (for collision statistics).
 struct ObstacleSet {
@@ -105,7 +111,8 @@ struct ValidationStatistics {
   VectorXd coverage;  ///< per knot: fraction inside the predicted confidence ellipsoid
 };
 
-/// Statistics of realizations against an optional prediction (mean/cov and s(p)). Non-finite
+/// Statistics of realizations against an optional prediction (mean/cov and s(p)): a
+/// ValidationAccumulator over them in order, plus the R-sized collision fields. Non-finite
 /// realizations are counted but never enter means, covariances or rates.
 ValidationStatistics validate(const std::vector<Realization>& realizations,
                               const ObstacleSet& obstacles, const Prediction* prediction = nullptr);

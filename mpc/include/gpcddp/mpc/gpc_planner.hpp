@@ -34,6 +34,7 @@ class GpcPlanner {
   const ddp::GpcSystem& system() const { return *system_; }
   const ddp::GpcChanceConstraints& constraints() const { return *constraints_; }
   ddp::ConstrainedDdpSolver& solver() { return solver_; }
+  const ddp::SolverResult& result() const { return solver_.result(); }
   int horizon() const { return horizon_; }
 
  private:

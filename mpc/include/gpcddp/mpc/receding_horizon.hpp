@@ -39,6 +39,8 @@ class GpcMpcController final : public montecarlo::ControllerInstance {
                    std::vector<CyclePrediction>* cycles = nullptr);
   double control(int k, const VectorXd& x, VectorXd& u) override;
   int status() const override { return status_; }
+  /// The solve of the last control() call (iterations, timing breakdown, ...).
+  const ddp::SolverResult& lastResult() const { return planner_.result(); }
 
  private:
   const ExperimentSpec& spec_;
@@ -58,6 +60,8 @@ class DeterministicMpcController final : public montecarlo::ControllerInstance {
   explicit DeterministicMpcController(const ExperimentSpec& spec);
   double control(int k, const VectorXd& x, VectorXd& u) override;
   int status() const override { return status_; }
+  /// The solve of the last control() call.
+  const ddp::SolverResult& lastResult() const { return solver_.result(); }
 
  private:
   ddp::ConstrainedDdpSolver solver_;

@@ -5,6 +5,11 @@
 //   mpc_cddp      deterministic MPC CDDP (mean parameters, plain radii),
 // each run on R closed-loop realizations of the true model (parameters sampled per realization,
 // the same parameters for every method), with the statistics the summary and the HDF5 file hold.
+//
+// Campaigns of any size run in bounded memory: realizations are simulated in chunks of
+// kRealizationChunk (in parallel within a chunk), folded into streaming statistics in
+// realization order (bitwise identical for any thread count) and handed to a RealizationSink
+// (the HDF5 writer streams them to disk); none is kept.
 
 #include <atomic>
 #include <memory>
@@ -33,12 +38,16 @@ struct OpenLoopPlan {
 
 struct MethodOutcome {
   std::string name;
-  std::vector<montecarlo::Realization> realizations;
-  montecarlo::ValidationStatistics statistics;
-  double reachRate = 0.0;
+  montecarlo::ValidationStatistics statistics;  ///< without the R-sized fields (streamed)
+  double reachRate = 0.0;                       ///< among the finite realizations
+  /// Over every applied control (gpc_cddp: the plan's one solve). Exact up to 2^20 controls,
+  /// then the P-square estimate (montecarlo::RunningMedian).
   double medianSolveTime = 0.0, maxSolveTime = 0.0;
+  bool medianExact = true;
   double totalTime = 0.0;
-  int problemRealizations = 0;  ///< realizations whose status is not Ok
+  int problemRealizations = 0;    ///< realizations whose status is not Ok
+  int solverIssueRealizations = 0;  ///< some solve failed or ended infeasible (status 1)
+  int nonFiniteRealizations = 0;  ///< non-finite state or control (status 2): in no statistic
   bool hasPlan = false;
   OpenLoopPlan plan;                         ///< gpc_cddp only
   std::vector<mpc::CyclePrediction> cycles;  ///< gpc_mpc_cddp, realization 0
@@ -53,6 +62,20 @@ struct ExperimentResult {
   double totalTime = 0.0;
 };
 
+/// Realizations simulated (and streamed) per chunk.
+inline constexpr int kRealizationChunk = 256;
+
+/// Receives every method's realizations chunk by chunk, in realization order.
+class RealizationSink {
+ public:
+  virtual ~RealizationSink() = default;
+  virtual void beginMethod(const std::string& method) = 0;
+  /// chunk[i] is realization first + i; collisions row i its per-knot collision indicators.
+  virtual void append(const std::string& method, int first,
+                      const std::vector<montecarlo::Realization>& chunk,
+                      const Eigen::MatrixXd& collisions) = 0;
+};
+
 /// Thrown by runExperiment when `stop` became true (e.g. on SIGINT): nothing is written.
 class Interrupted : public std::runtime_error {
  public:
@@ -61,12 +84,12 @@ class Interrupted : public std::runtime_error {
 
 /// Runs the methods (names from allMethods()). progress: draw progress bars on a terminal.
 /// stop (optional) is polled after every realization; when set, Interrupted is thrown.
+/// sink (optional) receives the realizations as they are done (ExperimentWriter streams them
+/// to HDF5).
 ExperimentResult runExperiment(const Scenario& scenario, const std::vector<std::string>& methods,
                                int realizations, std::uint64_t seed, bool progress,
-                               const std::atomic<bool>* stop = nullptr);
-
-/// Writes the HDF5 layout documented in the README (atomically: temporary name, then rename).
-void writeResults(const std::string& path, const ExperimentResult& result);
+                               const std::atomic<bool>* stop = nullptr,
+                               RealizationSink* sink = nullptr);
 
 /// The per-method summary table.
 std::string summaryTable(const ExperimentResult& result);

@@ -50,6 +50,17 @@ class H5Writer {
                   const double* rowMajorData);
   void writeStrings(const std::string& path, const std::vector<std::string>& values);
 
+  /// Streaming: an extendible dataset whose first dimension (rows, e.g. realizations) grows with
+  /// appendRows; rowShape is the shape of one row (may be empty for a 1-D dataset). Stored in
+  /// chunks of chunkRows rows, compressed (shuffle + deflate level 4), so that a campaign is
+  /// written as it runs and never held in memory.
+  enum class Element { Float64, Int64 };
+  void createRowStream(const std::string& path, const std::vector<std::size_t>& rowShape,
+                       Element element, std::size_t chunkRows);
+  /// Appends `rows` rows (row-major, rows * prod(rowShape) values) to a row stream.
+  void appendRows(const std::string& path, std::size_t rows, const double* rowMajorData);
+  void appendRows(const std::string& path, std::size_t rows, const std::int64_t* rowMajorData);
+
   /// Attributes on an existing group or dataset ("/" is the root group).
   void setAttribute(const std::string& objectPath, const std::string& name, double value);
   void setAttribute(const std::string& objectPath, const std::string& name, std::int64_t value);
@@ -69,6 +80,8 @@ class H5Writer {
 
  private:
   struct Impl;
+  template <class T>
+  void appendRowsOf(const std::string& path, std::size_t rows, const T* data, Element element);
   std::filesystem::path finalPath_;
   std::filesystem::path temporaryPath_;
   std::unique_ptr<Impl> impl_;

@@ -1,0 +1,204 @@
+#include "gpcddp/apps/experiment_writer.hpp"
+
+#include <stdexcept>
+
+#include "gpcddp/io/h5_writer.hpp"
+
+namespace gpcddp::apps {
+
+using Element = io::H5Writer::Element;
+
+ExperimentWriter::ExperimentWriter(const std::string& path, const Scenario& scenario,
+                                   int realizations, std::uint64_t seed)
+    : writer_(std::make_unique<io::H5Writer>(path)),
+      spec_(scenario.spec),
+      realizations_(realizations) {
+  const mpc::ExperimentSpec& spec = scenario.spec;
+  const int N = spec.horizon;
+  io::H5Writer& w = *writer_;
+  w.createGroup("/scenario");
+  w.setAttribute("/scenario", "dt", spec.dt);
+  w.setAttribute("/scenario", "N", N);
+  w.setAttribute("/scenario", "H", spec.predictionHorizon);
+  w.setAttribute("/scenario", "order", spec.degree);
+  w.setAttribute("/scenario", "p", spec.probability);
+  w.setAttribute("/scenario", "seed", static_cast<std::int64_t>(seed));
+  w.setAttribute("/scenario", "model", spec.modelName);
+  w.setAttribute("/scenario", "realizations", realizations);
+  w.setAttribute("/scenario", "scaling_source",
+                 spec.scaling == mpc::ScalingSource::MonteCarlo ? "monte_carlo" : "gaussian_chi2");
+  w.setAttribute("/scenario", "config", scenario.source.string());
+  w.writeVector("/scenario/x0", spec.x0);
+  w.writeVector("/scenario/x_goal", spec.goal);
+  Eigen::MatrixXd obstacles(static_cast<Eigen::Index>(spec.obstacles.size()),
+                            static_cast<Eigen::Index>(spec.positions.size()) + 1);
+  for (std::size_t o = 0; o < spec.obstacles.size(); ++o) {
+    const auto row = static_cast<Eigen::Index>(o);
+    obstacles.row(row).head(static_cast<Eigen::Index>(spec.positions.size())) =
+        spec.obstacles[o].center.transpose();
+    obstacles(row, obstacles.cols() - 1) = spec.obstacles[o].radius;
+  }
+  w.writeMatrix("/scenario/obstacles", obstacles);
+  w.writeStrings("/scenario/param_names", spec.model->parameterNames());
+  w.writeStrings("/scenario/state_names", spec.model->stateNames());
+  std::vector<std::string> dist;
+  Eigen::VectorXd pa(static_cast<Eigen::Index>(spec.parameters.size())), pb(pa.size());
+  for (std::size_t i = 0; i < spec.parameters.size(); ++i) {
+    dist.push_back(spec.parameters[i].distributionName());
+    pa[static_cast<Eigen::Index>(i)] = spec.parameters[i].parameterA();
+    pb[static_cast<Eigen::Index>(i)] = spec.parameters[i].parameterB();
+  }
+  w.writeStrings("/scenario/param_distribution", dist);
+  w.writeVector("/scenario/param_a", pa);
+  w.writeVector("/scenario/param_b", pb);
+
+}
+
+ExperimentWriter::~ExperimentWriter() = default;
+
+void ExperimentWriter::beginMethod(const std::string& method) {
+  const std::string g = "/" + method + "/realizations";
+  const auto n = static_cast<std::size_t>(spec_.model->stateSize());
+  const auto m = static_cast<std::size_t>(spec_.model->controlSize());
+  const auto N = static_cast<std::size_t>(spec_.horizon);
+  const auto d = spec_.parameters.size();
+  const auto chunk = static_cast<std::size_t>(kRealizationChunk);
+  writer_->createRowStream(g + "/params", {d}, Element::Float64, chunk);
+  writer_->createRowStream(g + "/x", {N + 1, n}, Element::Float64, chunk);
+  writer_->createRowStream(g + "/u", {N, m}, Element::Float64, chunk);
+  writer_->createRowStream(g + "/solve_time", {N}, Element::Float64, chunk);
+  writer_->createRowStream(g + "/status", {}, Element::Int64, chunk);
+  writer_->createRowStream(g + "/collided", {}, Element::Int64, chunk);
+}
+
+void ExperimentWriter::append(const std::string& method, int,
+                              const std::vector<montecarlo::Realization>& chunk,
+                              const Eigen::MatrixXd& collisions) {
+  const std::string g = "/" + method + "/realizations";
+  const std::size_t rows = chunk.size();
+  std::vector<double> params, x, u, solve;
+  std::vector<std::int64_t> status, collided;
+  for (std::size_t i = 0; i < rows; ++i) {
+    const montecarlo::Realization& r = chunk[i];
+    params.insert(params.end(), r.parameters.data(), r.parameters.data() + r.parameters.size());
+    // Row-major (knot, state): column k of the n x (N+1) matrix is contiguous.
+    x.insert(x.end(), r.states.data(), r.states.data() + r.states.size());
+    u.insert(u.end(), r.controls.data(), r.controls.data() + r.controls.size());
+    solve.insert(solve.end(), r.solveTime.data(), r.solveTime.data() + r.solveTime.size());
+    status.push_back(static_cast<std::int64_t>(r.status));
+    collided.push_back(collisions.row(static_cast<Eigen::Index>(i)).maxCoeff() > 0 ? 1 : 0);
+  }
+  writer_->appendRows(g + "/params", rows, params.data());
+  writer_->appendRows(g + "/x", rows, x.data());
+  writer_->appendRows(g + "/u", rows, u.data());
+  writer_->appendRows(g + "/solve_time", rows, solve.data());
+  writer_->appendRows(g + "/status", rows, status.data());
+  writer_->appendRows(g + "/collided", rows, collided.data());
+}
+
+void ExperimentWriter::finish(const ExperimentResult& res) {
+  if (res.realizations != realizations_)
+    throw std::logic_error("ExperimentWriter::finish: a different experiment's result");
+  const mpc::ExperimentSpec& spec = spec_;
+  const ddp::GpcSystem& sys = *res.system;
+  const int n = sys.stateSize(), N = spec.horizon, K1 = sys.terms();
+  io::H5Writer& w = *writer_;
+  w.writeIntegerMatrix("/basis/multi_indices", sys.basis().multiIndices().indices());
+  w.writeVector("/basis/norms", sys.basis().norms());
+  std::string families;
+  for (const auto& f : sys.basis().families()) {
+    if (!families.empty()) families += ",";
+    families += f.name();
+  }
+  w.setAttribute("/basis", "families", families);
+  Eigen::VectorXd points(static_cast<Eigen::Index>(sys.quadrature().pointsPerDimension().size()));
+  for (Eigen::Index i = 0; i < points.size(); ++i)
+    points[i] = sys.quadrature().pointsPerDimension()[static_cast<std::size_t>(i)];
+  w.setAttribute("/basis", "quadrature_points", points);
+  w.setAttribute("/basis", "quadrature_rule",
+                 "tensor-product Gauss (Golub-Welsch), per-dimension points in quadrature_points");
+
+  for (const MethodOutcome& mo : res.methods) {
+    const std::string g = "/" + mo.name;
+    w.setAttribute(g + "/realizations/status", "codes", "0 ok, 1 solver issue, 2 non-finite state");
+    w.setAttribute(g + "/realizations/collided", "meaning",
+                   "1 if the realization entered an obstacle at some knot");
+    const auto& st = mo.statistics;
+    w.createGroup(g + "/summary");
+    w.setAttribute(g + "/summary", "reach_rate", mo.reachRate);
+    w.setAttribute(g + "/summary", "collision_prob", st.collisionProbability.estimate);
+    w.setAttribute(g + "/summary", "collision_ci_low", st.collisionProbability.lower);
+    w.setAttribute(g + "/summary", "collision_ci_high", st.collisionProbability.upper);
+    w.setAttribute(g + "/summary", "max_knot_collision_rate",
+                   st.knotCollisionRate.size() ? st.knotCollisionRate.maxCoeff() : 0.0);
+    w.setAttribute(g + "/summary", "median_solve_time", mo.medianSolveTime);
+    w.setAttribute(g + "/summary", "max_solve_time", mo.maxSolveTime);
+    w.setAttribute(g + "/summary", "total_time", mo.totalTime);
+    w.setAttribute(g + "/summary", "problem_realizations", mo.problemRealizations);
+    w.setAttribute(g + "/summary", "solver_issue_realizations", mo.solverIssueRealizations);
+    w.setAttribute(g + "/summary", "non_finite_realizations", mo.nonFiniteRealizations);
+    w.setAttribute(g + "/summary", "median_solve_time_exact", mo.medianExact ? 1 : 0);
+    w.writeVector(g + "/summary/knot_collision_rate", st.knotCollisionRate);
+    if (st.coverage.size() > 0) w.writeVector(g + "/summary/coverage", st.coverage);
+
+    if (mo.hasPlan) {
+      const OpenLoopPlan& p = mo.plan;
+      w.writeMatrix(g + "/plan/u", p.controls.transpose());
+      Eigen::MatrixXd mean(N + 1, n);
+      std::vector<double> cov, coeffs;
+      for (int k = 0; k <= N; ++k) {
+        mean.row(k) = sys.mean(p.states.col(k)).transpose();
+        const Eigen::MatrixXd c = sys.covariance(p.states.col(k));
+        for (int i = 0; i < n; ++i)
+          for (int j = 0; j < n; ++j) cov.push_back(c(i, j));
+        for (int i = 0; i < n; ++i)
+          for (int j = 0; j < K1; ++j) coeffs.push_back(p.states(sys.index(i, j), k));
+      }
+      w.writeMatrix(g + "/plan/mean", mean);
+      w.writeArray(g + "/plan/cov",
+                   {static_cast<std::size_t>(N + 1), static_cast<std::size_t>(n),
+                    static_cast<std::size_t>(n)},
+                   cov.data());
+      w.writeArray(g + "/plan/coeffs",
+                   {static_cast<std::size_t>(N + 1), static_cast<std::size_t>(n),
+                    static_cast<std::size_t>(K1)},
+                   coeffs.data());
+      w.writeVector(g + "/plan/s_p", p.scaling);
+      w.setAttribute(g + "/plan", "solve_time", p.solveTime);
+      w.setAttribute(g + "/plan", "iterations", p.iterations);
+      w.setAttribute(g + "/plan", "status", p.status);
+      w.setAttribute(g + "/plan", "max_violation", p.maxViolation);
+      w.setAttribute(g + "/plan", "quadrature_points", points);
+    }
+    if (!mo.cycles.empty()) {
+      const std::size_t cycles = mo.cycles.size(),
+                        h1 = static_cast<std::size_t>(mo.cycles[0].mean.cols());
+      std::vector<double> mean, cov;
+      Eigen::MatrixXd scaling(static_cast<Eigen::Index>(cycles), static_cast<Eigen::Index>(h1));
+      std::vector<std::int64_t> solverStatus;
+      for (std::size_t c = 0; c < cycles; ++c) {
+        scaling.row(static_cast<Eigen::Index>(c)) = mo.cycles[c].scaling.transpose();
+        solverStatus.push_back(mo.cycles[c].solverStatus);
+      }
+      for (const auto& c : mo.cycles) {
+        for (Eigen::Index j = 0; j < c.mean.cols(); ++j)
+          for (int i = 0; i < n; ++i) mean.push_back(c.mean(i, j));
+        for (const auto& s : c.covariance)
+          for (int i = 0; i < n; ++i)
+            for (int j = 0; j < n; ++j) cov.push_back(s(i, j));
+      }
+      w.writeArray(g + "/cycles/mean", {cycles, h1, static_cast<std::size_t>(n)}, mean.data());
+      w.writeArray(g + "/cycles/cov",
+                   {cycles, h1, static_cast<std::size_t>(n), static_cast<std::size_t>(n)},
+                   cov.data());
+      w.writeMatrix(g + "/cycles/s_p", scaling);
+      w.writeIntegers(g + "/cycles/solver_status", solverStatus);
+      w.setAttribute(
+          g + "/cycles/solver_status", "codes",
+          "0 converged, 1 max_iterations, 2 no_descent, 3 infeasible, 4 numerical_error");
+    }
+  }
+  w.commit();
+}
+
+}  // namespace gpcddp::apps

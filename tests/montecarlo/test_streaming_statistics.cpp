@@ -1,0 +1,127 @@
+// Streaming statistics of the Monte Carlo campaigns: the Welford accumulator against the
+// textbook two-pass formulas, chunked simulation against one pass, and the running median
+// against the exact order statistic.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <boost/random/normal_distribution.hpp>
+#include <boost/random/uniform_01.hpp>
+
+#include "gpcddp/ddp/models/wheeled_robot.hpp"
+#include "gpcddp/montecarlo/random_stream.hpp"
+#include "gpcddp/montecarlo/running_median.hpp"
+#include "gpcddp/montecarlo/sample_validation.hpp"
+#include "gpcddp/montecarlo/validation_accumulator.hpp"
+
+using namespace gpcddp;
+using namespace gpcddp::montecarlo;
+
+namespace {
+
+// Realizations with known-by-construction states: 2 states, 3 knots, values offset by 1e6 so
+// that a naive sum-of-squares variance would lose digits (Welford must not).
+std::vector<Realization> syntheticRealizations(int count) {
+  RandomStream stream(7, 0, StreamPurpose::Realizations);
+  boost::random::normal_distribution<double> n01;
+  std::vector<Realization> rs(static_cast<std::size_t>(count));
+  for (auto& r : rs) {
+    r.states.resize(2, 3);
+    for (int k = 0; k < 3; ++k) {
+      r.states(0, k) = 1e6 + (k + 1) * n01(stream);
+      r.states(1, k) = 0.5 * r.states(0, k) + n01(stream);
+    }
+  }
+  rs[3].status = RealizationStatus::NonFiniteState;  // counted, but in no statistic
+  return rs;
+}
+
+}  // namespace
+
+TEST(ValidationAccumulator, MatchesTwoPassMomentsAndSkipsNonFiniteRealizations) {
+  const auto rs = syntheticRealizations(2000);
+  ObstacleSet obstacles;
+  obstacles.positions = {0, 1};
+  obstacles.centers = {(Eigen::VectorXd(2) << 1e6, 5e5).finished()};
+  obstacles.radii = {1.0};
+  ValidationAccumulator acc(2, 3, obstacles);
+  Eigen::VectorXd row(3);
+  long insideCount = 0;
+  for (const auto& r : rs) {
+    acc.add(r, row);
+    if (r.status != RealizationStatus::NonFiniteState) insideCount += row.sum() > 0 ? 1 : 0;
+  }
+  const ValidationStatistics st = acc.statistics();
+  EXPECT_EQ(st.realizations, 2000);
+  EXPECT_EQ(st.finiteRealizations, 1999);
+  for (int k = 0; k < 3; ++k) {
+    // Two-pass reference over the finite realizations.
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    for (std::size_t i = 0; i < rs.size(); ++i)
+      if (i != 3) mean += rs[i].states.col(k);
+    mean /= 1999.0;
+    Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+    for (std::size_t i = 0; i < rs.size(); ++i)
+      if (i != 3) cov += (rs[i].states.col(k) - mean) * (rs[i].states.col(k) - mean).transpose();
+    cov /= 1998.0;
+    EXPECT_NEAR((st.mean[k] - mean).norm(), 0.0, 1e-9 * mean.norm());
+    EXPECT_NEAR((st.covariance[k] - cov).norm(), 0.0, 1e-9 * cov.norm());
+    EXPECT_NEAR(cov(0, 0), (k + 1) * (k + 1), 0.1 * (k + 1) * (k + 1));  // the construction
+  }
+  EXPECT_NEAR(st.collisionProbability.estimate, insideCount / 1999.0, 1e-15);
+  EXPECT_GT(insideCount, 100);  // the obstacle sits on the mean: a real share collides
+}
+
+TEST(ValidationAccumulator, ChunkedSimulationEqualsOnePassBitwise) {
+  montecarlo::SimulationSetup setup;
+  setup.model = std::make_shared<ddp::WheeledRobot>(0.02);
+  setup.parameters = {uq::RandomVariable::normal(0.2, std::sqrt(1.5e-3)),
+                      uq::RandomVariable::normal(0.2, std::sqrt(1.5e-3)),
+                      uq::RandomVariable::normal(0.2, std::sqrt(1.5e-3))};
+  setup.x0 = Eigen::Vector3d::Zero();
+  setup.horizon = 30;
+  const OpenLoopPolicy policy(Eigen::MatrixXd::Constant(2, 30, 10.0));
+  const auto whole = simulate(setup, policy, 50, 5);
+  std::vector<Realization> chunked;
+  for (int first = 0; first < 50; first += 16) {
+    auto part = simulateRange(setup, policy, first, std::min(16, 50 - first), 5);
+    chunked.insert(chunked.end(), part.begin(), part.end());
+  }
+  ASSERT_EQ(chunked.size(), whole.size());
+  for (std::size_t i = 0; i < whole.size(); ++i) {
+    EXPECT_EQ(whole[i].parameters, chunked[i].parameters);
+    EXPECT_EQ(whole[i].states, chunked[i].states);
+  }
+  const ObstacleSet none;
+  const auto a = validate(whole, none), b = validate(chunked, none);
+  for (int k = 0; k <= 30; ++k) {
+    EXPECT_EQ(a.mean[k], b.mean[k]);
+    EXPECT_EQ(a.covariance[k], b.covariance[k]);
+  }
+}
+
+TEST(RunningMedian, ExactUpToItsCapacityThenAnAccurateEstimate) {
+  RandomStream stream(3, 0, StreamPurpose::Realizations);
+  boost::random::uniform_01<double> u01;
+  RunningMedian exact(1 << 20), estimate(100);
+  std::vector<double> values;
+  for (int i = 0; i < 200001; ++i) {
+    const double v = -std::log(u01(stream));  // Exp(1): median ln 2
+    values.push_back(v);
+    exact.add(v);
+    estimate.add(v);
+  }
+  std::vector<double> sorted = values;
+  std::nth_element(sorted.begin(), sorted.begin() + 100000, sorted.end());
+  EXPECT_TRUE(exact.exact());
+  EXPECT_EQ(exact.median(), sorted[100000]);
+  EXPECT_FALSE(estimate.exact());
+  EXPECT_NEAR(estimate.median(), sorted[100000], 0.01);
+  EXPECT_NEAR(estimate.median(), std::log(2.0), 0.01);
+  EXPECT_EQ(estimate.max(), *std::max_element(values.begin(), values.end()));
+  RunningMedian small;
+  EXPECT_EQ(small.median(), 0.0);
+  small.add(3.0);
+  small.add(1.0);
+  EXPECT_EQ(small.median(), 2.0);
+  EXPECT_EQ(small.max(), 3.0);
+}
