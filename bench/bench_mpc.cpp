@@ -37,7 +37,7 @@ double quantile(std::vector<double> v, double q) {
   return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
 
-// Records, for every control step of a realization, its solve's wall time and iterations and the
+// The experiment's gPC MPC policy (with its plan before the start), recording, for every control step of a realization, its solve's wall time and iterations and the
 // solver's timing breakdown.
 struct StepLog {
   std::vector<double> seconds;
@@ -48,12 +48,12 @@ struct StepLog {
 
 class RecordingController final : public montecarlo::ControllerInstance {
  public:
-  RecordingController(const mpc::ExperimentSpec& spec, std::uint64_t seed, int realization,
-                      StepLog& log)
-      : inner_(spec, seed, realization), log_(log) {}
+  RecordingController(std::unique_ptr<montecarlo::ControllerInstance> inner, StepLog& log)
+      : inner_(std::move(inner)), controller_(dynamic_cast<mpc::GpcMpcController&>(*inner_)),
+        log_(log) {}
   double control(int k, const Eigen::VectorXd& x, Eigen::VectorXd& u) override {
-    const double t = inner_.control(k, x, u);
-    const ddp::SolverResult& r = inner_.lastResult();
+    const double t = controller_.control(k, x, u);
+    const ddp::SolverResult& r = controller_.lastResult();
     log_.seconds.push_back(t);
     log_.iterations.push_back(r.iterations);
     log_.timing.derivatives += r.timing.derivatives;
@@ -64,24 +64,25 @@ class RecordingController final : public montecarlo::ControllerInstance {
     log_.timing.rollouts += r.timing.rollouts;
     return t;
   }
-  int status() const override { return inner_.status(); }
+  int status() const override { return controller_.status(); }
 
  private:
-  mpc::GpcMpcController inner_;
+  std::unique_ptr<montecarlo::ControllerInstance> inner_;
+  mpc::GpcMpcController& controller_;
   StepLog& log_;
 };
 
 class RecordingPolicy final : public montecarlo::Policy {
  public:
   RecordingPolicy(const mpc::ExperimentSpec& spec, std::uint64_t seed, StepLog& log)
-      : spec_(spec), seed_(seed), log_(log) {}
+      : inner_(spec, seed), log_(log) {}
   std::unique_ptr<montecarlo::ControllerInstance> start(int realization) const override {
-    return std::make_unique<RecordingController>(spec_, seed_, realization, log_);
+    return std::make_unique<RecordingController>(inner_.start(realization), log_);
   }
+  double planBeforeStartTime() const { return inner_.planBeforeStartTime(); }
 
  private:
-  const mpc::ExperimentSpec& spec_;
-  std::uint64_t seed_;
+  mpc::GpcMpcPolicy inner_;
   StepLog& log_;
 };
 
@@ -121,8 +122,9 @@ void BM_GpcMpcClosedLoop(benchmark::State& state, const std::string& model) {
   }
   std::vector<double> iterations(log.iterations.begin(), log.iterations.end());
   const auto system = mpc::makeGpcSystem(spec, false);
-  state.counters["expanded_state"] = system->stateSize();
+  state.counters["expanded_state"] = system->expandedSize();
   state.counters["H"] = spec.predictionHorizon;
+  state.counters["plan_before_start_ms"] = 1e3 * policy.planBeforeStartTime();
   state.counters["steps"] = static_cast<double>(log.seconds.size());
   state.counters["median_step_ms"] = 1e3 * quantile(log.seconds, 0.5);
   state.counters["p99_step_ms"] = 1e3 * quantile(log.seconds, 0.99);
@@ -157,7 +159,7 @@ void BM_GpcCddpOpenLoop(benchmark::State& state, const std::string& model) {
     benchmark::DoNotOptimize(r.cost);
   }
   const ddp::SolverResult& r = planner.result();
-  state.counters["expanded_state"] = system->stateSize();
+  state.counters["expanded_state"] = system->expandedSize();
   state.counters["N"] = spec.horizon;
   state.counters["iterations"] = r.iterations;
   state.counters["cost"] = r.cost;
@@ -198,7 +200,7 @@ void BM_GpcIterationScaling(benchmark::State& state) {
     seconds += r.wallTime;
     iterations += r.iterations;
   }
-  state.counters["expanded_state"] = system->stateSize();
+  state.counters["expanded_state"] = system->expandedSize();
   state.counters["H"] = horizon;
   state.counters["ms_per_iteration"] = 1e3 * seconds / std::max(1L, iterations);
   setTimingCounters(state, planner.result().timing, horizon);

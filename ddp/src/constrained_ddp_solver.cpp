@@ -207,6 +207,15 @@ const SolverResult& ConstrainedDdpSolver::solve(const ConstVectorRef& x0,
     for (std::size_t c = 0; c < p.constraints.size(); ++c) {
       const Constraint& con = *p.constraints[c];
       if (!activeAt(con, k, N)) continue;
+      // Rows where the PHR penalty is flat (inactive, zero multiplier) contribute nothing:
+      // skip the constraint's derivatives when all of its rows at this knot are such.
+      bool anyActive = false;
+      for (int row = 0; row < con.count() && !anyActive; ++row) {
+        const int i = w.offsets[c] + row;
+        anyActive = PhrPenalty::gradient(w.lambda(i, k), w.mu(i, k), w.G(i, k)) != 0.0 ||
+                    PhrPenalty::curvature(w.lambda(i, k), w.mu(i, k), w.G(i, k)) != 0.0;
+      }
+      if (!anyActive) continue;
       ConstraintDerivatives& cd = w.constraintDerivatives[k][c];
       con.derivatives(
           k, w.X.col(k),

@@ -26,7 +26,8 @@ MatrixXd initialControls(const ExperimentSpec& spec, int horizon) {
 }
 
 GpcMpcController::GpcMpcController(const ExperimentSpec& spec, std::uint64_t seed, int realization,
-                                   std::vector<CyclePrediction>* cycles)
+                                   std::vector<CyclePrediction>* cycles,
+                                   const MatrixXd* initialPlan)
     : spec_(spec),
       system_(makeGpcSystem(spec, hasNoise(spec))),
       planner_(spec, system_, spec.predictionHorizon, spec.mpcSolver, seed),
@@ -34,7 +35,8 @@ GpcMpcController::GpcMpcController(const ExperimentSpec& spec, std::uint64_t see
       noisy_(hasNoise(spec)),
       seed_(seed),
       realization_(realization),
-      controls_(initialControls(spec, spec.predictionHorizon)) {}
+      controls_(initialPlan ? *initialPlan : initialControls(spec, spec.predictionHorizon)),
+      warm_(initialPlan != nullptr) {}
 
 double GpcMpcController::control(int k, const VectorXd& x, VectorXd& u) {
   VectorXd measured = x;
@@ -48,7 +50,8 @@ double GpcMpcController::control(int k, const VectorXd& x, VectorXd& u) {
   }
   // Reset: mean := measurement, higher coefficients := 0 (or the measurement-noise terms).
   const VectorXd X0 = system_->initialCoefficients(measured);
-  if (warm_ && spec_.mpcWarmStartMultipliers) planner_.warmStart(multipliers_, penalties_);
+  if (multipliers_.size() > 0 && spec_.mpcWarmStartMultipliers)
+    planner_.warmStart(multipliers_, penalties_);
   // The first solve starts cold and gets a larger budget; later ones are warm-started.
   planner_.solver().options().maxIterations =
       warm_ ? spec_.mpcSolver.maxIterations : spec_.mpcFirstMaxIterations;
@@ -92,15 +95,18 @@ ddp::OptimalControlProblem makeDeterministicProblem(const ExperimentSpec& spec, 
   return p;
 }
 
-DeterministicMpcController::DeterministicMpcController(const ExperimentSpec& spec)
+DeterministicMpcController::DeterministicMpcController(const ExperimentSpec& spec,
+                                                       const MatrixXd* initialPlan)
     : solver_(makeDeterministicProblem(spec, spec.predictionHorizon), spec.mpcSolver),
       maxIterations_(spec.mpcSolver.maxIterations),
       firstMaxIterations_(spec.mpcFirstMaxIterations),
       warmMultipliers_(spec.mpcWarmStartMultipliers),
-      controls_(initialControls(spec, spec.predictionHorizon)) {}
+      controls_(initialPlan ? *initialPlan : initialControls(spec, spec.predictionHorizon)),
+      warm_(initialPlan != nullptr) {}
 
 double DeterministicMpcController::control(int, const VectorXd& x, VectorXd& u) {
-  if (warm_ && warmMultipliers_) solver_.warmStartMultipliers(multipliers_, penalties_);
+  if (multipliers_.size() > 0 && warmMultipliers_)
+    solver_.warmStartMultipliers(multipliers_, penalties_);
   solver_.options().maxIterations = warm_ ? maxIterations_ : firstMaxIterations_;
   const ddp::SolverResult& r = solver_.solve(x, controls_);
   if (!usable(r, solver_.options().constraintTolerance)) status_ |= kSolverFailure;
@@ -112,13 +118,38 @@ double DeterministicMpcController::control(int, const VectorXd& x, VectorXd& u) 
   return r.wallTime;
 }
 
+GpcMpcPolicy::GpcMpcPolicy(const ExperimentSpec& spec, std::uint64_t seed,
+                           std::vector<CyclePrediction>* cyclesOfFirst)
+    : spec_(spec), seed_(seed), cycles_(cyclesOfFirst) {
+  if (!spec.mpcPlanBeforeStart) return;
+  const auto system = makeGpcSystem(spec, hasNoise(spec));
+  ddp::SolverOptions options = spec.mpcSolver;
+  options.maxIterations = spec.mpcFirstMaxIterations;
+  GpcPlanner planner(spec, system, spec.predictionHorizon, options, seed);
+  const ddp::SolverResult& r = planner.solve(system->initialCoefficients(spec.x0),
+                                             initialControls(spec, spec.predictionHorizon));
+  plan_ = r.controls;
+  planTime_ = r.wallTime;
+}
+
 std::unique_ptr<montecarlo::ControllerInstance> GpcMpcPolicy::start(int realization) const {
   return std::make_unique<GpcMpcController>(spec_, seed_, realization,
-                                            realization == 0 ? cycles_ : nullptr);
+                                            realization == 0 ? cycles_ : nullptr,
+                                            plan_.size() > 0 ? &plan_ : nullptr);
+}
+
+DeterministicMpcPolicy::DeterministicMpcPolicy(const ExperimentSpec& spec) : spec_(spec) {
+  if (!spec.mpcPlanBeforeStart) return;
+  ddp::SolverOptions options = spec.mpcSolver;
+  options.maxIterations = spec.mpcFirstMaxIterations;
+  ddp::ConstrainedDdpSolver solver(makeDeterministicProblem(spec, spec.predictionHorizon), options);
+  const ddp::SolverResult& r = solver.solve(spec.x0, initialControls(spec, spec.predictionHorizon));
+  plan_ = r.controls;
+  planTime_ = r.wallTime;
 }
 
 std::unique_ptr<montecarlo::ControllerInstance> DeterministicMpcPolicy::start(int) const {
-  return std::make_unique<DeterministicMpcController>(spec_);
+  return std::make_unique<DeterministicMpcController>(spec_, plan_.size() > 0 ? &plan_ : nullptr);
 }
 
 }  // namespace gpcddp::mpc

@@ -237,6 +237,17 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
           in.number(sv, "constraint_tolerance", "solver.constraint_tolerance", 0.0, 1.0, true);
       s.openLoopSolver.constraintTolerance = s.mpcSolver.constraintTolerance = tol;
     }
+    if (in.has(sv, "mpc_plan_before_start")) {
+      const json& v = sv["mpc_plan_before_start"];
+      if (!v.is_boolean()) in.fail("solver.mpc_plan_before_start", "must be true or false");
+      s.mpcPlanBeforeStart = v.get<bool>();
+    }
+    if (in.has(sv, "mpc_constraint_tolerance"))
+      s.mpcSolver.constraintTolerance = in.number(sv, "mpc_constraint_tolerance",
+                                                  "solver.mpc_constraint_tolerance", 0.0, 1.0, true);
+    if (in.has(sv, "penalty_init"))
+      s.openLoopSolver.penaltyInit = s.mpcSolver.penaltyInit =
+          in.number(sv, "penalty_init", "solver.penalty_init", 1e-6, 1e6, true);
   }
   if (in.has(root, "scaling")) {
     const json& sp = root["scaling"];

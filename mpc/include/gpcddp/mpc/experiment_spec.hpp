@@ -38,6 +38,10 @@ struct ExperimentSpec {
   ddp::SolverOptions openLoopSolver;  ///< gPC CDDP over N
   ddp::SolverOptions mpcSolver;       ///< each receding-horizon solve
   int mpcFirstMaxIterations = 200;    ///< the first (cold-started) MPC solve
+  /// Solve the first cycle from x0 once, before the loop starts (as a controller is switched on
+  /// with a plan), with mpcFirstMaxIterations; every realization's first online solve is then
+  /// warm-started from it and runs on the mpcSolver budget like the others.
+  bool mpcPlanBeforeStart = true;
   /// Warm-start the AL multipliers and penalties of each MPC solve from the previous cycle (the
   /// controls always are). Off by default: measured on the robot, the shifted multipliers of the
   /// previous cycle (a different problem after the gPC reset) cut the reach rate from 95-100 %

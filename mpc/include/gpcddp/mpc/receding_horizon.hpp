@@ -35,8 +35,11 @@ enum ControllerStatusBits : int { kSolverFailure = 1, kConstraintViolated = 2 };
 class GpcMpcController final : public montecarlo::ControllerInstance {
  public:
   /// cycles: if set, each cycle's prediction is appended there (the paper's Figure 2c).
+  /// initialPlan (m x H, optional): the controls of a solve made before the loop started; the
+  /// first solve is warm-started from it (else it starts cold from spec.initialControl).
   GpcMpcController(const ExperimentSpec& spec, std::uint64_t seed, int realization,
-                   std::vector<CyclePrediction>* cycles = nullptr);
+                   std::vector<CyclePrediction>* cycles = nullptr,
+                   const MatrixXd* initialPlan = nullptr);
   double control(int k, const VectorXd& x, VectorXd& u) override;
   int status() const override { return status_; }
   /// The solve of the last control() call (iterations, timing breakdown, ...).
@@ -57,7 +60,8 @@ class GpcMpcController final : public montecarlo::ControllerInstance {
 
 class DeterministicMpcController final : public montecarlo::ControllerInstance {
  public:
-  explicit DeterministicMpcController(const ExperimentSpec& spec);
+  explicit DeterministicMpcController(const ExperimentSpec& spec,
+                                      const MatrixXd* initialPlan = nullptr);
   double control(int k, const VectorXd& x, VectorXd& u) override;
   int status() const override { return status_; }
   /// The solve of the last control() call.
@@ -76,24 +80,32 @@ class DeterministicMpcController final : public montecarlo::ControllerInstance {
 class GpcMpcPolicy final : public montecarlo::Policy {
  public:
   /// cyclesOfFirst: if set, realization 0 records its cycles' predictions there.
+  /// With spec.mpcPlanBeforeStart, solves the first cycle from x0 here, once for all
+  /// realizations.
   GpcMpcPolicy(const ExperimentSpec& spec, std::uint64_t seed,
-               std::vector<CyclePrediction>* cyclesOfFirst = nullptr)
-      : spec_(spec), seed_(seed), cycles_(cyclesOfFirst) {}
+               std::vector<CyclePrediction>* cyclesOfFirst = nullptr);
   std::unique_ptr<montecarlo::ControllerInstance> start(int realization) const override;
+  /// Wall time of the solve before the start (0 without it).
+  double planBeforeStartTime() const { return planTime_; }
 
  private:
   const ExperimentSpec& spec_;
   std::uint64_t seed_;
   std::vector<CyclePrediction>* cycles_;
+  MatrixXd plan_;  ///< empty without a plan before the start
+  double planTime_ = 0.0;
 };
 
 class DeterministicMpcPolicy final : public montecarlo::Policy {
  public:
-  explicit DeterministicMpcPolicy(const ExperimentSpec& spec) : spec_(spec) {}
+  explicit DeterministicMpcPolicy(const ExperimentSpec& spec);
   std::unique_ptr<montecarlo::ControllerInstance> start(int realization) const override;
+  double planBeforeStartTime() const { return planTime_; }
 
  private:
   const ExperimentSpec& spec_;
+  MatrixXd plan_;
+  double planTime_ = 0.0;
 };
 
 /// The deterministic MPC CDDP problem (nominal model, plain radii) over the spec's H.
