@@ -49,6 +49,19 @@ if(GPCDDP_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# libFuzzer targets (tests/fuzz): clang only; everything is compiled with coverage
+# instrumentation, so use it together with GPCDDP_SANITIZE in a separate build directory.
+option(GPCDDP_BUILD_FUZZERS "Build the libFuzzer targets (clang)" OFF)
+if(GPCDDP_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "GPCDDP_BUILD_FUZZERS needs clang (CXX=clang++)")
+  endif()
+  if(NOT GPCDDP_BUILD_APPS OR NOT GPCDDP_BUILD_TESTS)
+    message(FATAL_ERROR "GPCDDP_BUILD_FUZZERS needs GPCDDP_BUILD_APPS and GPCDDP_BUILD_TESTS")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
@@ -95,6 +108,9 @@ if(GPCDDP_BUILD_TESTS)
   find_package(GTest REQUIRED)
   enable_testing()
   add_subdirectory(tests)
+  if(GPCDDP_BUILD_FUZZERS)
+    add_subdirectory(tests/fuzz)
+  endif()
 endif()
 
 if(GPCDDP_BUILD_BENCHMARKS)

@@ -39,6 +39,11 @@ if(GPCDDP_BUILD_APPS)
     GPCDDP_QUADROTOR_PATH="$<TARGET_FILE:quadrotor>"
     GPCDDP_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
   add_dependencies(test_experiment_apps wheeled_robot quadrotor)
+
+  gpcddp_add_test(test_fuzz_regressions SOURCES apps/test_fuzz_regressions.cpp
+                  LIBS gpcddp::experiment)
+  target_compile_definitions(test_fuzz_regressions PRIVATE
+    GPCDDP_FUZZ_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz")
 endif()
 
 # The consumer is built without sanitizer flags, so it cannot link a sanitized install.

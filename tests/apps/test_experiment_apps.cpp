@@ -3,6 +3,9 @@
 // realizations with the model, and thread-count independence of every dataset.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -70,8 +73,16 @@ TEST(ExperimentApps, BadInputExitsTwoNamingTheFieldAndWritesNothing) {
     std::string label, mentions;
     std::function<void(json&)> edit;
   };
-  const std::vector<Case> cases = {
+  std::vector<Case> cases = {
       {"missing dt", "dt", [](json& j) { j.erase("dt"); }},
+      // JSON has no NaN or inf: nlohmann writes them as null, and numbers beyond double are
+      // refused by the parser (tests/fuzz/regressions/scenario/number_overflow_1e999).
+      {"infinite dt", "dt", [](json& j) { j["dt"] = std::numeric_limits<double>::infinity(); }},
+      {"NaN in x0", "x0[1]", [](json& j) { j["x0"][1] = std::nan(""); }},
+      {"NaN radius", "obstacles[0].radius", [](json& j) { j["obstacles"][0]["radius"] = NAN; }},
+      {"string in weights", "cost.state_weight[0]",
+       [](json& j) { j["cost"]["state_weight"][0] = "ten"; }},
+      {"object as x_goal", "x_goal", [](json& j) { j["x_goal"] = json::object(); }},
       {"mistyped N", "N", [](json& j) { j["N"] = "sixty"; }},
       {"p = 1", "p", [](json& j) { j["p"] = 1.0; }},
       {"p = 0", "p", [](json& j) { j["p"] = 0.0; }},
@@ -108,6 +119,11 @@ TEST(ExperimentApps, BadInputExitsTwoNamingTheFieldAndWritesNothing) {
        [](json& j) { j["cost"]["control_weight"][0] = 0.0; }},
       {"wrong model", "model", [](json& j) { j["model"] = "quadrotor"; }},
   };
+  // Every required field, missing.
+  for (const char* field : {"model", "dt", "N", "H", "order", "p", "x0", "x_goal", "parameters",
+                            "obstacles", "cost", "control_bounds"})
+    cases.push_back({std::string("missing ") + field, field,
+                     [field](json& j) { j.erase(field); }});
   const fs::path out = scratch() / "bad.h5";
   for (const auto& c : cases) {
     json j = defaultScenario("wheeled_robot");
@@ -151,8 +167,9 @@ TEST(ExperimentApps, BadInputExitsTwoNamingTheFieldAndWritesNothing) {
   std::string content((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_EQ(content, "precious");
   fs::remove(out);
+  // No temporary file of this test's output (other tests stream into the same directory).
   for (const auto& e : fs::directory_iterator(scratch()))
-    EXPECT_EQ(e.path().string().find(".partial-"), std::string::npos) << e.path();
+    EXPECT_NE(e.path().filename().string().rfind("bad.h5.partial-", 0), 0u) << e.path();
 }
 
 TEST(ExperimentApps, RobotReproducesThePapersStory) {

@@ -24,20 +24,18 @@ extern "C" void onInterrupt(int) {
   std::signal(SIGINT, SIG_DFL);
 }
 
-struct Options {
-  std::string config, method = "all", out;
-  int realizations = -1, threads = 0;
-  long long seed = -1;
-  bool overwrite = false;
-};
+}  // namespace
 
-int run(int argc, char** argv, const std::string& model, const std::string& defaultConfig) {
+std::optional<ExperimentOptions> parseExperimentOptions(int argc, const char* const* argv,
+                                                        const std::string& model,
+                                                        const std::string& defaultConfig) {
   CLI::App app{"gpcddp: the paper's " + model + " experiment (gPC CDDP, gPC MPC CDDP, MPC CDDP)"};
-  Options o;
+  ExperimentOptions o;
+  std::string method = "all";
   o.config = defaultConfig;
   o.out = "results/" + model + ".h5";
   app.add_option("--config", o.config, "scenario file (JSON)")->capture_default_str();
-  app.add_option("--method", o.method, "all | gpc_cddp | gpc_mpc_cddp | mpc_cddp")
+  app.add_option("--method", method, "all | gpc_cddp | gpc_mpc_cddp | mpc_cddp")
       ->capture_default_str();
   app.add_option("--realizations", o.realizations,
                  "closed-loop realizations R >= 1 (default: the scenario's)");
@@ -45,14 +43,13 @@ int run(int argc, char** argv, const std::string& model, const std::string& defa
   app.add_option("--threads", o.threads, "worker threads T >= 1 (default: all cores)");
   app.add_option("--out", o.out, "output HDF5 file")->capture_default_str();
   app.add_flag("--overwrite", o.overwrite, "replace an existing output file");
-  if (!parseCommandLine(app, argc, argv)) return 0;
-  std::vector<std::string> methods;
-  if (o.method == "all")
-    methods = allMethods();
-  else if (std::find(allMethods().begin(), allMethods().end(), o.method) != allMethods().end())
-    methods = {o.method};
+  if (!parseCommandLine(app, argc, argv)) return std::nullopt;
+  if (method == "all")
+    o.methods = allMethods();
+  else if (std::find(allMethods().begin(), allMethods().end(), method) != allMethods().end())
+    o.methods = {method};
   else
-    throw UsageError("--method '" + o.method +
+    throw UsageError("--method '" + method +
                      "' is unknown: allowed all, gpc_cddp, gpc_mpc_cddp, mpc_cddp");
   if (app.count("--realizations") && o.realizations < 1)
     throw UsageError("--realizations " + std::to_string(o.realizations) +
@@ -63,7 +60,17 @@ int run(int argc, char** argv, const std::string& model, const std::string& defa
   requireWritableOutput("--out", o.out);
   if (!o.overwrite && std::filesystem::exists(o.out))
     throw UsageError("--out '" + o.out + "' exists: pass --overwrite to replace it");
+  return o;
+}
 
+namespace {
+
+int run(int argc, char** argv, const std::string& model, const std::string& defaultConfig) {
+  const std::optional<ExperimentOptions> parsed =
+      parseExperimentOptions(argc, argv, model, defaultConfig);
+  if (!parsed) return 0;
+  const ExperimentOptions& o = *parsed;
+  const std::vector<std::string>& methods = o.methods;
   const Scenario scenario = readScenario(o.config, model);
   const int realizations = o.realizations > 0 ? o.realizations : scenario.realizations;
   const std::uint64_t seed = o.seed >= 0 ? static_cast<std::uint64_t>(o.seed) : scenario.seed;

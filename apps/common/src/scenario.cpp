@@ -94,7 +94,8 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
   json root;
   try {
     root = json::parse(textIn);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
+    // parse_error, and out_of_range for numbers beyond double (e.g. 1e999: no inf in JSON).
     throw UsageError(origin + ": not valid JSON (" + std::string(e.what()) + ")");
   }
   Reader in(origin);

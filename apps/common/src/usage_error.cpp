@@ -22,7 +22,7 @@ void requireWritableOutput(const std::string& option, const std::filesystem::pat
                      "' is not writable");
 }
 
-bool parseCommandLine(CLI::App& app, int argc, char** argv) {
+bool parseCommandLine(CLI::App& app, int argc, const char* const* argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {

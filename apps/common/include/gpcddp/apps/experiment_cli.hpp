@@ -4,9 +4,29 @@
 //   --threads T  --out FILE.h5  [--overwrite]
 // Bad input: one-line error naming the option or scenario field, exit status 2, no output file.
 
+#include <cstdint>
+#include <optional>
 #include <string>
+#include <vector>
 
 namespace gpcddp::apps {
+
+/// The experiment programs' validated command line.
+struct ExperimentOptions {
+  std::string config, out;
+  std::vector<std::string> methods;  ///< from --method (all: every method)
+  int realizations = -1;             ///< -1: the scenario's
+  long long seed = -1;               ///< -1: the scenario's
+  int threads = 0;                   ///< 0: all cores
+  bool overwrite = false;
+};
+
+/// Parses and checks the command line (options, ranges, the output path: writable directory,
+/// not an existing file unless --overwrite). nullopt: --help was printed. Bad input throws
+/// UsageError naming the option.
+std::optional<ExperimentOptions> parseExperimentOptions(int argc, const char* const* argv,
+                                                        const std::string& model,
+                                                        const std::string& defaultConfig);
 
 /// Runs the experiment program for `model` ("wheeled_robot" or "quadrotor"); returns the exit code.
 int experimentMain(int argc, char** argv, const std::string& model,

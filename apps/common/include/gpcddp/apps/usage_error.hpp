@@ -30,6 +30,6 @@ int runGuarded(const std::string& program, const std::function<int()>& body);
 
 /// Parses the command line; false when --help was asked for (the help is printed, exit 0).
 /// A parse error throws UsageError with CLI11's message (it names the option).
-bool parseCommandLine(CLI::App& app, int argc, char** argv);
+bool parseCommandLine(CLI::App& app, int argc, const char* const* argv);
 
 }  // namespace gpcddp::apps
