@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian packages gpcddp needs, only those that are missing.
 # Idempotent and silent when everything is already present.
+#   --sanitize  also clang and its sanitizer/libFuzzer runtimes (scripts/run_sanitized_tests.sh)
+#   --ipopt     also IPOPT (the benchmark-only baseline, scripts/run_benchmarks.sh)
 set -euo pipefail
 
 packages=(
@@ -11,6 +13,13 @@ packages=(
   nlohmann-json3-dev libcli11-dev
   python3-h5py python3-matplotlib python3-scipy python3-numpy
 )
+for extra in "$@"; do
+  case "$extra" in
+    --sanitize) packages+=(clang libclang-rt-14-dev) ;;
+    --ipopt) packages+=(coinor-libipopt-dev) ;;
+    *) echo "install_deps: unknown option '$extra' (allowed: --sanitize, --ipopt)" >&2; exit 2 ;;
+  esac
+done
 
 missing=()
 for p in "${packages[@]}"; do

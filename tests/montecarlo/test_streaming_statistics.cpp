@@ -7,7 +7,10 @@
 #include <boost/random/normal_distribution.hpp>
 #include <boost/random/uniform_01.hpp>
 
+#include <limits>
+
 #include "gpcddp/ddp/models/wheeled_robot.hpp"
+#include "gpcddp/ddp/parametric_model.hpp"
 #include "gpcddp/montecarlo/random_stream.hpp"
 #include "gpcddp/montecarlo/running_median.hpp"
 #include "gpcddp/montecarlo/sample_validation.hpp"
@@ -124,4 +127,92 @@ TEST(RunningMedian, ExactUpToItsCapacityThenAnAccurateEstimate) {
   small.add(1.0);
   EXPECT_EQ(small.median(), 2.0);
   EXPECT_EQ(small.max(), 3.0);
+}
+
+namespace {
+
+// x' = x + dt * a * u, except that a true parameter a > 1 blows the state up to inf after knot 3
+// (a diverging realization); its controller reports a solver failure when told so.
+class FragileModel final : public ddp::ParametricModel {
+ public:
+  int stateSize() const override { return 1; }
+  int controlSize() const override { return 1; }
+  int parameterSize() const override { return 1; }
+  std::vector<std::string> parameterNames() const override { return {"a"}; }
+  std::vector<std::string> stateNames() const override { return {"x"}; }
+  void step(const ddp::ConstVectorRef& x, const ddp::ConstVectorRef& u,
+            const ddp::ConstVectorRef& zeta, ddp::VectorRef next) const override {
+    next[0] = x[0] + 0.1 * zeta[0] * u[0];
+    if (zeta[0] > 1.0 && x[0] > 0.25) next[0] = std::numeric_limits<double>::infinity();
+  }
+  void stepJacobians(const ddp::ConstVectorRef&, const ddp::ConstVectorRef& u,
+                     const ddp::ConstVectorRef& zeta, ddp::MatrixRef fx, ddp::MatrixRef fu,
+                     ddp::MatrixRef fz) const override {
+    fx(0, 0) = 1.0;
+    fu(0, 0) = 0.1 * zeta[0];
+    fz(0, 0) = 0.1 * u[0];
+  }
+};
+
+class FailingEvenController final : public ControllerInstance {
+ public:
+  explicit FailingEvenController(int realization) : fail_(realization % 2 == 0) {}
+  double control(int, const VectorXd&, VectorXd& u) override {
+    u.setConstant(1.0);
+    return 1e-3;
+  }
+  int status() const override { return fail_ ? 1 : 0; }
+
+ private:
+  bool fail_;
+};
+
+class FailingEvenPolicy final : public Policy {
+ public:
+  std::unique_ptr<ControllerInstance> start(int realization) const override {
+    return std::make_unique<FailingEvenController>(realization);
+  }
+};
+
+}  // namespace
+
+TEST(SampleValidation, DivergenceAndSolverFailuresAreStatusesNeverNaNInTheStatistics) {
+  SimulationSetup setup;
+  setup.model = std::make_shared<FragileModel>();
+  setup.parameters = {uq::RandomVariable::uniform(0.5, 1.5)};
+  setup.x0 = VectorXd::Zero(1);
+  setup.horizon = 10;
+  const auto rs = simulate(setup, FailingEvenPolicy(), 200, 9);
+  int nonFinite = 0, solverIssue = 0;
+  for (std::size_t i = 0; i < rs.size(); ++i) {
+    const Realization& r = rs[i];
+    EXPECT_TRUE(r.states.allFinite()) << i;  // the last finite state is held, never inf/NaN
+    EXPECT_TRUE(r.controls.allFinite()) << i;
+    const bool diverges = r.parameters[0] > 1.0;
+    if (diverges) {
+      EXPECT_EQ(r.status, RealizationStatus::NonFiniteState) << i;
+      ++nonFinite;
+    } else if (i % 2 == 0) {
+      EXPECT_EQ(r.status, RealizationStatus::SolverIssue) << i;
+      ++solverIssue;
+    } else {
+      EXPECT_EQ(r.status, RealizationStatus::Ok) << i;
+    }
+  }
+  EXPECT_GT(nonFinite, 50);
+  EXPECT_GT(solverIssue, 25);
+  const ValidationStatistics st = validate(rs, ObstacleSet{});
+  EXPECT_EQ(st.finiteRealizations, 200 - nonFinite);
+  // Statistics over the finite realizations only: x_N = N dt a u = a, a ~ U(0.5, 1.0].
+  const double meanA = [&] {
+    double sum = 0.0;
+    for (const auto& r : rs)
+      if (r.status != RealizationStatus::NonFiniteState) sum += r.parameters[0];
+    return sum / (200 - nonFinite);
+  }();
+  EXPECT_NEAR(st.mean[10][0], meanA, 1e-12);
+  for (int k = 0; k <= 10; ++k) {
+    EXPECT_TRUE(st.mean[k].allFinite());
+    EXPECT_TRUE(st.covariance[k].allFinite());
+  }
 }
