@@ -49,8 +49,9 @@ if(GPCDDP_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# libFuzzer targets (tests/fuzz): clang only; everything is compiled with coverage
-# instrumentation, so use it together with GPCDDP_SANITIZE in a separate build directory.
+# libFuzzer targets (tests/fuzz): clang only. The code under fuzzing (the apps' scenario and
+# command-line layer) gets coverage instrumentation; use it with GPCDDP_SANITIZE in a separate
+# build directory.
 option(GPCDDP_BUILD_FUZZERS "Build the libFuzzer targets (clang)" OFF)
 if(GPCDDP_BUILD_FUZZERS)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
@@ -59,7 +60,6 @@ if(GPCDDP_BUILD_FUZZERS)
   if(NOT GPCDDP_BUILD_APPS OR NOT GPCDDP_BUILD_TESTS)
     message(FATAL_ERROR "GPCDDP_BUILD_FUZZERS needs GPCDDP_BUILD_APPS and GPCDDP_BUILD_TESTS")
   endif()
-  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 include(GNUInstallDirs)

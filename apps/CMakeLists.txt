@@ -13,6 +13,11 @@ add_library(gpcddp::experiment ALIAS gpcddp_experiment)
 target_link_libraries(gpcddp_experiment PUBLIC gpcddp::mpc gpcddp::h5io gpcddp::app_common
                       PRIVATE nlohmann_json::nlohmann_json CLI11::CLI11 gpcddp_warnings)
 
+if(GPCDDP_BUILD_FUZZERS)
+  target_compile_options(gpcddp_app_common PRIVATE -fsanitize=fuzzer-no-link)
+  target_compile_options(gpcddp_experiment PRIVATE -fsanitize=fuzzer-no-link)
+endif()
+
 foreach(app wheeled_robot quadrotor)
   add_executable(${app} experiments/${app}.cpp)
   target_link_libraries(${app} PRIVATE gpcddp::experiment gpcddp_warnings)

@@ -1,12 +1,17 @@
 include(GoogleTest)
 
 # gpcddp_add_test(name SOURCES ... LIBS ...): one GoogleTest executable, its tests found by ctest.
+# COST (optional): a relative run time; ctest starts the costliest tests first, so that the long
+# ones overlap the many short ones under -j.
 function(gpcddp_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "COST" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main gpcddp_warnings)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  if(NOT ARG_COST)
+    set(ARG_COST 1)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES COST ${ARG_COST})
 endfunction()
 
 gpcddp_add_test(test_uq
@@ -19,7 +24,7 @@ gpcddp_add_test(test_ddp
   SOURCES ddp/test_models.cpp ddp/test_box_qp.cpp ddp/test_lq.cpp ddp/test_nonlinear.cpp
           ddp/test_gpc_dynamics.cpp ddp/test_gpc_propagation.cpp ddp/test_chance_constraint.cpp
           ddp/test_gpc_cddp.cpp
-  LIBS gpcddp::ddp)
+  LIBS gpcddp::ddp COST 10)
 
 # Counts heap allocations with a replaced global operator new: its own executable.
 gpcddp_add_test(test_ddp_allocations SOURCES ddp/test_allocations.cpp LIBS gpcddp::ddp)
@@ -33,7 +38,7 @@ if(GPCDDP_BUILD_APPS)
   add_dependencies(test_apps_io uq_quadrature)
 
   gpcddp_add_test(test_experiment_apps SOURCES apps/test_experiment_apps.cpp
-                  LIBS gpcddp::ddp gpcddp::h5io nlohmann_json::nlohmann_json)
+                  LIBS gpcddp::ddp gpcddp::h5io nlohmann_json::nlohmann_json COST 100)
   target_compile_definitions(test_experiment_apps PRIVATE
     GPCDDP_WHEELED_ROBOT_PATH="$<TARGET_FILE:wheeled_robot>"
     GPCDDP_QUADROTOR_PATH="$<TARGET_FILE:quadrotor>"

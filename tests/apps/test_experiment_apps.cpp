@@ -142,6 +142,8 @@ TEST(ExperimentApps, BadInputExitsTwoNamingTheFieldAndWritesNothing) {
       {"--config " + (scratch() / "notjson.json").string(), "JSON"},
       {"--config " + good.string() + " --realizations 0", "--realizations"},
       {"--config " + good.string() + " --method everything", "--method"},
+      {"--config " + good.string() + " --method gpc_cddp,", "--method"},
+      {"--config " + good.string() + " --method mpc_cddp,mpc_cddp", "twice"},
       {"--config " + good.string() + " --threads 0", "--threads"},
       {"--config " + good.string() + " --seed -4", "--seed"},
       {"--config " + good.string() + " --bogus", "bogus"},

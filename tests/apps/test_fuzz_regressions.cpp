@@ -9,6 +9,7 @@
 
 #include "gpcddp/apps/experiment_cli.hpp"
 #include "gpcddp/apps/scenario.hpp"
+#include "../fuzz/fuzz_input.hpp"
 
 namespace fs = std::filesystem;
 using namespace gpcddp::apps;
@@ -53,17 +54,8 @@ TEST(FuzzRegressions, CommandLineInputsParseOrAreRefusedWithAUsageError) {
   const auto all = inputs("command_line");
   ASSERT_GE(all.size(), 2u);
   for (const std::string& data : all) {
-    std::vector<std::string> args{"wheeled_robot"};
-    std::string current;
-    for (char c : data) {
-      if (c == '\0' || c == '\n') {
-        args.push_back(current);
-        current.clear();
-      } else {
-        current.push_back(c);
-      }
-    }
-    if (!current.empty()) args.push_back(current);
+    const std::vector<std::string> args =
+        gpcddp::fuzz::commandLineFromBytes(data.data(), data.size(), "wheeled_robot");
     std::vector<const char*> argv;
     for (const auto& a : args) argv.push_back(a.c_str());
     try {

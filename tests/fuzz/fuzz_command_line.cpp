@@ -6,20 +6,11 @@
 
 #include "gpcddp/apps/experiment_cli.hpp"
 #include "gpcddp/apps/usage_error.hpp"
+#include "fuzz_input.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  std::vector<std::string> args{"wheeled_robot"};
-  std::string current;
-  for (std::size_t i = 0; i < size; ++i) {
-    const char c = static_cast<char>(data[i]);
-    if (c == '\0' || c == '\n') {
-      args.push_back(current);
-      current.clear();
-    } else {
-      current.push_back(c);
-    }
-  }
-  if (!current.empty()) args.push_back(current);
+  const std::vector<std::string> args = gpcddp::fuzz::commandLineFromBytes(
+      reinterpret_cast<const char*>(data), size, "wheeled_robot");
   if (args.size() > 64) return 0;
   std::vector<const char*> argv;
   for (const auto& a : args) argv.push_back(a.c_str());

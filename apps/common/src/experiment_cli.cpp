@@ -35,7 +35,8 @@ std::optional<ExperimentOptions> parseExperimentOptions(int argc, const char* co
   o.config = defaultConfig;
   o.out = "results/" + model + ".h5";
   app.add_option("--config", o.config, "scenario file (JSON)")->capture_default_str();
-  app.add_option("--method", method, "all | gpc_cddp | gpc_mpc_cddp | mpc_cddp")
+  app.add_option("--method", method,
+                 "all, or a comma-separated list of gpc_cddp, gpc_mpc_cddp, mpc_cddp")
       ->capture_default_str();
   app.add_option("--realizations", o.realizations,
                  "closed-loop realizations R >= 1 (default: the scenario's)");
@@ -44,13 +45,24 @@ std::optional<ExperimentOptions> parseExperimentOptions(int argc, const char* co
   app.add_option("--out", o.out, "output HDF5 file")->capture_default_str();
   app.add_flag("--overwrite", o.overwrite, "replace an existing output file");
   if (!parseCommandLine(app, argc, argv)) return std::nullopt;
-  if (method == "all")
+  if (method == "all") {
     o.methods = allMethods();
-  else if (std::find(allMethods().begin(), allMethods().end(), method) != allMethods().end())
-    o.methods = {method};
-  else
-    throw UsageError("--method '" + method +
-                     "' is unknown: allowed all, gpc_cddp, gpc_mpc_cddp, mpc_cddp");
+  } else {
+    // A comma-separated list, run in the order given.
+    std::size_t start = 0;
+    while (start <= method.size()) {
+      const std::size_t comma = std::min(method.find(',', start), method.size());
+      const std::string name = method.substr(start, comma - start);
+      if (std::find(allMethods().begin(), allMethods().end(), name) == allMethods().end())
+        throw UsageError("--method '" + name +
+                         "' is unknown: allowed all, or a comma-separated list of gpc_cddp, "
+                         "gpc_mpc_cddp, mpc_cddp");
+      if (std::find(o.methods.begin(), o.methods.end(), name) != o.methods.end())
+        throw UsageError("--method '" + name + "' is given twice");
+      o.methods.push_back(name);
+      start = comma + 1;
+    }
+  }
   if (app.count("--realizations") && o.realizations < 1)
     throw UsageError("--realizations " + std::to_string(o.realizations) +
                      " is out of range: must be >= 1");
