@@ -4,6 +4,7 @@
 
 #include "gpcddp/ddp/ball_obstacle_constraint.hpp"
 #include "gpcddp/ddp/constrained_ddp_solver.hpp"
+#include "gpcddp/ddp/gpc/chance_constraint.hpp"
 #include "gpcddp/ddp/gpc/gpc_dynamics.hpp"
 #include "gpcddp/ddp/models/quadrotor.hpp"
 #include "gpcddp/ddp/models/wheeled_robot.hpp"
@@ -95,5 +96,34 @@ static void BM_GpcRobotCalcDiff(benchmark::State& state) {
   state.counters["nodes"] = system->quadrature().size();
 }
 BENCHMARK(BM_GpcRobotCalcDiff)->ArgsProduct({{3, 5, 8}, {0, 1}})->UseRealTime();
+
+// The robot's chance constraints (3 obstacles) at one knot: value, and gradients + Hessians with
+// respect to the 30 gPC coefficients, at a state with spread (after 20 knots of driving).
+static void BM_ChanceConstraintDerivatives(benchmark::State& state) {
+  const auto system = std::make_shared<GpcSystem>(
+      std::make_shared<WheeledRobot>(0.02),
+      std::vector<gpcddp::uq::RandomVariable>(
+          3, gpcddp::uq::RandomVariable::normalFromVariance(0.2, 1.5e-3)),
+      std::vector<UncertainInitialState>{}, GpcSettings{2, std::vector<int>(3, 3)});
+  const GpcChanceConstraints g(
+      system, {0, 1},
+      {{Eigen::Vector2d(0.9, 2.1), 0.45}, {Eigen::Vector2d(2.1, 0.9), 0.45},
+       {Eigen::Vector2d(2.3, 2.9), 0.25}},
+      0.95, std::make_shared<GaussianScaling>(), 20);
+  const GpcDynamics f(system);
+  auto data = f.createData();
+  VectorXd X = system->initialCoefficients(Eigen::Vector3d::Zero());
+  for (int k = 0; k < 20; ++k) {
+    f.calc(*data, X, Eigen::Vector2d(20, 15));
+    X = data->xNext;
+  }
+  ConstraintDerivatives d(3, system->expandedSize(), 2);
+  const VectorXd u = VectorXd::Zero(2);
+  for (auto _ : state) {
+    g.derivatives(20, X, u, d);
+    benchmark::DoNotOptimize(d.gxx[0].data());
+  }
+}
+BENCHMARK(BM_ChanceConstraintDerivatives);
 
 BENCHMARK_MAIN();

@@ -133,6 +133,8 @@ int run(int argc, char** argv) {
               static_cast<int>(ipoptStatus));
   const double speedup = ipoptTime / ddpTime;
   const double costGap = (ddpCost - ipoptCost) / std::abs(ipoptCost);
+  std::printf("IPOPT: %.0f %% of its time in our callbacks (model/cost/constraint evaluations)\n",
+              100.0 * nlp->evaluationSeconds() / ipoptTimes.back());
   std::printf("\nspeed-up (IPOPT time / ours): %.1fx;  cost gap (ours - IPOPT) / IPOPT: %+.3f %%\n",
               speedup, 100.0 * costGap);
 
@@ -159,6 +161,7 @@ int run(int argc, char** argv) {
         {"objective_reported", nlp->objective()},
         {"max_violation", ipoptViolation},
         {"max_violation_nlp", nlp->maxViolation()},
+        {"callback_time_s_last_run", nlp->evaluationSeconds()},
         {"return_status", static_cast<int>(ipoptStatus)},
         {"tol", ipoptTolerance},
         {"hessian", "limited-memory"}}},

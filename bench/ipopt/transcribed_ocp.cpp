@@ -1,13 +1,26 @@
 #include "transcribed_ocp.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 namespace gpcddp::bench {
 
 namespace {
 constexpr double kInfinity = 2e19;  // IPOPT's default nlp_upper_bound_inf is 1e19
-}
+
+// Adds the lifetime of the object to a seconds counter.
+class ScopedTimer {
+ public:
+  explicit ScopedTimer(double& total) : total_(total), start_(Clock::now()) {}
+  ~ScopedTimer() { total_ += std::chrono::duration<double>(Clock::now() - start_).count(); }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  double& total_;
+  Clock::time_point start_;
+};
+}  // namespace
 
 TranscribedOcp::TranscribedOcp(const ddp::OptimalControlProblem& problem,
                                const Eigen::VectorXd& x0, const Eigen::MatrixXd& initialControls)
@@ -119,6 +132,7 @@ void TranscribedOcp::evaluateStages(bool withDerivatives) {
 
 bool TranscribedOcp::eval_f(Ipopt::Index, const Ipopt::Number* z, bool new_x,
                             Ipopt::Number& obj_value) {
+  const ScopedTimer timer(evaluationSeconds_);
   refresh(z, new_x);
   double f = 0.0;
   for (int k = 0; k < N_; ++k) f += problem_.cost->running(k, states_.col(k), controls_.col(k));
@@ -129,6 +143,7 @@ bool TranscribedOcp::eval_f(Ipopt::Index, const Ipopt::Number* z, bool new_x,
 
 bool TranscribedOcp::eval_grad_f(Ipopt::Index, const Ipopt::Number* z, bool new_x,
                                  Ipopt::Number* grad_f) {
+  const ScopedTimer timer(evaluationSeconds_);
   refresh(z, new_x);
   ddp::CostDerivatives& d = costDerivatives_;
   for (int k = 0; k < N_; ++k) {
@@ -145,6 +160,7 @@ bool TranscribedOcp::eval_grad_f(Ipopt::Index, const Ipopt::Number* z, bool new_
 
 bool TranscribedOcp::eval_g(Ipopt::Index, const Ipopt::Number* z, bool new_x, Ipopt::Index,
                             Ipopt::Number* g) {
+  const ScopedTimer timer(evaluationSeconds_);
   refresh(z, new_x);
   evaluateStages(false);
   const Eigen::VectorXd zeroControl = Eigen::VectorXd::Zero(m_);
@@ -172,6 +188,7 @@ bool TranscribedOcp::eval_g(Ipopt::Index, const Ipopt::Number* z, bool new_x, Ip
 bool TranscribedOcp::eval_jac_g(Ipopt::Index, const Ipopt::Number* z, bool new_x, Ipopt::Index,
                                 Ipopt::Index, Ipopt::Index* iRow, Ipopt::Index* jCol,
                                 Ipopt::Number* values) {
+  const ScopedTimer timer(evaluationSeconds_);
   const bool structure = values == nullptr;
   if (!structure) {
     refresh(z, new_x);

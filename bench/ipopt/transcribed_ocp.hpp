@@ -57,6 +57,8 @@ class TranscribedOcp final : public Ipopt::TNLP {
   /// max over the inequality rows of max(g, 0) and over the defects of |defect|, at the solution.
   double maxViolation() const { return solutionViolation_; }
   Ipopt::SolverReturn status() const { return status_; }
+  /// Wall time spent in this class's callbacks (function and derivative evaluations), seconds.
+  double evaluationSeconds() const { return evaluationSeconds_; }
   int variableCount() const { return variables_; }
   int constraintCount() const { return rows_; }
 
@@ -82,6 +84,7 @@ class TranscribedOcp final : public Ipopt::TNLP {
   ddp::CostDerivatives costDerivatives_;
   Eigen::VectorXd gScratch_;
   bool valuesFresh_ = false, derivativesFresh_ = false;
+  double evaluationSeconds_ = 0.0;
 
   Eigen::MatrixXd solutionControls_, solutionStates_;
   double solutionObjective_ = 0.0, solutionViolation_ = 0.0;
