@@ -105,11 +105,11 @@ static void BM_ChanceConstraintDerivatives(benchmark::State& state) {
       std::vector<gpcddp::uq::RandomVariable>(
           3, gpcddp::uq::RandomVariable::normalFromVariance(0.2, 1.5e-3)),
       std::vector<UncertainInitialState>{}, GpcSettings{2, std::vector<int>(3, 3)});
-  const GpcChanceConstraints g(
-      system, {0, 1},
-      {{Eigen::Vector2d(0.9, 2.1), 0.45}, {Eigen::Vector2d(2.1, 0.9), 0.45},
-       {Eigen::Vector2d(2.3, 2.9), 0.25}},
-      0.95, std::make_shared<GaussianScaling>(), 20);
+  const GpcChanceConstraints g(system, {0, 1},
+                               {{Eigen::Vector2d(0.9, 2.1), 0.45},
+                                {Eigen::Vector2d(2.1, 0.9), 0.45},
+                                {Eigen::Vector2d(2.3, 2.9), 0.25}},
+                               0.95, std::make_shared<GaussianScaling>(), 20);
   const GpcDynamics f(system);
   auto data = f.createData();
   VectorXd X = system->initialCoefficients(Eigen::Vector3d::Zero());

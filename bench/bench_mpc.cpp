@@ -37,8 +37,8 @@ double quantile(std::vector<double> v, double q) {
   return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
 
-// The experiment's gPC MPC policy (with its plan before the start), recording, for every control step of a realization, its solve's wall time and iterations and the
-// solver's timing breakdown.
+// The experiment's gPC MPC policy (with its plan before the start), recording, for every control
+// step of a realization, its solve's wall time and iterations and the solver's timing breakdown.
 struct StepLog {
   std::vector<double> seconds;
   std::vector<int> iterations;
@@ -49,7 +49,8 @@ struct StepLog {
 class RecordingController final : public montecarlo::ControllerInstance {
  public:
   RecordingController(std::unique_ptr<montecarlo::ControllerInstance> inner, StepLog& log)
-      : inner_(std::move(inner)), controller_(dynamic_cast<mpc::GpcMpcController&>(*inner_)),
+      : inner_(std::move(inner)),
+        controller_(dynamic_cast<mpc::GpcMpcController&>(*inner_)),
         log_(log) {}
   double control(int k, const Eigen::VectorXd& x, Eigen::VectorXd& u) override {
     const double t = controller_.control(k, x, u);
@@ -116,7 +117,8 @@ void BM_GpcMpcClosedLoop(benchmark::State& state, const std::string& model) {
     double total = 0.0;
     for (std::size_t i = before; i < log.seconds.size(); ++i) total += log.seconds[i];
     if (log.seconds.size() > before) firstSteps.push_back(log.seconds[before]);
-    for (std::size_t i = before + 1; i < log.seconds.size(); ++i) laterSteps.push_back(log.seconds[i]);
+    for (std::size_t i = before + 1; i < log.seconds.size(); ++i)
+      laterSteps.push_back(log.seconds[i]);
     state.SetIterationTime(total);
     ++realization;
   }

@@ -3,9 +3,9 @@
 // constrained DDP solver and by IPOPT on its simultaneous transcription (bench/ipopt). Each
 // solver runs `--repeats` times; the table gives the median wall time, the final cost, the
 // maximum constraint violation, and the ratios. Results are also written as JSON.
+#include <CLI/CLI.hpp>
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>
-#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -119,9 +119,9 @@ int run(int argc, char** argv) {
   const double ipoptCost = rolloutCost(problem, X0, nlp->controls(), &ipoptViolation);
   const double ddpTime = median(ddpTimes), ipoptTime = median(ipoptTimes);
 
-  std::printf("robot open-loop gPC CDDP: n(K+1) = %d, m = %d, N = %d, %d chance-constraint rows/knot\n",
-              problem.stateSize(), problem.controlSize(), problem.horizon,
-              problem.constraintRows());
+  std::printf(
+      "robot open-loop gPC CDDP: n(K+1) = %d, m = %d, N = %d, %d chance-constraint rows/knot\n",
+      problem.stateSize(), problem.controlSize(), problem.horizon, problem.constraintRows());
   std::printf("IPOPT NLP: %d variables, %d constraints, limited-memory Hessian, tol %.0e\n\n",
               nlp->variableCount(), nlp->constraintCount(), ipoptTolerance);
   std::printf("%-12s %12s %12s %16s %14s %s\n", "solver", "time [ms]", "iterations",
@@ -138,35 +138,34 @@ int run(int argc, char** argv) {
   std::printf("\nspeed-up (IPOPT time / ours): %.1fx;  cost gap (ours - IPOPT) / IPOPT: %+.3f %%\n",
               speedup, 100.0 * costGap);
 
-  nlohmann::json out = {
-      {"scenario", scenarioPath},
-      {"repeats", repeats},
-      {"problem",
-       {{"expanded_state_size", problem.stateSize()},
-        {"controls", problem.controlSize()},
-        {"horizon", problem.horizon},
-        {"constraint_rows_per_knot", problem.constraintRows()}}},
-      {"gpc_cddp",
-       {{"median_time_s", ddpTime},
-        {"times_s", ddpTimes},
-        {"iterations", ddpResult.iterations},
-        {"cost", ddpCost},
-        {"max_violation", ddpViolation},
-        {"status", ddp::toString(ddpResult.status)}}},
-      {"ipopt",
-       {{"median_time_s", ipoptTime},
-        {"times_s", ipoptTimes},
-        {"iterations", ipoptIterations},
-        {"cost", ipoptCost},
-        {"objective_reported", nlp->objective()},
-        {"max_violation", ipoptViolation},
-        {"max_violation_nlp", nlp->maxViolation()},
-        {"callback_time_s_last_run", nlp->evaluationSeconds()},
-        {"return_status", static_cast<int>(ipoptStatus)},
-        {"tol", ipoptTolerance},
-        {"hessian", "limited-memory"}}},
-      {"speedup", speedup},
-      {"relative_cost_gap", costGap}};
+  nlohmann::json out = {{"scenario", scenarioPath},
+                        {"repeats", repeats},
+                        {"problem",
+                         {{"expanded_state_size", problem.stateSize()},
+                          {"controls", problem.controlSize()},
+                          {"horizon", problem.horizon},
+                          {"constraint_rows_per_knot", problem.constraintRows()}}},
+                        {"gpc_cddp",
+                         {{"median_time_s", ddpTime},
+                          {"times_s", ddpTimes},
+                          {"iterations", ddpResult.iterations},
+                          {"cost", ddpCost},
+                          {"max_violation", ddpViolation},
+                          {"status", ddp::toString(ddpResult.status)}}},
+                        {"ipopt",
+                         {{"median_time_s", ipoptTime},
+                          {"times_s", ipoptTimes},
+                          {"iterations", ipoptIterations},
+                          {"cost", ipoptCost},
+                          {"objective_reported", nlp->objective()},
+                          {"max_violation", ipoptViolation},
+                          {"max_violation_nlp", nlp->maxViolation()},
+                          {"callback_time_s_last_run", nlp->evaluationSeconds()},
+                          {"return_status", static_cast<int>(ipoptStatus)},
+                          {"tol", ipoptTolerance},
+                          {"hessian", "limited-memory"}}},
+                        {"speedup", speedup},
+                        {"relative_cost_gap", costGap}};
   const std::string tmp = jsonPath + ".partial";
   {
     std::ofstream f(tmp);

@@ -45,9 +45,9 @@ if(GPCDDP_BUILD_APPS)
     GPCDDP_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
   add_dependencies(test_experiment_apps wheeled_robot quadrotor)
 
-  gpcddp_add_test(test_fuzz_regressions SOURCES apps/test_fuzz_regressions.cpp
+  gpcddp_add_test(test_app_layer SOURCES apps/test_fuzz_regressions.cpp apps/test_progress_bar.cpp
                   LIBS gpcddp::experiment)
-  target_compile_definitions(test_fuzz_regressions PRIVATE
+  target_compile_definitions(test_app_layer PRIVATE
     GPCDDP_FUZZ_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz")
 endif()
 

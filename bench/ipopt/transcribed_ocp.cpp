@@ -22,8 +22,8 @@ class ScopedTimer {
 };
 }  // namespace
 
-TranscribedOcp::TranscribedOcp(const ddp::OptimalControlProblem& problem,
-                               const Eigen::VectorXd& x0, const Eigen::MatrixXd& initialControls)
+TranscribedOcp::TranscribedOcp(const ddp::OptimalControlProblem& problem, const Eigen::VectorXd& x0,
+                               const Eigen::MatrixXd& initialControls)
     : problem_(problem),
       n_(problem.stateSize()),
       m_(problem.controlSize()),
@@ -232,8 +232,7 @@ bool TranscribedOcp::eval_jac_g(Ipopt::Index, const Ipopt::Number* z, bool new_x
       ddp::ConstraintDerivatives& d = constraintDerivatives_[c];
       if (!structure) con->derivatives(k + 1, states_.col(k + 1), zeroControl, d);
       for (int r = 0; r < con->count(); ++r, ++row)
-        for (int j = 0; j < n_; ++j)
-          put(row, stateOffset(k + 1) + j, structure ? 0.0 : d.gx(r, j));
+        for (int j = 0; j < n_; ++j) put(row, stateOffset(k + 1) + j, structure ? 0.0 : d.gx(r, j));
     }
   }
   return entry == jacobianEntries_;
@@ -241,10 +240,9 @@ bool TranscribedOcp::eval_jac_g(Ipopt::Index, const Ipopt::Number* z, bool new_x
 
 void TranscribedOcp::finalize_solution(Ipopt::SolverReturn status, Ipopt::Index,
                                        const Ipopt::Number* z, const Ipopt::Number*,
-                                       const Ipopt::Number*, Ipopt::Index m,
-                                       const Ipopt::Number* g, const Ipopt::Number*,
-                                       Ipopt::Number obj_value, const Ipopt::IpoptData*,
-                                       Ipopt::IpoptCalculatedQuantities*) {
+                                       const Ipopt::Number*, Ipopt::Index m, const Ipopt::Number* g,
+                                       const Ipopt::Number*, Ipopt::Number obj_value,
+                                       const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) {
   status_ = status;
   unpack(z);
   solutionControls_ = controls_;

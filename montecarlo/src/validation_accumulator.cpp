@@ -19,7 +19,8 @@ ValidationAccumulator::ValidationAccumulator(int stateSize, int knots, ObstacleS
   if (prediction) {
     if (static_cast<int>(prediction->mean.size()) != knots ||
         static_cast<int>(prediction->covariance.size()) != knots)
-      throw std::invalid_argument("ValidationAccumulator: the prediction needs one moment per knot");
+      throw std::invalid_argument(
+          "ValidationAccumulator: the prediction needs one moment per knot");
     hasPrediction_ = true;
     prediction_ = *prediction;
     hasCoverage_ = prediction->scaling.size() == knots && !obstacles_.positions.empty();
@@ -45,8 +46,8 @@ bool ValidationAccumulator::insideConfidenceRegion(int k, const Realization& r) 
   for (int a = 0; a < dim; ++a) {
     double proj = 0.0;  // eigenvector a . (z - zbar)
     for (int b = 0; b < dim; ++b)
-      proj += eig.eigenvectors()(b, a) * (r.states(obstacles_.positions[b], k) -
-                                          prediction_.mean[k][obstacles_.positions[b]]);
+      proj += eig.eigenvectors()(b, a) *
+              (r.states(obstacles_.positions[b], k) - prediction_.mean[k][obstacles_.positions[b]]);
     const double l = eig.eigenvalues()[a];
     if (l > 1e-10 * lmax && lmax > 0)
       d2 += proj * proj / l;

@@ -122,8 +122,7 @@ TEST(ExperimentApps, BadInputExitsTwoNamingTheFieldAndWritesNothing) {
   // Every required field, missing.
   for (const char* field : {"model", "dt", "N", "H", "order", "p", "x0", "x_goal", "parameters",
                             "obstacles", "cost", "control_bounds"})
-    cases.push_back({std::string("missing ") + field, field,
-                     [field](json& j) { j.erase(field); }});
+    cases.push_back({std::string("missing ") + field, field, [field](json& j) { j.erase(field); }});
   const fs::path out = scratch() / "bad.h5";
   for (const auto& c : cases) {
     json j = defaultScenario("wheeled_robot");
@@ -302,8 +301,7 @@ TEST(ExperimentApps, InterruptedRunsLeaveNoOutputUnderTheFinalName) {
       EXPECT_EQ(code, 128 + 9);
       // A killed run cannot clean up: at most its temporary file is left, never the final name.
       for (const auto& e : fs::directory_iterator(dir))
-        EXPECT_NE(e.path().filename().string().find(".h5.partial-"), std::string::npos)
-            << e.path();
+        EXPECT_NE(e.path().filename().string().find(".h5.partial-"), std::string::npos) << e.path();
     }
   }
   fs::remove_all(dir);

@@ -7,9 +7,9 @@
 #include <fstream>
 #include <iterator>
 
+#include "../fuzz/fuzz_input.hpp"
 #include "gpcddp/apps/experiment_cli.hpp"
 #include "gpcddp/apps/scenario.hpp"
-#include "../fuzz/fuzz_input.hpp"
 
 namespace fs = std::filesystem;
 using namespace gpcddp::apps;
@@ -37,8 +37,8 @@ TEST(FuzzRegressions, ScenarioInputsParseOrAreRefusedWithAUsageError) {
   int accepted = 0;
   for (const std::string& data : all) {
     if (data.empty()) continue;
-    const std::string model = static_cast<unsigned char>(data[0]) % 2 == 0 ? "wheeled_robot"
-                                                                            : "quadrotor";
+    const std::string model =
+        static_cast<unsigned char>(data[0]) % 2 == 0 ? "wheeled_robot" : "quadrotor";
     try {
       const Scenario sc = parseScenario(data.substr(1), model, "regression");
       EXPECT_EQ(sc.spec.x0.size(), sc.spec.model->stateSize());

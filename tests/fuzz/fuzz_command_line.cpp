@@ -4,9 +4,9 @@
 #include <string>
 #include <vector>
 
+#include "fuzz_input.hpp"
 #include "gpcddp/apps/experiment_cli.hpp"
 #include "gpcddp/apps/usage_error.hpp"
-#include "fuzz_input.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::vector<std::string> args = gpcddp::fuzz::commandLineFromBytes(

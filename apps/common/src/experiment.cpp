@@ -1,10 +1,10 @@
 #include "gpcddp/apps/experiment.hpp"
 
 #include <algorithm>
-#include <cmath>
-#include <functional>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <functional>
 #include <sstream>
 
 #include "gpcddp/apps/progress_bar.hpp"
@@ -70,8 +70,8 @@ ExperimentResult runExperiment(const Scenario& scenario, const std::vector<std::
       if (stop && stop->load()) throw Interrupted("interrupted");  // unwinds the TBB loop
       if (bar) bar->advance();
     };
-    montecarlo::ValidationAccumulator statistics(spec.model->stateSize(), knots,
-                                                 obstacleSet(spec), prediction);
+    montecarlo::ValidationAccumulator statistics(spec.model->stateSize(), knots, obstacleSet(spec),
+                                                 prediction);
     montecarlo::RunningMedian solveTimes;
     int reached = 0, finite = 0;
     if (sink) sink->beginMethod(m.name);

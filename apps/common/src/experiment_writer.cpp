@@ -51,7 +51,6 @@ ExperimentWriter::ExperimentWriter(const std::string& path, const Scenario& scen
   w.writeStrings("/scenario/param_distribution", dist);
   w.writeVector("/scenario/param_a", pa);
   w.writeVector("/scenario/param_b", pb);
-
 }
 
 ExperimentWriter::~ExperimentWriter() = default;

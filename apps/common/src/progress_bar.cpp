@@ -6,6 +6,22 @@
 
 namespace gpcddp::apps {
 
+std::string formatDuration(double seconds) {
+  char text[32];
+  if (!(seconds >= 0.0)) seconds = 0.0;
+  if (seconds < 60.0) {
+    std::snprintf(text, sizeof text, "%4.1fs", seconds);
+  } else {
+    const long total = static_cast<long>(seconds + 0.5);
+    if (total < 3600)
+      std::snprintf(text, sizeof text, "%ldm%02lds", total / 60, total % 60);
+    else
+      std::snprintf(text, sizeof text, "%ldh%02ldm%02lds", total / 3600, (total / 60) % 60,
+                    total % 60);
+  }
+  return text;
+}
+
 ProgressBar::ProgressBar(std::string label, long total)
     : label_(std::move(label)), total_(total), enabled_(::isatty(STDERR_FILENO) == 1) {
   start_ = lastDraw_ = std::chrono::steady_clock::now();
@@ -37,8 +53,8 @@ void ProgressBar::draw(long done) {
       done > 0 ? elapsed * static_cast<double>(total_ - done) / static_cast<double>(done) : 0.0;
   std::string bar(static_cast<std::size_t>(filled), '#');
   bar.append(static_cast<std::size_t>(width - filled), '.');
-  std::fprintf(stderr, "\r%-14s [%s] %ld/%ld  %5.1fs elapsed, ETA %5.1fs ", label_.c_str(),
-               bar.c_str(), done, total_, elapsed, eta);
+  std::fprintf(stderr, "\r%-14s [%s] %ld/%ld  %s elapsed, ETA %s ", label_.c_str(), bar.c_str(),
+               done, total_, formatDuration(elapsed).c_str(), formatDuration(eta).c_str());
   std::fflush(stderr);
 }
 

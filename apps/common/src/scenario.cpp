@@ -244,8 +244,8 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
       s.mpcPlanBeforeStart = v.get<bool>();
     }
     if (in.has(sv, "mpc_constraint_tolerance"))
-      s.mpcSolver.constraintTolerance = in.number(sv, "mpc_constraint_tolerance",
-                                                  "solver.mpc_constraint_tolerance", 0.0, 1.0, true);
+      s.mpcSolver.constraintTolerance = in.number(
+          sv, "mpc_constraint_tolerance", "solver.mpc_constraint_tolerance", 0.0, 1.0, true);
     if (in.has(sv, "penalty_init"))
       s.openLoopSolver.penaltyInit = s.mpcSolver.penaltyInit =
           in.number(sv, "penalty_init", "solver.penalty_init", 1e-6, 1e6, true);

@@ -97,7 +97,8 @@ void H5Writer::appendRowsOf(const std::string& path, std::size_t rows, const T* 
                             Element element) {
   detail::guard(finalPath_, path, [&] {
     auto it = impl_->streams.find(path);
-    if (it == impl_->streams.end()) throw H5Error("'" + path + "' is not a row stream of this writer");
+    if (it == impl_->streams.end())
+      throw H5Error("'" + path + "' is not a row stream of this writer");
     auto& s = it->second;
     if (s.element != element)
       throw H5Error("'" + path + "': appended values of the wrong element type");

@@ -24,9 +24,9 @@ class RunningMedian {
 
  private:
   using Estimator = boost::accumulators::accumulator_set<
-      double, boost::accumulators::stats<
-                  boost::accumulators::tag::median(boost::accumulators::with_p_square_quantile),
-                  boost::accumulators::tag::max>>;
+      double, boost::accumulators::stats<boost::accumulators::tag::median(
+                                             boost::accumulators::with_p_square_quantile),
+                                         boost::accumulators::tag::max>>;
   std::size_t exactCapacity_;
   std::size_t count_ = 0;
   std::vector<double> values_;

@@ -45,9 +45,9 @@ struct MethodOutcome {
   double medianSolveTime = 0.0, maxSolveTime = 0.0;
   bool medianExact = true;
   double totalTime = 0.0;
-  int problemRealizations = 0;    ///< realizations whose status is not Ok
+  int problemRealizations = 0;      ///< realizations whose status is not Ok
   int solverIssueRealizations = 0;  ///< some solve failed or ended infeasible (status 1)
-  int nonFiniteRealizations = 0;  ///< non-finite state or control (status 2): in no statistic
+  int nonFiniteRealizations = 0;    ///< non-finite state or control (status 2): in no statistic
   bool hasPlan = false;
   OpenLoopPlan plan;                         ///< gpc_cddp only
   std::vector<mpc::CyclePrediction> cycles;  ///< gpc_mpc_cddp, realization 0

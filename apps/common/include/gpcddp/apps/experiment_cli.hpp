@@ -1,6 +1,7 @@
 #pragma once
 // The command line shared by the experiment programs (wheeled_robot, quadrotor):
-//   --config FILE  --method all|M[,M...] (M: gpc_cddp, gpc_mpc_cddp, mpc_cddp)  --realizations R  --seed S
+//   --config FILE  --method all|M[,M...] (M: gpc_cddp, gpc_mpc_cddp, mpc_cddp)  --realizations R
+//   --seed S
 //   --threads T  --out FILE.h5  [--overwrite]
 // Bad input: one-line error naming the option or scenario field, exit status 2, no output file.
 

@@ -8,6 +8,9 @@
 
 namespace gpcddp::apps {
 
+/// "12.3s", "4m05s", "2h03m00s" (negative or NaN: "0.0s").
+std::string formatDuration(double seconds);
+
 class ProgressBar {
  public:
   ProgressBar(std::string label, long total);

@@ -42,9 +42,10 @@ class H5Writer {
   void writeVector(const std::string& path, const Eigen::Ref<const Eigen::VectorXd>& v);
   void writeMatrix(const std::string& path, const Eigen::Ref<const Eigen::MatrixXd>& m);
   void writeIntegers(const std::string& path, const std::vector<std::int64_t>& values);
-  void writeIntegerMatrix(const std::string& path,
-                          const Eigen::Ref<const Eigen::Matrix<int, Eigen::Dynamic, Eigen::Dynamic,
-                                                               Eigen::RowMajor>>& m);
+  void writeIntegerMatrix(
+      const std::string& path,
+      const Eigen::Ref<const Eigen::Matrix<int, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>&
+          m);
   /// N-d float64 array of the given dimensions from row-major data (prod(dims) values).
   void writeArray(const std::string& path, const std::vector<std::size_t>& dims,
                   const double* rowMajorData);
