@@ -2,6 +2,7 @@
 // DDP iteration (solve time / iterations).
 #include <benchmark/benchmark.h>
 
+#include "../tests/support/reference_problems.hpp"
 #include "gpcddp/ddp/ball_obstacle_constraint.hpp"
 #include "gpcddp/ddp/constrained_ddp_solver.hpp"
 #include "gpcddp/ddp/gpc/chance_constraint.hpp"
@@ -13,38 +14,11 @@
 using namespace gpcddp::ddp;
 
 static OptimalControlProblem robot() {
-  OptimalControlProblem p;
-  p.dynamics = std::make_shared<FixedParameterDynamics>(std::make_shared<WheeledRobot>(0.02),
-                                                        Eigen::Vector3d(0.2, 0.2, 0.2));
-  p.cost = std::make_shared<QuadraticTrackingCost>(
-      MatrixXd(Eigen::Vector3d(1, 1, 0).asDiagonal()),
-      MatrixXd(Eigen::Vector3d(1000, 1000, 10).asDiagonal()), 1e-4 * MatrixXd::Identity(2, 2),
-      Eigen::Vector3d(3, 3, 0));
-  p.constraints.push_back(std::make_shared<BallObstacleConstraint>(std::vector<int>{0, 1},
-                                                                   Eigen::Vector2d(1.5, 1.5), 0.5));
-  p.controlLower = VectorXd::Constant(2, -100);
-  p.controlUpper = VectorXd::Constant(2, 100);
-  p.horizon = 60;
-  return p;
+  return gpcddp::testing::robotProblem({{1.5, 1.5, 0.5}}, {3, 3, 0});
 }
 
 static OptimalControlProblem quadrotor() {
-  OptimalControlProblem p;
-  p.dynamics = std::make_shared<FixedParameterDynamics>(
-      std::make_shared<Quadrotor>(0.02),
-      Eigen::Vector2d(Quadrotor::kMeanDrag, Quadrotor::kMeanLift));
-  VectorXd wRun = VectorXd::Zero(12), wEnd = VectorXd::Constant(12, 100.0);
-  wRun.head(3).setConstant(1.0);
-  wEnd.head(3).setConstant(1000.0);
-  p.cost = std::make_shared<QuadraticTrackingCost>(
-      MatrixXd(wRun.asDiagonal()), MatrixXd(wEnd.asDiagonal()), 0.1 * MatrixXd::Identity(4, 4),
-      VectorXd::Zero(12));
-  p.constraints.push_back(std::make_shared<BallObstacleConstraint>(
-      std::vector<int>{0, 1, 2}, Eigen::Vector3d(1.5, -1.5, 1.5), 0.5));
-  p.controlLower = VectorXd::Zero(4);
-  p.controlUpper = VectorXd::Constant(4, 3.0);
-  p.horizon = 100;
-  return p;
+  return gpcddp::testing::quadrotorProblem();
 }
 
 static void runSolve(benchmark::State& state, const OptimalControlProblem& p, const VectorXd& x0) {
@@ -67,9 +41,7 @@ static void BM_RobotSolve(benchmark::State& state) {
 BENCHMARK(BM_RobotSolve)->Unit(benchmark::kMillisecond);
 
 static void BM_QuadrotorSolve(benchmark::State& state) {
-  VectorXd x0 = VectorXd::Zero(12);
-  x0.head(3) << 3, -3, 3;
-  runSolve(state, quadrotor(), x0);
+  runSolve(state, quadrotor(), gpcddp::testing::quadrotorStart());
 }
 BENCHMARK(BM_QuadrotorSolve)->Unit(benchmark::kMillisecond);
 

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <new>
 
+#include "../support/reference_problems.hpp"
 #include "gpcddp/ddp/ball_obstacle_constraint.hpp"
 #include "gpcddp/ddp/constrained_ddp_solver.hpp"
 #include "gpcddp/ddp/models/quadrotor.hpp"
@@ -53,18 +54,7 @@ long countAllocationsDuringSolve(ConstrainedDdpSolver& solver, const VectorXd& x
 }  // namespace
 
 TEST(Allocations, RobotSolveWithObstaclesAllocatesNothing) {
-  auto model = std::make_shared<WheeledRobot>(0.02);
-  OptimalControlProblem p;
-  p.dynamics = std::make_shared<FixedParameterDynamics>(model, Eigen::Vector3d(0.2, 0.2, 0.2));
-  p.cost = std::make_shared<QuadraticTrackingCost>(
-      MatrixXd(Eigen::Vector3d(1, 1, 0).asDiagonal()),
-      MatrixXd(Eigen::Vector3d(1000, 1000, 10).asDiagonal()), 1e-4 * MatrixXd::Identity(2, 2),
-      Eigen::Vector3d(3, 3, 0));
-  p.constraints.push_back(std::make_shared<BallObstacleConstraint>(std::vector<int>{0, 1},
-                                                                   Eigen::Vector2d(1.5, 1.5), 0.5));
-  p.controlLower = VectorXd::Constant(2, -100);
-  p.controlUpper = VectorXd::Constant(2, 100);
-  p.horizon = 60;
+  const OptimalControlProblem p = gpcddp::testing::robotProblem({{1.5, 1.5, 0.5}}, {3, 3, 0});
   ConstrainedDdpSolver solver(p);
   EXPECT_EQ(countAllocationsDuringSolve(solver, Eigen::Vector3d::Zero(), MatrixXd::Zero(2, 60)), 0);
   EXPECT_LE(solver.result().maxViolation, 1e-4);

@@ -2,6 +2,7 @@
 // bad starts and infeasible problems.
 #include <gtest/gtest.h>
 
+#include "../support/reference_problems.hpp"
 #include "gpcddp/ddp/ball_obstacle_constraint.hpp"
 #include "gpcddp/ddp/constrained_ddp_solver.hpp"
 #include "gpcddp/ddp/models/quadrotor.hpp"
@@ -12,27 +13,10 @@ using namespace gpcddp::ddp;
 
 namespace {
 
-struct Obstacle {
-  double x, y, r;
-};
-
-OptimalControlProblem robotProblem(const std::vector<Obstacle>& obstacles, Eigen::Vector3d goal,
-                                   double uMax = 100.0, int horizon = 60) {
-  auto model = std::make_shared<WheeledRobot>(0.02);
-  OptimalControlProblem p;
-  p.dynamics = std::make_shared<FixedParameterDynamics>(model, Eigen::Vector3d(0.2, 0.2, 0.2));
-  const MatrixXd a = Eigen::Vector3d(1.0, 1.0, 0.0).asDiagonal();
-  const MatrixXd af = Eigen::Vector3d(1000.0, 1000.0, 10.0).asDiagonal();
-  const MatrixXd r = 1e-4 * MatrixXd::Identity(2, 2);
-  p.cost = std::make_shared<QuadraticTrackingCost>(a, af, r, goal);
-  for (const auto& o : obstacles)
-    p.constraints.push_back(std::make_shared<BallObstacleConstraint>(
-        std::vector<int>{0, 1}, Eigen::Vector2d(o.x, o.y), o.r));
-  p.controlLower = VectorXd::Constant(2, -uMax);
-  p.controlUpper = VectorXd::Constant(2, uMax);
-  p.horizon = horizon;
-  return p;
-}
+using Obstacle = gpcddp::testing::CircleObstacle;
+using gpcddp::testing::quadrotorProblem;
+using gpcddp::testing::quadrotorStart;
+using gpcddp::testing::robotProblem;
 
 double minClearance(const MatrixXd& states, const std::vector<Obstacle>& obstacles) {
   double worst = std::numeric_limits<double>::infinity();
@@ -95,34 +79,6 @@ TEST(NonlinearDdp, TrulyInfeasibleProblemReportsInfeasible) {
   EXPECT_TRUE(std::isfinite(res.cost));
   EXPECT_GT(res.maxViolation, 0.5);
 }
-
-namespace {
-OptimalControlProblem quadrotorProblem() {
-  auto model = std::make_shared<Quadrotor>(0.02);
-  OptimalControlProblem p;
-  p.dynamics = std::make_shared<FixedParameterDynamics>(
-      model, Eigen::Vector2d(Quadrotor::kMeanDrag, Quadrotor::kMeanLift));
-  VectorXd wRun = VectorXd::Zero(12), wEnd = VectorXd::Zero(12);
-  wRun.head(3).setConstant(1.0);
-  wEnd.head(3).setConstant(1000.0);
-  wEnd.segment(3, 3).setConstant(100.0);
-  wEnd.segment(6, 6).setConstant(100.0);
-  const MatrixXd r = 0.1 * MatrixXd::Identity(4, 4);
-  p.cost = std::make_shared<QuadraticTrackingCost>(
-      MatrixXd(wRun.asDiagonal()), MatrixXd(wEnd.asDiagonal()), r, VectorXd::Zero(12));
-  p.constraints.push_back(std::make_shared<BallObstacleConstraint>(
-      std::vector<int>{0, 1, 2}, Eigen::Vector3d(1.5, -1.5, 1.5), 0.5));
-  p.controlLower = VectorXd::Zero(4);
-  p.controlUpper = VectorXd::Constant(4, 3.0);
-  p.horizon = 100;
-  return p;
-}
-VectorXd quadrotorStart() {
-  VectorXd x0 = VectorXd::Zero(12);
-  x0.head(3) << 3, -3, 3;
-  return x0;
-}
-}  // namespace
 
 TEST(NonlinearDdp, QuadrotorFliesFromHoverToTargetAroundAnObstacle) {
   ConstrainedDdpSolver solver(quadrotorProblem());
