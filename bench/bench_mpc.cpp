@@ -148,14 +148,17 @@ BENCHMARK_CAPTURE(BM_GpcMpcClosedLoop, quadrotor, std::string("quadrotor"))
     ->Iterations(3)
     ->Unit(benchmark::kMillisecond);
 
-// One open-loop gPC CDDP solve over the scenario's N from its initial controls.
-void BM_GpcCddpOpenLoop(benchmark::State& state, const std::string& model) {
+// One open-loop gPC CDDP solve over the scenario's N from its initial controls (robot: zero;
+// quadrotor: hover), or from zero controls (for the quadrotor: free fall, see `converged`).
+void BM_GpcCddpOpenLoop(benchmark::State& state, const std::string& model, bool fromZero) {
   const apps::Scenario& sc = scenario(model);
   const mpc::ExperimentSpec& spec = sc.spec;
   const auto system = mpc::makeGpcSystem(spec, false);
   mpc::GpcPlanner planner(spec, system, spec.horizon, spec.openLoopSolver, sc.seed);
   const Eigen::VectorXd X0 = system->initialCoefficients(spec.x0);
-  const Eigen::MatrixXd U0 = mpc::initialControls(spec, spec.horizon);
+  const Eigen::MatrixXd U0 = fromZero
+                                 ? Eigen::MatrixXd::Zero(spec.controlLower.size(), spec.horizon)
+                                 : mpc::initialControls(spec, spec.horizon);
   for (auto _ : state) {
     const ddp::SolverResult& r = planner.solve(X0, U0);
     benchmark::DoNotOptimize(r.cost);
@@ -170,12 +173,15 @@ void BM_GpcCddpOpenLoop(benchmark::State& state, const std::string& model) {
   state.counters["ms_per_iteration"] = 1e3 * r.wallTime / std::max(1, r.iterations);
   setTimingCounters(state, r.timing, spec.horizon);
 }
-BENCHMARK_CAPTURE(BM_GpcCddpOpenLoop, robot, std::string("wheeled_robot"))
+BENCHMARK_CAPTURE(BM_GpcCddpOpenLoop, robot, std::string("wheeled_robot"), false)
     ->Unit(benchmark::kMillisecond)
     ->MinTime(2.0);
-BENCHMARK_CAPTURE(BM_GpcCddpOpenLoop, quadrotor, std::string("quadrotor"))
+BENCHMARK_CAPTURE(BM_GpcCddpOpenLoop, quadrotor, std::string("quadrotor"), false)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
+BENCHMARK_CAPTURE(BM_GpcCddpOpenLoop, quadrotor_from_zero, std::string("quadrotor"), true)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(2);
 
 // Time per DDP iteration of the robot's gPC problem against the expansion order r = 1..4
 // (n(K+1) = 12, 30, 60, 105 with d = 3; r + 1 Gauss points per germ, exact for the degree-2r+1
