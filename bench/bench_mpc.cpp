@@ -57,12 +57,7 @@ class RecordingController final : public montecarlo::ControllerInstance {
     const ddp::SolverResult& r = controller_.lastResult();
     log_.seconds.push_back(t);
     log_.iterations.push_back(r.iterations);
-    log_.timing.derivatives += r.timing.derivatives;
-    log_.timing.backwardPass += r.timing.backwardPass;
-    log_.timing.forwardPass += r.timing.forwardPass;
-    log_.timing.derivativeEvaluations += r.timing.derivativeEvaluations;
-    log_.timing.backwardPasses += r.timing.backwardPasses;
-    log_.timing.rollouts += r.timing.rollouts;
+    log_.timing += r.timing;
     return t;
   }
   int status() const override { return controller_.status(); }

@@ -14,6 +14,7 @@
 
 #include "gpcddp/apps/scenario.hpp"
 #include "gpcddp/apps/usage_error.hpp"
+#include "gpcddp/montecarlo/running_median.hpp"
 #include "gpcddp/mpc/gpc_planner.hpp"
 #include "gpcddp/mpc/receding_horizon.hpp"
 #include "transcribed_ocp.hpp"
@@ -22,10 +23,10 @@ using namespace gpcddp;
 
 namespace {
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t h = v.size() / 2;
-  return v.size() % 2 ? v[h] : 0.5 * (v[h - 1] + v[h]);
+double median(const std::vector<double>& v) {
+  montecarlo::RunningMedian m;
+  for (double x : v) m.add(x);
+  return m.median();
 }
 
 // The objective of a control sequence by rollout (the same number for both solvers' controls).

@@ -15,7 +15,6 @@ ValidationAccumulator::ValidationAccumulator(int stateSize, int knots, ObstacleS
   knotCollisions_ = VectorXd::Zero(knots);
   inside_ = VectorXd::Zero(knots);
   delta_ = VectorXd::Zero(n_);
-  collisionScratch_ = VectorXd::Zero(knots);
   if (prediction) {
     if (static_cast<int>(prediction->mean.size()) != knots ||
         static_cast<int>(prediction->covariance.size()) != knots)
@@ -55,10 +54,6 @@ bool ValidationAccumulator::insideConfidenceRegion(int k, const Realization& r) 
       return false;  // a deviation along a direction the model says has no spread
   }
   return d2 <= prediction_.scaling[k] * (1 + 1e-12);
-}
-
-void ValidationAccumulator::add(const Realization& r) {
-  add(r, collisionScratch_);
 }
 
 void ValidationAccumulator::add(const Realization& r, Eigen::Ref<Eigen::VectorXd> collisions) {

@@ -1,7 +1,9 @@
 // gPC-expanded dynamics: Jacobians against finite differences, closed-form moment propagation
 // (exact where the expansion is exact), thread-count independence.
 #include <gtest/gtest.h>
+
 #include <tbb/global_control.h>
+#include "../support/scalar_model.hpp"
 
 #include <boost/math/special_functions/binomial.hpp>
 #include <random>
@@ -153,13 +155,9 @@ TEST(GpcDynamics, DecayWithMixedHermiteLegendreMatchesClosedForm) {
 TEST(GpcDynamics, LinearSystemWithGaussianParameterMatchesClosedForm) {
   // x+ = (1 + a dt) x, a ~ N(-0.5, 0.3): x_k = x0 c^k, c = 1 + a dt ~ N(m, s^2),
   // E[c^j] = sum_{i even} binom(j, i) m^{j-i} s^i (i-1)!!.
-  class Scale final : public ParametricModel {
+  class Scale final : public gpcddp::testing::ScalarModel {
    public:
-    int stateSize() const override { return 1; }
-    int controlSize() const override { return 1; }
-    int parameterSize() const override { return 1; }
-    std::vector<std::string> parameterNames() const override { return {"a"}; }
-    std::vector<std::string> stateNames() const override { return {"x"}; }
+    Scale() : ScalarModel("a", "x") {}
     void step(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& z,
               VectorRef n) const override {
       n[0] = (1 + 0.1 * z[0]) * x[0] + 0.1 * u[0];

@@ -1,7 +1,9 @@
 // montecarlo: random streams, order statistics, Clopper–Pearson, the s(p) estimator against
 // closed forms, thread-count independence, and sample validation of the robot's gPC prediction.
 #include <gtest/gtest.h>
+
 #include <tbb/global_control.h>
+#include "../support/scalar_model.hpp"
 
 #include <algorithm>
 #include <boost/math/distributions/chi_squared.hpp>
@@ -29,13 +31,9 @@ double chi2inv(double p, int dim) {
 }
 
 // One-state model whose only role is to carry a germ of a chosen family.
-class Carrier final : public gpcddp::ddp::ParametricModel {
+class Carrier final : public gpcddp::testing::ScalarModel {
  public:
-  int stateSize() const override { return 1; }
-  int controlSize() const override { return 1; }
-  int parameterSize() const override { return 1; }
-  std::vector<std::string> parameterNames() const override { return {"p"}; }
-  std::vector<std::string> stateNames() const override { return {"z"}; }
+  Carrier() : ScalarModel("p", "z") {}
   void step(const gpcddp::ddp::ConstVectorRef& x, const gpcddp::ddp::ConstVectorRef&,
             const gpcddp::ddp::ConstVectorRef&, gpcddp::ddp::VectorRef n) const override {
     n = x;

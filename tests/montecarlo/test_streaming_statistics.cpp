@@ -3,6 +3,8 @@
 // against the exact order statistic.
 #include <gtest/gtest.h>
 
+#include "../support/scalar_model.hpp"
+
 #include <algorithm>
 #include <boost/random/normal_distribution.hpp>
 #include <boost/random/uniform_01.hpp>
@@ -133,13 +135,9 @@ namespace {
 
 // x' = x + dt * a * u, except that a true parameter a > 1 blows the state up to inf after knot 3
 // (a diverging realization); its controller reports a solver failure when told so.
-class FragileModel final : public ddp::ParametricModel {
+class FragileModel final : public gpcddp::testing::ScalarModel {
  public:
-  int stateSize() const override { return 1; }
-  int controlSize() const override { return 1; }
-  int parameterSize() const override { return 1; }
-  std::vector<std::string> parameterNames() const override { return {"a"}; }
-  std::vector<std::string> stateNames() const override { return {"x"}; }
+  FragileModel() : ScalarModel("a", "x") {}
   void step(const ddp::ConstVectorRef& x, const ddp::ConstVectorRef& u,
             const ddp::ConstVectorRef& zeta, ddp::VectorRef next) const override {
     next[0] = x[0] + 0.1 * zeta[0] * u[0];

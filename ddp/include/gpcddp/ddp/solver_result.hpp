@@ -39,6 +39,16 @@ struct SolverTiming {
   int derivativeEvaluations = 0;  ///< along the whole trajectory (knots 0..N each)
   int backwardPasses = 0;
   int rollouts = 0;
+  /// Sums another solve's timing into this one (e.g. over the steps of a receding horizon).
+  SolverTiming& operator+=(const SolverTiming& other) {
+    derivatives += other.derivatives;
+    backwardPass += other.backwardPass;
+    forwardPass += other.forwardPass;
+    derivativeEvaluations += other.derivativeEvaluations;
+    backwardPasses += other.backwardPasses;
+    rollouts += other.rollouts;
+    return *this;
+  }
 };
 
 struct SolverResult {

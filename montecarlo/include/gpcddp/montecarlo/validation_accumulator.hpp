@@ -22,7 +22,6 @@ class ValidationAccumulator {
   /// into `collisions` (size knots). Non-finite realizations are counted but enter no statistic
   /// (their indicators are still written, from the last finite state).
   void add(const Realization& r, Eigen::Ref<Eigen::VectorXd> collisions);
-  void add(const Realization& r);
 
   /// The statistics so far. The R-sized fields (collisions, trajectoryCollided) stay empty: the
   /// caller streams the indicators add() returns (validate() fills them).
@@ -43,7 +42,7 @@ class ValidationAccumulator {
   std::vector<VectorXd> mean_;
   std::vector<MatrixXd> m2_;  // sums of outer products of deviations (Welford)
   VectorXd knotCollisions_, inside_;
-  VectorXd delta_, collisionScratch_;
+  VectorXd delta_;
 };
 
 }  // namespace gpcddp::montecarlo
