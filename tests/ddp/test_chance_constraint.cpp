@@ -6,6 +6,7 @@
 #include <Eigen/LU>
 #include <random>
 
+#include "../support/reference_problems.hpp"
 #include "finite_difference.hpp"
 #include "gpcddp/ddp/gpc/chance_constraint.hpp"
 #include "gpcddp/ddp/models/quadrotor.hpp"
@@ -147,12 +148,7 @@ TEST(ChanceConstraint, RepeatedEigenvalueGivesASubgradientAndBoundedHessian) {
 }
 
 TEST(ChanceConstraint, SphericalObstacleForTheQuadrotor) {
-  const double kd = Quadrotor::kMeanDrag, kl = Quadrotor::kMeanLift;
-  const auto system = std::make_shared<GpcSystem>(
-      std::make_shared<Quadrotor>(0.02),
-      std::vector<RandomVariable>{RandomVariable::uniformAround(kd, kd / 3),
-                                  RandomVariable::uniformAround(kl, kl / 3)},
-      std::vector<UncertainInitialState>{}, GpcSettings{2, {3, 3}});
+  const auto system = gpcddp::testing::paperQuadrotorGpcSystem();
   GpcChanceConstraints c(system, {0, 1, 2}, {{Eigen::Vector3d(1.0, -1.0, 1.0), 0.4}}, 0.95,
                          std::make_shared<GaussianScaling>(), 10);
   EXPECT_NEAR(c.scalingPerKnot()[0], 7.814727903251178, 1e-12);  // chi2inv(0.95, 3)

@@ -2,6 +2,7 @@
 // the paper's uncertainty settings: converges and meets every chance constraint.
 #include <gtest/gtest.h>
 
+#include "../support/reference_problems.hpp"
 #include "gpcddp/ddp/constrained_ddp_solver.hpp"
 #include "gpcddp/ddp/gpc/chance_constraint.hpp"
 #include "gpcddp/ddp/gpc/gpc_cost.hpp"
@@ -54,12 +55,7 @@ TEST(GpcCddp, RobotWithPaperUncertaintyMeetsChanceConstraints) {
 }
 
 TEST(GpcCddp, QuadrotorWithUniformLiftAndDragMeetsChanceConstraints) {
-  const double kd = Quadrotor::kMeanDrag, kl = Quadrotor::kMeanLift;
-  const auto system = std::make_shared<GpcSystem>(
-      std::make_shared<Quadrotor>(0.02),
-      std::vector<RandomVariable>{RandomVariable::uniformAround(kd, kd / 3),
-                                  RandomVariable::uniformAround(kl, kl / 3)},
-      std::vector<UncertainInitialState>{}, GpcSettings{2, {3, 3}});
+  const auto system = gpcddp::testing::paperQuadrotorGpcSystem();
   ASSERT_EQ(system->expandedSize(), 72);
   const int N = 25;  // the paper's MPC horizon H: the problem each gPC MPC CDDP cycle solves
   auto constraints = std::make_shared<GpcChanceConstraints>(

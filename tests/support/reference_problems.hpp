@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "gpcddp/ddp/ball_obstacle_constraint.hpp"
+#include "gpcddp/ddp/gpc/gpc_system.hpp"
 #include "gpcddp/ddp/models/quadrotor.hpp"
 #include "gpcddp/ddp/models/wheeled_robot.hpp"
 #include "gpcddp/ddp/problem.hpp"
@@ -65,6 +66,17 @@ inline Eigen::VectorXd quadrotorStart() {
   Eigen::VectorXd x0 = Eigen::VectorXd::Zero(12);
   x0.head(3) << 3, -3, 3;
   return x0;
+}
+
+/// The quadrotor's gPC system with the paper's uncertainty: k_d, k_l uniform within mean ± mean/3,
+/// r = 2 (n(K+1) = 72), 3 Gauss points per germ.
+inline std::shared_ptr<ddp::GpcSystem> paperQuadrotorGpcSystem() {
+  const double kd = ddp::Quadrotor::kMeanDrag, kl = ddp::Quadrotor::kMeanLift;
+  return std::make_shared<ddp::GpcSystem>(
+      std::make_shared<ddp::Quadrotor>(0.02),
+      std::vector<uq::RandomVariable>{uq::RandomVariable::uniformAround(kd, kd / 3),
+                                      uq::RandomVariable::uniformAround(kl, kl / 3)},
+      std::vector<ddp::UncertainInitialState>{}, ddp::GpcSettings{2, {3, 3}});
 }
 
 }  // namespace gpcddp::testing
