@@ -7,6 +7,7 @@
 #include "gpcddp/ddp/constrained_ddp_solver.hpp"
 #include "gpcddp/ddp/gpc/chance_constraint.hpp"
 #include "gpcddp/ddp/gpc/gpc_dynamics.hpp"
+#include "gpcddp/ddp/jacobian_blocks.hpp"
 #include "gpcddp/ddp/models/quadrotor.hpp"
 #include "gpcddp/ddp/models/wheeled_robot.hpp"
 #include "gpcddp/ddp/quadratic_tracking_cost.hpp"
@@ -68,6 +69,44 @@ static void BM_GpcRobotCalcDiff(benchmark::State& state) {
   state.counters["nodes"] = system->quadrature().size();
 }
 BENCHMARK(BM_GpcRobotCalcDiff)->ArgsProduct({{3, 5, 8}, {0, 1}})->UseRealTime();
+
+// The two O(n^3) products of a backward-pass knot, V fx and fx^T (V fx), with fx of the gPC
+// dynamics of the paper's systems (robot n(K+1) = 30, quadrotor 72): as dense products (arg 0)
+// and through the Jacobian's zero / c I / dense block structure (arg 1).
+static void BM_BackwardProducts(benchmark::State& state, bool quadrotorSystem) {
+  const auto system =
+      quadrotorSystem
+          ? gpcddp::testing::paperQuadrotorGpcSystem()
+          : std::make_shared<GpcSystem>(
+                std::make_shared<WheeledRobot>(0.02),
+                std::vector<gpcddp::uq::RandomVariable>(
+                    3, gpcddp::uq::RandomVariable::normalFromVariance(0.2, 1.5e-3)),
+                std::vector<UncertainInitialState>{}, GpcSettings{2, std::vector<int>(3, 3)});
+  const GpcDynamics f(system);
+  auto data = f.createData();
+  VectorXd x = VectorXd::Constant(system->stateSize(), 0.1);
+  VectorXd X = system->deterministicCoefficients(x);
+  for (int i = 0; i < X.size(); ++i)
+    if (i % system->terms() != 0) X[i] = 1e-3 * (i % 5);
+  const VectorXd u = VectorXd::Constant(system->controlSize(), quadrotorSystem ? 1.2 : 20.0);
+  f.calcDiff(*data, X, u);
+  const int n = system->expandedSize();
+  const MatrixXd A = MatrixXd::Random(n, n);
+  const MatrixXd V = A * A.transpose();
+  MatrixXd VF(n, n), VFt(n, n), Q(n, n);
+  const JacobianBlocks dense;
+  const JacobianBlocks& blocks = state.range(0) ? data->fxBlocks : dense;
+  for (auto _ : state) {
+    blocks.multiplyRight(V, data->fx, VF);
+    VFt = VF.transpose();
+    blocks.multiplyRight(VFt, data->fx, Q);  // fx^T V fx, V symmetric
+    benchmark::DoNotOptimize(Q.data());
+  }
+  state.counters["expanded_state"] = n;
+  state.counters["dense_blocks"] = data->fxBlocks.denseCount();
+}
+BENCHMARK_CAPTURE(BM_BackwardProducts, robot, false)->Arg(0)->Arg(1);
+BENCHMARK_CAPTURE(BM_BackwardProducts, quadrotor, true)->Arg(0)->Arg(1);
 
 // The robot's chance constraints (3 obstacles) at one knot: value, and gradients + Hessians with
 // respect to the 30 gPC coefficients, at a state with spread (after 20 knots of driving).

@@ -8,6 +8,7 @@
 #include <boost/math/special_functions/binomial.hpp>
 #include <random>
 
+#include "../support/reference_problems.hpp"
 #include "finite_difference.hpp"
 #include "gpcddp/ddp/gpc/gpc_dynamics.hpp"
 #include "gpcddp/ddp/linear_dynamics.hpp"
@@ -74,7 +75,88 @@ void expectJacobiansMatch(const GpcDynamics& f, const VectorXd& X, const VectorX
   EXPECT_EQ(other->xNext, data->xNext) << "calc and calcDiff must agree on F";
 }
 
+// dX'/dX straight from the Galerkin formula: sum_q P_qj df_i/dx_g(xi_q) Phi_qh, node by node.
+MatrixXd galerkinStateJacobian(const GpcSystem& s, const VectorXd& X, const VectorXd& u) {
+  const int n = s.stateSize(), K1 = s.terms(), Q = s.quadrature().size();
+  const MatrixXd& phi = s.projector().phiAtNodes();
+  const MatrixXd& proj = s.projector().projector();
+  MatrixXd J = MatrixXd::Zero(n * K1, n * K1), fx(n, n), fu(n, s.controlSize()),
+           fz(n, s.model().parameterSize());
+  for (int q = 0; q < Q; ++q) {
+    const VectorXd x = s.coefficients(X) * phi.row(q).transpose();
+    s.model().stepJacobians(x, u, s.parametersAtNodes().col(q), fx, fu, fz);
+    for (int i = 0; i < n; ++i)
+      for (int g = 0; g < n; ++g)
+        for (int j = 0; j < K1; ++j)
+          for (int h = 0; h < K1; ++h)
+            J(i * K1 + j, g * K1 + h) += proj(q, j) * fx(i, g) * phi(q, h);
+  }
+  return J;
+}
+
+// fx of calcDiff equals the node-by-node Galerkin sum, and its recorded block structure is exact:
+// zero blocks are zero, c I blocks are c I, and the counts are those of the model's Jacobian.
+void expectBlocksMatchGalerkinSum(const GpcSystem& s, const VectorXd& X, const VectorXd& u,
+                                  int expectedZero, int expectedScaledIdentity) {
+  const GpcDynamics f(std::make_shared<GpcSystem>(s));
+  auto data = f.createData();
+  f.calcDiff(*data, X, u);
+  const MatrixXd reference = galerkinStateJacobian(s, X, u);
+  EXPECT_LT((data->fx - reference).cwiseAbs().maxCoeff(), 1e-14 * (1.0 + reference.norm()));
+  const JacobianBlocks& blocks = data->fxBlocks;
+  ASSERT_TRUE(blocks.known());
+  ASSERT_EQ(blocks.blockSize(), s.terms());
+  const int b = s.terms();
+  int zero = 0, scaled = 0;
+  for (int i = 0; i < blocks.blocks(); ++i)
+    for (int g = 0; g < blocks.blocks(); ++g) {
+      const MatrixXd block = data->fx.block(i * b, g * b, b, b);
+      if (blocks.kind(i, g) == JacobianBlocks::Kind::Zero) {
+        ++zero;
+        EXPECT_TRUE(block.isZero(0.0)) << "block " << i << "," << g;
+      } else if (blocks.kind(i, g) == JacobianBlocks::Kind::ScaledIdentity) {
+        ++scaled;
+        EXPECT_EQ(block, blocks.scale(i, g) * MatrixXd::Identity(b, b))
+            << "block " << i << "," << g;
+      }
+    }
+  EXPECT_EQ(zero, expectedZero);
+  EXPECT_EQ(scaled, expectedScaledIdentity);
+}
+
 }  // namespace
+
+TEST(GpcDynamics, JacobianBlocksMatchTheGalerkinSumNodeByNode) {
+  // Robot: x and y depend on theta only through cos/sin (2 dense blocks), identities on the
+  // diagonal, the other 4 blocks zero.
+  const auto robot = robotSystem(2, 3);
+  VectorXd X = robot->deterministicCoefficients(Eigen::Vector3d(0.4, -0.2, 0.7));
+  for (int i = 0; i < X.size(); ++i)
+    if (i % robot->terms() != 0) X[i] = 0.01 * (i % 7 - 3);
+  expectBlocksMatchGalerkinSum(*robot, X, Eigen::Vector2d(30.0, -12.0), 4, 3);
+  // At zero control the robot does not move: df/dtheta = 0, and fx is the identity.
+  expectBlocksMatchGalerkinSum(*robot, X, Eigen::Vector2d::Zero(), 6, 3);
+  // Quadrotor of the paper (2 uniform parameters, 3 x 3 nodes), hovering with a small attitude.
+  const auto quadrotor = gpcddp::testing::paperQuadrotorGpcSystem();
+  VectorXd x = VectorXd::Zero(12);
+  x << 3.0, -3.0, 3.0, 0.05, -0.04, 0.1, 0.2, -0.1, 0.05, 0.3, -0.2, 0.1;
+  VectorXd Xq = quadrotor->deterministicCoefficients(x);
+  for (int i = 0; i < Xq.size(); ++i)
+    if (i % quadrotor->terms() != 0) Xq[i] = 1e-3 * (i % 5 - 2);
+  // Constant: 11 diagonal entries (all but roll/roll), position/velocity (3), roll/p (1). Varying
+  // (23): attitude kinematics (11), thrust direction (8: d zdot / d psi is 0), gyroscopic coupling
+  // (4: zero about z since I_xx = I_yy).
+  expectBlocksMatchGalerkinSum(*quadrotor, Xq, Eigen::Vector4d(1.1, 1.2, 1.0, 1.15), 144 - 15 - 23,
+                               15);
+}
+
+TEST(GpcDynamics, UnderResolvedQuadratureKeepsConstantBlocksDense) {
+  // With 2 points per dimension the discrete Gram matrix of a degree-2 basis is not the identity,
+  // so a constant df_i/dx_g gives c G, not c I: no block may be declared c I.
+  const auto robot = robotSystem(2, 2);
+  VectorXd X = robot->deterministicCoefficients(Eigen::Vector3d(0.4, -0.2, 0.7));
+  expectBlocksMatchGalerkinSum(*robot, X, Eigen::Vector2d(30.0, -12.0), 4, 0);
+}
 
 TEST(GpcDynamics, RobotJacobiansMatchFiniteDifferences) {
   const auto system = robotSystem(2, 4);

@@ -14,15 +14,21 @@ struct GpcDynamics::Data final : DynamicsData {
         nodeNext(s.stateSize(), s.quadrature().size()),
         nodeFx(s.quadrature().size(), s.stateSize() * s.stateSize()),
         nodeFu(s.quadrature().size(), s.stateSize() * s.controlSize()),
+        nodeFxDense(s.quadrature().size(), s.stateSize() * s.stateSize()),
         blocksX(s.terms() * s.terms(), s.stateSize() * s.stateSize()),
+        denseColumn(s.stateSize() * s.stateSize(), -1),
         blocksU(s.terms(), s.stateSize() * s.controlSize()),
         nodeJx(s.quadrature().size(), MatrixXd(s.stateSize(), s.stateSize())),
         nodeJu(s.quadrature().size(), MatrixXd(s.stateSize(), s.controlSize())),
-        nodeJzeta(s.quadrature().size(), MatrixXd(s.stateSize(), s.model().parameterSize())) {}
+        nodeJzeta(s.quadrature().size(), MatrixXd(s.stateSize(), s.model().parameterSize())) {
+    fxBlocks = JacobianBlocks(s.terms(), s.stateSize());
+  }
   MatrixXd nodeStates, nodeNext;  // n x Q
   MatrixXd nodeFx;                // Q x n^2: row q = vec(df/dx at node q), column-major
   MatrixXd nodeFu;                // Q x n m
-  MatrixXd blocksX;               // (K+1)^2 x n^2
+  MatrixXd nodeFxDense;           // the columns of nodeFx of the dense blocks, in order
+  MatrixXd blocksX;               // (K+1)^2 x (dense blocks): vec of each dense block
+  std::vector<int> denseColumn;   // column of entry i + n g in nodeFxDense / blocksX, or -1
   MatrixXd blocksU;               // (K+1) x n m
   std::vector<MatrixXd> nodeJx, nodeJu, nodeJzeta;  // per-node Jacobians (parallel-safe)
 };
@@ -38,6 +44,8 @@ GpcDynamics::GpcDynamics(std::shared_ptr<const GpcSystem> system, bool parallelN
   for (int q = 0; q < Q; ++q)
     for (int h = 0; h < K1; ++h)
       for (int j = 0; j < K1; ++j) outerFlat_(j + K1 * h, q) = proj(q, j) * phi(q, h);
+  const MatrixXd gram = proj.transpose() * phi;
+  gramIsIdentity_ = (gram - MatrixXd::Identity(K1, K1)).cwiseAbs().maxCoeff() <= 1e-12;
 }
 
 std::unique_ptr<DynamicsData> GpcDynamics::createData() const {
@@ -83,14 +91,49 @@ void GpcDynamics::calcDiff(DynamicsData& data, const ConstVectorRef& X,
   const int n = system_->stateSize(), m = system_->controlSize(), K1 = system_->terms();
   GpcSystem::CoefficientMap(d.xNext.data(), n, K1).noalias() =
       d.nodeNext * system_->projector().projector();
-  // blocksX(j + K1 h, i + n g) = sum_q P_qj Phi_qh df_i/dx_g(q)
-  d.blocksX.noalias() = outerFlat_ * d.nodeFx;
-  d.blocksU.noalias() = system_->projector().projector().transpose() * d.nodeFu;
+  // Classify each df_i/dx_g over the nodes: zero everywhere, one constant c (block c I), or
+  // varying (block formed by quadrature). Only the varying ones need the product below.
+  JacobianBlocks& blocks = d.fxBlocks;
+  int dense = 0;
   for (int g = 0; g < n; ++g)
-    for (int i = 0; i < n; ++i)
-      for (int h = 0; h < K1; ++h)
-        for (int j = 0; j < K1; ++j)
-          d.fx(i * K1 + j, g * K1 + h) = d.blocksX(j + K1 * h, i + n * g);
+    for (int i = 0; i < n; ++i) {
+      const int column = i + n * g;
+      const auto values = d.nodeFx.col(column);
+      const double first = values[0];
+      const bool constant = (values.array() == first).all();
+      d.denseColumn[column] = -1;
+      if (constant && first == 0.0) {
+        blocks.set(i, g, JacobianBlocks::Kind::Zero);
+      } else if (constant && gramIsIdentity_) {
+        blocks.set(i, g, JacobianBlocks::Kind::ScaledIdentity, first);
+      } else {
+        blocks.set(i, g, JacobianBlocks::Kind::Dense);
+        d.nodeFxDense.col(dense) = values;
+        d.denseColumn[column] = dense++;
+      }
+    }
+  // blocksX(j + K1 h, c) = sum_q P_qj Phi_qh df_i/dx_g(q) for the c-th dense entry (i, g)
+  if (dense > 0) d.blocksX.leftCols(dense).noalias() = outerFlat_ * d.nodeFxDense.leftCols(dense);
+  for (int g = 0; g < n; ++g)
+    for (int i = 0; i < n; ++i) {
+      auto target = d.fx.block(i * K1, g * K1, K1, K1);
+      switch (blocks.kind(i, g)) {
+        case JacobianBlocks::Kind::Zero:
+          target.setZero();
+          break;
+        case JacobianBlocks::Kind::ScaledIdentity:
+          target.setZero();
+          target.diagonal().setConstant(blocks.scale(i, g));
+          break;
+        case JacobianBlocks::Kind::Dense: {
+          const int c = d.denseColumn[i + n * g];
+          for (int h = 0; h < K1; ++h)
+            for (int j = 0; j < K1; ++j) target(j, h) = d.blocksX(j + K1 * h, c);
+          break;
+        }
+      }
+    }
+  d.blocksU.noalias() = system_->projector().projector().transpose() * d.nodeFu;
   for (int l = 0; l < m; ++l)
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < K1; ++j) d.fu(i * K1 + j, l) = d.blocksU(j, i + n * l);

@@ -7,6 +7,8 @@
 #include <Eigen/Core>
 #include <memory>
 
+#include "gpcddp/ddp/jacobian_blocks.hpp"
+
 namespace gpcddp::ddp {
 
 using Eigen::MatrixXd;
@@ -27,6 +29,8 @@ struct DynamicsData {
   VectorXd xNext;  ///< f(x, u)
   MatrixXd fx;     ///< df/dx, n x n
   MatrixXd fu;     ///< df/du, n x m
+  /// Zero / c I / dense blocks of fx at this evaluation, if the model knows them (else unknown).
+  JacobianBlocks fxBlocks;
 };
 
 class DynamicsModel {
@@ -41,7 +45,8 @@ class DynamicsModel {
     return std::make_unique<DynamicsData>(stateSize(), controlSize());
   }
 
-  /// data.xNext = f(x, u). Must not allocate.
+  /// data.xNext = f(x, u); fx, fu and fxBlocks stay untouched (the solver keeps the nominal's
+  /// Jacobians in the same data across its line-search rollouts). Must not allocate.
   virtual void calc(DynamicsData& data, const ConstVectorRef& x, const ConstVectorRef& u) const = 0;
   /// data.xNext, data.fx, data.fu at (x, u). Must not allocate.
   virtual void calcDiff(DynamicsData& data, const ConstVectorRef& x,

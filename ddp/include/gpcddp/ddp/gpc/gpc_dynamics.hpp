@@ -4,6 +4,10 @@
 // and its Jacobians (paper, Section II-A.2):
 //   dX_{k+1,ij}/dX_{gh} = sum_q P_qj df_i/dx_g(xi_q) Phi_h(xi_q),
 //   dX_{k+1,ij}/du_l    = sum_q P_qj df_i/du_l(xi_q).
+// Block (i, g) of dX'/dX is exactly zero when df_i/dx_g vanishes at every node, and c I when
+// df_i/dx_g = c at every node and the quadrature integrates the basis products exactly (the
+// discrete Gram matrix sum_q P_qj Phi_qh is the identity to 1e-12); calcDiff detects both from
+// the node values, computes only the other blocks, and records the structure in data.fxBlocks.
 // The node evaluations are independent; with parallelNodes they run under oneTBB, each into its
 // own slot, and the sums over nodes are then formed serially (as matrix products), so the result
 // is bitwise identical for any thread count.
@@ -37,6 +41,7 @@ class GpcDynamics final : public DynamicsModel {
   bool parallel_;
   Eigen::MatrixXd phiT_;       // (K+1) x Q
   Eigen::MatrixXd outerFlat_;  // (K+1)^2 x Q: column q is vec(P_q Phi_q^T)
+  bool gramIsIdentity_;        // sum_q P_qj Phi_qh = delta_jh to 1e-12
 };
 
 }  // namespace gpcddp::ddp

@@ -1,0 +1,54 @@
+#include "gpcddp/ddp/jacobian_blocks.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace gpcddp::ddp {
+
+JacobianBlocks::JacobianBlocks(int blockSize, int blocks)
+    : blockSize_(blockSize),
+      blocks_(blocks),
+      kind_(static_cast<std::size_t>(blocks) * blocks, Kind::Dense),
+      scale_(static_cast<std::size_t>(blocks) * blocks, 0.0) {
+  if (blockSize < 1 || blocks < 1)
+    throw std::invalid_argument("JacobianBlocks: block size and block count must be >= 1");
+}
+
+int JacobianBlocks::denseCount() const {
+  return static_cast<int>(std::count(kind_.begin(), kind_.end(), Kind::Dense));
+}
+
+void JacobianBlocks::multiplyRight(const Eigen::MatrixXd& V, const Eigen::MatrixXd& fx,
+                                   Eigen::MatrixXd& out) const {
+  if (!known()) {
+    out.noalias() = V * fx;
+    return;
+  }
+  const int b = blockSize_;
+  // Column block g of V fx is the sum over i of V's column block i times block (i, g). A run of
+  // consecutive non-zero blocks that holds a dense one is one product with the run's rows of fx
+  // (its c I blocks are stored in fx too); a run of c I blocks only is a sum of scaled columns.
+  for (int g = 0; g < blocks_; ++g) {
+    auto target = out.middleCols(g * b, b);
+    target.setZero();
+    int i = 0;
+    while (i < blocks_) {
+      if (kind(i, g) == Kind::Zero) {
+        ++i;
+        continue;
+      }
+      int end = i;
+      bool anyDense = false;
+      while (end < blocks_ && kind(end, g) != Kind::Zero) anyDense |= kind(end++, g) == Kind::Dense;
+      if (anyDense) {
+        const int rows = (end - i) * b;
+        target.noalias() += V.middleCols(i * b, rows) * fx.block(i * b, g * b, rows, b);
+      } else {
+        for (int j = i; j < end; ++j) target += scale(j, g) * V.middleCols(j * b, b);
+      }
+      i = end;
+    }
+  }
+}
+
+}  // namespace gpcddp::ddp
