@@ -13,6 +13,7 @@
 #include <string>
 
 #include "gpcddp/apps/scenario.hpp"
+#include "gpcddp/ddp/models/quadrotor.hpp"
 #include "gpcddp/montecarlo/sample_validation.hpp"
 #include "gpcddp/mpc/gpc_planner.hpp"
 #include "gpcddp/mpc/receding_horizon.hpp"
@@ -143,16 +144,18 @@ BENCHMARK_CAPTURE(BM_GpcMpcClosedLoop, quadrotor, std::string("quadrotor"))
     ->Iterations(3)
     ->Unit(benchmark::kMillisecond);
 
-// One open-loop gPC CDDP solve over the scenario's N from its initial controls (robot: zero;
-// quadrotor: hover), or from zero controls (for the quadrotor: free fall, see `converged`).
-void BM_GpcCddpOpenLoop(benchmark::State& state, const std::string& model, bool fromZero) {
+// One open-loop gPC CDDP solve over the scenario's N from its initial controls (zero for both
+// scenarios), or, for the quadrotor, from its hover forces (a start the solve is rounding-
+// sensitive from: see the README's known limitations and the `converged` counter).
+void BM_GpcCddpOpenLoop(benchmark::State& state, const std::string& model, bool fromHover) {
   const apps::Scenario& sc = scenario(model);
   const mpc::ExperimentSpec& spec = sc.spec;
   const auto system = mpc::makeGpcSystem(spec, false);
   mpc::GpcPlanner planner(spec, system, spec.horizon, spec.openLoopSolver, sc.seed);
   const Eigen::VectorXd X0 = system->initialCoefficients(spec.x0);
-  const Eigen::MatrixXd U0 = fromZero
-                                 ? Eigen::MatrixXd::Zero(spec.controlLower.size(), spec.horizon)
+  const Eigen::MatrixXd U0 = fromHover
+                                 ? Eigen::MatrixXd::Constant(spec.controlLower.size(), spec.horizon,
+                                                             ddp::Quadrotor::hoverForce())
                                  : mpc::initialControls(spec, spec.horizon);
   for (auto _ : state) {
     const ddp::SolverResult& r = planner.solve(X0, U0);
@@ -173,8 +176,8 @@ BENCHMARK_CAPTURE(BM_GpcCddpOpenLoop, robot, std::string("wheeled_robot"), false
     ->MinTime(2.0);
 BENCHMARK_CAPTURE(BM_GpcCddpOpenLoop, quadrotor, std::string("quadrotor"), false)
     ->Unit(benchmark::kMillisecond)
-    ->Iterations(3);
-BENCHMARK_CAPTURE(BM_GpcCddpOpenLoop, quadrotor_from_zero, std::string("quadrotor"), true)
+    ->Iterations(2);
+BENCHMARK_CAPTURE(BM_GpcCddpOpenLoop, quadrotor_from_hover, std::string("quadrotor"), true)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(2);
 

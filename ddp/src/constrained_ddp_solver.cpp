@@ -229,21 +229,23 @@ const SolverResult& ConstrainedDdpSolver::solve(const ConstVectorRef& x0,
         const double pg = PhrPenalty::gradient(lam, mu, g), pgg = PhrPenalty::curvature(lam, mu, g);
         if (pg == 0.0 && pgg == 0.0) continue;
         const double hessianWeight = o.useConstraintHessians ? pg : 0.0;
-        for (int a = 0; a < n; ++a) {
-          d.lx[a] += pg * cd.gx(row, a);
-          for (int b = 0; b < n; ++b)
+        // Each entry's expression is fixed (the open-loop robot plan is sensitive to its
+        // rounding); the loops run down the columns so that the compiler can vectorize them.
+        for (int a = 0; a < n; ++a) d.lx[a] += pg * cd.gx(row, a);
+        for (int b = 0; b < n; ++b)
+          for (int a = 0; a < n; ++a)
             d.lxx(a, b) += pgg * cd.gx(row, a) * cd.gx(row, b) + hessianWeight * cd.gxx[row](a, b);
-        }
         if (k < N && con.dependsOnControl()) {
           for (int a = 0; a < m; ++a) {
             d.lu[a] += pg * cd.gu(row, a);
             for (int b = 0; b < m; ++b)
               d.luu(a, b) +=
                   pgg * cd.gu(row, a) * cd.gu(row, b) + hessianWeight * cd.guu[row](a, b);
-            for (int b = 0; b < n; ++b)
+          }
+          for (int b = 0; b < n; ++b)
+            for (int a = 0; a < m; ++a)
               d.lux(a, b) +=
                   pgg * cd.gu(row, a) * cd.gx(row, b) + hessianWeight * cd.gux[row](a, b);
-          }
         }
       }
     }
