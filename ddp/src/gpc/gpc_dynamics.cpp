@@ -94,6 +94,8 @@ void GpcDynamics::calcDiff(DynamicsData& data, const ConstVectorRef& X,
   // Classify each df_i/dx_g over the nodes: zero everywhere, one constant c (block c I), or
   // varying (block formed by quadrature). Only the varying ones need the product below.
   JacobianBlocks& blocks = d.fxBlocks;
+  // createData sized it; a caller may have replaced it (e.g. to hide the structure).
+  if (blocks.blockSize() != K1 || blocks.blocks() != n) blocks = JacobianBlocks(K1, n);
   int dense = 0;
   for (int g = 0; g < n; ++g)
     for (int i = 0; i < n; ++i) {

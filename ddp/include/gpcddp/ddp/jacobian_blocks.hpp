@@ -12,6 +12,7 @@
 // A model that does not know its structure leaves blockSize = 0 (every product is then dense).
 // The structure never replaces fx: fx is always complete, and it must agree with the structure.
 
+#include <cassert>
 #include <vector>
 
 #include <Eigen/Core>
@@ -47,7 +48,10 @@ class JacobianBlocks {
                      Eigen::MatrixXd& out) const;
 
  private:
-  int index(int i, int g) const { return i + blocks_ * g; }
+  int index(int i, int g) const {
+    assert(i >= 0 && i < blocks_ && g >= 0 && g < blocks_);
+    return i + blocks_ * g;
+  }
   int blockSize_ = 0, blocks_ = 0;
   std::vector<Kind> kind_;     // column-major: block (i, g) at i + blocks * g
   std::vector<double> scale_;  // c of ScaledIdentity blocks
