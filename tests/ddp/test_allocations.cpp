@@ -9,6 +9,9 @@
 #include "../support/reference_problems.hpp"
 #include "gpcddp/ddp/ball_obstacle_constraint.hpp"
 #include "gpcddp/ddp/constrained_ddp_solver.hpp"
+#include "gpcddp/ddp/gpc/chance_constraint.hpp"
+#include "gpcddp/ddp/gpc/gpc_cost.hpp"
+#include "gpcddp/ddp/gpc/gpc_dynamics.hpp"
 #include "gpcddp/ddp/models/quadrotor.hpp"
 #include "gpcddp/ddp/models/wheeled_robot.hpp"
 #include "gpcddp/ddp/quadratic_tracking_cost.hpp"
@@ -18,6 +21,12 @@ std::atomic<long> allocations{0};
 std::atomic<bool> counting{false};
 }  // namespace
 
+// GCC 12 flags free() in the replaced operator delete as mismatched with operator new once both
+// are inlined into a caller; they are a matching malloc/free pair by construction.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
 void* operator new(std::size_t size) {
   if (counting.load()) ++allocations;
   if (void* p = std::malloc(size ? size : 1)) return p;
@@ -38,6 +47,9 @@ void operator delete(void* p, std::size_t) noexcept {
 void operator delete[](void* p, std::size_t) noexcept {
   std::free(p);
 }
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
 using namespace gpcddp::ddp;
 
@@ -77,4 +89,32 @@ TEST(Allocations, QuadrotorSolveAllocatesNothing) {
   x0.head(3) << 1, -1, 1;
   ConstrainedDdpSolver solver(p);
   EXPECT_EQ(countAllocationsDuringSolve(solver, x0, MatrixXd::Constant(4, 100, 1.0)), 0);
+}
+
+// The gPC problem of one receding-horizon cycle of the robot (Galerkin dynamics with their
+// block structure, expected cost, chance constraints): the path the MPC runs thousands of times.
+TEST(Allocations, GpcRobotSolveWithChanceConstraintsAllocatesNothing) {
+  const auto system = std::make_shared<GpcSystem>(
+      std::make_shared<WheeledRobot>(0.02),
+      std::vector<gpcddp::uq::RandomVariable>(
+          3, gpcddp::uq::RandomVariable::normalFromVariance(0.2, 1.5e-3)),
+      std::vector<UncertainInitialState>{}, GpcSettings{2, {3, 3, 3}});
+  const int N = 10;
+  OptimalControlProblem p;
+  p.dynamics = std::make_shared<GpcDynamics>(system);
+  p.cost = makeExpectedCost(*system, Eigen::Vector3d(10, 10, 0).asDiagonal(),
+                            Eigen::Vector3d(100, 100, 0).asDiagonal(),
+                            5e-3 * MatrixXd::Identity(2, 2), Eigen::Vector3d(3, 3, 0));
+  p.constraints.push_back(std::make_shared<GpcChanceConstraints>(
+      system, std::vector<int>{0, 1}, std::vector<BallObstacle>{{Eigen::Vector2d(1.3, 1.0), 0.15}},
+      0.95, std::make_shared<GaussianScaling>(), N));
+  p.controlLower = VectorXd::Constant(2, -100);
+  p.controlUpper = VectorXd::Constant(2, 100);
+  p.horizon = N;
+  ConstrainedDdpSolver solver(p);
+  const VectorXd X0 = system->initialCoefficients(Eigen::Vector3d(0.5, 0.4, 0.8));
+  const MatrixXd U0 = MatrixXd::Constant(2, N, 20.0);
+  solver.solve(X0, U0);  // the chance constraints size their thread-local scratch on first use
+  EXPECT_EQ(countAllocationsDuringSolve(solver, X0, U0), 0);
+  EXPECT_GT(solver.result().multipliers.maxCoeff(), 0.0) << "the chance constraint is active";
 }
