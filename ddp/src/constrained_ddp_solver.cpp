@@ -554,7 +554,7 @@ const SolverResult& ConstrainedDdpSolver::solve(const ConstVectorRef& x0,
     }
     previousViolation = violation;
     merit = evaluateMerit(w.X, w.U, w.G);
-    computeDerivatives(true);  // same nominal: only the penalty terms changed
+    computeDerivatives(false);  // same nominal: only the penalty terms changed
     w.regularization = o.regularizationInit;
     w.regularizationStep = 1.0;
     if (outer + 1 == o.maxOuterIterations)
