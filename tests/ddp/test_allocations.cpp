@@ -9,9 +9,6 @@
 #include "../support/reference_problems.hpp"
 #include "gpcddp/ddp/ball_obstacle_constraint.hpp"
 #include "gpcddp/ddp/constrained_ddp_solver.hpp"
-#include "gpcddp/ddp/gpc/chance_constraint.hpp"
-#include "gpcddp/ddp/gpc/gpc_cost.hpp"
-#include "gpcddp/ddp/gpc/gpc_dynamics.hpp"
 #include "gpcddp/ddp/models/quadrotor.hpp"
 #include "gpcddp/ddp/models/wheeled_robot.hpp"
 #include "gpcddp/ddp/quadratic_tracking_cost.hpp"
@@ -94,26 +91,10 @@ TEST(Allocations, QuadrotorSolveAllocatesNothing) {
 // The gPC problem of one receding-horizon cycle of the robot (Galerkin dynamics with their
 // block structure, expected cost, chance constraints): the path the MPC runs thousands of times.
 TEST(Allocations, GpcRobotSolveWithChanceConstraintsAllocatesNothing) {
-  const auto system = std::make_shared<GpcSystem>(
-      std::make_shared<WheeledRobot>(0.02),
-      std::vector<gpcddp::uq::RandomVariable>(
-          3, gpcddp::uq::RandomVariable::normalFromVariance(0.2, 1.5e-3)),
-      std::vector<UncertainInitialState>{}, GpcSettings{2, {3, 3, 3}});
-  const int N = 10;
-  OptimalControlProblem p;
-  p.dynamics = std::make_shared<GpcDynamics>(system);
-  p.cost = makeExpectedCost(*system, Eigen::Vector3d(10, 10, 0).asDiagonal(),
-                            Eigen::Vector3d(100, 100, 0).asDiagonal(),
-                            5e-3 * MatrixXd::Identity(2, 2), Eigen::Vector3d(3, 3, 0));
-  p.constraints.push_back(std::make_shared<GpcChanceConstraints>(
-      system, std::vector<int>{0, 1}, std::vector<BallObstacle>{{Eigen::Vector2d(1.3, 1.0), 0.15}},
-      0.95, std::make_shared<GaussianScaling>(), N));
-  p.controlLower = VectorXd::Constant(2, -100);
-  p.controlUpper = VectorXd::Constant(2, 100);
-  p.horizon = N;
-  ConstrainedDdpSolver solver(p);
-  const VectorXd X0 = system->initialCoefficients(Eigen::Vector3d(0.5, 0.4, 0.8));
-  const MatrixXd U0 = MatrixXd::Constant(2, N, 20.0);
+  const auto system = gpcddp::testing::paperRobotGpcSystem();
+  ConstrainedDdpSolver solver(gpcddp::testing::robotGpcCycleProblem(system));
+  const VectorXd X0 = gpcddp::testing::robotCycleStart(*system);
+  const MatrixXd U0 = gpcddp::testing::robotCycleControls();
   solver.solve(X0, U0);  // the chance constraints size their thread-local scratch on first use
   EXPECT_EQ(countAllocationsDuringSolve(solver, X0, U0), 0);
   EXPECT_GT(solver.result().multipliers.maxCoeff(), 0.0) << "the chance constraint is active";

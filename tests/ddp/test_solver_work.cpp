@@ -2,6 +2,7 @@
 // and each accepted step), not again when only the multipliers change.
 #include <gtest/gtest.h>
 
+#include "../support/forwarding_dynamics.hpp"
 #include "../support/reference_problems.hpp"
 #include "gpcddp/ddp/constrained_ddp_solver.hpp"
 
@@ -9,24 +10,14 @@ using namespace gpcddp::ddp;
 
 namespace {
 
-class CountingDynamics final : public DynamicsModel {
+class CountingDynamics final : public gpcddp::testing::ForwardingDynamics {
  public:
-  explicit CountingDynamics(std::shared_ptr<const DynamicsModel> inner)
-      : inner_(std::move(inner)) {}
-  int stateSize() const override { return inner_->stateSize(); }
-  int controlSize() const override { return inner_->controlSize(); }
-  std::unique_ptr<DynamicsData> createData() const override { return inner_->createData(); }
-  void calc(DynamicsData& d, const ConstVectorRef& x, const ConstVectorRef& u) const override {
-    inner_->calc(d, x, u);
-  }
+  using ForwardingDynamics::ForwardingDynamics;
   void calcDiff(DynamicsData& d, const ConstVectorRef& x, const ConstVectorRef& u) const override {
     ++calcDiffCalls;
-    inner_->calcDiff(d, x, u);
+    ForwardingDynamics::calcDiff(d, x, u);
   }
   mutable long calcDiffCalls = 0;
-
- private:
-  std::shared_ptr<const DynamicsModel> inner_;
 };
 
 }  // namespace

@@ -6,6 +6,9 @@
 #include <vector>
 
 #include "gpcddp/ddp/ball_obstacle_constraint.hpp"
+#include "gpcddp/ddp/gpc/chance_constraint.hpp"
+#include "gpcddp/ddp/gpc/gpc_cost.hpp"
+#include "gpcddp/ddp/gpc/gpc_dynamics.hpp"
 #include "gpcddp/ddp/gpc/gpc_system.hpp"
 #include "gpcddp/ddp/models/quadrotor.hpp"
 #include "gpcddp/ddp/models/wheeled_robot.hpp"
@@ -77,6 +80,47 @@ inline std::shared_ptr<ddp::GpcSystem> paperQuadrotorGpcSystem() {
       std::vector<uq::RandomVariable>{uq::RandomVariable::uniformAround(kd, kd / 3),
                                       uq::RandomVariable::uniformAround(kl, kl / 3)},
       std::vector<ddp::UncertainInitialState>{}, ddp::GpcSettings{2, {3, 3}});
+}
+
+/// One receding-horizon cycle of the robot's gPC problem: paper uncertainty (d, r_R, r_L normal,
+/// variance 1.5e-3), r = 2 with 3 Gauss points per germ, H = 10, the demo's weights, and one
+/// obstacle of radius 0.15 at (1.3, 1.0) whose chance constraint (p = 0.95) is active at the
+/// solution from robotCycleStart() with robotCycleControls(). dynamics: GpcDynamics if null.
+inline ddp::OptimalControlProblem robotGpcCycleProblem(
+    const std::shared_ptr<const ddp::GpcSystem>& system,
+    std::shared_ptr<const ddp::DynamicsModel> dynamics = nullptr) {
+  using Eigen::MatrixXd;
+  using Eigen::VectorXd;
+  const int H = 10;
+  ddp::OptimalControlProblem p;
+  p.dynamics = dynamics ? std::move(dynamics) : std::make_shared<ddp::GpcDynamics>(system);
+  p.cost = ddp::makeExpectedCost(*system, Eigen::Vector3d(10, 10, 0).asDiagonal(),
+                                 Eigen::Vector3d(100, 100, 0).asDiagonal(),
+                                 5e-3 * MatrixXd::Identity(2, 2), Eigen::Vector3d(3, 3, 0));
+  p.constraints.push_back(std::make_shared<ddp::GpcChanceConstraints>(
+      system, std::vector<int>{0, 1},
+      std::vector<ddp::BallObstacle>{{Eigen::Vector2d(1.3, 1.0), 0.15}}, 0.95,
+      std::make_shared<ddp::GaussianScaling>(), H));
+  p.controlLower = VectorXd::Constant(2, -100);
+  p.controlUpper = VectorXd::Constant(2, 100);
+  p.horizon = H;
+  return p;
+}
+
+/// The robot's gPC system of the demo: d, r_R, r_L ~ Normal(0.2, 1.5e-3), r = 2 (n(K+1) = 30),
+/// 3 Gauss points per germ.
+inline std::shared_ptr<ddp::GpcSystem> paperRobotGpcSystem() {
+  return std::make_shared<ddp::GpcSystem>(
+      std::make_shared<ddp::WheeledRobot>(0.02),
+      std::vector<uq::RandomVariable>(3, uq::RandomVariable::normalFromVariance(0.2, 1.5e-3)),
+      std::vector<ddp::UncertainInitialState>{}, ddp::GpcSettings{2, {3, 3, 3}});
+}
+/// Mid-course start of robotGpcCycleProblem: (0.5, 0.4) heading 0.8 rad, deterministic.
+inline Eigen::VectorXd robotCycleStart(const ddp::GpcSystem& system) {
+  return system.initialCoefficients(Eigen::Vector3d(0.5, 0.4, 0.8));
+}
+inline Eigen::MatrixXd robotCycleControls() {
+  return Eigen::MatrixXd::Constant(2, 10, 20.0);
 }
 
 }  // namespace gpcddp::testing
