@@ -16,7 +16,6 @@ struct GpcDynamics::Data final : DynamicsData {
         nodeFu(s.quadrature().size(), s.stateSize() * s.controlSize()),
         nodeFxDense(s.quadrature().size(), s.stateSize() * s.stateSize()),
         blocksX(s.terms() * s.terms(), s.stateSize() * s.stateSize()),
-        denseColumn(s.stateSize() * s.stateSize(), -1),
         blocksU(s.terms(), s.stateSize() * s.controlSize()),
         nodeJx(s.quadrature().size(), MatrixXd(s.stateSize(), s.stateSize())),
         nodeJu(s.quadrature().size(), MatrixXd(s.stateSize(), s.controlSize())),
@@ -28,7 +27,6 @@ struct GpcDynamics::Data final : DynamicsData {
   MatrixXd nodeFu;                // Q x n m
   MatrixXd nodeFxDense;           // the columns of nodeFx of the dense blocks, in order
   MatrixXd blocksX;               // (K+1)^2 x (dense blocks): vec of each dense block
-  std::vector<int> denseColumn;   // column of entry i + n g in nodeFxDense / blocksX, or -1
   MatrixXd blocksU;               // (K+1) x n m
   std::vector<MatrixXd> nodeJx, nodeJu, nodeJzeta;  // per-node Jacobians (parallel-safe)
 };
@@ -99,23 +97,22 @@ void GpcDynamics::calcDiff(DynamicsData& data, const ConstVectorRef& X,
   int dense = 0;
   for (int g = 0; g < n; ++g)
     for (int i = 0; i < n; ++i) {
-      const int column = i + n * g;
-      const auto values = d.nodeFx.col(column);
+      const auto values = d.nodeFx.col(i + n * g);
       const double first = values[0];
       const bool constant = (values.array() == first).all();
-      d.denseColumn[column] = -1;
       if (constant && first == 0.0) {
         blocks.set(i, g, JacobianBlocks::Kind::Zero);
       } else if (constant && gramIsIdentity_) {
         blocks.set(i, g, JacobianBlocks::Kind::ScaledIdentity, first);
       } else {
         blocks.set(i, g, JacobianBlocks::Kind::Dense);
-        d.nodeFxDense.col(dense) = values;
-        d.denseColumn[column] = dense++;
+        d.nodeFxDense.col(dense++) = values;
       }
     }
   // blocksX(j + K1 h, c) = sum_q P_qj Phi_qh df_i/dx_g(q) for the c-th dense entry (i, g)
   if (dense > 0) d.blocksX.leftCols(dense).noalias() = outerFlat_ * d.nodeFxDense.leftCols(dense);
+  // Same (g, i) order as the classification: the c-th dense entry is column c of blocksX.
+  int c = 0;
   for (int g = 0; g < n; ++g)
     for (int i = 0; i < n; ++i) {
       auto target = d.fx.block(i * K1, g * K1, K1, K1);
@@ -127,12 +124,11 @@ void GpcDynamics::calcDiff(DynamicsData& data, const ConstVectorRef& X,
           target.setZero();
           target.diagonal().setConstant(blocks.scale(i, g));
           break;
-        case JacobianBlocks::Kind::Dense: {
-          const int c = d.denseColumn[i + n * g];
+        case JacobianBlocks::Kind::Dense:
           for (int h = 0; h < K1; ++h)
             for (int j = 0; j < K1; ++j) target(j, h) = d.blocksX(j + K1 * h, c);
+          ++c;
           break;
-        }
       }
     }
   d.blocksU.noalias() = system_->projector().projector().transpose() * d.nodeFu;
