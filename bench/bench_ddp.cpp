@@ -3,14 +3,10 @@
 #include <benchmark/benchmark.h>
 
 #include "../tests/support/reference_problems.hpp"
-#include "gpcddp/ddp/ball_obstacle_constraint.hpp"
 #include "gpcddp/ddp/constrained_ddp_solver.hpp"
 #include "gpcddp/ddp/gpc/chance_constraint.hpp"
 #include "gpcddp/ddp/gpc/gpc_dynamics.hpp"
 #include "gpcddp/ddp/jacobian_blocks.hpp"
-#include "gpcddp/ddp/models/quadrotor.hpp"
-#include "gpcddp/ddp/models/wheeled_robot.hpp"
-#include "gpcddp/ddp/quadratic_tracking_cost.hpp"
 
 using namespace gpcddp::ddp;
 
@@ -51,11 +47,7 @@ BENCHMARK(BM_QuadrotorSolve)->Unit(benchmark::kMillisecond);
 static void BM_GpcRobotCalcDiff(benchmark::State& state) {
   const int points = static_cast<int>(state.range(0));
   const bool parallel = state.range(1) != 0;
-  const auto system = std::make_shared<GpcSystem>(
-      std::make_shared<WheeledRobot>(0.02),
-      std::vector<gpcddp::uq::RandomVariable>(
-          3, gpcddp::uq::RandomVariable::normalFromVariance(0.2, 1.5e-3)),
-      std::vector<UncertainInitialState>{}, GpcSettings{2, std::vector<int>(3, points)});
+  const auto system = gpcddp::testing::paperRobotGpcSystem(2, points);
   const GpcDynamics f(system, parallel);
   auto data = f.createData();
   VectorXd X = system->deterministicCoefficients(Eigen::Vector3d(0.5, 0.4, 0.7));
@@ -74,14 +66,8 @@ BENCHMARK(BM_GpcRobotCalcDiff)->ArgsProduct({{3, 5, 8}, {0, 1}})->UseRealTime();
 // dynamics of the paper's systems (robot n(K+1) = 30, quadrotor 72): as dense products (arg 0)
 // and through the Jacobian's zero / c I / dense block structure (arg 1).
 static void BM_BackwardProducts(benchmark::State& state, bool quadrotorSystem) {
-  const auto system =
-      quadrotorSystem
-          ? gpcddp::testing::paperQuadrotorGpcSystem()
-          : std::make_shared<GpcSystem>(
-                std::make_shared<WheeledRobot>(0.02),
-                std::vector<gpcddp::uq::RandomVariable>(
-                    3, gpcddp::uq::RandomVariable::normalFromVariance(0.2, 1.5e-3)),
-                std::vector<UncertainInitialState>{}, GpcSettings{2, std::vector<int>(3, 3)});
+  const auto system = quadrotorSystem ? gpcddp::testing::paperQuadrotorGpcSystem()
+                                      : gpcddp::testing::paperRobotGpcSystem();
   const GpcDynamics f(system);
   auto data = f.createData();
   VectorXd x = VectorXd::Constant(system->stateSize(), 0.1);
@@ -111,11 +97,7 @@ BENCHMARK_CAPTURE(BM_BackwardProducts, quadrotor, true)->Arg(0)->Arg(1);
 // The robot's chance constraints (3 obstacles) at one knot: value, and gradients + Hessians with
 // respect to the 30 gPC coefficients, at a state with spread (after 20 knots of driving).
 static void BM_ChanceConstraintDerivatives(benchmark::State& state) {
-  const auto system = std::make_shared<GpcSystem>(
-      std::make_shared<WheeledRobot>(0.02),
-      std::vector<gpcddp::uq::RandomVariable>(
-          3, gpcddp::uq::RandomVariable::normalFromVariance(0.2, 1.5e-3)),
-      std::vector<UncertainInitialState>{}, GpcSettings{2, std::vector<int>(3, 3)});
+  const auto system = gpcddp::testing::paperRobotGpcSystem();
   const GpcChanceConstraints g(system, {0, 1},
                                {{Eigen::Vector2d(0.9, 2.1), 0.45},
                                 {Eigen::Vector2d(2.1, 0.9), 0.45},

@@ -18,12 +18,7 @@ using gpcddp::uq::RandomVariable;
 
 namespace {
 
-std::shared_ptr<GpcSystem> robotSystem() {
-  return std::make_shared<GpcSystem>(
-      std::make_shared<WheeledRobot>(0.02),
-      std::vector<RandomVariable>(3, RandomVariable::normalFromVariance(0.2, 1.5e-3)),
-      std::vector<UncertainInitialState>{}, GpcSettings{2, {3, 3, 3}});
-}
+using gpcddp::testing::paperRobotGpcSystem;
 
 GpcChanceConstraints robotConstraints(const std::shared_ptr<GpcSystem>& system, double eps = 1e-4) {
   return GpcChanceConstraints(system, {0, 1},
@@ -63,7 +58,7 @@ void expectDerivativesMatch(const GpcChanceConstraints& c, const VectorXd& X, do
 }  // namespace
 
 TEST(ChanceConstraint, ValueMatchesClosedFormEigenvalue) {
-  const auto system = robotSystem();
+  const auto system = paperRobotGpcSystem();
   const auto c = robotConstraints(system);
   std::mt19937 rng(1);
   const VectorXd X = randomCoefficients(*system, rng, 0.1);
@@ -85,7 +80,7 @@ TEST(ChanceConstraint, ValueMatchesClosedFormEigenvalue) {
 }
 
 TEST(ChanceConstraint, GradientAndHessianMatchFiniteDifferences) {
-  const auto system = robotSystem();
+  const auto system = paperRobotGpcSystem();
   const auto c = robotConstraints(system);
   std::mt19937 rng(2);
   for (int trial = 0; trial < 5; ++trial)
@@ -94,7 +89,7 @@ TEST(ChanceConstraint, GradientAndHessianMatchFiniteDifferences) {
 
 TEST(ChanceConstraint, NearZeroCovarianceStillMatchesFiniteDifferences) {
   // Sigma ~ 1e-8: rho is dominated by the eps smoothing, derivatives stay bounded and exact.
-  const auto system = robotSystem();
+  const auto system = paperRobotGpcSystem();
   const auto c = robotConstraints(system);
   std::mt19937 rng(3);
   const VectorXd X = randomCoefficients(*system, rng, 1e-4);
@@ -102,7 +97,7 @@ TEST(ChanceConstraint, NearZeroCovarianceStillMatchesFiniteDifferences) {
 }
 
 TEST(ChanceConstraint, ZeroCovarianceIsFiniteAndConservative) {
-  const auto system = robotSystem();
+  const auto system = paperRobotGpcSystem();
   const auto c = robotConstraints(system);
   const VectorXd X = system->deterministicCoefficients(Eigen::Vector3d(0.2, 0.1, 0.0));
   VectorXd g(2);
@@ -123,7 +118,7 @@ TEST(ChanceConstraint, ZeroCovarianceIsFiniteAndConservative) {
 TEST(ChanceConstraint, RepeatedEigenvalueGivesASubgradientAndBoundedHessian) {
   // Sigma = sigma^2 I: the direction X -> (1 + t) X (higher terms only) scales lambda smoothly
   // by (1 + t)^2, so the directional derivative is exact there.
-  const auto system = robotSystem();
+  const auto system = paperRobotGpcSystem();
   const auto c = robotConstraints(system);
   VectorXd X = system->deterministicCoefficients(Eigen::Vector3d(0.2, 0.1, 0.0));
   X[system->index(0, 1)] = 0.05;  // x along xi_1
@@ -157,7 +152,7 @@ TEST(ChanceConstraint, SphericalObstacleForTheQuadrotor) {
 }
 
 TEST(ChanceConstraint, RejectsBadConfiguration) {
-  const auto system = robotSystem();
+  const auto system = paperRobotGpcSystem();
   auto scaling = std::make_shared<GaussianScaling>();
   EXPECT_THROW(
       GpcChanceConstraints(system, {0, 1}, {{Eigen::Vector2d(1, 1), 0.3}}, 1.0, scaling, 10),

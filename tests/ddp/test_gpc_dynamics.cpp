@@ -21,12 +21,7 @@ using gpcddp::uq::RandomVariable;
 
 namespace {
 
-std::shared_ptr<GpcSystem> robotSystem(int degree, int points) {
-  std::vector<RandomVariable> params(3, RandomVariable::normalFromVariance(0.2, 1.5e-3));
-  return std::make_shared<GpcSystem>(std::make_shared<WheeledRobot>(0.02), params,
-                                     std::vector<UncertainInitialState>{},
-                                     GpcSettings{degree, std::vector<int>(3, points)});
-}
+using gpcddp::testing::paperRobotGpcSystem;
 
 // x_{k+1} = x_k + dt * (-b x_k): one state, no control effect, parameter b.
 class Decay final : public ParametricModel {
@@ -96,9 +91,10 @@ MatrixXd galerkinStateJacobian(const GpcSystem& s, const VectorXd& X, const Vect
 
 // fx of calcDiff equals the node-by-node Galerkin sum, and its recorded block structure is exact:
 // zero blocks are zero, c I blocks are c I, and the counts are those of the model's Jacobian.
-void expectBlocksMatchGalerkinSum(const GpcSystem& s, const VectorXd& X, const VectorXd& u,
-                                  int expectedZero, int expectedScaledIdentity) {
-  const GpcDynamics f(std::make_shared<GpcSystem>(s));
+void expectBlocksMatchGalerkinSum(const std::shared_ptr<GpcSystem>& system, const VectorXd& X,
+                                  const VectorXd& u, int expectedZero, int expectedScaledIdentity) {
+  const GpcSystem& s = *system;
+  const GpcDynamics f(system);
   auto data = f.createData();
   f.calcDiff(*data, X, u);
   const MatrixXd reference = galerkinStateJacobian(s, X, u);
@@ -129,13 +125,13 @@ void expectBlocksMatchGalerkinSum(const GpcSystem& s, const VectorXd& X, const V
 TEST(GpcDynamics, JacobianBlocksMatchTheGalerkinSumNodeByNode) {
   // Robot: x and y depend on theta only through cos/sin (2 dense blocks), identities on the
   // diagonal, the other 4 blocks zero.
-  const auto robot = robotSystem(2, 3);
+  const auto robot = paperRobotGpcSystem(2, 3);
   VectorXd X = robot->deterministicCoefficients(Eigen::Vector3d(0.4, -0.2, 0.7));
   for (int i = 0; i < X.size(); ++i)
     if (i % robot->terms() != 0) X[i] = 0.01 * (i % 7 - 3);
-  expectBlocksMatchGalerkinSum(*robot, X, Eigen::Vector2d(30.0, -12.0), 4, 3);
+  expectBlocksMatchGalerkinSum(robot, X, Eigen::Vector2d(30.0, -12.0), 4, 3);
   // At zero control the robot does not move: df/dtheta = 0, and fx is the identity.
-  expectBlocksMatchGalerkinSum(*robot, X, Eigen::Vector2d::Zero(), 6, 3);
+  expectBlocksMatchGalerkinSum(robot, X, Eigen::Vector2d::Zero(), 6, 3);
   // Quadrotor of the paper (2 uniform parameters, 3 x 3 nodes), hovering with a small attitude.
   const auto quadrotor = gpcddp::testing::paperQuadrotorGpcSystem();
   VectorXd x = VectorXd::Zero(12);
@@ -146,20 +142,20 @@ TEST(GpcDynamics, JacobianBlocksMatchTheGalerkinSumNodeByNode) {
   // Constant: 11 diagonal entries (all but roll/roll), position/velocity (3), roll/p (1). Varying
   // (23): attitude kinematics (11), thrust direction (8: d zdot / d psi is 0), gyroscopic coupling
   // (4: zero about z since I_xx = I_yy).
-  expectBlocksMatchGalerkinSum(*quadrotor, Xq, Eigen::Vector4d(1.1, 1.2, 1.0, 1.15), 144 - 15 - 23,
+  expectBlocksMatchGalerkinSum(quadrotor, Xq, Eigen::Vector4d(1.1, 1.2, 1.0, 1.15), 144 - 15 - 23,
                                15);
 }
 
 TEST(GpcDynamics, UnderResolvedQuadratureKeepsConstantBlocksDense) {
   // With 2 points per dimension the discrete Gram matrix of a degree-2 basis is not the identity,
   // so a constant df_i/dx_g gives c G, not c I: no block may be declared c I.
-  const auto robot = robotSystem(2, 2);
+  const auto robot = paperRobotGpcSystem(2, 2);
   VectorXd X = robot->deterministicCoefficients(Eigen::Vector3d(0.4, -0.2, 0.7));
-  expectBlocksMatchGalerkinSum(*robot, X, Eigen::Vector2d(30.0, -12.0), 4, 0);
+  expectBlocksMatchGalerkinSum(robot, X, Eigen::Vector2d(30.0, -12.0), 4, 0);
 }
 
 TEST(GpcDynamics, RobotJacobiansMatchFiniteDifferences) {
-  const auto system = robotSystem(2, 4);
+  const auto system = paperRobotGpcSystem(2, 4);
   const GpcDynamics f(system);
   std::mt19937 rng(5);
   std::normal_distribution<double> N01;
@@ -283,7 +279,7 @@ TEST(GpcDynamics, LinearSystemWithGaussianParameterMatchesClosedForm) {
 }
 
 TEST(GpcDynamics, ParallelNodesAreBitwiseIdenticalForAnyThreadCount) {
-  const auto system = robotSystem(2, 8);
+  const auto system = paperRobotGpcSystem(2, 8);
   const GpcDynamics serial(system, false), parallel(system, true);
   VectorXd X = system->deterministicCoefficients(Eigen::Vector3d(0.3, 0.1, 0.7));
   for (int i = 0; i < X.size(); ++i)

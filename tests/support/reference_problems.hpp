@@ -107,13 +107,14 @@ inline ddp::OptimalControlProblem robotGpcCycleProblem(
   return p;
 }
 
-/// The robot's gPC system of the demo: d, r_R, r_L ~ Normal(0.2, 1.5e-3), r = 2 (n(K+1) = 30),
-/// 3 Gauss points per germ.
-inline std::shared_ptr<ddp::GpcSystem> paperRobotGpcSystem() {
+/// The robot's gPC system with the paper's uncertainty: d, r_R, r_L ~ Normal(0.2, 1.5e-3); by
+/// default as in the demo, r = 2 (n(K+1) = 30) with 3 Gauss points per germ.
+inline std::shared_ptr<ddp::GpcSystem> paperRobotGpcSystem(int degree = 2, int points = 3) {
   return std::make_shared<ddp::GpcSystem>(
       std::make_shared<ddp::WheeledRobot>(0.02),
       std::vector<uq::RandomVariable>(3, uq::RandomVariable::normalFromVariance(0.2, 1.5e-3)),
-      std::vector<ddp::UncertainInitialState>{}, ddp::GpcSettings{2, {3, 3, 3}});
+      std::vector<ddp::UncertainInitialState>{},
+      ddp::GpcSettings{degree, std::vector<int>(3, points)});
 }
 /// Mid-course start of robotGpcCycleProblem: (0.5, 0.4) heading 0.8 rad, deterministic.
 inline Eigen::VectorXd robotCycleStart(const ddp::GpcSystem& system) {
