@@ -100,8 +100,12 @@ TEST(GpcCost, BothExpectedCostFormsMatchTheirDefinitions) {
   const int K1 = system->terms();
   VectorXd X(system->expandedSize());
   for (int i = 0; i < X.size(); ++i) X[i] = 0.1 * std::sin(1.0 + i);
-  const Eigen::Vector3d goal(3, 3, 0);
-  const Eigen::Matrix3d A = Eigen::Vector3d(2.0, 3.0, 0.5).asDiagonal();
+  // Dynamic sizes throughout: GCC 12 reports a false -Warray-bounds for fixed-size operands
+  // mixed into these expressions under AVX.
+  VectorXd goal(3);
+  goal << 3, 3, 0;
+  MatrixXd A = MatrixXd::Zero(3, 3);
+  A.diagonal() << 2.0, 3.0, 0.5;
   const MatrixXd R = 1e-2 * MatrixXd::Identity(2, 2);
   const Eigen::Vector2d u(4, -2);
   // E[1/2 (x - xd)^T A (x - xd)] from the mean and covariance: 1/2 (m - xd)^T A (m - xd) + 1/2 tr(A
