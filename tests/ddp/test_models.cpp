@@ -40,6 +40,22 @@ void expectJacobiansMatchFiniteDifferences(const ParametricModel& model, const V
   }
 }
 
+// stepWithJacobians() must give exactly what step() and stepJacobians() give separately (the gPC
+// dynamics use it in calcDiff and step() in calc, and the two must agree bitwise).
+void expectCombinedCallMatchesSeparateCalls(const ParametricModel& model, const VectorXd& x,
+                                            const VectorXd& u, const VectorXd& zeta) {
+  const int n = model.stateSize(), m = model.controlSize(), p = model.parameterSize();
+  VectorXd next(n), nextCombined(n);
+  MatrixXd fx(n, n), fu(n, m), fz(n, p), fxC(n, n), fuC(n, m), fzC(n, p);
+  model.step(x, u, zeta, next);
+  model.stepJacobians(x, u, zeta, fx, fu, fz);
+  model.stepWithJacobians(x, u, zeta, nextCombined, fxC, fuC, fzC);
+  EXPECT_EQ(nextCombined, next);
+  EXPECT_EQ(fxC, fx);
+  EXPECT_EQ(fuC, fu);
+  EXPECT_EQ(fzC, fz);
+}
+
 }  // namespace
 
 TEST(WheeledRobot, StepMatchesPaperEquations) {
@@ -113,4 +129,23 @@ TEST(Quadrotor, JacobiansMatchFiniteDifferences) {
 TEST(Models, RejectBadTimeStep) {
   EXPECT_THROW(WheeledRobot(0.0), std::invalid_argument);
   EXPECT_THROW(Quadrotor(-0.1), std::invalid_argument);
+}
+
+TEST(ParametricModels, CombinedStepAndJacobiansEqualTheSeparateCallsBitwise) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> U(-1, 1);
+  const WheeledRobot robot(0.02);
+  const Quadrotor quad(0.02);
+  for (int trial = 0; trial < 50; ++trial) {
+    VectorXd x(3), u(2), zeta(3);
+    for (int i = 0; i < 3; ++i) x[i] = 2 * U(rng);
+    u << 40 * U(rng), 40 * U(rng);
+    zeta << 0.2 + 0.02 * U(rng), 0.2 + 0.02 * U(rng), 0.2 + 0.02 * U(rng);
+    expectCombinedCallMatchesSeparateCalls(robot, x, u, zeta);
+    VectorXd xq(12), uq(4), zq(2);
+    for (int i = 0; i < 12; ++i) xq[i] = 0.5 * U(rng);
+    for (int i = 0; i < 4; ++i) uq[i] = 1.5 + U(rng);
+    zq << Quadrotor::kMeanDrag * (1 + 0.1 * U(rng)), Quadrotor::kMeanLift * (1 + 0.1 * U(rng));
+    expectCombinedCallMatchesSeparateCalls(quad, xq, uq, zq);
+  }
 }

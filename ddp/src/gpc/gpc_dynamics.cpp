@@ -6,6 +6,10 @@
 #include <stdexcept>
 
 namespace gpcddp::ddp {
+namespace {
+// Up to this many dense Jacobian blocks are projected one by one (measured on the robot).
+constexpr int kMatrixVectorColumns = 4;
+}  // namespace
 
 struct GpcDynamics::Data final : DynamicsData {
   Data(const GpcSystem& s)
@@ -58,10 +62,11 @@ void GpcDynamics::evaluateNodes(Data& d, const ConstVectorRef& X, const ConstVec
   const ParametricModel& model = s.model();
   const MatrixXd& zeta = s.parametersAtNodes();
   auto node = [&](int q) {
-    model.step(d.nodeStates.col(q), u, zeta.col(q), d.nodeNext.col(q));
-    if (jacobians) {
-      model.stepJacobians(d.nodeStates.col(q), u, zeta.col(q), d.nodeJx[q], d.nodeJu[q],
-                          d.nodeJzeta[q]);
+    if (!jacobians) {
+      model.step(d.nodeStates.col(q), u, zeta.col(q), d.nodeNext.col(q));
+    } else {
+      model.stepWithJacobians(d.nodeStates.col(q), u, zeta.col(q), d.nodeNext.col(q), d.nodeJx[q],
+                              d.nodeJu[q], d.nodeJzeta[q]);
       d.nodeFx.row(q) = Eigen::Map<const Eigen::RowVectorXd>(d.nodeJx[q].data(), n * n);
       d.nodeFu.row(q) = Eigen::Map<const Eigen::RowVectorXd>(d.nodeJu[q].data(), n * m);
     }
@@ -110,18 +115,25 @@ void GpcDynamics::calcDiff(DynamicsData& data, const ConstVectorRef& X,
       }
     }
   // blocksX(j + K1 h, c) = sum_q P_qj Phi_qh df_i/dx_g(q) for the c-th dense entry (i, g)
-  if (dense > 0) d.blocksX.leftCols(dense).noalias() = outerFlat_ * d.nodeFxDense.leftCols(dense);
+  // A few columns as matrix-vector products: a matrix product would repack the constant
+  // (K+1)^2 x Q outerFlat_ on every call.
+  if (dense <= kMatrixVectorColumns) {
+    for (int col = 0; col < dense; ++col)
+      d.blocksX.col(col).noalias() = outerFlat_ * d.nodeFxDense.col(col);
+  } else {
+    d.blocksX.leftCols(dense).noalias() = outerFlat_ * d.nodeFxDense.leftCols(dense);
+  }
   // Same (g, i) order as the classification: the c-th dense entry is column c of blocksX.
+  // One memset for all zero entries (per-block setZero was a memset per block column).
+  d.fx.setZero();
   int c = 0;
   for (int g = 0; g < n; ++g)
     for (int i = 0; i < n; ++i) {
       auto target = d.fx.block(i * K1, g * K1, K1, K1);
       switch (blocks.kind(i, g)) {
         case JacobianBlocks::Kind::Zero:
-          target.setZero();
           break;
         case JacobianBlocks::Kind::ScaledIdentity:
-          target.setZero();
           target.diagonal().setConstant(blocks.scale(i, g));
           break;
         case JacobianBlocks::Kind::Dense:

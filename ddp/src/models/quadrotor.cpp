@@ -6,9 +6,14 @@
 namespace gpcddp::ddp {
 namespace {
 
-// Continuous-time quantities shared by step() and stepJacobians().
+// Continuous-time quantities shared by step() and stepJacobians() (computed once by
+// stepWithJacobians()).
+// The terms and the step are not inlined: step() and stepWithJacobians() must run the same
+// machine code, or FMA contraction (-march=native) may differ between the inlined copies and
+// their xNext with it (by an ulp; calc and calcDiff of the gPC dynamics must agree bitwise).
 struct QuadrotorTerms {
-  QuadrotorTerms(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& zeta) {
+  [[gnu::noinline]] QuadrotorTerms(const ConstVectorRef& x, const ConstVectorRef& u,
+                                   const ConstVectorRef& zeta) {
     kd = zeta[0];
     kl = zeta[1];
     sphi = std::sin(x[3]);
@@ -34,20 +39,14 @@ struct QuadrotorTerms {
   double rez[3];
 };
 
-}  // namespace
+// The model's constants, unqualified in the two functions below.
+constexpr double kMass = Quadrotor::kMass, kArm = Quadrotor::kArm, kGravity = Quadrotor::kGravity,
+                 kLinearDrag = Quadrotor::kLinearDrag, kIxx = Quadrotor::kIxx,
+                 kIyy = Quadrotor::kIyy, kIzz = Quadrotor::kIzz, kMeanLift = Quadrotor::kMeanLift;
 
-Quadrotor::Quadrotor(double dt) : dt_(dt) {
-  if (!std::isfinite(dt) || dt <= 0.0)
-    throw std::invalid_argument("Quadrotor: dt must be finite and > 0");
-}
-
-std::vector<std::string> Quadrotor::stateNames() const {
-  return {"x", "y", "z", "phi", "theta", "psi", "xdot", "ydot", "zdot", "p", "q", "r"};
-}
-
-void Quadrotor::step(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& zeta,
-                     VectorRef xNext) const {
-  const QuadrotorTerms t(x, u, zeta);
+// x + dt f(x, u; zeta) from the shared terms.
+[[gnu::noinline]] void stepFromTerms(const QuadrotorTerms& t, const ConstVectorRef& x, double dt,
+                                     VectorRef xNext) {
   const double p = x[9], q = x[10], r = x[11];
   const double tth = t.sth / t.cth;
   double f[12];
@@ -63,13 +62,12 @@ void Quadrotor::step(const ConstVectorRef& x, const ConstVectorRef& u, const Con
   f[9] = (t.tauPhi - (kIzz - kIyy) * q * r) / kIxx;
   f[10] = (t.tauTheta - (kIxx - kIzz) * p * r) / kIyy;
   f[11] = (t.tauPsi - (kIyy - kIxx) * p * q) / kIzz;
-  for (int i = 0; i < 12; ++i) xNext[i] = x[i] + dt_ * f[i];
+  for (int i = 0; i < 12; ++i) xNext[i] = x[i] + dt * f[i];
 }
 
-void Quadrotor::stepJacobians(const ConstVectorRef& x, const ConstVectorRef& u,
-                              const ConstVectorRef& zeta, MatrixRef fx, MatrixRef fu,
-                              MatrixRef fzeta) const {
-  const QuadrotorTerms t(x, u, zeta);
+// df/dx, df/du, df/dzeta of the Euler step from the shared terms.
+void jacobiansFromTerms(const QuadrotorTerms& t, const ConstVectorRef& x, const ConstVectorRef& u,
+                        double dt, MatrixRef fx, MatrixRef fu, MatrixRef fzeta) {
   const double p = x[9], q = x[10], r = x[11];
   const double tth = t.sth / t.cth, sec2 = 1.0 / (t.cth * t.cth);
   fx.setZero();
@@ -125,10 +123,40 @@ void Quadrotor::stepJacobians(const ConstVectorRef& x, const ConstVectorRef& u,
   fzeta(10, 1) = kArm * (u[2] - u[0]) / (kMeanLift * kIyy);
   fzeta(11, 0) = (u[0] - u[1] + u[2] - u[3]) / (kMeanLift * kIzz);
   // Discretize.
-  fx *= dt_;
+  fx *= dt;
   fx.diagonal().array() += 1.0;
-  fu *= dt_;
-  fzeta *= dt_;
+  fu *= dt;
+  fzeta *= dt;
+}
+
+}  // namespace
+
+Quadrotor::Quadrotor(double dt) : dt_(dt) {
+  if (!std::isfinite(dt) || dt <= 0.0)
+    throw std::invalid_argument("Quadrotor: dt must be finite and > 0");
+}
+
+std::vector<std::string> Quadrotor::stateNames() const {
+  return {"x", "y", "z", "phi", "theta", "psi", "xdot", "ydot", "zdot", "p", "q", "r"};
+}
+
+void Quadrotor::step(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& zeta,
+                     VectorRef xNext) const {
+  stepFromTerms(QuadrotorTerms(x, u, zeta), x, dt_, xNext);
+}
+
+void Quadrotor::stepJacobians(const ConstVectorRef& x, const ConstVectorRef& u,
+                              const ConstVectorRef& zeta, MatrixRef fx, MatrixRef fu,
+                              MatrixRef fzeta) const {
+  jacobiansFromTerms(QuadrotorTerms(x, u, zeta), x, u, dt_, fx, fu, fzeta);
+}
+
+void Quadrotor::stepWithJacobians(const ConstVectorRef& x, const ConstVectorRef& u,
+                                  const ConstVectorRef& zeta, VectorRef xNext, MatrixRef fx,
+                                  MatrixRef fu, MatrixRef fzeta) const {
+  const QuadrotorTerms t(x, u, zeta);
+  stepFromTerms(t, x, dt_, xNext);
+  jacobiansFromTerms(t, x, u, dt_, fx, fu, fzeta);
 }
 
 }  // namespace gpcddp::ddp

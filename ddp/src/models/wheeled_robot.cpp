@@ -5,6 +5,59 @@
 
 namespace gpcddp::ddp {
 
+namespace {
+
+// Quantities shared by step() and stepJacobians() (computed once by stepWithJacobians()).
+// The terms and the step are not inlined: step() and stepWithJacobians() must run the same
+// machine code, or FMA contraction (-march=native) may differ between the inlined copies and
+// their xNext with it (by an ulp; calc and calcDiff of the gPC dynamics must agree bitwise).
+struct RobotTerms {
+  [[gnu::noinline]] RobotTerms(const ConstVectorRef& x, const ConstVectorRef& u,
+                               const ConstVectorRef& zeta)
+      : d(zeta[0]),
+        rR(zeta[1]),
+        rL(zeta[2]),
+        v(0.5 * (rR * u[0] + rL * u[1])),
+        omega((rR * u[0] - rL * u[1]) / (2.0 * d)),
+        c(std::cos(x[2])),
+        s(std::sin(x[2])) {}
+  double d, rR, rL, v, omega, c, s;
+};
+
+[[gnu::noinline]] void stepFromTerms(const RobotTerms& t, const ConstVectorRef& x, double dt,
+                                     VectorRef xNext) {
+  xNext[0] = x[0] + t.v * t.c * dt;
+  xNext[1] = x[1] + t.v * t.s * dt;
+  xNext[2] = x[2] + t.omega * dt;
+}
+
+void jacobiansFromTerms(const RobotTerms& t, const ConstVectorRef& u, double dt, MatrixRef fx,
+                        MatrixRef fu, MatrixRef fzeta) {
+  const double d = t.d, rR = t.rR, rL = t.rL, v = t.v, omega = t.omega, c = t.c, s = t.s;
+  fx.setIdentity();
+  fx(0, 2) = -v * s * dt;
+  fx(1, 2) = v * c * dt;
+  // dv/du = (rR, rL)/2, domega/du = (rR, -rL)/(2d)
+  fu(0, 0) = 0.5 * rR * c * dt;
+  fu(0, 1) = 0.5 * rL * c * dt;
+  fu(1, 0) = 0.5 * rR * s * dt;
+  fu(1, 1) = 0.5 * rL * s * dt;
+  fu(2, 0) = rR / (2.0 * d) * dt;
+  fu(2, 1) = -rL / (2.0 * d) * dt;
+  // dv/dzeta = (0, u1/2, u2/2), domega/dzeta = (-omega/d, u1/(2d), -u2/(2d))
+  fzeta(0, 0) = 0.0;
+  fzeta(0, 1) = 0.5 * u[0] * c * dt;
+  fzeta(0, 2) = 0.5 * u[1] * c * dt;
+  fzeta(1, 0) = 0.0;
+  fzeta(1, 1) = 0.5 * u[0] * s * dt;
+  fzeta(1, 2) = 0.5 * u[1] * s * dt;
+  fzeta(2, 0) = -omega / d * dt;
+  fzeta(2, 1) = u[0] / (2.0 * d) * dt;
+  fzeta(2, 2) = -u[1] / (2.0 * d) * dt;
+}
+
+}  // namespace
+
 WheeledRobot::WheeledRobot(double dt) : dt_(dt) {
   if (!std::isfinite(dt) || dt <= 0.0)
     throw std::invalid_argument("WheeledRobot: dt must be finite and > 0");
@@ -12,42 +65,21 @@ WheeledRobot::WheeledRobot(double dt) : dt_(dt) {
 
 void WheeledRobot::step(const ConstVectorRef& x, const ConstVectorRef& u,
                         const ConstVectorRef& zeta, VectorRef xNext) const {
-  const double d = zeta[0], rR = zeta[1], rL = zeta[2];
-  const double v = 0.5 * (rR * u[0] + rL * u[1]);
-  const double omega = (rR * u[0] - rL * u[1]) / (2.0 * d);
-  const double theta = x[2];
-  xNext[0] = x[0] + v * std::cos(theta) * dt_;
-  xNext[1] = x[1] + v * std::sin(theta) * dt_;
-  xNext[2] = theta + omega * dt_;
+  stepFromTerms(RobotTerms(x, u, zeta), x, dt_, xNext);
 }
 
 void WheeledRobot::stepJacobians(const ConstVectorRef& x, const ConstVectorRef& u,
                                  const ConstVectorRef& zeta, MatrixRef fx, MatrixRef fu,
                                  MatrixRef fzeta) const {
-  const double d = zeta[0], rR = zeta[1], rL = zeta[2];
-  const double v = 0.5 * (rR * u[0] + rL * u[1]);
-  const double omega = (rR * u[0] - rL * u[1]) / (2.0 * d);
-  const double c = std::cos(x[2]), s = std::sin(x[2]);
-  fx.setIdentity();
-  fx(0, 2) = -v * s * dt_;
-  fx(1, 2) = v * c * dt_;
-  // dv/du = (rR, rL)/2, domega/du = (rR, -rL)/(2d)
-  fu(0, 0) = 0.5 * rR * c * dt_;
-  fu(0, 1) = 0.5 * rL * c * dt_;
-  fu(1, 0) = 0.5 * rR * s * dt_;
-  fu(1, 1) = 0.5 * rL * s * dt_;
-  fu(2, 0) = rR / (2.0 * d) * dt_;
-  fu(2, 1) = -rL / (2.0 * d) * dt_;
-  // dv/dzeta = (0, u1/2, u2/2), domega/dzeta = (-omega/d, u1/(2d), -u2/(2d))
-  fzeta(0, 0) = 0.0;
-  fzeta(0, 1) = 0.5 * u[0] * c * dt_;
-  fzeta(0, 2) = 0.5 * u[1] * c * dt_;
-  fzeta(1, 0) = 0.0;
-  fzeta(1, 1) = 0.5 * u[0] * s * dt_;
-  fzeta(1, 2) = 0.5 * u[1] * s * dt_;
-  fzeta(2, 0) = -omega / d * dt_;
-  fzeta(2, 1) = u[0] / (2.0 * d) * dt_;
-  fzeta(2, 2) = -u[1] / (2.0 * d) * dt_;
+  jacobiansFromTerms(RobotTerms(x, u, zeta), u, dt_, fx, fu, fzeta);
+}
+
+void WheeledRobot::stepWithJacobians(const ConstVectorRef& x, const ConstVectorRef& u,
+                                     const ConstVectorRef& zeta, VectorRef xNext, MatrixRef fx,
+                                     MatrixRef fu, MatrixRef fzeta) const {
+  const RobotTerms t(x, u, zeta);
+  stepFromTerms(t, x, dt_, xNext);
+  jacobiansFromTerms(t, u, dt_, fx, fu, fzeta);
 }
 
 }  // namespace gpcddp::ddp

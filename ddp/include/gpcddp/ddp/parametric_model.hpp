@@ -29,6 +29,15 @@ class ParametricModel {
   virtual void stepJacobians(const ConstVectorRef& x, const ConstVectorRef& u,
                              const ConstVectorRef& zeta, MatrixRef fx, MatrixRef fu,
                              MatrixRef fzeta) const = 0;
+  /// step() and stepJacobians() at the same point in one call, with the same results: models
+  /// override it to compute their shared terms (e.g. trigonometric functions) once. The gPC
+  /// dynamics call it at every quadrature node. Must not allocate.
+  virtual void stepWithJacobians(const ConstVectorRef& x, const ConstVectorRef& u,
+                                 const ConstVectorRef& zeta, VectorRef xNext, MatrixRef fx,
+                                 MatrixRef fu, MatrixRef fzeta) const {
+    step(x, u, zeta, xNext);
+    stepJacobians(x, u, zeta, fx, fu, fzeta);
+  }
 };
 
 /// The parametric model with the parameters fixed (e.g. at their means) as a DynamicsModel.

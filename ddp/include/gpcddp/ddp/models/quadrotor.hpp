@@ -43,6 +43,9 @@ class Quadrotor final : public ParametricModel {
             VectorRef xNext) const override;
   void stepJacobians(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& zeta,
                      MatrixRef fx, MatrixRef fu, MatrixRef fzeta) const override;
+  void stepWithJacobians(const ConstVectorRef& x, const ConstVectorRef& u,
+                         const ConstVectorRef& zeta, VectorRef xNext, MatrixRef fx, MatrixRef fu,
+                         MatrixRef fzeta) const override;
 
  private:
   double dt_;
