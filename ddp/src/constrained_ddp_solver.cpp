@@ -358,10 +358,13 @@ const SolverResult& ConstrainedDdpSolver::solve(const ConstVectorRef& x0,
       w.Vx = w.Qx;
       w.Vx.noalias() += K.transpose() * w.tmpM;
       w.Vx.noalias() += w.Qux.transpose() * w.du;
+      // K^T Quu K + K^T Qux + Qux^T K = S + S^T with S = K^T (Quu K / 2 + Qux): one product of
+      // depth m instead of two.
       w.QuuK.noalias() = w.Quu * K;
-      w.KtQux.noalias() = K.transpose() * w.Qux;
+      w.QuuK *= 0.5;
+      w.QuuK += w.Qux;
+      w.KtQux.noalias() = K.transpose() * w.QuuK;
       w.Vxx = w.Qxx;
-      w.Vxx.noalias() += K.transpose() * w.QuuK;
       w.Vxx += w.KtQux;
       w.Vxx += w.KtQux.transpose();
       for (int a = 0; a < n; ++a)
