@@ -58,8 +58,8 @@ struct ConstrainedDdpSolver::Workspace {
     VxxFxT = MatrixXd::Zero(n, n);
     FxtVxxFx = MatrixXd::Zero(n, n);
     VxxFu = MatrixXd::Zero(n, m);
-    KtQux = MatrixXd::Zero(n, n);
-    QuuK = MatrixXd::Zero(m, n);
+    KtCoupling = MatrixXd::Zero(n, n);
+    coupling = MatrixXd::Zero(m, n);
     tmpM = VectorXd::Zero(m);
     du = VectorXd::Zero(m);
     lowerDu = VectorXd::Zero(m);
@@ -79,7 +79,7 @@ struct ConstrainedDdpSolver::Workspace {
   MatrixXd feedforward;
   VectorXd Vx, Qx, Qu, tmpM, du, lowerDu, upperDu, u, zeroControl;
   MatrixXd previousG;  // constraint values at the previous outer iteration
-  MatrixXd Vxx, Qxx, Quu, QuuReg, Qux, VxxFx, VxxFxT, FxtVxxFx, VxxFu, KtQux, QuuK;
+  MatrixXd Vxx, Qxx, Quu, QuuReg, Qux, VxxFx, VxxFxT, FxtVxxFx, VxxFu, KtCoupling, coupling;
   BoxQpSolver qp;
   double regularization = 0.0, regularizationStep = 1.0;
   double expected1 = 0.0, expected2 = 0.0;  // expected reduction terms of the backward pass
@@ -360,13 +360,13 @@ const SolverResult& ConstrainedDdpSolver::solve(const ConstVectorRef& x0,
       w.Vx.noalias() += w.Qux.transpose() * w.du;
       // K^T Quu K + K^T Qux + Qux^T K = S + S^T with S = K^T (Quu K / 2 + Qux): one product of
       // depth m instead of two.
-      w.QuuK.noalias() = w.Quu * K;
-      w.QuuK *= 0.5;
-      w.QuuK += w.Qux;
-      w.KtQux.noalias() = K.transpose() * w.QuuK;
+      w.coupling.noalias() = w.Quu * K;
+      w.coupling *= 0.5;
+      w.coupling += w.Qux;
+      w.KtCoupling.noalias() = K.transpose() * w.coupling;
       w.Vxx = w.Qxx;
-      w.Vxx += w.KtQux;
-      w.Vxx += w.KtQux.transpose();
+      w.Vxx += w.KtCoupling;
+      w.Vxx += w.KtCoupling.transpose();
       for (int a = 0; a < n; ++a)
         for (int b = a + 1; b < n; ++b)
           w.Vxx(a, b) = w.Vxx(b, a) = 0.5 * (w.Vxx(a, b) + w.Vxx(b, a));
