@@ -15,7 +15,12 @@ void requireSymmetric(const MatrixXd& m, const char* name) {
 
 QuadraticTrackingCost::QuadraticTrackingCost(MatrixXd a, MatrixXd aFinal, MatrixXd r,
                                              MatrixXd desired)
-    : a_(std::move(a)), aFinal_(std::move(aFinal)), r_(std::move(r)) {
+    : a_(std::move(a)),
+      aFinal_(std::move(aFinal)),
+      r_(std::move(r)),
+      aWeight_(a_),
+      aFinalWeight_(aFinal_),
+      rWeight_(r_) {
   requireSymmetric(a_, "A");
   requireSymmetric(aFinal_, "A_f");
   requireSymmetric(r_, "R");
@@ -30,29 +35,48 @@ void QuadraticTrackingCost::setDesired(MatrixXd desired) {
   desired_ = std::move(desired);
 }
 
-// lazyProduct: coefficient-wise evaluation, so no temporary vector is allocated.
+QuadraticTrackingCost::Weight::Weight(const MatrixXd& m)
+    : diagonal(m.rows() == m.cols() &&
+               (m.array() != 0.0).count() == (m.diagonal().array() != 0.0).count()),
+      entries(diagonal ? VectorXd(m.diagonal()) : VectorXd()) {}
+
+// lazyProduct: coefficient-wise evaluation, so no temporary vector is allocated. Off-diagonal
+// zeros add nothing to those sums, so the diagonal path gives the same values.
+template <typename Delta>
+double QuadraticTrackingCost::quadraticForm(const MatrixXd& m, const Weight& w, const Delta& dx) {
+  return w.diagonal ? dx.dot(w.entries.cwiseProduct(dx)) : dx.dot(m.lazyProduct(dx));
+}
+
+template <typename Delta>
+void QuadraticTrackingCost::gradient(const MatrixXd& m, const Weight& w, const Delta& dx,
+                                     VectorRef out) {
+  if (w.diagonal)
+    out = w.entries.cwiseProduct(dx);
+  else
+    out.noalias() = m.lazyProduct(dx);
+}
+
 double QuadraticTrackingCost::running(int k, const ConstVectorRef& x,
                                       const ConstVectorRef& u) const {
   const auto dx = x - desired_.col(desiredColumn(k));
-  return 0.5 * dx.dot(a_.lazyProduct(dx)) + 0.5 * u.dot(r_.lazyProduct(u));
+  return 0.5 * quadraticForm(a_, aWeight_, dx) + 0.5 * quadraticForm(r_, rWeight_, u);
 }
 
 void QuadraticTrackingCost::runningDerivatives(int k, const ConstVectorRef& x,
                                                const ConstVectorRef& u, CostDerivatives& d) const {
-  d.lx.noalias() = a_.lazyProduct(x - desired_.col(desiredColumn(k)));
-  d.lu.noalias() = r_.lazyProduct(u);
+  gradient(a_, aWeight_, x - desired_.col(desiredColumn(k)), d.lx);
+  gradient(r_, rWeight_, u, d.lu);
   d.lxx = a_;
   d.luu = r_;
   d.lux.setZero();
 }
 
 double QuadraticTrackingCost::terminal(const ConstVectorRef& x) const {
-  const auto dx = x - desired_.col(desired_.cols() - 1);
-  return 0.5 * dx.dot(aFinal_.lazyProduct(dx));
+  return 0.5 * quadraticForm(aFinal_, aFinalWeight_, x - desired_.col(desired_.cols() - 1));
 }
 
 void QuadraticTrackingCost::terminalDerivatives(const ConstVectorRef& x, CostDerivatives& d) const {
-  d.lx.noalias() = aFinal_.lazyProduct(x - desired_.col(desired_.cols() - 1));
+  gradient(aFinal_, aFinalWeight_, x - desired_.col(desired_.cols() - 1), d.lx);
   d.lxx = aFinal_;
   d.lu.setZero();
   d.luu.setZero();

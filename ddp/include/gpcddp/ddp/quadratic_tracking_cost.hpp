@@ -30,7 +30,20 @@ class QuadraticTrackingCost final : public Cost {
  private:
   /// Column of the desired trajectory used at knot k (k = N for the terminal cost).
   Eigen::Index desiredColumn(int k) const { return desired_.cols() == 1 ? 0 : k; }
+  /// Weights with no non-zero entry off the diagonal (e.g. the gPC expected cost of a diagonal
+  /// A) are applied as their diagonals: the same values, without the n x n products.
+  struct Weight {
+    explicit Weight(const MatrixXd& m);
+    bool diagonal;
+    VectorXd entries;  ///< the diagonal, if diagonal
+  };
+  template <typename Delta>
+  static double quadraticForm(const MatrixXd& m, const Weight& w, const Delta& dx);
+  template <typename Delta>
+  static void gradient(const MatrixXd& m, const Weight& w, const Delta& dx, VectorRef out);
+
   MatrixXd a_, aFinal_, r_, desired_;
+  Weight aWeight_, aFinalWeight_, rWeight_;
 };
 
 }  // namespace gpcddp::ddp

@@ -1,0 +1,77 @@
+// The tracking cost against its formula evaluated entry by entry, for a weight with off-diagonal
+// entries (the n x n product path) and a diagonal one (applied as its diagonal).
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "gpcddp/ddp/quadratic_tracking_cost.hpp"
+
+using namespace gpcddp::ddp;
+
+namespace {
+
+double formula(const MatrixXd& a, const VectorXd& dx) {
+  double sum = 0.0;
+  for (int i = 0; i < a.rows(); ++i)
+    for (int j = 0; j < a.cols(); ++j) sum += dx[i] * a(i, j) * dx[j];
+  return 0.5 * sum;
+}
+
+VectorXd formulaGradient(const MatrixXd& a, const VectorXd& dx) {
+  VectorXd g = VectorXd::Zero(a.rows());
+  for (int i = 0; i < a.rows(); ++i)
+    for (int j = 0; j < a.cols(); ++j) g[i] += a(i, j) * dx[j];
+  return g;
+}
+
+void expectCostMatchesFormula(const MatrixXd& a, const MatrixXd& aFinal, const MatrixXd& r) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> U(-2, 2);
+  const int n = static_cast<int>(a.rows()), m = static_cast<int>(r.rows()), N = 4;
+  MatrixXd desired(n, N + 1);
+  for (int i = 0; i < desired.size(); ++i) desired.data()[i] = U(rng);
+  const QuadraticTrackingCost cost(a, aFinal, r, desired);
+  CostDerivatives d(n, m);
+  for (int k = 0; k < N; ++k) {
+    VectorXd x(n), u(m);
+    for (int i = 0; i < n; ++i) x[i] = U(rng);
+    for (int i = 0; i < m; ++i) u[i] = U(rng);
+    const VectorXd dx = x - desired.col(k);
+    const double expected = formula(a, dx) + formula(r, u);
+    EXPECT_NEAR(cost.running(k, x, u), expected, 1e-13 * (1.0 + std::abs(expected)));
+    cost.runningDerivatives(k, x, u, d);
+    EXPECT_LT((d.lx - formulaGradient(a, dx)).cwiseAbs().maxCoeff(), 1e-13);
+    EXPECT_LT((d.lu - formulaGradient(r, u)).cwiseAbs().maxCoeff(), 1e-13);
+    EXPECT_EQ(d.lxx, a);
+    EXPECT_EQ(d.luu, r);
+    EXPECT_EQ(d.lux, MatrixXd::Zero(m, n));
+  }
+  VectorXd x(n);
+  for (int i = 0; i < n; ++i) x[i] = U(rng);
+  const VectorXd dx = x - desired.col(N);
+  EXPECT_NEAR(cost.terminal(x), formula(aFinal, dx), 1e-13 * (1.0 + formula(aFinal, dx)));
+  cost.terminalDerivatives(x, d);
+  EXPECT_LT((d.lx - formulaGradient(aFinal, dx)).cwiseAbs().maxCoeff(), 1e-13);
+  EXPECT_EQ(d.lxx, aFinal);
+}
+
+}  // namespace
+
+TEST(QuadraticTrackingCost, DiagonalWeightsMatchTheFormula) {
+  MatrixXd a = MatrixXd::Zero(5, 5), aFinal = MatrixXd::Zero(5, 5), r = MatrixXd::Zero(2, 2);
+  a.diagonal() << 1.0, 0.0, 2.5, 3.0, 0.1;  // a zero weight too
+  aFinal.diagonal() << 10.0, 20.0, 0.0, 5.0, 1.0;
+  r.diagonal() << 0.01, 0.02;
+  expectCostMatchesFormula(a, aFinal, r);
+}
+
+TEST(QuadraticTrackingCost, FullSymmetricWeightsMatchTheFormula) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> U(-1, 1);
+  auto spd = [&](int n) {
+    MatrixXd b(n, n);
+    for (int i = 0; i < b.size(); ++i) b.data()[i] = U(rng);
+    return MatrixXd(b * b.transpose() + 0.1 * MatrixXd::Identity(n, n));
+  };
+  expectCostMatchesFormula(spd(5), spd(5), spd(2));
+}
