@@ -16,9 +16,10 @@ CC=clang CXX=clang++ cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=RelWithDebInf
 cmake --build "$build_dir" -j "${GPCDDP_JOBS:-$(nproc)}"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:halt_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-# The quadrotor experiment's outcome test (the whole experiment at R = 4: 4-8 minutes under the
-# sanitizers, half of this pass) runs in the normal build only; its code paths (the quadrotor
-# model, the gPC solver, the app layer) are exercised here by the other tests.
+# Two tests run in the normal build only: the quadrotor experiment's outcome test (the whole
+# experiment at R = 4: 4-8 minutes under the sanitizers) and the one-vs-two-threads determinism
+# test (the robot experiment twice: 54 s here); their code paths (the quadrotor model, the gPC
+# solver, the app layer, realizations on two threads) are exercised here by the other tests.
 ctest --test-dir "$build_dir" --output-on-failure -j "$(nproc)" \
-  -E 'ExperimentApps.QuadrotorMpcEndsCloserWithLessSpreadThanOpenLoop'
+  -E 'ExperimentApps.(QuadrotorMpcEndsCloserWithLessSpreadThanOpenLoop|SameSeedSameDatasetsForOneAndTwoThreads)'
 scripts/run_fuzzers.sh "$build_dir" "${GPCDDP_FUZZ_SECONDS:-30}"
