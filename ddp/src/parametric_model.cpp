@@ -31,8 +31,7 @@ void FixedParameterDynamics::calc(DynamicsData& data, const ConstVectorRef& x,
 void FixedParameterDynamics::calcDiff(DynamicsData& data, const ConstVectorRef& x,
                                       const ConstVectorRef& u) const {
   auto& d = static_cast<Data&>(data);
-  model_->step(x, u, parameters_, d.xNext);
-  model_->stepJacobians(x, u, parameters_, d.fx, d.fu, d.fzeta);
+  model_->stepWithJacobians(x, u, parameters_, d.xNext, d.fx, d.fu, d.fzeta);
 }
 
 }  // namespace gpcddp::ddp

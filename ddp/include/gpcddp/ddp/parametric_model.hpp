@@ -30,8 +30,9 @@ class ParametricModel {
                              const ConstVectorRef& zeta, MatrixRef fx, MatrixRef fu,
                              MatrixRef fzeta) const = 0;
   /// step() and stepJacobians() at the same point in one call, with the same results: models
-  /// override it to compute their shared terms (e.g. trigonometric functions) once. The gPC
-  /// dynamics call it at every quadrature node. Must not allocate.
+  /// override it to compute their shared terms (e.g. trigonometric functions) once. calcDiff of
+  /// FixedParameterDynamics and of the gPC dynamics (at every quadrature node) call it. Must not
+  /// allocate.
   virtual void stepWithJacobians(const ConstVectorRef& x, const ConstVectorRef& u,
                                  const ConstVectorRef& zeta, VectorRef xNext, MatrixRef fx,
                                  MatrixRef fu, MatrixRef fzeta) const {
