@@ -1,5 +1,7 @@
 #include "gpcddp/ddp/constrained_ddp_solver.hpp"
 
+#include "gpcddp/ddp/small_products.hpp"
+
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -60,6 +62,9 @@ struct ConstrainedDdpSolver::Workspace {
     VxxFu = MatrixXd::Zero(n, m);
     KtCoupling = MatrixXd::Zero(n, n);
     coupling = MatrixXd::Zero(m, n);
+    Kt = MatrixXd::Zero(n, m);
+    squareScratch = MatrixXd::Zero(n, n);
+    diagonalScratch = VectorXd::Zero(n);
     tmpM = VectorXd::Zero(m);
     du = VectorXd::Zero(m);
     lowerDu = VectorXd::Zero(m);
@@ -78,8 +83,10 @@ struct ConstrainedDdpSolver::Workspace {
   std::vector<MatrixXd> gains;
   MatrixXd feedforward;
   VectorXd Vx, Qx, Qu, tmpM, du, lowerDu, upperDu, u, zeroControl;
-  MatrixXd previousG;  // constraint values at the previous outer iteration
+  VectorXd diagonalScratch;  // the diagonal of Vxx while it is symmetrized
+  MatrixXd previousG;        // constraint values at the previous outer iteration
   MatrixXd Vxx, Qxx, Quu, QuuReg, Qux, VxxFx, VxxFxT, FxtVxxFx, VxxFu, KtCoupling, coupling;
+  MatrixXd Kt, squareScratch;  // K^T; an n x n transpose
   BoxQpSolver qp;
   double regularization = 0.0, regularizationStep = 1.0;
   double expected1 = 0.0, expected2 = 0.0;  // expected reduction terms of the backward pass
@@ -326,7 +333,7 @@ const SolverResult& ConstrainedDdpSolver::solve(const ConstVectorRef& x0,
       w.Qxx = d.lxx;
       if (blocks.known()) {
         // fx^T Vxx fx = (Vxx fx)^T fx (Vxx symmetric): the same column-block product again.
-        w.VxxFxT = w.VxxFx.transpose();
+        transposeInto(w.VxxFx, w.VxxFxT);
         blocks.multiplyRight(w.VxxFxT, fx, w.FxtVxxFx);
         w.Qxx += w.FxtVxxFx;
       } else {
@@ -360,16 +367,21 @@ const SolverResult& ConstrainedDdpSolver::solve(const ConstVectorRef& x0,
       w.Vx.noalias() += w.Qux.transpose() * w.du;
       // K^T Quu K + K^T Qux + Qux^T K = S + S^T with S = K^T (Quu K / 2 + Qux): one product of
       // depth m instead of two.
-      w.coupling.noalias() = w.Quu * K;
+      // The depth-m products and the transposes by the small kernels (Eigen's set-up dominated
+      // them), with the rounding of the expressions they replace.
+      multiplyShallow(w.Quu, K, w.coupling);
       w.coupling *= 0.5;
       w.coupling += w.Qux;
-      w.KtCoupling.noalias() = K.transpose() * w.coupling;
-      w.Vxx = w.Qxx;
-      w.Vxx += w.KtCoupling;
-      w.Vxx += w.KtCoupling.transpose();
-      for (int a = 0; a < n; ++a)
-        for (int b = a + 1; b < n; ++b)
-          w.Vxx(a, b) = w.Vxx(b, a) = 0.5 * (w.Vxx(a, b) + w.Vxx(b, a));
+      transposeInto(K, w.Kt);
+      multiplyShallow(w.Kt, w.coupling, w.KtCoupling);
+      transposeInto(w.KtCoupling, w.squareScratch);
+      w.Vxx = w.Qxx + w.KtCoupling + w.squareScratch;
+      // Symmetric to the last bit: off the diagonal each pair becomes the mean of the two
+      // (commutative, so both entries round alike); the diagonal stays.
+      transposeInto(w.Vxx, w.squareScratch);
+      w.diagonalScratch = w.Vxx.diagonal();
+      w.Vxx = 0.5 * (w.Vxx + w.squareScratch);
+      w.Vxx.diagonal() = w.diagonalScratch;
     }
     return true;
   };
