@@ -110,11 +110,13 @@ void GpcChanceConstraints::derivatives(int k, const ConstVectorRef& X, const Con
   const double rho = std::sqrt(s * lambda + epsilon_ * epsilon_);
   const double gapMin = gapFloor * std::max(lambda, epsilon_ * epsilon_ / s);
 
-  // Local variables y = (a, j), flat index a * K1 + j, are the position coefficients. Scratch is
-  // thread-local (sized on first use), so concurrent knots never share it and repeated calls do
-  // not allocate.
+  // Local variables y = (a, j), flat index a * K1 + j, are the position coefficients; the
+  // coefficients of position a sit at rows positions[a] K1 + j of X. The local Hessians are
+  // stored column-major ([q * nLocal + p] holds entry (p, q)), so that the final Hessians are
+  // written one contiguous column segment at a time. Scratch is thread-local (sized on first
+  // use), so concurrent knots never share it and repeated calls do not allocate.
   const int nLocal = dim * K1;
-  auto local = [&](int a, int j) { return system_->index(positions_[a], j); };
+  auto first = [&](int a) { return system_->index(positions_[a], 0); };
   thread_local std::vector<double> scratch;
   const std::size_t need = static_cast<std::size_t>(nLocal) * (nLocal + 3) + K1;
   if (scratch.size() < need) scratch.resize(need);
@@ -122,7 +124,8 @@ void GpcChanceConstraints::derivatives(int k, const ConstVectorRef& X, const Con
   double* gradLambda = w + K1;            // nLocal
   double* gradRho = gradLambda + nLocal;  // nLocal
   double* t = gradRho + nLocal;           // nLocal
-  double* hessLambda = t + nLocal;        // nLocal x nLocal, row-major
+  double* hessLambda = t + nLocal;        // nLocal x nLocal
+  auto at = [nLocal](double* m, int p, int q) -> double& { return m[q * nLocal + p]; };
   for (int j = 0; j < K1; ++j) {
     w[j] = 0.0;
     for (int a = 0; a < dim; ++a) w[j] += v[a] * z(a, j);
@@ -143,7 +146,7 @@ void GpcChanceConstraints::derivatives(int k, const ConstVectorRef& X, const Con
   for (int a = 0; a < dim; ++a)
     for (int b = 0; b < dim; ++b)
       for (int j = 1; j < K1; ++j)
-        hessLambda[(a * K1 + j) * nLocal + b * K1 + j] += 2.0 * gamma[j] * v[a] * v[b];
+        at(hessLambda, a * K1 + j, b * K1 + j) += 2.0 * gamma[j] * v[a] * v[b];
   // Eigenvector part (Nelson): 2 sum_k t_k t_k^T / (lambda - lambda_k),
   // t_k(a, j) = v^T dSigma/dZ(a,j) u_k = gamma_j (u_k,a w_j + v_a u_k^T Z_j).
   for (int kk = 0; kk < dim - 1; ++kk) {
@@ -155,17 +158,17 @@ void GpcChanceConstraints::derivatives(int k, const ConstVectorRef& X, const Con
       for (int a = 0; a < dim; ++a)
         t[a * K1 + j] = j == 0 ? 0.0 : gamma[j] * (uk[a] * w[j] + v[a] * y);
     }
-    for (int p = 0; p < nLocal; ++p)
-      for (int q = 0; q < nLocal; ++q) hessLambda[p * nLocal + q] += 2.0 * t[p] * t[q] / gap;
+    for (int q = 0; q < nLocal; ++q)
+      for (int p = 0; p < nLocal; ++p) at(hessLambda, p, q) += 2.0 * t[p] * t[q] / gap;
   }
   // rho = sqrt(s lambda + eps^2)
   for (int p = 0; p < nLocal; ++p) gradRho[p] = s * gradLambda[p] / (2.0 * rho);
   // Hessian of rho, once for all obstacles, in place of the Hessian of lambda.
   double* hessRho = hessLambda;
-  for (int p = 0; p < nLocal; ++p)
-    for (int q = 0; q < nLocal; ++q)
-      hessRho[p * nLocal + q] = s * hessLambda[p * nLocal + q] / (2.0 * rho) -
-                                s * s * gradLambda[p] * gradLambda[q] / (4.0 * rho * rho * rho);
+  for (int q = 0; q < nLocal; ++q)
+    for (int p = 0; p < nLocal; ++p)
+      at(hessRho, p, q) = s * at(hessLambda, p, q) / (2.0 * rho) -
+                          s * s * gradLambda[p] * gradLambda[q] / (4.0 * rho * rho * rho);
 
   for (std::size_t o = 0; o < obstacles_.size(); ++o) {
     const double reach = obstacles_[o].radius + rho;
@@ -173,18 +176,26 @@ void GpcChanceConstraints::derivatives(int k, const ConstVectorRef& X, const Con
     const auto row = static_cast<Eigen::Index>(o);
     for (int a = 0; a < dim; ++a)
       for (int j = 0; j < K1; ++j) {
-        const int p = a * K1 + j;
-        double grad = 2.0 * reach * gradRho[p];
+        double grad = 2.0 * reach * gradRho[a * K1 + j];
         if (j == 0) grad -= 2.0 * (z(a, 0) - obstacles_[o].center[a]);
-        d.gx(row, local(a, j)) = grad;
-        for (int b = 0; b < dim; ++b)
-          for (int h = 0; h < K1; ++h) {
-            const int q = b * K1 + h;
-            double value = 2.0 * gradRho[p] * gradRho[q] + 2.0 * reach * hessRho[p * nLocal + q];
-            if (j == 0 && h == 0 && a == b) value -= 2.0;
-            hess(local(a, j), local(b, h)) = value;
-          }
+        d.gx(row, first(a) + j) = grad;
       }
+    // Column (b, h) of the Hessian, position block a: rows first(a) .. first(a) + K1 - 1.
+    for (int b = 0; b < dim; ++b)
+      for (int h = 0; h < K1; ++h) {
+        const int q = b * K1 + h;
+        double* column = hess.col(first(b) + h).data();
+        const double gq = gradRho[q];
+        const double* hessColumn = &at(hessRho, 0, q);
+        for (int a = 0; a < dim; ++a) {
+          double* target = column + first(a);
+          const double* gp = gradRho + a * K1;
+          const double* hp = hessColumn + a * K1;
+          for (int j = 0; j < K1; ++j) target[j] = 2.0 * gp[j] * gq + 2.0 * reach * hp[j];
+        }
+      }
+    // The mean's distance term -||zbar - z_c||^2: -2 on the diagonal of the mean coefficients.
+    for (int a = 0; a < dim; ++a) hess(first(a), first(a)) -= 2.0;
   }
 }
 
