@@ -32,6 +32,7 @@ struct ConstrainedDdpSolver::Workspace {
       constraintDerivatives.emplace_back();
       for (const auto& c : p.constraints)
         constraintDerivatives.back().emplace_back(c->count(), n, m);
+      constraintDerivativesCurrent.emplace_back(p.constraints.size(), 0);
     }
     int offset = 0;
     for (const auto& c : p.constraints) {
@@ -78,6 +79,7 @@ struct ConstrainedDdpSolver::Workspace {
   std::vector<std::unique_ptr<DynamicsData>> dynamics;                    // knots 0..N-1
   std::vector<CostDerivatives> derivatives;                               // augmented, knots 0..N
   std::vector<std::vector<ConstraintDerivatives>> constraintDerivatives;  // [knot][constraint]
+  std::vector<std::vector<char>> constraintDerivativesCurrent;  // evaluated along the nominal
   std::vector<int> offsets;
   MatrixXd X, Xtrial, U, Utrial, G, Gtrial, lambda, mu;
   std::vector<MatrixXd> gains;
@@ -214,6 +216,9 @@ const SolverResult& ConstrainedDdpSolver::solve(const ConstVectorRef& x0,
     } else {
       p.cost->terminalDerivatives(w.X.col(N), d);
     }
+    if (withDynamics)
+      std::fill(w.constraintDerivativesCurrent[k].begin(), w.constraintDerivativesCurrent[k].end(),
+                0);
     for (std::size_t c = 0; c < p.constraints.size(); ++c) {
       const Constraint& con = *p.constraints[c];
       if (!activeAt(con, k, N)) continue;
@@ -227,9 +232,16 @@ const SolverResult& ConstrainedDdpSolver::solve(const ConstVectorRef& x0,
       }
       if (!anyActive) continue;
       ConstraintDerivatives& cd = w.constraintDerivatives[k][c];
-      con.derivatives(
-          k, w.X.col(k),
-          con.dependsOnControl() ? ConstVectorRef(w.U.col(k)) : ConstVectorRef(w.zeroControl), cd);
+      // After a multiplier update the nominal is the same: derivatives already evaluated along
+      // it are still valid (only the penalty weights below change).
+      char& current = w.constraintDerivativesCurrent[k][c];
+      if (!current) {
+        con.derivatives(
+            k, w.X.col(k),
+            con.dependsOnControl() ? ConstVectorRef(w.U.col(k)) : ConstVectorRef(w.zeroControl),
+            cd);
+        current = 1;
+      }
       for (int row = 0; row < con.count(); ++row) {
         const int i = w.offsets[c] + row;
         const double g = w.G(i, k), lam = w.lambda(i, k), mu = w.mu(i, k);

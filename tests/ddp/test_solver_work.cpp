@@ -1,6 +1,9 @@
-// What the solver evaluates: the dynamics Jacobians once per nominal trajectory (the initial one
-// and each accepted step), not again when only the multipliers change.
+// What the solver evaluates: the dynamics Jacobians and the constraint derivatives once per
+// nominal trajectory (the initial one and each accepted step), not again when only the
+// multipliers change.
 #include <gtest/gtest.h>
+
+#include <vector>
 
 #include "../support/forwarding_dynamics.hpp"
 #include "../support/reference_problems.hpp"
@@ -18,6 +21,36 @@ class CountingDynamics final : public gpcddp::testing::ForwardingDynamics {
     ForwardingDynamics::calcDiff(d, x, u);
   }
   mutable long calcDiffCalls = 0;
+};
+
+// Forwards to a constraint, counting its derivative evaluations and those repeated at a knot's
+// previous state (the same nominal: multiplier updates keep it).
+class CountingConstraint final : public Constraint {
+ public:
+  CountingConstraint(std::shared_ptr<Constraint> inner, int horizon)
+      : calls(horizon + 1, 0), lastState(horizon + 1), inner_(std::move(inner)) {}
+  int count() const override { return inner_->count(); }
+  bool dependsOnControl() const override { return inner_->dependsOnControl(); }
+  void evaluate(int k, const ConstVectorRef& x, const ConstVectorRef& u,
+                VectorRef g) const override {
+    inner_->evaluate(k, x, u, g);
+  }
+  void derivatives(int k, const ConstVectorRef& x, const ConstVectorRef& u,
+                   ConstraintDerivatives& d) const override {
+    ++calls[k];
+    if (lastState[k].size() == x.size() && lastState[k] == x) ++repeats;
+    lastState[k] = x;
+    inner_->derivatives(k, x, u, d);
+  }
+  void onNominalTrajectory(const ConstMatrixRef& states, const ConstMatrixRef& controls) override {
+    inner_->onNominalTrajectory(states, controls);
+  }
+  mutable std::vector<long> calls;
+  mutable std::vector<Eigen::VectorXd> lastState;
+  mutable long repeats = 0;
+
+ private:
+  std::shared_ptr<Constraint> inner_;
 };
 
 }  // namespace
@@ -39,4 +72,22 @@ TEST(SolverWork, DynamicsJacobiansOncePerNominalTrajectory) {
   const long updates = r.timing.derivativeEvaluations - nominals;
   EXPECT_GE(updates, 1);
   EXPECT_LE(updates, r.outerIterations - 1);
+}
+
+TEST(SolverWork, ConstraintDerivativesOncePerNominalTrajectory) {
+  OptimalControlProblem p = gpcddp::testing::robotProblem({{1.5, 1.5, 0.5}}, {3, 3, 0});
+  ASSERT_EQ(p.constraints.size(), 1u);
+  auto counting = std::make_shared<CountingConstraint>(p.constraints[0], p.horizon);
+  p.constraints[0] = counting;
+  ConstrainedDdpSolver solver(p);
+  const SolverResult& r = solver.solve(Eigen::Vector3d::Zero(), MatrixXd::Zero(2, p.horizon));
+  ASSERT_EQ(r.status, SolverStatus::Converged);
+  ASSERT_GT(r.timing.derivativeEvaluations, static_cast<int>(r.costHistory.size()))
+      << "the test needs multiplier updates";
+  // A knot's derivatives are evaluated only where its penalty is not flat, and then once per
+  // nominal: the multiplier updates reuse them (re-weighting only the penalty terms).
+  long total = 0;
+  for (long c : counting->calls) total += c;
+  EXPECT_GT(total, 0);
+  EXPECT_EQ(counting->repeats, 0);
 }
