@@ -127,6 +127,10 @@ void BM_GpcMpcClosedLoop(benchmark::State& state, const std::string& model) {
   state.counters["median_step_ms"] = 1e3 * quantile(log.seconds, 0.5);
   state.counters["p99_step_ms"] = 1e3 * quantile(log.seconds, 0.99);
   state.counters["max_step_ms"] = 1e3 * *std::max_element(log.seconds.begin(), log.seconds.end());
+  // Steps over the robot's 5 ms goal: a maximum alone does not tell one slow step (a stall of the
+  // machine) from many.
+  state.counters["steps_over_5ms"] = static_cast<double>(
+      std::count_if(log.seconds.begin(), log.seconds.end(), [](double t) { return t > 5e-3; }));
   state.counters["max_first_step_ms"] =
       1e3 * *std::max_element(firstSteps.begin(), firstSteps.end());
   state.counters["max_later_step_ms"] =
