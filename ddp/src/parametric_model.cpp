@@ -4,10 +4,15 @@
 
 namespace gpcddp::ddp {
 
-struct FixedParameterDynamics::Data final : DynamicsData {
-  Data(int n, int m, int p) : DynamicsData(n, m), fzeta(MatrixXd::Zero(n, p)) {}
-  MatrixXd fzeta;  // computed by the model alongside fx, fu; unused here
-};
+void ParametricModel::stepWithJacobians(const ConstVectorRef& x, const ConstVectorRef& u,
+                                        const ConstVectorRef& zeta, VectorRef xNext, MatrixRef fx,
+                                        MatrixRef fu) const {
+  thread_local MatrixXd fzeta;
+  if (fzeta.rows() != stateSize() || fzeta.cols() != parameterSize())
+    fzeta.resize(stateSize(), parameterSize());
+  step(x, u, zeta, xNext);
+  stepJacobians(x, u, zeta, fx, fu, fzeta);
+}
 
 FixedParameterDynamics::FixedParameterDynamics(std::shared_ptr<const ParametricModel> model,
                                                VectorXd parameters)
@@ -20,7 +25,7 @@ FixedParameterDynamics::FixedParameterDynamics(std::shared_ptr<const ParametricM
 }
 
 std::unique_ptr<DynamicsData> FixedParameterDynamics::createData() const {
-  return std::make_unique<Data>(stateSize(), controlSize(), model_->parameterSize());
+  return std::make_unique<DynamicsData>(stateSize(), controlSize());
 }
 
 void FixedParameterDynamics::calc(DynamicsData& data, const ConstVectorRef& x,
@@ -30,8 +35,7 @@ void FixedParameterDynamics::calc(DynamicsData& data, const ConstVectorRef& x,
 
 void FixedParameterDynamics::calcDiff(DynamicsData& data, const ConstVectorRef& x,
                                       const ConstVectorRef& u) const {
-  auto& d = static_cast<Data&>(data);
-  model_->stepWithJacobians(x, u, parameters_, d.xNext, d.fx, d.fu, d.fzeta);
+  model_->stepWithJacobians(x, u, parameters_, data.xNext, data.fx, data.fu);
 }
 
 }  // namespace gpcddp::ddp

@@ -41,20 +41,42 @@ void expectJacobiansMatchFiniteDifferences(const ParametricModel& model, const V
 }
 
 // stepWithJacobians() must give exactly what step() and stepJacobians() give separately (the gPC
-// dynamics use it in calcDiff and step() in calc, and the two must agree bitwise).
+// dynamics use it in calcDiff and step() in calc, and the two must agree bitwise); the base
+// class's default (step + stepJacobians) is checked through a model that does not override it.
 void expectCombinedCallMatchesSeparateCalls(const ParametricModel& model, const VectorXd& x,
                                             const VectorXd& u, const VectorXd& zeta) {
   const int n = model.stateSize(), m = model.controlSize(), p = model.parameterSize();
   VectorXd next(n), nextCombined(n);
-  MatrixXd fx(n, n), fu(n, m), fz(n, p), fxC(n, n), fuC(n, m), fzC(n, p);
+  MatrixXd fx(n, n), fu(n, m), fz(n, p), fxC(n, n), fuC(n, m);
   model.step(x, u, zeta, next);
   model.stepJacobians(x, u, zeta, fx, fu, fz);
-  model.stepWithJacobians(x, u, zeta, nextCombined, fxC, fuC, fzC);
+  model.stepWithJacobians(x, u, zeta, nextCombined, fxC, fuC);
   EXPECT_EQ(nextCombined, next);
   EXPECT_EQ(fxC, fx);
   EXPECT_EQ(fuC, fu);
-  EXPECT_EQ(fzC, fz);
 }
+
+// Forwards everything but stepWithJacobians(): the base class's default combined call.
+class WithoutCombinedCall final : public ParametricModel {
+ public:
+  explicit WithoutCombinedCall(const ParametricModel& inner) : inner_(inner) {}
+  int stateSize() const override { return inner_.stateSize(); }
+  int controlSize() const override { return inner_.controlSize(); }
+  int parameterSize() const override { return inner_.parameterSize(); }
+  std::vector<std::string> parameterNames() const override { return inner_.parameterNames(); }
+  std::vector<std::string> stateNames() const override { return inner_.stateNames(); }
+  void step(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& zeta,
+            VectorRef xNext) const override {
+    inner_.step(x, u, zeta, xNext);
+  }
+  void stepJacobians(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& zeta,
+                     MatrixRef fx, MatrixRef fu, MatrixRef fzeta) const override {
+    inner_.stepJacobians(x, u, zeta, fx, fu, fzeta);
+  }
+
+ private:
+  const ParametricModel& inner_;
+};
 
 }  // namespace
 
@@ -147,5 +169,8 @@ TEST(ParametricModels, CombinedStepAndJacobiansEqualTheSeparateCallsBitwise) {
     for (int i = 0; i < 4; ++i) uq[i] = 1.5 + U(rng);
     zq << Quadrotor::kMeanDrag * (1 + 0.1 * U(rng)), Quadrotor::kMeanLift * (1 + 0.1 * U(rng));
     expectCombinedCallMatchesSeparateCalls(quad, xq, uq, zq);
+    // The default, on both (its df/dzeta scratch resized between them).
+    expectCombinedCallMatchesSeparateCalls(WithoutCombinedCall(robot), x, u, zeta);
+    expectCombinedCallMatchesSeparateCalls(WithoutCombinedCall(quad), xq, uq, zq);
   }
 }

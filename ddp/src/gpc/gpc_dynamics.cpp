@@ -16,23 +16,20 @@ struct GpcDynamics::Data final : DynamicsData {
       : DynamicsData(s.expandedSize(), s.controlSize()),
         nodeStates(s.stateSize(), s.quadrature().size()),
         nodeNext(s.stateSize(), s.quadrature().size()),
-        nodeFx(s.quadrature().size(), s.stateSize() * s.stateSize()),
-        nodeFu(s.quadrature().size(), s.stateSize() * s.controlSize()),
+        nodeFx(s.stateSize() * s.stateSize(), s.quadrature().size()),
+        nodeFu(s.stateSize() * s.controlSize(), s.quadrature().size()),
         nodeFxDense(s.quadrature().size(), s.stateSize() * s.stateSize()),
         blocksX(s.terms() * s.terms(), s.stateSize() * s.stateSize()),
-        blocksU(s.terms(), s.stateSize() * s.controlSize()),
-        nodeJx(s.quadrature().size(), MatrixXd(s.stateSize(), s.stateSize())),
-        nodeJu(s.quadrature().size(), MatrixXd(s.stateSize(), s.controlSize())),
-        nodeJzeta(s.quadrature().size(), MatrixXd(s.stateSize(), s.model().parameterSize())) {
+        blocksU(s.terms(), s.stateSize() * s.controlSize()) {
     fxBlocks = JacobianBlocks(s.terms(), s.stateSize());
   }
   MatrixXd nodeStates, nodeNext;  // n x Q
-  MatrixXd nodeFx;                // Q x n^2: row q = vec(df/dx at node q), column-major
-  MatrixXd nodeFu;                // Q x n m
-  MatrixXd nodeFxDense;           // the columns of nodeFx of the dense blocks, in order
-  MatrixXd blocksX;               // (K+1)^2 x (dense blocks): vec of each dense block
-  MatrixXd blocksU;               // (K+1) x n m
-  std::vector<MatrixXd> nodeJx, nodeJu, nodeJzeta;  // per-node Jacobians (parallel-safe)
+  // Column q holds vec(df/dx) (n^2) and vec(df/du) (n m) at node q: the model writes them in
+  // place (its own column per node, so parallel nodes never share one).
+  MatrixXd nodeFx, nodeFu;
+  MatrixXd nodeFxDense;  // Q x (dense blocks): df_i/dx_g over the nodes of each dense block
+  MatrixXd blocksX;      // (K+1)^2 x (dense blocks): vec of each dense block
+  MatrixXd blocksU;      // (K+1) x n m
 };
 
 GpcDynamics::GpcDynamics(std::shared_ptr<const GpcSystem> system, bool parallelNodes)
@@ -65,10 +62,8 @@ void GpcDynamics::evaluateNodes(Data& d, const ConstVectorRef& X, const ConstVec
     if (!jacobians) {
       model.step(d.nodeStates.col(q), u, zeta.col(q), d.nodeNext.col(q));
     } else {
-      model.stepWithJacobians(d.nodeStates.col(q), u, zeta.col(q), d.nodeNext.col(q), d.nodeJx[q],
-                              d.nodeJu[q], d.nodeJzeta[q]);
-      d.nodeFx.row(q) = Eigen::Map<const Eigen::RowVectorXd>(d.nodeJx[q].data(), n * n);
-      d.nodeFu.row(q) = Eigen::Map<const Eigen::RowVectorXd>(d.nodeJu[q].data(), n * m);
+      Eigen::Map<MatrixXd> fx(d.nodeFx.col(q).data(), n, n), fu(d.nodeFu.col(q).data(), n, m);
+      model.stepWithJacobians(d.nodeStates.col(q), u, zeta.col(q), d.nodeNext.col(q), fx, fu);
     }
   };
   if (parallel_) {
@@ -102,7 +97,7 @@ void GpcDynamics::calcDiff(DynamicsData& data, const ConstVectorRef& X,
   int dense = 0;
   for (int g = 0; g < n; ++g)
     for (int i = 0; i < n; ++i) {
-      const auto values = d.nodeFx.col(i + n * g);
+      const auto values = d.nodeFx.row(i + n * g);
       const double first = values[0];
       const bool constant = (values.array() == first).all();
       if (constant && first == 0.0) {
@@ -111,7 +106,7 @@ void GpcDynamics::calcDiff(DynamicsData& data, const ConstVectorRef& X,
         blocks.set(i, g, JacobianBlocks::Kind::ScaledIdentity, first);
       } else {
         blocks.set(i, g, JacobianBlocks::Kind::Dense);
-        d.nodeFxDense.col(dense++) = values;
+        d.nodeFxDense.col(dense++) = values.transpose();
       }
     }
   // blocksX(j + K1 h, c) = sum_q P_qj Phi_qh df_i/dx_g(q) for the c-th dense entry (i, g)
@@ -143,7 +138,7 @@ void GpcDynamics::calcDiff(DynamicsData& data, const ConstVectorRef& X,
           break;
       }
     }
-  d.blocksU.noalias() = system_->projector().projector().transpose() * d.nodeFu;
+  d.blocksU.noalias() = system_->projector().projector().transpose() * d.nodeFu.transpose();
   for (int l = 0; l < m; ++l)
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < K1; ++j) d.fu(i * K1 + j, l) = d.blocksU(j, i + n * l);

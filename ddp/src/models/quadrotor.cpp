@@ -65,14 +65,16 @@ constexpr double kMass = Quadrotor::kMass, kArm = Quadrotor::kArm, kGravity = Qu
   for (int i = 0; i < 12; ++i) xNext[i] = x[i] + dt * f[i];
 }
 
-// df/dx, df/du, df/dzeta of the Euler step from the shared terms.
-void jacobiansFromTerms(const QuadrotorTerms& t, const ConstVectorRef& x, const ConstVectorRef& u,
-                        double dt, MatrixRef fx, MatrixRef fu, MatrixRef fzeta) {
+// df/dx and df/du (what the solvers need) of the Euler step from the shared terms, and df/dzeta;
+// each shared by stepJacobians() and stepWithJacobians() (out of line for the same reason as the
+// terms).
+[[gnu::noinline]] void stateControlJacobiansFromTerms(const QuadrotorTerms& t,
+                                                      const ConstVectorRef& x, double dt,
+                                                      MatrixRef fx, MatrixRef fu) {
   const double p = x[9], q = x[10], r = x[11];
   const double tth = t.sth / t.cth, sec2 = 1.0 / (t.cth * t.cth);
   fx.setZero();
   fu.setZero();
-  fzeta.setZero();
   // Continuous-time Jacobian A = df/dx, then fx = I + dt A.
   for (int i = 0; i < 3; ++i) fx(i, 6 + i) = 1.0;
   // Euler-angle rates eta' = W^{-1} nu
@@ -101,7 +103,6 @@ void jacobiansFromTerms(const QuadrotorTerms& t, const ConstVectorRef& x, const 
     fx(6 + i, 5) = tm * dPsi[i];
     fx(6 + i, 6 + i) = -kLinearDrag / kMass;
     for (int j = 0; j < 4; ++j) fu(6 + i, j) = t.liftScale / kMass * t.rez[i];
-    fzeta(6 + i, 1) = t.sumU / (kMeanLift * kMass) * t.rez[i];
   }
   // Body rates: I nu' = tau - nu x I nu
   fx(9, 10) = -(kIzz - kIyy) * r / kIxx;
@@ -119,13 +120,19 @@ void jacobiansFromTerms(const QuadrotorTerms& t, const ConstVectorRef& x, const 
   fu(11, 1) = -t.dragScale / kIzz;
   fu(11, 2) = t.dragScale / kIzz;
   fu(11, 3) = -t.dragScale / kIzz;
-  fzeta(9, 1) = kArm * (u[3] - u[1]) / (kMeanLift * kIxx);
-  fzeta(10, 1) = kArm * (u[2] - u[0]) / (kMeanLift * kIyy);
-  fzeta(11, 0) = (u[0] - u[1] + u[2] - u[3]) / (kMeanLift * kIzz);
   // Discretize.
   fx *= dt;
   fx.diagonal().array() += 1.0;
   fu *= dt;
+}
+
+[[gnu::noinline]] void parameterJacobianFromTerms(const QuadrotorTerms& t, const ConstVectorRef& u,
+                                                  double dt, MatrixRef fzeta) {
+  fzeta.setZero();
+  for (int i = 0; i < 3; ++i) fzeta(6 + i, 1) = t.sumU / (kMeanLift * kMass) * t.rez[i];
+  fzeta(9, 1) = kArm * (u[3] - u[1]) / (kMeanLift * kIxx);
+  fzeta(10, 1) = kArm * (u[2] - u[0]) / (kMeanLift * kIyy);
+  fzeta(11, 0) = (u[0] - u[1] + u[2] - u[3]) / (kMeanLift * kIzz);
   fzeta *= dt;
 }
 
@@ -148,15 +155,17 @@ void Quadrotor::step(const ConstVectorRef& x, const ConstVectorRef& u, const Con
 void Quadrotor::stepJacobians(const ConstVectorRef& x, const ConstVectorRef& u,
                               const ConstVectorRef& zeta, MatrixRef fx, MatrixRef fu,
                               MatrixRef fzeta) const {
-  jacobiansFromTerms(QuadrotorTerms(x, u, zeta), x, u, dt_, fx, fu, fzeta);
+  const QuadrotorTerms t(x, u, zeta);
+  stateControlJacobiansFromTerms(t, x, dt_, fx, fu);
+  parameterJacobianFromTerms(t, u, dt_, fzeta);
 }
 
 void Quadrotor::stepWithJacobians(const ConstVectorRef& x, const ConstVectorRef& u,
                                   const ConstVectorRef& zeta, VectorRef xNext, MatrixRef fx,
-                                  MatrixRef fu, MatrixRef fzeta) const {
+                                  MatrixRef fu) const {
   const QuadrotorTerms t(x, u, zeta);
   stepFromTerms(t, x, dt_, xNext);
-  jacobiansFromTerms(t, x, u, dt_, fx, fu, fzeta);
+  stateControlJacobiansFromTerms(t, x, dt_, fx, fu);
 }
 
 }  // namespace gpcddp::ddp

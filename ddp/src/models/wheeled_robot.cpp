@@ -31,9 +31,11 @@ struct RobotTerms {
   xNext[2] = x[2] + t.omega * dt;
 }
 
-void jacobiansFromTerms(const RobotTerms& t, const ConstVectorRef& u, double dt, MatrixRef fx,
-                        MatrixRef fu, MatrixRef fzeta) {
-  const double d = t.d, rR = t.rR, rL = t.rL, v = t.v, omega = t.omega, c = t.c, s = t.s;
+// df/dx and df/du (what the solvers need), and df/dzeta, each shared by stepJacobians() and
+// stepWithJacobians() (out of line for the same reason as the terms).
+[[gnu::noinline]] void stateControlJacobiansFromTerms(const RobotTerms& t, double dt, MatrixRef fx,
+                                                      MatrixRef fu) {
+  const double d = t.d, rR = t.rR, rL = t.rL, v = t.v, c = t.c, s = t.s;
   fx.setIdentity();
   fx(0, 2) = -v * s * dt;
   fx(1, 2) = v * c * dt;
@@ -44,6 +46,11 @@ void jacobiansFromTerms(const RobotTerms& t, const ConstVectorRef& u, double dt,
   fu(1, 1) = 0.5 * rL * s * dt;
   fu(2, 0) = rR / (2.0 * d) * dt;
   fu(2, 1) = -rL / (2.0 * d) * dt;
+}
+
+[[gnu::noinline]] void parameterJacobianFromTerms(const RobotTerms& t, const ConstVectorRef& u,
+                                                  double dt, MatrixRef fzeta) {
+  const double d = t.d, omega = t.omega, c = t.c, s = t.s;
   // dv/dzeta = (0, u1/2, u2/2), domega/dzeta = (-omega/d, u1/(2d), -u2/(2d))
   fzeta(0, 0) = 0.0;
   fzeta(0, 1) = 0.5 * u[0] * c * dt;
@@ -71,15 +78,17 @@ void WheeledRobot::step(const ConstVectorRef& x, const ConstVectorRef& u,
 void WheeledRobot::stepJacobians(const ConstVectorRef& x, const ConstVectorRef& u,
                                  const ConstVectorRef& zeta, MatrixRef fx, MatrixRef fu,
                                  MatrixRef fzeta) const {
-  jacobiansFromTerms(RobotTerms(x, u, zeta), u, dt_, fx, fu, fzeta);
+  const RobotTerms t(x, u, zeta);
+  stateControlJacobiansFromTerms(t, dt_, fx, fu);
+  parameterJacobianFromTerms(t, u, dt_, fzeta);
 }
 
 void WheeledRobot::stepWithJacobians(const ConstVectorRef& x, const ConstVectorRef& u,
                                      const ConstVectorRef& zeta, VectorRef xNext, MatrixRef fx,
-                                     MatrixRef fu, MatrixRef fzeta) const {
+                                     MatrixRef fu) const {
   const RobotTerms t(x, u, zeta);
   stepFromTerms(t, x, dt_, xNext);
-  jacobiansFromTerms(t, u, dt_, fx, fu, fzeta);
+  stateControlJacobiansFromTerms(t, dt_, fx, fu);
 }
 
 }  // namespace gpcddp::ddp

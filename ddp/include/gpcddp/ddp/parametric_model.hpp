@@ -29,16 +29,14 @@ class ParametricModel {
   virtual void stepJacobians(const ConstVectorRef& x, const ConstVectorRef& u,
                              const ConstVectorRef& zeta, MatrixRef fx, MatrixRef fu,
                              MatrixRef fzeta) const = 0;
-  /// step() and stepJacobians() at the same point in one call, with the same results: models
-  /// override it to compute their shared terms (e.g. trigonometric functions) once. calcDiff of
+  /// step() and the state and control Jacobians of stepJacobians() at the same point in one
+  /// call, with the same results (no df/dzeta: no solver needs it). Models override it to
+  /// compute their shared terms (e.g. trigonometric functions) once. calcDiff of
   /// FixedParameterDynamics and of the gPC dynamics (at every quadrature node) call it. Must not
-  /// allocate.
+  /// allocate (the default computes df/dzeta into a per-thread scratch matrix, sized once).
   virtual void stepWithJacobians(const ConstVectorRef& x, const ConstVectorRef& u,
                                  const ConstVectorRef& zeta, VectorRef xNext, MatrixRef fx,
-                                 MatrixRef fu, MatrixRef fzeta) const {
-    step(x, u, zeta, xNext);
-    stepJacobians(x, u, zeta, fx, fu, fzeta);
-  }
+                                 MatrixRef fu) const;
 };
 
 /// The parametric model with the parameters fixed (e.g. at their means) as a DynamicsModel.
@@ -56,7 +54,6 @@ class FixedParameterDynamics final : public DynamicsModel {
   const VectorXd& parameters() const { return parameters_; }
 
  private:
-  struct Data;
   std::shared_ptr<const ParametricModel> model_;
   VectorXd parameters_;
 };

@@ -28,8 +28,8 @@ class WheeledRobot final : public ParametricModel {
   void stepJacobians(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& zeta,
                      MatrixRef fx, MatrixRef fu, MatrixRef fzeta) const override;
   void stepWithJacobians(const ConstVectorRef& x, const ConstVectorRef& u,
-                         const ConstVectorRef& zeta, VectorRef xNext, MatrixRef fx, MatrixRef fu,
-                         MatrixRef fzeta) const override;
+                         const ConstVectorRef& zeta, VectorRef xNext, MatrixRef fx,
+                         MatrixRef fu) const override;
 
  private:
   double dt_;
