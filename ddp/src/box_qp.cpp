@@ -23,7 +23,23 @@ double BoxQpSolver::objective(const Eigen::Ref<const Eigen::MatrixXd>& h,
 void BoxQpSolver::solveFree(Eigen::Ref<Eigen::MatrixXd> rhs) const {
   for (int i = 0; i < n_; ++i)
     if (free_[i] == 0.0) rhs.row(i).setZero();
-  llt_.solveInPlace(rhs);
+  // L L^T y = rhs by substitution, column by column. Eigen's LLT::solveInPlace does the same
+  // arithmetic in the same order (a reciprocal of each pivot, then multiplications), but for
+  // m x n right-hand sides it sets up its blocked triangular solver, which cost ~15 times the
+  // arithmetic for m = 2 (the robot's m x n(K+1) gains).
+  const Eigen::MatrixXd& L = llt_.matrixLLT();  // lower triangle
+  for (Eigen::Index j = 0; j < rhs.cols(); ++j) {
+    double* b = rhs.col(j).data();
+    for (int i = 0; i < n_; ++i) {  // L z = b
+      const double z = (b[i] *= 1.0 / L(i, i));
+      for (int r = i + 1; r < n_; ++r) b[r] -= z * L(r, i);
+    }
+    for (int i = n_ - 1; i >= 0; --i) {  // L^T y = z
+      double s = 0.0;
+      for (int r = i + 1; r < n_; ++r) s += L(r, i) * b[r];
+      b[i] = (b[i] - s) * (1.0 / L(i, i));
+    }
+  }
 }
 
 BoxQpResult BoxQpSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& h,

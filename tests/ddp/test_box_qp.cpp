@@ -95,3 +95,53 @@ TEST(BoxQp, DetectsIndefiniteHessian) {
                             VectorXd::Constant(2, 1), x);
   EXPECT_EQ(res.status, gpcddp::ddp::BoxQpResult::Status::HessianNotPositiveDefinite);
 }
+
+TEST(BoxQp, SolveFreeSolvesTheFreeBlockAndZeroesTheClamped) {
+  // The gain system of the backward pass: H_ff Y_f = R_f, Y_c = 0, against an LDLT solve of the
+  // free block alone, for m = 1..4 and both all-free and partly clamped solutions.
+  std::mt19937 rng(21);
+  std::normal_distribution<double> N01;
+  for (int m = 1; m <= 4; ++m)
+    for (int trial = 0; trial < 20; ++trial) {
+      MatrixXd a(m, m);
+      for (Eigen::Index i = 0; i < a.size(); ++i) a.data()[i] = N01(rng);
+      const MatrixXd h = a * a.transpose() + 0.5 * MatrixXd::Identity(m, m);
+      VectorXd q(m);
+      for (int i = 0; i < m; ++i) q[i] = 3.0 * N01(rng);
+      // Half of the trials with a box tight enough to clamp some variables.
+      const double bound = trial % 2 == 0 ? 1e3 : 0.3;
+      const VectorXd lo = VectorXd::Constant(m, -bound), up = VectorXd::Constant(m, bound);
+      BoxQpSolver qp(m);
+      VectorXd x = VectorXd::Zero(m);
+      ASSERT_NE(qp.solve(h, q, lo, up, x).status,
+                gpcddp::ddp::BoxQpResult::Status::HessianNotPositiveDefinite);
+      MatrixXd rhs(m, 30);
+      for (Eigen::Index i = 0; i < rhs.size(); ++i) rhs.data()[i] = N01(rng);
+      MatrixXd y = rhs;
+      qp.solveFree(y);
+      std::vector<int> freeIdx;
+      for (int i = 0; i < m; ++i)
+        if (qp.freeMask()[i] != 0.0) freeIdx.push_back(i);
+      const int f = static_cast<int>(freeIdx.size());
+      MatrixXd expected = MatrixXd::Zero(m, 30);
+      if (f > 0) {
+        MatrixXd hff(f, f), rf(f, 30);
+        for (int i = 0; i < f; ++i) {
+          rf.row(i) = rhs.row(freeIdx[i]);
+          for (int j = 0; j < f; ++j) hff(i, j) = h(freeIdx[i], freeIdx[j]);
+        }
+        const MatrixXd yf = hff.ldlt().solve(rf);
+        for (int i = 0; i < f; ++i) expected.row(freeIdx[i]) = yf.row(i);
+      }
+      EXPECT_LT((y - expected).cwiseAbs().maxCoeff(),
+                1e-12 * (1.0 + expected.cwiseAbs().maxCoeff()))
+          << "m = " << m << ", " << f << " free";
+      // All free: the same numbers as Eigen's LLT solve (whose arithmetic the substitution
+      // repeats; the robot and quadrotor experiments' outputs were unchanged by the switch).
+      if (f == m) {
+        MatrixXd eigen = rhs;
+        Eigen::LLT<MatrixXd>(h).solveInPlace(eigen);
+        EXPECT_EQ(y, eigen) << "m = " << m;
+      }
+    }
+}
