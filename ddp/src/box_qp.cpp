@@ -4,6 +4,29 @@
 #include <cmath>
 
 namespace gpcddp::ddp {
+namespace {
+
+// L L^T y = b for each column b of B, in place: L lower (column-major, leading dimension ld),
+// inverse[i] = 1 / L_ii. Size M, or size m at run time for M = 0.
+template <int M>
+void substituteColumns(const double* l, Eigen::Index ld, const double* inverse, double* B,
+                       Eigen::Index cols, Eigen::Index stride, int m = M) {
+  const int size = M > 0 ? M : m;
+  for (Eigen::Index j = 0; j < cols; ++j) {
+    double* b = B + j * stride;
+    for (int i = 0; i < size; ++i) {  // L z = b
+      const double z = (b[i] *= inverse[i]);
+      for (int r = i + 1; r < size; ++r) b[r] -= z * l[r + i * ld];
+    }
+    for (int i = size - 1; i >= 0; --i) {  // L^T y = z
+      double s = 0.0;
+      for (int r = i + 1; r < size; ++r) s += l[r + i * ld] * b[r];
+      b[i] = (b[i] - s) * inverse[i];
+    }
+  }
+}
+
+}  // namespace
 
 BoxQpSolver::BoxQpSolver(int size)
     : n_(size),
@@ -12,6 +35,7 @@ BoxQpSolver::BoxQpSolver(int size)
       direction_(size),
       candidate_(size),
       reduced_(size, size),
+      pivotInverse_(size),
       llt_(size) {}
 
 double BoxQpSolver::objective(const Eigen::Ref<const Eigen::MatrixXd>& h,
@@ -28,17 +52,23 @@ void BoxQpSolver::solveFree(Eigen::Ref<Eigen::MatrixXd> rhs) const {
   // m x n right-hand sides it sets up its blocked triangular solver, which cost ~15 times the
   // arithmetic for m = 2 (the robot's m x n(K+1) gains).
   const Eigen::MatrixXd& L = llt_.matrixLLT();  // lower triangle
-  for (Eigen::Index j = 0; j < rhs.cols(); ++j) {
-    double* b = rhs.col(j).data();
-    for (int i = 0; i < n_; ++i) {  // L z = b
-      const double z = (b[i] *= 1.0 / L(i, i));
-      for (int r = i + 1; r < n_; ++r) b[r] -= z * L(r, i);
-    }
-    for (int i = n_ - 1; i >= 0; --i) {  // L^T y = z
-      double s = 0.0;
-      for (int r = i + 1; r < n_; ++r) s += L(r, i) * b[r];
-      b[i] = (b[i] - s) * (1.0 / L(i, i));
-    }
+  for (int i = 0; i < n_; ++i) pivotInverse_[i] = 1.0 / L(i, i);
+  const double* l = L.data();
+  const double* inverse = pivotInverse_.data();
+  const Eigen::Index ld = L.outerStride(), cols = rhs.cols(), stride = rhs.outerStride();
+  // The control dimensions of the experiments with their loops unrolled (the same expressions).
+  switch (n_) {
+    case 1:
+      substituteColumns<1>(l, ld, inverse, rhs.data(), cols, stride);
+      break;
+    case 2:
+      substituteColumns<2>(l, ld, inverse, rhs.data(), cols, stride);
+      break;
+    case 4:
+      substituteColumns<4>(l, ld, inverse, rhs.data(), cols, stride);
+      break;
+    default:
+      substituteColumns<0>(l, ld, inverse, rhs.data(), cols, stride, n_);
   }
 }
 

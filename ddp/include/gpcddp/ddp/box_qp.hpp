@@ -47,6 +47,7 @@ class BoxQpSolver {
   int n_;
   Eigen::VectorXd free_, gradient_, direction_, candidate_;
   Eigen::MatrixXd reduced_;
+  mutable Eigen::VectorXd pivotInverse_;  // 1 / L_ii of the factorization, for solveFree
   Eigen::LLT<Eigen::MatrixXd> llt_;
 };
 
