@@ -342,13 +342,13 @@ const SolverResult& ConstrainedDdpSolver::solve(const ConstVectorRef& x0,
       w.Qu.noalias() += fu.transpose() * w.Vx;
       blocks.multiplyRight(w.Vxx, fx, w.VxxFx);  // skips zero blocks of fx, scales c I ones
       w.VxxFu.noalias() = w.Vxx * fu;
-      w.Qxx = d.lxx;
       if (blocks.known()) {
         // fx^T Vxx fx = (Vxx fx)^T fx (Vxx symmetric): the same column-block product again.
         transposeInto(w.VxxFx, w.VxxFxT);
         blocks.multiplyRight(w.VxxFxT, fx, w.FxtVxxFx);
-        w.Qxx += w.FxtVxxFx;
+        w.Qxx = d.lxx + w.FxtVxxFx;
       } else {
+        w.Qxx = d.lxx;
         w.Qxx.noalias() += fx.transpose() * w.VxxFx;
       }
       w.Quu = d.luu;

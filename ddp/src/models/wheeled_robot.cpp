@@ -36,9 +36,16 @@ struct RobotTerms {
 [[gnu::noinline]] void stateControlJacobiansFromTerms(const RobotTerms& t, double dt, MatrixRef fx,
                                                       MatrixRef fu) {
   const double d = t.d, rR = t.rR, rL = t.rL, v = t.v, c = t.c, s = t.s;
-  fx.setIdentity();
+  // Entry by entry (setIdentity on a run-time sized Ref loops over the 3 x 3 generically).
+  fx(0, 0) = 1.0;
+  fx(1, 0) = 0.0;
+  fx(2, 0) = 0.0;
+  fx(0, 1) = 0.0;
+  fx(1, 1) = 1.0;
+  fx(2, 1) = 0.0;
   fx(0, 2) = -v * s * dt;
   fx(1, 2) = v * c * dt;
+  fx(2, 2) = 1.0;
   // dv/du = (rR, rL)/2, domega/du = (rR, -rL)/(2d)
   fu(0, 0) = 0.5 * rR * c * dt;
   fu(0, 1) = 0.5 * rL * c * dt;
