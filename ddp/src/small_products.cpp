@@ -30,7 +30,8 @@ void transposeInto(const Eigen::MatrixXd& src, Eigen::MatrixXd& dst) {
   double* d = dst.data();
   Index i = 0;
 #ifdef __AVX__
-  // 4 x 4 tiles: four source columns in registers, transposed by unpacks and lane swaps.
+  // 4 x 4 tiles: four source columns in registers, transposed by unpacks and lane swaps; the
+  // ragged edges in 2 x 4 and 4 x 2 tiles (the m x n gains, n(K+1) = 30) where they fit.
   for (; i + 4 <= rows; i += 4) {
     Index j = 0;
     for (; j + 4 <= cols; j += 4) {
@@ -45,8 +46,34 @@ void transposeInto(const Eigen::MatrixXd& src, Eigen::MatrixXd& dst) {
       _mm256_storeu_pd(d + (i + 2) * ld + j, _mm256_permute2f128_pd(t0, t2, 0x31));
       _mm256_storeu_pd(d + (i + 3) * ld + j, _mm256_permute2f128_pd(t1, t3, 0x31));
     }
+    for (; j + 2 <= cols; j += 2) {  // 4 rows x 2 columns
+      const __m256d r0 = _mm256_loadu_pd(s + (j + 0) * ls + i);
+      const __m256d r1 = _mm256_loadu_pd(s + (j + 1) * ls + i);
+      const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);
+      _mm_storeu_pd(d + (i + 0) * ld + j, _mm256_castpd256_pd128(t0));
+      _mm_storeu_pd(d + (i + 1) * ld + j, _mm256_castpd256_pd128(t1));
+      _mm_storeu_pd(d + (i + 2) * ld + j, _mm256_extractf128_pd(t0, 1));
+      _mm_storeu_pd(d + (i + 3) * ld + j, _mm256_extractf128_pd(t1, 1));
+    }
     for (; j < cols; ++j)
       for (Index q = 0; q < 4; ++q) d[(i + q) * ld + j] = s[j * ls + i + q];
+  }
+  for (; i + 2 <= rows; i += 2) {  // 2 rows x 4 columns
+    Index j = 0;
+    for (; j + 4 <= cols; j += 4) {
+      const __m128d r0 = _mm_loadu_pd(s + (j + 0) * ls + i);
+      const __m128d r1 = _mm_loadu_pd(s + (j + 1) * ls + i);
+      const __m128d r2 = _mm_loadu_pd(s + (j + 2) * ls + i);
+      const __m128d r3 = _mm_loadu_pd(s + (j + 3) * ls + i);
+      _mm256_storeu_pd(d + (i + 0) * ld + j,
+                       _mm256_set_m128d(_mm_unpacklo_pd(r2, r3), _mm_unpacklo_pd(r0, r1)));
+      _mm256_storeu_pd(d + (i + 1) * ld + j,
+                       _mm256_set_m128d(_mm_unpackhi_pd(r2, r3), _mm_unpackhi_pd(r0, r1)));
+    }
+    for (; j < cols; ++j) {
+      d[i * ld + j] = s[j * ls + i];
+      d[(i + 1) * ld + j] = s[j * ls + i + 1];
+    }
   }
 #endif
   for (; i < rows; ++i)
