@@ -1,6 +1,7 @@
 #pragma once
 // Runs an application binary with arguments and captures its exit status and stderr.
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -20,9 +21,13 @@ inline std::filesystem::path scratchDirectory(const std::string& name) {
   return dir;
 }
 
+// The captures are named by process: ctest runs the tests of one executable as separate
+// processes side by side in the same scratch directory, and shared names let one test read
+// another's output.
 inline AppOutcome runApp(const std::string& binary, const std::string& args,
                          const std::filesystem::path& scratch) {
-  const auto out = scratch / "stdout.txt", err = scratch / "stderr.txt";
+  const std::string tag = std::to_string(::getpid());
+  const auto out = scratch / ("stdout-" + tag + ".txt"), err = scratch / ("stderr-" + tag + ".txt");
   const std::string cmd =
       binary + " " + args + " >" + out.string() + " 2>" + err.string() + " </dev/null";
   const int raw = std::system(cmd.c_str());
@@ -30,7 +35,10 @@ inline AppOutcome runApp(const std::string& binary, const std::string& args,
     std::ifstream in(p);
     return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   };
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};
+  AppOutcome outcome{WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};
+  std::filesystem::remove(out);
+  std::filesystem::remove(err);
+  return outcome;
 }
 
 }  // namespace gpcddp::testing

@@ -1,10 +1,11 @@
 // The uq_quadrature tool end to end: output file contents, and bad arguments (exit 2, no file).
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <cstdlib>
+#include <algorithm>
 #include <filesystem>
-#include <fstream>
+#include <string>
+
+#include "app_runner.hpp"
 
 #include "gpcddp/io/h5_reader.hpp"
 #include "gpcddp/uq/gauss_quadrature.hpp"
@@ -16,23 +17,13 @@ namespace {
 const fs::path kTool = GPCDDP_UQ_QUADRATURE_PATH;
 
 fs::path scratchDir() {
-  const fs::path dir = fs::temp_directory_path() / "gpcddp_test_uq_tool";
-  fs::create_directories(dir);
-  return dir;
+  return gpcddp::testing::scratchDirectory("gpcddp_test_uq_tool");
 }
 
-struct Outcome {
-  int status;
-  std::string stderrText;
-};
+using Outcome = gpcddp::testing::AppOutcome;
 
 Outcome runTool(const std::string& args) {
-  const fs::path err = scratchDir() / "stderr.txt";
-  const std::string cmd = kTool.string() + " " + args + " >/dev/null 2>" + err.string();
-  const int raw = std::system(cmd.c_str());
-  std::ifstream in(err);
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, text};
+  return gpcddp::testing::runApp(kTool.string(), args, scratchDir());
 }
 
 }  // namespace
