@@ -66,6 +66,7 @@ struct ConstrainedDdpSolver::Workspace {
     Kt = MatrixXd::Zero(n, m);
     squareScratch = MatrixXd::Zero(n, n);
     diagonalScratch = VectorXd::Zero(n);
+    deviation = VectorXd::Zero(n);
     tmpM = VectorXd::Zero(m);
     du = VectorXd::Zero(m);
     lowerDu = VectorXd::Zero(m);
@@ -86,6 +87,7 @@ struct ConstrainedDdpSolver::Workspace {
   MatrixXd feedforward;
   VectorXd Vx, Qx, Qu, tmpM, du, lowerDu, upperDu, u, zeroControl;
   VectorXd diagonalScratch;  // the diagonal of Vxx while it is symmetrized
+  VectorXd deviation;        // x_trial - x_nominal at a knot of a rollout
   MatrixXd previousG;        // constraint values at the previous outer iteration
   MatrixXd Vxx, Qxx, Quu, QuuReg, Qux, VxxFx, VxxFxT, FxtVxxFx, VxxFu, KtCoupling, coupling;
   MatrixXd Kt, squareScratch;  // K^T; an n x n transpose
@@ -305,7 +307,8 @@ const SolverResult& ConstrainedDdpSolver::solve(const ConstVectorRef& x0,
       if (useNominal) {
         w.u = w.U.col(k);
         w.u.noalias() += alpha * w.feedforward.col(k);
-        w.tmpM.noalias() = w.gains[k] * (w.Xtrial.col(k) - w.X.col(k));
+        w.deviation = w.Xtrial.col(k) - w.X.col(k);  // evaluated here: Eigen would allocate it
+        w.tmpM.noalias() = w.gains[k] * w.deviation;
         w.u += w.tmpM;
         w.Utrial.col(k) = w.u.cwiseMax(p.controlLower).cwiseMin(p.controlUpper);
       }
@@ -370,7 +373,8 @@ const SolverResult& ConstrainedDdpSolver::solve(const ConstVectorRef& x0,
       w.qp.solveFree(K);
 
       w.expected1 += w.du.dot(w.Qu);
-      w.expected2 += 0.5 * w.du.dot(w.Quu * w.du);
+      w.tmpM.noalias() = w.Quu * w.du;  // not inside dot(), where Eigen would allocate it
+      w.expected2 += 0.5 * w.du.dot(w.tmpM);
       // Value function (Tassa 2012 form, valid for any K, k).
       w.tmpM = w.Qu;
       w.tmpM.noalias() += w.Quu * w.du;

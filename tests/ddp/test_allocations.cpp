@@ -1,5 +1,6 @@
-// Proves that a solve allocates nothing on the heap once the solver is constructed: the global
-// operator new is replaced by a counting one for this executable only.
+// Proves that a solve allocates nothing on the heap once the solver is constructed: malloc (which
+// Eigen's matrices use) and the global operator new are replaced by counting ones for this
+// executable only.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -18,6 +19,41 @@ std::atomic<long> allocations{0};
 std::atomic<bool> counting{false};
 }  // namespace
 
+// Eigen allocates with std::malloc (its aligned_malloc), not operator new: malloc itself is
+// counted, by interposing it in this executable over glibc's (whose entry points it forwards
+// to). Not under AddressSanitizer, which interposes malloc itself; operator new is counted there.
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define GPCDDP_TEST_ASAN 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__)
+#define GPCDDP_TEST_ASAN 1
+#endif
+
+#if !defined(GPCDDP_TEST_ASAN) && defined(__GLIBC__)
+extern "C" {
+void* __libc_malloc(std::size_t size);
+void* __libc_calloc(std::size_t count, std::size_t size);
+void* __libc_realloc(void* p, std::size_t size);
+void* malloc(std::size_t size) {
+  if (counting.load()) ++allocations;
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t count, std::size_t size) {
+  if (counting.load()) ++allocations;
+  return __libc_calloc(count, size);
+}
+void* realloc(void* p, std::size_t size) {
+  if (counting.load()) ++allocations;
+  return __libc_realloc(p, size);
+}
+}
+constexpr bool kMallocCounted = true;
+#else
+constexpr bool kMallocCounted = false;
+#endif
+
 // GCC 12 flags free() in the replaced operator delete as mismatched with operator new once both
 // are inlined into a caller; they are a matching malloc/free pair by construction.
 #if defined(__GNUC__) && !defined(__clang__)
@@ -25,7 +61,7 @@ std::atomic<bool> counting{false};
 #pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 #endif
 void* operator new(std::size_t size) {
-  if (counting.load()) ++allocations;
+  if (!kMallocCounted && counting.load()) ++allocations;
   if (void* p = std::malloc(size ? size : 1)) return p;
   throw std::bad_alloc();
 }
@@ -98,4 +134,38 @@ TEST(Allocations, GpcRobotSolveWithChanceConstraintsAllocatesNothing) {
   solver.solve(X0, U0);  // the chance constraints size their thread-local scratch on first use
   EXPECT_EQ(countAllocationsDuringSolve(solver, X0, U0), 0);
   EXPECT_GT(solver.result().multipliers.maxCoeff(), 0.0) << "the chance constraint is active";
+}
+
+namespace {
+// The robot without its own combined call: the base class's default stepWithJacobians.
+class RobotWithDefaultCombinedCall final : public ParametricModel {
+ public:
+  int stateSize() const override { return robot_.stateSize(); }
+  int controlSize() const override { return robot_.controlSize(); }
+  int parameterSize() const override { return robot_.parameterSize(); }
+  std::vector<std::string> parameterNames() const override { return robot_.parameterNames(); }
+  std::vector<std::string> stateNames() const override { return robot_.stateNames(); }
+  void step(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& zeta,
+            VectorRef xNext) const override {
+    robot_.step(x, u, zeta, xNext);
+  }
+  void stepJacobians(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& zeta,
+                     MatrixRef fx, MatrixRef fu, MatrixRef fzeta) const override {
+    robot_.stepJacobians(x, u, zeta, fx, fu, fzeta);
+  }
+
+ private:
+  WheeledRobot robot_{0.02};
+};
+}  // namespace
+
+// The default combined call keeps df/dzeta in per-thread scratch: it allocates on a thread's
+// first calls only, not in later solves.
+TEST(Allocations, DefaultCombinedModelCallAllocatesNothingAfterItsFirstUse) {
+  OptimalControlProblem p = gpcddp::testing::robotProblem({{1.5, 1.5, 0.5}}, {3, 3, 0});
+  p.dynamics = std::make_shared<FixedParameterDynamics>(
+      std::make_shared<RobotWithDefaultCombinedCall>(), Eigen::Vector3d(0.2, 0.2, 0.2));
+  ConstrainedDdpSolver solver(p);
+  solver.solve(Eigen::Vector3d::Zero(), MatrixXd::Zero(2, 60));
+  EXPECT_EQ(countAllocationsDuringSolve(solver, Eigen::Vector3d::Zero(), MatrixXd::Zero(2, 60)), 0);
 }

@@ -32,7 +32,9 @@ class Constraint {
   /// g(x, u) at knot k. Must not allocate.
   virtual void evaluate(int k, const ConstVectorRef& x, const ConstVectorRef& u,
                         VectorRef g) const = 0;
-  /// Overwrites every block of d at knot k. Must not allocate.
+  /// Overwrites every block of d at knot k. Must not allocate. The solver evaluates it at most
+  /// once per knot and nominal trajectory (its multiplier updates reuse the result), so it must
+  /// depend only on (k, x, u) and the constants refreshed in onNominalTrajectory().
   virtual void derivatives(int k, const ConstVectorRef& x, const ConstVectorRef& u,
                            ConstraintDerivatives& d) const = 0;
 

@@ -33,7 +33,8 @@ class ParametricModel {
   /// call, with the same results (no df/dzeta: no solver needs it). Models override it to
   /// compute their shared terms (e.g. trigonometric functions) once. calcDiff of
   /// FixedParameterDynamics and of the gPC dynamics (at every quadrature node) call it. Must not
-  /// allocate (the default computes df/dzeta into a per-thread scratch matrix, sized once).
+  /// allocate (the default computes df/dzeta into per-thread scratch, allocated on a thread's
+  /// first calls only).
   virtual void stepWithJacobians(const ConstVectorRef& x, const ConstVectorRef& u,
                                  const ConstVectorRef& zeta, VectorRef xNext, MatrixRef fx,
                                  MatrixRef fu) const;
