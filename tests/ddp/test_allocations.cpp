@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <new>
 
+#include "../support/default_combined_call_model.hpp"
 #include "../support/reference_problems.hpp"
 #include "gpcddp/ddp/ball_obstacle_constraint.hpp"
 #include "gpcddp/ddp/constrained_ddp_solver.hpp"
@@ -136,35 +137,14 @@ TEST(Allocations, GpcRobotSolveWithChanceConstraintsAllocatesNothing) {
   EXPECT_GT(solver.result().multipliers.maxCoeff(), 0.0) << "the chance constraint is active";
 }
 
-namespace {
-// The robot without its own combined call: the base class's default stepWithJacobians.
-class RobotWithDefaultCombinedCall final : public ParametricModel {
- public:
-  int stateSize() const override { return robot_.stateSize(); }
-  int controlSize() const override { return robot_.controlSize(); }
-  int parameterSize() const override { return robot_.parameterSize(); }
-  std::vector<std::string> parameterNames() const override { return robot_.parameterNames(); }
-  std::vector<std::string> stateNames() const override { return robot_.stateNames(); }
-  void step(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& zeta,
-            VectorRef xNext) const override {
-    robot_.step(x, u, zeta, xNext);
-  }
-  void stepJacobians(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& zeta,
-                     MatrixRef fx, MatrixRef fu, MatrixRef fzeta) const override {
-    robot_.stepJacobians(x, u, zeta, fx, fu, fzeta);
-  }
-
- private:
-  WheeledRobot robot_{0.02};
-};
-}  // namespace
-
 // The default combined call keeps df/dzeta in per-thread scratch: it allocates on a thread's
 // first calls only, not in later solves.
 TEST(Allocations, DefaultCombinedModelCallAllocatesNothingAfterItsFirstUse) {
   OptimalControlProblem p = gpcddp::testing::robotProblem({{1.5, 1.5, 0.5}}, {3, 3, 0});
   p.dynamics = std::make_shared<FixedParameterDynamics>(
-      std::make_shared<RobotWithDefaultCombinedCall>(), Eigen::Vector3d(0.2, 0.2, 0.2));
+      std::make_shared<gpcddp::testing::DefaultCombinedCallModel>(
+          std::make_shared<WheeledRobot>(0.02)),
+      Eigen::Vector3d(0.2, 0.2, 0.2));
   ConstrainedDdpSolver solver(p);
   solver.solve(Eigen::Vector3d::Zero(), MatrixXd::Zero(2, 60));
   EXPECT_EQ(countAllocationsDuringSolve(solver, Eigen::Vector3d::Zero(), MatrixXd::Zero(2, 60)), 0);

@@ -3,6 +3,7 @@
 
 #include <random>
 
+#include "../support/default_combined_call_model.hpp"
 #include "finite_difference.hpp"
 #include "gpcddp/ddp/models/quadrotor.hpp"
 #include "gpcddp/ddp/models/wheeled_robot.hpp"
@@ -55,28 +56,6 @@ void expectCombinedCallMatchesSeparateCalls(const ParametricModel& model, const 
   EXPECT_EQ(fxC, fx);
   EXPECT_EQ(fuC, fu);
 }
-
-// Forwards everything but stepWithJacobians(): the base class's default combined call.
-class WithoutCombinedCall final : public ParametricModel {
- public:
-  explicit WithoutCombinedCall(const ParametricModel& inner) : inner_(inner) {}
-  int stateSize() const override { return inner_.stateSize(); }
-  int controlSize() const override { return inner_.controlSize(); }
-  int parameterSize() const override { return inner_.parameterSize(); }
-  std::vector<std::string> parameterNames() const override { return inner_.parameterNames(); }
-  std::vector<std::string> stateNames() const override { return inner_.stateNames(); }
-  void step(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& zeta,
-            VectorRef xNext) const override {
-    inner_.step(x, u, zeta, xNext);
-  }
-  void stepJacobians(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& zeta,
-                     MatrixRef fx, MatrixRef fu, MatrixRef fzeta) const override {
-    inner_.stepJacobians(x, u, zeta, fx, fu, fzeta);
-  }
-
- private:
-  const ParametricModel& inner_;
-};
 
 }  // namespace
 
@@ -170,7 +149,10 @@ TEST(ParametricModels, CombinedStepAndJacobiansEqualTheSeparateCallsBitwise) {
     zq << Quadrotor::kMeanDrag * (1 + 0.1 * U(rng)), Quadrotor::kMeanLift * (1 + 0.1 * U(rng));
     expectCombinedCallMatchesSeparateCalls(quad, xq, uq, zq);
     // The default, on both (its df/dzeta scratch resized between them).
-    expectCombinedCallMatchesSeparateCalls(WithoutCombinedCall(robot), x, u, zeta);
-    expectCombinedCallMatchesSeparateCalls(WithoutCombinedCall(quad), xq, uq, zq);
+    expectCombinedCallMatchesSeparateCalls(
+        gpcddp::testing::DefaultCombinedCallModel(std::make_shared<WheeledRobot>(robot)), x, u,
+        zeta);
+    expectCombinedCallMatchesSeparateCalls(
+        gpcddp::testing::DefaultCombinedCallModel(std::make_shared<Quadrotor>(quad)), xq, uq, zq);
   }
 }
