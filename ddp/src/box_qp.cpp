@@ -38,6 +38,12 @@ BoxQpSolver::BoxQpSolver(int size)
       pivotInverse_(size),
       llt_(size) {}
 
+void BoxQpSolver::factorize() {
+  llt_.compute(reduced_);
+  if (llt_.info() != Eigen::Success) return;
+  for (int i = 0; i < n_; ++i) pivotInverse_[i] = 1.0 / llt_.matrixLLT()(i, i);
+}
+
 double BoxQpSolver::objective(const Eigen::Ref<const Eigen::MatrixXd>& h,
                               const Eigen::Ref<const Eigen::VectorXd>& q,
                               const Eigen::Ref<const Eigen::VectorXd>& x) const {
@@ -52,7 +58,6 @@ void BoxQpSolver::solveFree(Eigen::Ref<Eigen::MatrixXd> rhs) const {
   // m x n right-hand sides it sets up its blocked triangular solver, which cost ~15 times the
   // arithmetic for m = 2 (the robot's m x n(K+1) gains).
   const Eigen::MatrixXd& L = llt_.matrixLLT();  // lower triangle
-  for (int i = 0; i < n_; ++i) pivotInverse_[i] = 1.0 / L(i, i);
   const double* l = L.data();
   const double* inverse = pivotInverse_.data();
   const Eigen::Index ld = L.outerStride(), cols = rhs.cols(), stride = rhs.outerStride();
@@ -101,7 +106,7 @@ BoxQpResult BoxQpSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& h,
     if (freeCount == 0) {
       // Factorize the identity so that solveFree() gives zero gains.
       reduced_.setIdentity();
-      llt_.compute(reduced_);
+      factorize();
       result.status = BoxQpResult::Status::AllClamped;
       return result;
     }
@@ -109,7 +114,7 @@ BoxQpResult BoxQpSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& h,
       for (int i = 0; i < n_; ++i)
         for (int j = 0; j < n_; ++j)
           reduced_(i, j) = (free_[i] != 0.0 && free_[j] != 0.0) ? h(i, j) : (i == j ? 1.0 : 0.0);
-      llt_.compute(reduced_);
+      factorize();
       if (llt_.info() != Eigen::Success) {
         result.status = BoxQpResult::Status::HessianNotPositiveDefinite;
         return result;

@@ -44,10 +44,12 @@ class BoxQpSolver {
   double objective(const Eigen::Ref<const Eigen::MatrixXd>& h,
                    const Eigen::Ref<const Eigen::VectorXd>& q,
                    const Eigen::Ref<const Eigen::VectorXd>& x) const;
+  /// Cholesky factorization of reduced_ and the inverses of its pivots.
+  void factorize();
   int n_;
   Eigen::VectorXd free_, gradient_, direction_, candidate_;
   Eigen::MatrixXd reduced_;
-  mutable Eigen::VectorXd pivotInverse_;  // 1 / L_ii of the factorization, for solveFree
+  Eigen::VectorXd pivotInverse_;  // 1 / L_ii of the factorization, for solveFree
   Eigen::LLT<Eigen::MatrixXd> llt_;
 };
 
