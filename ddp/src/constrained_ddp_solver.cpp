@@ -64,8 +64,6 @@ struct ConstrainedDdpSolver::Workspace {
     KtCoupling = MatrixXd::Zero(n, n);
     coupling = MatrixXd::Zero(m, n);
     Kt = MatrixXd::Zero(n, m);
-    squareScratch = MatrixXd::Zero(n, n);
-    diagonalScratch = VectorXd::Zero(n);
     deviation = VectorXd::Zero(n);
     tmpM = VectorXd::Zero(m);
     du = VectorXd::Zero(m);
@@ -86,11 +84,10 @@ struct ConstrainedDdpSolver::Workspace {
   std::vector<MatrixXd> gains;
   MatrixXd feedforward;
   VectorXd Vx, Qx, Qu, tmpM, du, lowerDu, upperDu, u, zeroControl;
-  VectorXd diagonalScratch;  // the diagonal of Vxx while it is symmetrized
-  VectorXd deviation;        // x_trial - x_nominal at a knot of a rollout
-  MatrixXd previousG;        // constraint values at the previous outer iteration
+  VectorXd deviation;  // x_trial - x_nominal at a knot of a rollout
+  MatrixXd previousG;  // constraint values at the previous outer iteration
   MatrixXd Vxx, Qxx, Quu, QuuReg, Qux, VxxFx, VxxFxT, FxtVxxFx, VxxFu, KtCoupling, coupling;
-  MatrixXd Kt, squareScratch;  // K^T; an n x n transpose
+  MatrixXd Kt;  // K^T
   BoxQpSolver qp;
   double regularization = 0.0, regularizationStep = 1.0;
   double expected1 = 0.0, expected2 = 0.0;  // expected reduction terms of the backward pass
@@ -344,7 +341,8 @@ const SolverResult& ConstrainedDdpSolver::solve(const ConstVectorRef& x0,
       w.Qu = d.lu;
       w.Qu.noalias() += fu.transpose() * w.Vx;
       blocks.multiplyRight(w.Vxx, fx, w.VxxFx);  // skips zero blocks of fx, scales c I ones
-      w.VxxFu.noalias() = w.Vxx * fu;
+      w.VxxFu.setZero();  // as Eigen's product assignment does, then the same sums
+      addProduct(w.Vxx, fu, w.VxxFu);
       if (blocks.known()) {
         // fx^T Vxx fx = (Vxx fx)^T fx (Vxx symmetric): the same column-block product again.
         transposeInto(w.VxxFx, w.VxxFxT);
@@ -390,14 +388,9 @@ const SolverResult& ConstrainedDdpSolver::solve(const ConstVectorRef& x0,
       w.coupling += w.Qux;
       transposeInto(K, w.Kt);
       multiplyShallow(w.Kt, w.coupling, w.KtCoupling);
-      transposeInto(w.KtCoupling, w.squareScratch);
-      w.Vxx = w.Qxx + w.KtCoupling + w.squareScratch;
-      // Symmetric to the last bit: off the diagonal each pair becomes the mean of the two
-      // (commutative, so both entries round alike); the diagonal stays.
-      transposeInto(w.Vxx, w.squareScratch);
-      w.diagonalScratch = w.Vxx.diagonal();
-      w.Vxx = 0.5 * (w.Vxx + w.squareScratch);
-      w.Vxx.diagonal() = w.diagonalScratch;
+      // Vxx = Qxx + S + S^T, made symmetric to the last bit (each off-diagonal pair becomes the
+      // mean of the two, which round alike), in one pass.
+      symmetricUpdate(w.Qxx, w.KtCoupling, w.Vxx);
     }
     return true;
   };

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "gpcddp/ddp/small_products.hpp"
+
 namespace gpcddp::ddp {
 
 JacobianBlocks::JacobianBlocks(int blockSize, int blocks)
@@ -42,7 +44,7 @@ void JacobianBlocks::multiplyRight(const Eigen::MatrixXd& V, const Eigen::Matrix
       while (end < blocks_ && kind(end, g) != Kind::Zero) anyDense |= kind(end++, g) == Kind::Dense;
       if (anyDense) {
         const int rows = (end - i) * b;
-        target.noalias() += V.middleCols(i * b, rows) * fx.block(i * b, g * b, rows, b);
+        addProduct(V.middleCols(i * b, rows), fx.block(i * b, g * b, rows, b), target);
       } else {
         for (int j = i; j < end; ++j) target += scale(j, g) * V.middleCols(j * b, b);
       }

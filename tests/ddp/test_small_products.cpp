@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <random>
+#include <string>
+#include <tuple>
 
 #include "gpcddp/ddp/small_products.hpp"
 
@@ -126,5 +128,124 @@ TEST(SmallProducts, ExactZerosComeOutPositive) {
       EXPECT_FALSE(std::signbit(out.data()[i])) << "depth " << depth;
       EXPECT_FALSE(std::signbit(eigen.data()[i])) << "depth " << depth;
     }
+  }
+}
+
+// The value-function update's two-pass form: V = Q + S + S^T, then each off-diagonal pair
+// replaced by its mean, the diagonal kept.
+MatrixXd twoPassSymmetricUpdate(const MatrixXd& Q, const MatrixXd& S) {
+  MatrixXd V = Q + S + S.transpose();
+  const Eigen::VectorXd diagonal = V.diagonal();
+  const MatrixXd Vt = V.transpose();
+  V = 0.5 * (V + Vt);
+  V.diagonal() = diagonal;
+  return V;
+}
+
+TEST(SmallProducts, SymmetricUpdateMatchesTheTwoPassFormToTheBit) {
+  std::mt19937 rng(11);
+  for (int n : {1, 2, 3, 4, 5, 6, 7, 8, 9, 12, 13, 30, 31, 72}) {
+    const MatrixXd Q = randomMatrix(n, n, rng), S = randomMatrix(n, n, rng);
+    MatrixXd V = MatrixXd::Constant(n, n, NAN);
+    gpcddp::ddp::symmetricUpdate(Q, S, V);
+    EXPECT_TRUE(bitwiseEqual(V, twoPassSymmetricUpdate(Q, S))) << n;
+    EXPECT_TRUE(bitwiseEqual(V, V.transpose())) << n;
+  }
+}
+
+TEST(SmallProducts, SymmetricUpdateIsExactOnIntegers) {
+  // Integers: every sum is exact, so V is the true symmetric part of Q plus S + S^T.
+  std::mt19937 rng(13);
+  std::uniform_int_distribution<int> pick(-50, 50);
+  for (int n : {5, 30}) {
+    MatrixXd Q(n, n), S(n, n);
+    for (Eigen::Index i = 0; i < Q.size(); ++i) {
+      Q.data()[i] = pick(rng);
+      S.data()[i] = pick(rng);
+    }
+    MatrixXd V(n, n);
+    gpcddp::ddp::symmetricUpdate(Q, S, V);
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const double expected =
+            i == j ? Q(i, i) + 2.0 * S(i, i) : (Q(i, j) + Q(j, i)) / 2.0 + S(i, j) + S(j, i);
+        EXPECT_EQ(V(i, j), expected) << n << ": (" << i << ", " << j << ")";
+      }
+  }
+}
+
+TEST(SmallProducts, AddProductRoundsLikeEigenForEveryShape) {
+  // Every row count below Eigen's blocking threshold (48) against depths and column counts
+  // around the kernel's peeling (8) and column groups (4), plus shapes it leaves to Eigen;
+  // operands and destination as column blocks of larger matrices, as in the backward pass, and
+  // B also read through strides (a transposed copy). Single-row and single-column products go
+  // to Eigen's matrix-vector kernels, whose rounding depends on the operands' storage order:
+  // those are checked against an extended-precision sum instead.
+  std::mt19937 rng(17);
+  int bitwise = 0, accurate = 0;
+  auto check = [&](int rows, int depth, int cols) {
+    const MatrixXd A = randomMatrix(rows, depth + 3, rng), B = randomMatrix(depth, cols + 2, rng);
+    const MatrixXd start = randomMatrix(rows, cols + 1, rng);
+    const MatrixXd Bt = B.leftCols(cols).transpose();
+    const Eigen::Map<const MatrixXd, 0, Eigen::Stride<Eigen::Dynamic, Eigen::Dynamic>> strided(
+        Bt.data(), depth, cols, Eigen::Stride<Eigen::Dynamic, Eigen::Dynamic>(1, cols));
+    MatrixXd actual = start, actualStrided = start;
+    gpcddp::ddp::addProduct(A.middleCols(2, depth), B.leftCols(cols), actual.middleCols(1, cols));
+    gpcddp::ddp::addProduct(A.middleCols(2, depth), strided, actualStrided.middleCols(1, cols));
+    const std::string shape =
+        std::to_string(rows) + " x " + std::to_string(depth) + " x " + std::to_string(cols);
+    if (rows >= 2 && cols >= 2) {
+      MatrixXd expected = start, expectedStrided = start;
+      expected.middleCols(1, cols).noalias() += A.middleCols(2, depth) * B.leftCols(cols);
+      expectedStrided.middleCols(1, cols).noalias() += A.middleCols(2, depth) * Bt.transpose();
+      EXPECT_TRUE(bitwiseEqual(actual, expected)) << shape;
+      EXPECT_TRUE(bitwiseEqual(actualStrided, expectedStrided)) << "strided " << shape;
+      ++bitwise;
+    } else {
+      for (int j = 0; j < cols; ++j)
+        for (int i = 0; i < rows; ++i) {
+          long double sum = start(i, j + 1), magnitude = std::abs(start(i, j + 1));
+          for (int k = 0; k < depth; ++k) {
+            sum += static_cast<long double>(A(i, k + 2)) * B(k, j);
+            magnitude += std::abs(static_cast<long double>(A(i, k + 2)) * B(k, j));
+          }
+          const double tolerance = 1e-15 * static_cast<double>(magnitude) * (depth + 1);
+          EXPECT_NEAR(actual(i, j + 1), static_cast<double>(sum), tolerance) << shape;
+          EXPECT_NEAR(actualStrided(i, j + 1), static_cast<double>(sum), tolerance) << shape;
+        }
+      ++accurate;
+    }
+  };
+  for (int rows = 1; rows < 48; ++rows)
+    for (int depth : {1, 2, 3, 7, 8, 9, 10, 15, 16, 17, 20, 30, 47})
+      for (int cols : {1, 2, 3, 4, 5, 8, 10, 11, 30}) check(rows, depth, cols);
+  for (auto [rows, depth, cols] : {std::tuple{72, 72, 6},
+                                   {72, 6, 72},
+                                   {30, 50, 10},
+                                   {48, 30, 10},
+                                   {30, 30, 48},
+                                   {2, 60, 60},
+                                   {10, 27, 3},
+                                   {3, 10, 27}})
+    check(rows, depth, cols);
+  EXPECT_EQ(bitwise, 46 * 13 * 8 + 8);
+  EXPECT_EQ(accurate, 47 * 13 + 13 * 8);
+}
+
+TEST(SmallProducts, AddProductIsExactOnIntegers) {
+  // Small integers: all sums exact, so the result is the true product plus the start.
+  std::mt19937 rng(19);
+  std::uniform_int_distribution<int> pick(-9, 9);
+  for (auto [rows, depth, cols] : {std::tuple{30, 30, 10}, {30, 30, 2}, {6, 17, 5}}) {
+    MatrixXd a(rows, depth), b(depth, cols), out(rows, cols);
+    for (Eigen::Index i = 0; i < a.size(); ++i) a.data()[i] = pick(rng);
+    for (Eigen::Index i = 0; i < b.size(); ++i) b.data()[i] = pick(rng);
+    for (Eigen::Index i = 0; i < out.size(); ++i) out.data()[i] = pick(rng);
+    MatrixXd expected = out;
+    for (int j = 0; j < cols; ++j)
+      for (int i = 0; i < rows; ++i)
+        for (int k = 0; k < depth; ++k) expected(i, j) += a(i, k) * b(k, j);
+    gpcddp::ddp::addProduct(a, b, out);
+    EXPECT_EQ(out, expected) << rows << " x " << depth << " x " << cols;
   }
 }

@@ -5,6 +5,8 @@
 
 #include <stdexcept>
 
+#include "gpcddp/ddp/small_products.hpp"
+
 namespace gpcddp::ddp {
 namespace {
 // Up to this many dense Jacobian blocks are projected one by one (measured on the robot).
@@ -14,6 +16,7 @@ constexpr int kMatrixVectorColumns = 4;
 struct GpcDynamics::Data final : DynamicsData {
   Data(const GpcSystem& s)
       : DynamicsData(s.expandedSize(), s.controlSize()),
+        coefficients(s.stateSize(), s.terms()),
         nodeStates(s.stateSize(), s.quadrature().size()),
         nodeNext(s.stateSize(), s.quadrature().size()),
         nodeFx(s.stateSize() * s.stateSize(), s.quadrature().size()),
@@ -23,6 +26,7 @@ struct GpcDynamics::Data final : DynamicsData {
         blocksU(s.terms(), s.stateSize() * s.controlSize()) {
     fxBlocks = JacobianBlocks(s.terms(), s.stateSize());
   }
+  MatrixXd coefficients;          // n x (K+1): X as a column-major matrix
   MatrixXd nodeStates, nodeNext;  // n x Q
   // Column q holds vec(df/dx) (n^2) and vec(df/du) (n m) at node q: the model writes them in
   // place (its own column per node, so parallel nodes never share one).
@@ -39,6 +43,7 @@ GpcDynamics::GpcDynamics(std::shared_ptr<const GpcSystem> system, bool parallelN
   const auto& proj = system_->projector().projector();  // Q x (K+1)
   const int Q = static_cast<int>(phi.rows()), K1 = system_->terms();
   phiT_ = phi.transpose();
+  projectorT_ = proj.transpose();
   outerFlat_.resize(K1 * K1, Q);
   for (int q = 0; q < Q; ++q)
     for (int h = 0; h < K1; ++h)
@@ -55,7 +60,11 @@ void GpcDynamics::evaluateNodes(Data& d, const ConstVectorRef& X, const ConstVec
                                 bool jacobians) const {
   const GpcSystem& s = *system_;
   const int n = s.stateSize(), m = s.controlSize(), Q = s.quadrature().size();
-  d.nodeStates.noalias() = s.coefficients(X) * phiT_;  // x(xi_q) for every node
+  // x(xi_q) for every node: C Phi^T, by the kernel that rounds like Eigen's product without
+  // its packing (the result is the one of `nodeStates = coefficients(X) * phiT_`).
+  d.coefficients = s.coefficients(X);
+  d.nodeStates.setZero();
+  addProduct(d.coefficients, phiT_, d.nodeStates);
   const ParametricModel& model = s.model();
   const MatrixXd& zeta = s.parametersAtNodes();
   auto node = [&](int q) {
@@ -75,11 +84,20 @@ void GpcDynamics::evaluateNodes(Data& d, const ConstVectorRef& X, const ConstVec
   }
 }
 
+void GpcDynamics::projectNext(Data& d) const {
+  // The coefficients of the next state, X'(i, j) = sum_q nodeNext(i, q) P(q, j) (row-major
+  // n x (K+1) in xNext). Eigen evaluates a product into a row-major destination as its
+  // transpose, P^T nodeNext^T into the column-major (K+1) x n view: the same product here.
+  const int n = system_->stateSize(), K1 = system_->terms();
+  Eigen::Map<MatrixXd> nextT(d.xNext.data(), K1, n);
+  nextT.setZero();
+  addProduct(projectorT_, transposedView(d.nodeNext), nextT);
+}
+
 void GpcDynamics::calc(DynamicsData& data, const ConstVectorRef& X, const ConstVectorRef& u) const {
   auto& d = static_cast<Data&>(data);
   evaluateNodes(d, X, u, false);
-  GpcSystem::CoefficientMap(d.xNext.data(), system_->stateSize(), system_->terms()).noalias() =
-      d.nodeNext * system_->projector().projector();
+  projectNext(d);
 }
 
 void GpcDynamics::calcDiff(DynamicsData& data, const ConstVectorRef& X,
@@ -87,8 +105,7 @@ void GpcDynamics::calcDiff(DynamicsData& data, const ConstVectorRef& X,
   auto& d = static_cast<Data&>(data);
   evaluateNodes(d, X, u, true);
   const int n = system_->stateSize(), m = system_->controlSize(), K1 = system_->terms();
-  GpcSystem::CoefficientMap(d.xNext.data(), n, K1).noalias() =
-      d.nodeNext * system_->projector().projector();
+  projectNext(d);
   // Classify each df_i/dx_g over the nodes: zero everywhere, one constant c (block c I), or
   // varying (block formed by quadrature). Only the varying ones need the product below.
   JacobianBlocks& blocks = d.fxBlocks;
@@ -138,7 +155,9 @@ void GpcDynamics::calcDiff(DynamicsData& data, const ConstVectorRef& X,
           break;
       }
     }
-  d.blocksU.noalias() = system_->projector().projector().transpose() * d.nodeFu.transpose();
+  // blocksU = P^T nodeFu^T (nodeFu^T read through strides).
+  d.blocksU.setZero();
+  addProduct(projectorT_, transposedView(d.nodeFu), d.blocksU);
   for (int l = 0; l < m; ++l)
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < K1; ++j) d.fu(i * K1 + j, l) = d.blocksU(j, i + n * l);

@@ -19,6 +19,38 @@ namespace gpcddp::ddp {
 /// dst = src^T (dst sized src.cols() x src.rows(), not aliasing src).
 void transposeInto(const Eigen::MatrixXd& src, Eigen::MatrixXd& dst);
 
+/// V = sym(Q + S + S^T), the value-function update of the backward pass, in one pass over the
+/// upper triangle: off the diagonal V(i, j) = V(j, i) = 0.5 (v_ij + v_ji) with
+/// v_ij = (Q(i, j) + S(i, j)) + S(j, i), and V(i, i) = v_ii. These are exactly the numbers of
+/// `V = Q + S + S^T; V = 0.5 (V + V^T)` with the diagonal kept (both additions are commutative,
+/// so the two entries of a pair round alike). All three n x n; V may alias neither Q nor S.
+void symmetricUpdate(const Eigen::MatrixXd& Q, const Eigen::MatrixXd& S, Eigen::MatrixXd& V);
+
+/// A read-only matrix with any strides (e.g. a column-major view of a row-major block).
+using StridedConstMatrixRef =
+    Eigen::Ref<const Eigen::MatrixXd, 0, Eigen::Stride<Eigen::Dynamic, Eigen::Dynamic>>;
+
+/// M^T as a strided view of M's numbers (no copy): view(k, j) = M(j, k).
+inline StridedConstMatrixRef transposedView(const Eigen::MatrixXd& M) {
+  using Strides = Eigen::Stride<Eigen::Dynamic, Eigen::Dynamic>;
+  return StridedConstMatrixRef(Eigen::Map<const Eigen::MatrixXd, 0, Strides>(
+      M.data(), M.cols(), M.rows(), Strides(1, M.outerStride())));
+}
+
+/// out += A B, rounded exactly as Eigen 3.4's matrix product rounds `out.noalias() += A * B`
+/// (so that replacing one by the other changes no result), without its packing of both
+/// operands. Eigen's blocked kernel sums each entry's terms in the order of the depth index,
+/// one fused multiply-add each from zero, and adds the sum to out, except in its 4-column
+/// groups for the 1-packet and half-packet rows (the even and the odd terms of the first
+/// depth & ~7 summed apart, then added, then the remaining terms) and for a last odd row (by
+/// k mod 4 over the first depth & ~3). This kernel does the same. It applies where those rules
+/// are the whole story: AVX and FMA without AVX-512 (packets of 4 doubles), no cache blocking
+/// (every dimension below 48) and the blocked kernel chosen (rows and columns >= 2,
+/// rows + columns + depth >= 20); elsewhere it calls Eigen, so that the result is Eigen's for
+/// every shape (tested). B may have any strides (Eigen's product would see the same numbers).
+void addProduct(const Eigen::Ref<const Eigen::MatrixXd>& A, const StridedConstMatrixRef& B,
+                Eigen::Ref<Eigen::MatrixXd> out);
+
 /// out = A B for a small inner dimension A.cols() = B.rows() >= 1 (out sized A.rows() x
 /// B.cols(), not aliasing A or B). Meant for depths of a few (the control dimension).
 void multiplyShallow(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, Eigen::MatrixXd& out);

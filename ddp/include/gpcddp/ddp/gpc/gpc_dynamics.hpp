@@ -35,13 +35,15 @@ class GpcDynamics final : public DynamicsModel {
 
  private:
   struct Data;
+  void projectNext(Data& d) const;  // xNext from the node values
   void evaluateNodes(Data& d, const ConstVectorRef& X, const ConstVectorRef& u,
                      bool jacobians) const;
   std::shared_ptr<const GpcSystem> system_;
   bool parallel_;
-  Eigen::MatrixXd phiT_;       // (K+1) x Q
-  Eigen::MatrixXd outerFlat_;  // (K+1)^2 x Q: column q is vec(P_q Phi_q^T)
-  bool gramIsIdentity_;        // sum_q P_qj Phi_qh = delta_jh to 1e-12
+  Eigen::MatrixXd phiT_;        // (K+1) x Q
+  Eigen::MatrixXd projectorT_;  // (K+1) x Q: the projector's transpose, stored for the products
+  Eigen::MatrixXd outerFlat_;   // (K+1)^2 x Q: column q is vec(P_q Phi_q^T)
+  bool gramIsIdentity_;         // sum_q P_qj Phi_qh = delta_jh to 1e-12
 };
 
 }  // namespace gpcddp::ddp
