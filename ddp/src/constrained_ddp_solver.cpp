@@ -64,6 +64,7 @@ struct ConstrainedDdpSolver::Workspace {
     KtCoupling = MatrixXd::Zero(n, n);
     coupling = MatrixXd::Zero(m, n);
     Kt = MatrixXd::Zero(n, m);
+    FuT = MatrixXd::Zero(m, n);
     deviation = VectorXd::Zero(n);
     tmpM = VectorXd::Zero(m);
     du = VectorXd::Zero(m);
@@ -87,7 +88,7 @@ struct ConstrainedDdpSolver::Workspace {
   VectorXd deviation;  // x_trial - x_nominal at a knot of a rollout
   MatrixXd previousG;  // constraint values at the previous outer iteration
   MatrixXd Vxx, Qxx, Quu, QuuReg, Qux, VxxFx, VxxFxT, FxtVxxFx, VxxFu, KtCoupling, coupling;
-  MatrixXd Kt;  // K^T
+  MatrixXd Kt, FuT;  // K^T, fu^T
   BoxQpSolver qp;
   double regularization = 0.0, regularizationStep = 1.0;
   double expected1 = 0.0, expected2 = 0.0;  // expected reduction terms of the backward pass
@@ -337,9 +338,9 @@ const SolverResult& ConstrainedDdpSolver::solve(const ConstVectorRef& x0,
       const MatrixXd& fu = w.dynamics[k]->fu;
       const JacobianBlocks& blocks = w.dynamics[k]->fxBlocks;
       w.Qx = d.lx;
-      w.Qx.noalias() += fx.transpose() * w.Vx;
+      addTransposeTimesVector(fx, w.Vx, w.Qx);  // Qx += fx^T Vx, rounded as by Eigen
       w.Qu = d.lu;
-      w.Qu.noalias() += fu.transpose() * w.Vx;
+      addTransposeTimesVector(fu, w.Vx, w.Qu);
       blocks.multiplyRight(w.Vxx, fx, w.VxxFx);  // skips zero blocks of fx, scales c I ones
       w.VxxFu.setZero();  // as Eigen's product assignment does, then the same sums
       addProduct(w.Vxx, fu, w.VxxFu);
@@ -352,10 +353,12 @@ const SolverResult& ConstrainedDdpSolver::solve(const ConstVectorRef& x0,
         w.Qxx = d.lxx;
         w.Qxx.noalias() += fx.transpose() * w.VxxFx;
       }
+      // fu^T as a stored matrix, so that the two products with it go to addProduct too.
+      transposeInto(fu, w.FuT);
       w.Quu = d.luu;
-      w.Quu.noalias() += fu.transpose() * w.VxxFu;
+      addProduct(w.FuT, w.VxxFu, w.Quu);
       w.Qux = d.lux;
-      w.Qux.noalias() += fu.transpose() * w.VxxFx;
+      addProduct(w.FuT, w.VxxFx, w.Qux);
       w.QuuReg = w.Quu;
       w.QuuReg.diagonal().array() += w.regularization;
 
@@ -377,8 +380,8 @@ const SolverResult& ConstrainedDdpSolver::solve(const ConstVectorRef& x0,
       w.tmpM = w.Qu;
       w.tmpM.noalias() += w.Quu * w.du;
       w.Vx = w.Qx;
-      w.Vx.noalias() += K.transpose() * w.tmpM;
-      w.Vx.noalias() += w.Qux.transpose() * w.du;
+      addTransposeTimesVector(K, w.tmpM, w.Vx);
+      addTransposeTimesVector(w.Qux, w.du, w.Vx);
       // K^T Quu K + K^T Qux + Qux^T K = S + S^T with S = K^T (Quu K / 2 + Qux): one product of
       // depth m instead of two.
       // The depth-m products and the transposes by the small kernels (Eigen's set-up dominated

@@ -205,29 +205,66 @@ inline void lastRow(const ProductOperands& x, Eigen::Index i, Eigen::Index j) {
   }
 }
 
-// All rows of C columns from j (C = 4: a column group of Eigen's kernel; C = 1: a remaining
-// column, where no sums are split).
+// Packets of rows from r, C columns from j, all summed in order: tiles of at most 12
+// accumulators (enough independent sums to hide the FMA latency, few enough for registers).
 template <int C>
-inline void productColumns(const ProductOperands& x, Eigen::Index rows, Eigen::Index sequentialRows,
+inline void sequentialRows(const ProductOperands& x, Eigen::Index r, Eigen::Index packets,
                            Eigen::Index j) {
-  Eigen::Index r = 0;
-  for (; r + 12 <= sequentialRows; r += 12) sequentialTile<3, C>(x, r, j);
-  if (r + 8 <= sequentialRows) {
-    sequentialTile<2, C>(x, r, j);
-    r += 8;
+  constexpr int kMaxPackets = C == 1 ? 8 : 12 / C;
+  for (; packets >= kMaxPackets; packets -= kMaxPackets, r += 4 * kMaxPackets)
+    sequentialTile<kMaxPackets, C>(x, r, j);
+  switch (packets) {  // the rest in one tile
+    case 7:
+      if constexpr (kMaxPackets > 7) sequentialTile<7, C>(x, r, j);
+      break;
+    case 6:
+      if constexpr (kMaxPackets > 6) sequentialTile<6, C>(x, r, j);
+      break;
+    case 5:
+      if constexpr (kMaxPackets > 5) sequentialTile<5, C>(x, r, j);
+      break;
+    case 4:
+      if constexpr (kMaxPackets > 4) sequentialTile<4, C>(x, r, j);
+      break;
+    case 3:
+      if constexpr (kMaxPackets > 3) sequentialTile<3, C>(x, r, j);
+      break;
+    case 2:
+      if constexpr (kMaxPackets > 2) sequentialTile<2, C>(x, r, j);
+      break;
+    case 1:
+      sequentialTile<1, C>(x, r, j);
+      break;
+    default:
+      break;
   }
-  if (r + 4 <= sequentialRows) {
-    sequentialTile<1, C>(x, r, j);
-    r += 4;
-  }
-  const bool split = C == 4;
+}
+
+// One of Eigen's 4-column groups: its 3- and 2-packet rows summed in order, then the 1-packet
+// and half-packet rows with their sums split, then a last odd row.
+inline void columnGroup(const ProductOperands& x, Eigen::Index rows,
+                        Eigen::Index sequentialRowCount, Eigen::Index j) {
+  sequentialRows<4>(x, 0, sequentialRowCount / 4, j);
+  Eigen::Index r = sequentialRowCount;
   const Eigen::Index peeledDepth = x.depth & ~Eigen::Index(7);
   if (rows - r >= 4) {
-    splitTile<__m256d, C>(x, r, j, split, peeledDepth);
+    splitTile<__m256d, 4>(x, r, j, true, peeledDepth);
     r += 4;
   }
   if (rows - r >= 2) {
-    splitTile<__m128d, C>(x, r, j, split, peeledDepth);
+    splitTile<__m128d, 4>(x, r, j, true, peeledDepth);
+    r += 2;
+  }
+  if (r < rows) lastRow<4>(x, r, j);
+}
+
+// The C < 4 columns right of the last group: every entry one sum in order.
+template <int C>
+inline void remainingColumns(const ProductOperands& x, Eigen::Index rows, Eigen::Index j) {
+  sequentialRows<C>(x, 0, rows / 4, j);
+  Eigen::Index r = rows - rows % 4;
+  if (rows - r >= 2) {
+    splitTile<__m128d, C>(x, r, j, false, 0);
     r += 2;
   }
   if (r < rows) lastRow<C>(x, r, j);
@@ -247,16 +284,91 @@ void addProduct(const Eigen::Ref<const Eigen::MatrixXd>& A, const StridedConstMa
   if (blockedKernelUnblocked) {
     // Eigen's row groups: 3 and 2 packets (one sum per entry), then 1 packet and half packets
     // (fewer than 8 rows; even and odd terms apart in the 4-column groups), then one row.
-    const Index sequentialRows = (rows / 12) * 12 + ((rows % 12) / 8) * 8;
+    const Index sequentialRowCount = (rows / 12) * 12 + ((rows % 12) / 8) * 8;
     const ProductOperands x{A.data(),        A.outerStride(), B.data(),          B.innerStride(),
                             B.outerStride(), out.data(),      out.outerStride(), depth};
     Index j = 0;
-    for (; j + 4 <= cols; j += 4) productColumns<4>(x, rows, sequentialRows, j);
-    for (; j < cols; ++j) productColumns<1>(x, rows, sequentialRows, j);
+    for (; j + 4 <= cols; j += 4) columnGroup(x, rows, sequentialRowCount, j);
+    switch (cols - j) {
+      case 3:
+        remainingColumns<3>(x, rows, j);
+        break;
+      case 2:
+        remainingColumns<2>(x, rows, j);
+        break;
+      case 1:
+        remainingColumns<1>(x, rows, j);
+        break;
+      default:
+        break;
+    }
     return;
   }
 #endif
   out.noalias() += A * B;
+}
+
+void addTransposeTimesVector(const Eigen::Ref<const Eigen::MatrixXd>& A,
+                             const Eigen::Ref<const Eigen::VectorXd>& x,
+                             Eigen::Ref<Eigen::VectorXd> out) {
+  using Index = Eigen::Index;
+  const Index depth = A.rows(), entries = A.cols();
+  assert(x.size() == depth && out.size() == entries);
+#if defined(__AVX__) && defined(__FMA__) && !defined(__AVX512F__)
+  if (entries >= 2) {
+    const Index packed = depth & ~Index(3);
+    const double* xv = x.data();
+    const Index la = A.outerStride();
+    // Entry i: the lanes' sums over the packed terms, reduced as Eigen's predux does.
+    auto reduce = [](__m256d lanes) {
+      const __m128d halves =
+          _mm_add_pd(_mm256_castpd256_pd128(lanes), _mm256_extractf128_pd(lanes, 1));
+      return _mm_cvtsd_f64(_mm_add_sd(halves, _mm_unpackhi_pd(halves, halves)));
+    };
+    // The terms after the packed ones: a pair for the last entry of an odd count, then Eigen's
+    // scalar tail (an unfused multiply and add per term, the product its own expression).
+    auto finish = [&](Index i, double sum) {
+      const double* a = A.data() + i * la;
+      Index j = packed;
+      if (entries % 2 == 1 && i == entries - 1 && j + 2 <= depth) {
+        const __m128d pair =
+            _mm_fmadd_pd(_mm_loadu_pd(a + j), _mm_loadu_pd(xv + j), _mm_setzero_pd());
+        sum += _mm_cvtsd_f64(_mm_add_sd(pair, _mm_unpackhi_pd(pair, pair)));
+        j += 2;
+      }
+      for (; j < depth; ++j) {
+        const double term = a[j] * xv[j];
+        sum += term;
+      }
+      out[i] += sum;
+    };
+    Index i = 0;
+    for (; i + 4 <= entries; i += 4) {  // four entries (columns of A) share the loads of x
+      const double* a = A.data() + i * la;
+      __m256d l0 = _mm256_setzero_pd(), l1 = l0, l2 = l0, l3 = l0;
+      for (Index j = 0; j < packed; j += 4) {
+        const __m256d xj = _mm256_loadu_pd(xv + j);
+        l0 = _mm256_fmadd_pd(_mm256_loadu_pd(a + j), xj, l0);
+        l1 = _mm256_fmadd_pd(_mm256_loadu_pd(a + la + j), xj, l1);
+        l2 = _mm256_fmadd_pd(_mm256_loadu_pd(a + 2 * la + j), xj, l2);
+        l3 = _mm256_fmadd_pd(_mm256_loadu_pd(a + 3 * la + j), xj, l3);
+      }
+      finish(i, reduce(l0));
+      finish(i + 1, reduce(l1));
+      finish(i + 2, reduce(l2));
+      finish(i + 3, reduce(l3));
+    }
+    for (; i < entries; ++i) {
+      const double* a = A.data() + i * la;
+      __m256d lanes = _mm256_setzero_pd();
+      for (Index j = 0; j < packed; j += 4)
+        lanes = _mm256_fmadd_pd(_mm256_loadu_pd(a + j), _mm256_loadu_pd(xv + j), lanes);
+      finish(i, reduce(lanes));
+    }
+    return;
+  }
+#endif
+  out.noalias() += A.transpose() * x;
 }
 
 void transposeInto(const Eigen::MatrixXd& src, Eigen::MatrixXd& dst) {

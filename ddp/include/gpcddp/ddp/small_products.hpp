@@ -1,16 +1,18 @@
 #pragma once
-// Dense kernels for the backward pass's small products, where Eigen's general routines spend
-// most of their time on set-up: a transpose (a strided scalar loop in Eigen) and products of
-// small depth (Eigen packs both operands of such a product for its blocked kernel).
+// Dense kernels for the small products of the backward pass and the gPC dynamics, where
+// Eigen's general routines spend most of their time on set-up: a transpose (a strided scalar
+// loop in Eigen), products (Eigen packs both operands for its blocked kernel) and
+// matrix-vector products of a few dozen entries.
 //
-// Rounding: transposeInto only moves numbers. multiplyShallow sums each entry's terms in the
-// order of the depth index: the first product rounded, then one fused multiply-add per term (a
-// multiply and an add, each rounded, where the build has no FMA instructions). That is what the
-// blocked kernel of Eigen 3.4's matrix product (used once rows + columns + depth >= 20) does at
-// depths below 8 for an even number of rows (tested), so that in the backward pass (rows m and
-// n(K+1), both even in the experiments) replacing `out.noalias() = A * B` leaves every result
-// as it was. For an odd number of rows Eigen sums the last row differently: the two then differ
-// in rounding only.
+// Rounding: every kernel here computes the numbers of the Eigen 3.4 expression it replaces,
+// to the last bit (each header comment says which, and the tests compare them bit for bit over
+// the shapes they apply to), so that swapping one for the other changes no result of the
+// experiments. They reproduce the order in which Eigen's kernels sum each entry's terms, which
+// depends on the entry's position in the kernel's row and column groups; where a kernel's rule
+// is not the whole story (other packet sizes, cache blocking, matrix-vector fallbacks) it calls
+// Eigen. transposeInto only moves numbers; symmetricUpdate adds in a fixed, commutative order.
+// A product whose rounded value Eigen adds in a separate expression (no FMA) is written as its
+// own expression here too, so that a compiler contracts both or neither.
 
 #include <Eigen/Core>
 
@@ -51,8 +53,22 @@ inline StridedConstMatrixRef transposedView(const Eigen::MatrixXd& M) {
 void addProduct(const Eigen::Ref<const Eigen::MatrixXd>& A, const StridedConstMatrixRef& B,
                 Eigen::Ref<Eigen::MatrixXd> out);
 
+/// out += A^T x, rounded exactly as Eigen 3.4 rounds `out.noalias() += A.transpose() * x`
+/// (its row-major matrix-vector kernel), without its set-up. Eigen sums each entry in 4 lanes
+/// by j mod 4 over the first A.rows() & ~3 terms, reduces them as (s0 + s2) + (s1 + s3), adds,
+/// for the single last entry of an odd count only, the next two terms as a pair, then the
+/// remaining terms one by one (unfused). Applies with AVX and FMA without AVX-512 to results of
+/// 2 or more entries (Eigen computes a single entry as a dot product); elsewhere it calls Eigen
+/// (tested).
+void addTransposeTimesVector(const Eigen::Ref<const Eigen::MatrixXd>& A,
+                             const Eigen::Ref<const Eigen::VectorXd>& x,
+                             Eigen::Ref<Eigen::VectorXd> out);
+
 /// out = A B for a small inner dimension A.cols() = B.rows() >= 1 (out sized A.rows() x
-/// B.cols(), not aliasing A or B). Meant for depths of a few (the control dimension).
+/// B.cols(), not aliasing A or B). Meant for depths of a few (the control dimension). Each
+/// entry's terms in the order of the depth index (the first product rounded, then one FMA per
+/// term): `out.noalias() = A * B` in Eigen's blocked kernel at depths below 8 for an even
+/// number of rows (its last odd row sums differently); without FMA, a multiply and an add.
 void multiplyShallow(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, Eigen::MatrixXd& out);
 
 }  // namespace gpcddp::ddp
