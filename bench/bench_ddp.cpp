@@ -124,24 +124,6 @@ BENCHMARK(BM_SmallProduct)
     ->Args({10, 27, 6, 0})
     ->Args({10, 27, 6, 1});
 
-// fx^T Vx, the backward pass's matrix-vector product (robot, n(K+1) = 30): Eigen (arg 1 = 0)
-// against addTransposeTimesVector (1), the same numbers.
-static void BM_TransposeTimesVector(benchmark::State& state) {
-  const int n = static_cast<int>(state.range(0));
-  const MatrixXd A = MatrixXd::Random(n, n);
-  const VectorXd x = VectorXd::Random(n);
-  VectorXd out = VectorXd::Zero(n);
-  for (auto _ : state) {
-    if (state.range(1))
-      addTransposeTimesVector(A, x, out);
-    else
-      out.noalias() += A.transpose() * x;
-    benchmark::DoNotOptimize(out.data());
-    benchmark::ClobberMemory();
-  }
-}
-BENCHMARK(BM_TransposeTimesVector)->ArgsProduct({{30}, {0, 1}});
-
 // The robot's chance constraints (3 obstacles) at one knot: value, and gradients + Hessians with
 // respect to the 30 gPC coefficients, at a state with spread (after 20 knots of driving).
 static void BM_ChanceConstraintDerivatives(benchmark::State& state) {

@@ -338,12 +338,16 @@ const SolverResult& ConstrainedDdpSolver::solve(const ConstVectorRef& x0,
       const MatrixXd& fu = w.dynamics[k]->fu;
       const JacobianBlocks& blocks = w.dynamics[k]->fxBlocks;
       w.Qx = d.lx;
-      addTransposeTimesVector(fx, w.Vx, w.Qx);  // Qx += fx^T Vx, rounded as by Eigen
+      w.Qx.noalias() += fx.transpose() * w.Vx;
       w.Qu = d.lu;
-      addTransposeTimesVector(fu, w.Vx, w.Qu);
+      w.Qu.noalias() += fu.transpose() * w.Vx;
       blocks.multiplyRight(w.Vxx, fx, w.VxxFx);  // skips zero blocks of fx, scales c I ones
-      w.VxxFu.setZero();  // as Eigen's product assignment does, then the same sums
-      addProduct(w.Vxx, fu, w.VxxFu);
+      if (addProductUsesKernel(n, n, m)) {
+        w.VxxFu.setZero();  // as Eigen's product assignment does, then the same sums
+        addProduct(w.Vxx, fu, w.VxxFu);
+      } else {
+        w.VxxFu.noalias() = w.Vxx * fu;
+      }
       if (blocks.known()) {
         // fx^T Vxx fx = (Vxx fx)^T fx (Vxx symmetric): the same column-block product again.
         transposeInto(w.VxxFx, w.VxxFxT);
@@ -353,12 +357,22 @@ const SolverResult& ConstrainedDdpSolver::solve(const ConstVectorRef& x0,
         w.Qxx = d.lxx;
         w.Qxx.noalias() += fx.transpose() * w.VxxFx;
       }
-      // fu^T as a stored matrix, so that the two products with it go to addProduct too.
-      transposeInto(fu, w.FuT);
+      // fu^T as a stored matrix, so that the two products with it can go to addProduct too
+      // (elsewhere Eigen's expressions with the transpose, whose rounding addProduct's
+      // fallback on the stored fu^T need not have).
+      const bool quuKernel = addProductUsesKernel(m, n, m),
+                 quxKernel = addProductUsesKernel(m, n, n);
+      if (quuKernel || quxKernel) transposeInto(fu, w.FuT);
       w.Quu = d.luu;
-      addProduct(w.FuT, w.VxxFu, w.Quu);
+      if (quuKernel)
+        addProduct(w.FuT, w.VxxFu, w.Quu);
+      else
+        w.Quu.noalias() += fu.transpose() * w.VxxFu;
       w.Qux = d.lux;
-      addProduct(w.FuT, w.VxxFx, w.Qux);
+      if (quxKernel)
+        addProduct(w.FuT, w.VxxFx, w.Qux);
+      else
+        w.Qux.noalias() += fu.transpose() * w.VxxFx;
       w.QuuReg = w.Quu;
       w.QuuReg.diagonal().array() += w.regularization;
 
@@ -380,8 +394,8 @@ const SolverResult& ConstrainedDdpSolver::solve(const ConstVectorRef& x0,
       w.tmpM = w.Qu;
       w.tmpM.noalias() += w.Quu * w.du;
       w.Vx = w.Qx;
-      addTransposeTimesVector(K, w.tmpM, w.Vx);
-      addTransposeTimesVector(w.Qux, w.du, w.Vx);
+      w.Vx.noalias() += K.transpose() * w.tmpM;
+      w.Vx.noalias() += w.Qux.transpose() * w.du;
       // K^T Quu K + K^T Qux + Qux^T K = S + S^T with S = K^T (Quu K / 2 + Qux): one product of
       // depth m instead of two.
       // The depth-m products and the transposes by the small kernels (Eigen's set-up dominated

@@ -44,7 +44,10 @@ void JacobianBlocks::multiplyRight(const Eigen::MatrixXd& V, const Eigen::Matrix
       while (end < blocks_ && kind(end, g) != Kind::Zero) anyDense |= kind(end++, g) == Kind::Dense;
       if (anyDense) {
         const int rows = (end - i) * b;
-        addProduct(V.middleCols(i * b, rows), fx.block(i * b, g * b, rows, b), target);
+        if (addProductUsesKernel(V.rows(), rows, b))
+          addProduct(V.middleCols(i * b, rows), fx.block(i * b, g * b, rows, b), target);
+        else
+          target.noalias() += V.middleCols(i * b, rows) * fx.block(i * b, g * b, rows, b);
       } else {
         for (int j = i; j < end; ++j) target += scale(j, g) * V.middleCols(j * b, b);
       }

@@ -273,15 +273,24 @@ inline void remainingColumns(const ProductOperands& x, Eigen::Index rows, Eigen:
 }  // namespace
 #endif
 
+bool addProductUsesKernel(Eigen::Index rows, Eigen::Index depth, Eigen::Index cols) {
+#if defined(__AVX__) && defined(__FMA__) && !defined(__AVX512F__)
+  // Eigen's blocked kernel without cache blocking (every dimension below 48).
+  return rows >= 2 && cols >= 2 && rows + cols + depth >= 20 && rows < 48 && cols < 48 &&
+         depth < 48;
+#else
+  (void)rows, (void)depth, (void)cols;
+  return false;
+#endif
+}
+
 void addProduct(const Eigen::Ref<const Eigen::MatrixXd>& A, const StridedConstMatrixRef& B,
                 Eigen::Ref<Eigen::MatrixXd> out) {
   using Index = Eigen::Index;
   const Index rows = A.rows(), depth = A.cols(), cols = B.cols();
   assert(B.rows() == depth && out.rows() == rows && out.cols() == cols);
 #if defined(__AVX__) && defined(__FMA__) && !defined(__AVX512F__)
-  const bool blockedKernelUnblocked =
-      rows >= 2 && cols >= 2 && rows + cols + depth >= 20 && rows < 48 && cols < 48 && depth < 48;
-  if (blockedKernelUnblocked) {
+  if (addProductUsesKernel(rows, depth, cols)) {
     // Eigen's row groups: 3 and 2 packets (one sum per entry), then 1 packet and half packets
     // (fewer than 8 rows; even and odd terms apart in the 4-column groups), then one row.
     const Index sequentialRowCount = (rows / 12) * 12 + ((rows % 12) / 8) * 8;
@@ -306,69 +315,6 @@ void addProduct(const Eigen::Ref<const Eigen::MatrixXd>& A, const StridedConstMa
   }
 #endif
   out.noalias() += A * B;
-}
-
-void addTransposeTimesVector(const Eigen::Ref<const Eigen::MatrixXd>& A,
-                             const Eigen::Ref<const Eigen::VectorXd>& x,
-                             Eigen::Ref<Eigen::VectorXd> out) {
-  using Index = Eigen::Index;
-  const Index depth = A.rows(), entries = A.cols();
-  assert(x.size() == depth && out.size() == entries);
-#if defined(__AVX__) && defined(__FMA__) && !defined(__AVX512F__)
-  if (entries >= 2) {
-    const Index packed = depth & ~Index(3);
-    const double* xv = x.data();
-    const Index la = A.outerStride();
-    // Entry i: the lanes' sums over the packed terms, reduced as Eigen's predux does.
-    auto reduce = [](__m256d lanes) {
-      const __m128d halves =
-          _mm_add_pd(_mm256_castpd256_pd128(lanes), _mm256_extractf128_pd(lanes, 1));
-      return _mm_cvtsd_f64(_mm_add_sd(halves, _mm_unpackhi_pd(halves, halves)));
-    };
-    // The terms after the packed ones: a pair for the last entry of an odd count, then Eigen's
-    // scalar tail (an unfused multiply and add per term, the product its own expression).
-    auto finish = [&](Index i, double sum) {
-      const double* a = A.data() + i * la;
-      Index j = packed;
-      if (entries % 2 == 1 && i == entries - 1 && j + 2 <= depth) {
-        const __m128d pair =
-            _mm_fmadd_pd(_mm_loadu_pd(a + j), _mm_loadu_pd(xv + j), _mm_setzero_pd());
-        sum += _mm_cvtsd_f64(_mm_add_sd(pair, _mm_unpackhi_pd(pair, pair)));
-        j += 2;
-      }
-      for (; j < depth; ++j) {
-        const double term = a[j] * xv[j];
-        sum += term;
-      }
-      out[i] += sum;
-    };
-    Index i = 0;
-    for (; i + 4 <= entries; i += 4) {  // four entries (columns of A) share the loads of x
-      const double* a = A.data() + i * la;
-      __m256d l0 = _mm256_setzero_pd(), l1 = l0, l2 = l0, l3 = l0;
-      for (Index j = 0; j < packed; j += 4) {
-        const __m256d xj = _mm256_loadu_pd(xv + j);
-        l0 = _mm256_fmadd_pd(_mm256_loadu_pd(a + j), xj, l0);
-        l1 = _mm256_fmadd_pd(_mm256_loadu_pd(a + la + j), xj, l1);
-        l2 = _mm256_fmadd_pd(_mm256_loadu_pd(a + 2 * la + j), xj, l2);
-        l3 = _mm256_fmadd_pd(_mm256_loadu_pd(a + 3 * la + j), xj, l3);
-      }
-      finish(i, reduce(l0));
-      finish(i + 1, reduce(l1));
-      finish(i + 2, reduce(l2));
-      finish(i + 3, reduce(l3));
-    }
-    for (; i < entries; ++i) {
-      const double* a = A.data() + i * la;
-      __m256d lanes = _mm256_setzero_pd();
-      for (Index j = 0; j < packed; j += 4)
-        lanes = _mm256_fmadd_pd(_mm256_loadu_pd(a + j), _mm256_loadu_pd(xv + j), lanes);
-      finish(i, reduce(lanes));
-    }
-    return;
-  }
-#endif
-  out.noalias() += A.transpose() * x;
 }
 
 void transposeInto(const Eigen::MatrixXd& src, Eigen::MatrixXd& dst) {

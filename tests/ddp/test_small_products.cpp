@@ -249,25 +249,3 @@ TEST(SmallProducts, AddProductIsExactOnIntegers) {
     EXPECT_EQ(out, expected) << rows << " x " << depth << " x " << cols;
   }
 }
-
-TEST(SmallProducts, TransposeTimesVectorRoundsLikeEigen) {
-  // A^T x against Eigen's product for every result size up to 40 (groups of four entries and
-  // the rest, an odd last entry) and depths around the lanes (4) and pairs, operands as blocks
-  // and segments of larger objects.
-  std::mt19937 rng(23);
-  int compared = 0;
-  for (int entries = 1; entries <= 40; ++entries)
-    for (int depth : {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 27, 30, 31, 130}) {
-      const MatrixXd A = randomMatrix(depth + 2, entries + 1, rng);
-      const Eigen::VectorXd x = randomMatrix(depth + 3, 1, rng);
-      const Eigen::VectorXd start = randomMatrix(entries + 1, 1, rng);
-      Eigen::VectorXd actual = start, expected = start;
-      gpcddp::ddp::addTransposeTimesVector(A.block(2, 1, depth, entries), x.segment(1, depth),
-                                           actual.segment(1, entries));
-      expected.segment(1, entries).noalias() +=
-          A.block(2, 1, depth, entries).transpose() * x.segment(1, depth);
-      EXPECT_TRUE(bitwiseEqual(actual, expected)) << entries << " x " << depth;
-      ++compared;
-    }
-  EXPECT_EQ(compared, 40 * 15);
-}

@@ -62,9 +62,13 @@ void GpcDynamics::evaluateNodes(Data& d, const ConstVectorRef& X, const ConstVec
   const int n = s.stateSize(), m = s.controlSize(), Q = s.quadrature().size();
   // x(xi_q) for every node: C Phi^T, by the kernel that rounds like Eigen's product without
   // its packing (the result is the one of `nodeStates = coefficients(X) * phiT_`).
-  d.coefficients = s.coefficients(X);
-  d.nodeStates.setZero();
-  addProduct(d.coefficients, phiT_, d.nodeStates);
+  if (addProductUsesKernel(s.stateSize(), s.terms(), Q)) {
+    d.coefficients = s.coefficients(X);
+    d.nodeStates.setZero();
+    addProduct(d.coefficients, phiT_, d.nodeStates);
+  } else {
+    d.nodeStates.noalias() = s.coefficients(X) * phiT_;
+  }
   const ParametricModel& model = s.model();
   const MatrixXd& zeta = s.parametersAtNodes();
   auto node = [&](int q) {
@@ -89,6 +93,11 @@ void GpcDynamics::projectNext(Data& d) const {
   // n x (K+1) in xNext). Eigen evaluates a product into a row-major destination as its
   // transpose, P^T nodeNext^T into the column-major (K+1) x n view: the same product here.
   const int n = system_->stateSize(), K1 = system_->terms();
+  if (!addProductUsesKernel(K1, system_->quadrature().size(), n)) {
+    GpcSystem::CoefficientMap(d.xNext.data(), n, K1).noalias() =
+        d.nodeNext * system_->projector().projector();
+    return;
+  }
   Eigen::Map<MatrixXd> nextT(d.xNext.data(), K1, n);
   nextT.setZero();
   addProduct(projectorT_, transposedView(d.nodeNext), nextT);
@@ -156,8 +165,12 @@ void GpcDynamics::calcDiff(DynamicsData& data, const ConstVectorRef& X,
       }
     }
   // blocksU = P^T nodeFu^T (nodeFu^T read through strides).
-  d.blocksU.setZero();
-  addProduct(projectorT_, transposedView(d.nodeFu), d.blocksU);
+  if (addProductUsesKernel(K1, system_->quadrature().size(), n * m)) {
+    d.blocksU.setZero();
+    addProduct(projectorT_, transposedView(d.nodeFu), d.blocksU);
+  } else {
+    d.blocksU.noalias() = system_->projector().projector().transpose() * d.nodeFu.transpose();
+  }
   for (int l = 0; l < m; ++l)
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < K1; ++j) d.fu(i * K1 + j, l) = d.blocksU(j, i + n * l);

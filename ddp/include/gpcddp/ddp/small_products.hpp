@@ -1,8 +1,7 @@
 #pragma once
 // Dense kernels for the small products of the backward pass and the gPC dynamics, where
 // Eigen's general routines spend most of their time on set-up: a transpose (a strided scalar
-// loop in Eigen), products (Eigen packs both operands for its blocked kernel) and
-// matrix-vector products of a few dozen entries.
+// loop in Eigen) and products (Eigen packs both operands for its blocked kernel).
 //
 // Rounding: every kernel here computes the numbers of the Eigen 3.4 expression it replaces,
 // to the last bit (each header comment says which, and the tests compare them bit for bit over
@@ -11,8 +10,6 @@
 // depends on the entry's position in the kernel's row and column groups; where a kernel's rule
 // is not the whole story (other packet sizes, cache blocking, matrix-vector fallbacks) it calls
 // Eigen. transposeInto only moves numbers; symmetricUpdate adds in a fixed, commutative order.
-// A product whose rounded value Eigen adds in a separate expression (no FMA) is written as its
-// own expression here too, so that a compiler contracts both or neither.
 
 #include <Eigen/Core>
 
@@ -53,16 +50,12 @@ inline StridedConstMatrixRef transposedView(const Eigen::MatrixXd& M) {
 void addProduct(const Eigen::Ref<const Eigen::MatrixXd>& A, const StridedConstMatrixRef& B,
                 Eigen::Ref<Eigen::MatrixXd> out);
 
-/// out += A^T x, rounded exactly as Eigen 3.4 rounds `out.noalias() += A.transpose() * x`
-/// (its row-major matrix-vector kernel), without its set-up. Eigen sums each entry in 4 lanes
-/// by j mod 4 over the first A.rows() & ~3 terms, reduces them as (s0 + s2) + (s1 + s3), adds,
-/// for the single last entry of an odd count only, the next two terms as a pair, then the
-/// remaining terms one by one (unfused). Applies with AVX and FMA without AVX-512 to results of
-/// 2 or more entries (Eigen computes a single entry as a dot product); elsewhere it calls Eigen
-/// (tested).
-void addTransposeTimesVector(const Eigen::Ref<const Eigen::MatrixXd>& A,
-                             const Eigen::Ref<const Eigen::VectorXd>& x,
-                             Eigen::Ref<Eigen::VectorXd> out);
+/// Whether addProduct runs its own kernel for a rows x depth x cols product; elsewhere it calls
+/// Eigen's product on the operands it is given. Eigen's rounding there (its coefficient-based
+/// products of tiny shapes, its matrix-vector kernels) can depend on how the operands are
+/// stored, so a caller that hands addProduct other operands than its original expression had
+/// (a stored transpose, a strided view) keeps that expression where this is false.
+bool addProductUsesKernel(Eigen::Index rows, Eigen::Index depth, Eigen::Index cols);
 
 /// out = A B for a small inner dimension A.cols() = B.rows() >= 1 (out sized A.rows() x
 /// B.cols(), not aliasing A or B). Meant for depths of a few (the control dimension). Each
