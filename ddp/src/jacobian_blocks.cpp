@@ -32,7 +32,13 @@ void JacobianBlocks::multiplyRight(const Eigen::MatrixXd& V, const Eigen::Matrix
   // (its c I blocks are stored in fx too); a run of c I blocks only is a sum of scaled columns.
   for (int g = 0; g < blocks_; ++g) {
     auto target = out.middleCols(g * b, b);
-    target.setZero();
+    // The column block starts at zero; a c I block that comes first is written in the same pass
+    // as its (exact) sum with that zero, s v + 0 (which turns -0 into +0 as 0 + s v does).
+    bool zeroed = false;
+    auto ensureZeroed = [&] {
+      if (!zeroed) target.setZero();
+      zeroed = true;
+    };
     int i = 0;
     while (i < blocks_) {
       if (kind(i, g) == Kind::Zero) {
@@ -43,16 +49,25 @@ void JacobianBlocks::multiplyRight(const Eigen::MatrixXd& V, const Eigen::Matrix
       bool anyDense = false;
       while (end < blocks_ && kind(end, g) != Kind::Zero) anyDense |= kind(end++, g) == Kind::Dense;
       if (anyDense) {
+        ensureZeroed();
         const int rows = (end - i) * b;
         if (addProductUsesKernel(V.rows(), rows, b))
           addProduct(V.middleCols(i * b, rows), fx.block(i * b, g * b, rows, b), target);
         else
           target.noalias() += V.middleCols(i * b, rows) * fx.block(i * b, g * b, rows, b);
       } else {
-        for (int j = i; j < end; ++j) target += scale(j, g) * V.middleCols(j * b, b);
+        for (int j = i; j < end; ++j) {
+          if (zeroed) {
+            target += scale(j, g) * V.middleCols(j * b, b);
+          } else {
+            target = (scale(j, g) * V.middleCols(j * b, b)).array() + 0.0;
+            zeroed = true;
+          }
+        }
       }
       i = end;
     }
+    ensureZeroed();  // a column block of zero blocks only
   }
 }
 

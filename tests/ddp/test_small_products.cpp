@@ -249,3 +249,37 @@ TEST(SmallProducts, AddProductIsExactOnIntegers) {
     EXPECT_EQ(out, expected) << rows << " x " << depth << " x " << cols;
   }
 }
+
+TEST(SmallProducts, AddProductMatchesEigenOnTheGpcDynamicsForms) {
+  // The three forms the gPC dynamics use, against the Eigen expressions they replace, for the
+  // robot's (n = 3, K + 1 = 10, Q = 27, m = 2) and other shapes: a row-major left operand
+  // (stored column-major for the kernel), a row-major destination (Eigen computes its
+  // transpose), and a product of two transposes.
+  using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  std::mt19937 rng(29);
+  for (auto [n, terms, nodes, m] : {std::tuple{3, 10, 27, 2}, {4, 6, 16, 1}, {2, 15, 25, 3}}) {
+    if (!gpcddp::ddp::addProductUsesKernel(n, terms, nodes)) continue;
+    const MatrixXd coefficientsColumnMajor = randomMatrix(n, terms, rng);
+    const RowMajorMatrix coefficients = coefficientsColumnMajor;  // X's layout
+    const MatrixXd phiT = randomMatrix(terms, nodes, rng),
+                   projector = randomMatrix(nodes, terms, rng);
+    const MatrixXd nodeNext = randomMatrix(n, nodes, rng), nodeFu = randomMatrix(n * m, nodes, rng);
+    // x at the nodes: coefficients(X) * phiT
+    const MatrixXd nodeStates = coefficients * phiT;
+    MatrixXd kernel = MatrixXd::Zero(n, nodes);
+    gpcddp::ddp::addProduct(MatrixXd(coefficients), phiT, kernel);
+    EXPECT_TRUE(bitwiseEqual(kernel, nodeStates)) << n << " " << terms << " " << nodes;
+    // the next coefficients into a row-major n x (K+1) destination
+    RowMajorMatrix next(n, terms);
+    next.noalias() = nodeNext * projector;
+    MatrixXd nextT = MatrixXd::Zero(terms, n);
+    const MatrixXd projectorT = projector.transpose();
+    gpcddp::ddp::addProduct(projectorT, gpcddp::ddp::transposedView(nodeNext), nextT);
+    EXPECT_TRUE(bitwiseEqual(nextT, MatrixXd(next.transpose()))) << n << " " << terms;
+    // df/du projected: P^T nodeFu^T
+    const MatrixXd blocksU = projector.transpose() * nodeFu.transpose();
+    MatrixXd kernelU = MatrixXd::Zero(terms, n * m);
+    gpcddp::ddp::addProduct(projectorT, gpcddp::ddp::transposedView(nodeFu), kernelU);
+    EXPECT_TRUE(bitwiseEqual(kernelU, blocksU)) << n << " " << m;
+  }
+}

@@ -62,7 +62,7 @@ void GpcDynamics::evaluateNodes(Data& d, const ConstVectorRef& X, const ConstVec
   const int n = s.stateSize(), m = s.controlSize(), Q = s.quadrature().size();
   // x(xi_q) for every node: C Phi^T, by the kernel that rounds like Eigen's product without
   // its packing (the result is the one of `nodeStates = coefficients(X) * phiT_`).
-  if (addProductUsesKernel(s.stateSize(), s.terms(), Q)) {
+  if (addProductUsesKernel(n, s.terms(), Q)) {
     d.coefficients = s.coefficients(X);
     d.nodeStates.setZero();
     addProduct(d.coefficients, phiT_, d.nodeStates);
