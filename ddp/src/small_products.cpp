@@ -205,6 +205,18 @@ inline void lastRow(const ProductOperands& x, Eigen::Index i, Eigen::Index j) {
   }
 }
 
+// A tile of `packets` < P + 1 packets (a compile-time size for each count).
+template <int P, int C>
+inline void sequentialRest(const ProductOperands& x, Eigen::Index r, Eigen::Index packets,
+                           Eigen::Index j) {
+  if constexpr (P > 0) {
+    if (packets == P)
+      sequentialTile<P, C>(x, r, j);
+    else
+      sequentialRest<P - 1, C>(x, r, packets, j);
+  }
+}
+
 // Packets of rows from r, C columns from j, all summed in order: tiles of at most 12
 // accumulators (enough independent sums to hide the FMA latency, few enough for registers).
 template <int C>
@@ -213,31 +225,7 @@ inline void sequentialRows(const ProductOperands& x, Eigen::Index r, Eigen::Inde
   constexpr int kMaxPackets = C == 1 ? 8 : 12 / C;
   for (; packets >= kMaxPackets; packets -= kMaxPackets, r += 4 * kMaxPackets)
     sequentialTile<kMaxPackets, C>(x, r, j);
-  switch (packets) {  // the rest in one tile
-    case 7:
-      if constexpr (kMaxPackets > 7) sequentialTile<7, C>(x, r, j);
-      break;
-    case 6:
-      if constexpr (kMaxPackets > 6) sequentialTile<6, C>(x, r, j);
-      break;
-    case 5:
-      if constexpr (kMaxPackets > 5) sequentialTile<5, C>(x, r, j);
-      break;
-    case 4:
-      if constexpr (kMaxPackets > 4) sequentialTile<4, C>(x, r, j);
-      break;
-    case 3:
-      if constexpr (kMaxPackets > 3) sequentialTile<3, C>(x, r, j);
-      break;
-    case 2:
-      if constexpr (kMaxPackets > 2) sequentialTile<2, C>(x, r, j);
-      break;
-    case 1:
-      sequentialTile<1, C>(x, r, j);
-      break;
-    default:
-      break;
-  }
+  sequentialRest<kMaxPackets - 1, C>(x, r, packets, j);  // the rest in one tile
 }
 
 // One of Eigen's 4-column groups: its 3- and 2-packet rows summed in order, then the 1-packet
