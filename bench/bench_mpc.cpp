@@ -10,7 +10,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <string>
+
+#include <unistd.h>
 
 #include "gpcddp/apps/scenario.hpp"
 #include "gpcddp/ddp/models/quadrotor.hpp"
@@ -36,6 +39,19 @@ double quantile(std::vector<double> v, double q) {
   const std::size_t lo = static_cast<std::size_t>(std::floor(pos));
   const std::size_t hi = std::min(lo + 1, v.size() - 1);
   return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+// The machine's steal time so far (seconds; the hypervisor ran something else while a virtual CPU
+// wanted to run), from /proc/stat; negative where it cannot be read. A step that a steal hit takes
+// longer than its work, so the closed-loop benchmark reports the steal during its run.
+double stealSeconds() {
+  std::ifstream stat("/proc/stat");
+  std::string cpu;
+  long long user, nice, system, idle, iowait, irq, softirq, steal;
+  if (!(stat >> cpu >> user >> nice >> system >> idle >> iowait >> irq >> softirq >> steal) ||
+      cpu != "cpu")
+    return -1.0;
+  return static_cast<double>(steal) / static_cast<double>(sysconf(_SC_CLK_TCK));
 }
 
 // The experiment's gPC MPC policy (with its plan before the start), recording, for every control
@@ -104,6 +120,7 @@ void BM_GpcMpcClosedLoop(benchmark::State& state, const std::string& model) {
   RecordingPolicy policy(spec, sc.seed, log);
   std::vector<double> firstSteps, laterSteps;  // each realization's first step, and the rest
   int realization = 0;
+  const double stealBefore = stealSeconds();
   for (auto _ : state) {
     const std::size_t before = log.seconds.size();
     const montecarlo::Realization r = montecarlo::simulateRealization(
@@ -118,6 +135,9 @@ void BM_GpcMpcClosedLoop(benchmark::State& state, const std::string& model) {
     state.SetIterationTime(total);
     ++realization;
   }
+  const double stealAfter = stealSeconds();
+  if (stealBefore >= 0.0 && stealAfter >= 0.0)
+    state.counters["steal_ms"] = 1e3 * (stealAfter - stealBefore);  // all CPUs, whole run
   std::vector<double> iterations(log.iterations.begin(), log.iterations.end());
   const auto system = mpc::makeGpcSystem(spec, false);
   state.counters["expanded_state"] = system->expandedSize();
