@@ -318,18 +318,8 @@ void transposeInto(const Eigen::MatrixXd& src, Eigen::MatrixXd& dst) {
   // ragged edges in 2 x 4 and 4 x 2 tiles (the m x n gains, n(K+1) = 30) where they fit.
   for (; i + 4 <= rows; i += 4) {
     Index j = 0;
-    for (; j + 4 <= cols; j += 4) {
-      const __m256d r0 = _mm256_loadu_pd(s + (j + 0) * ls + i);
-      const __m256d r1 = _mm256_loadu_pd(s + (j + 1) * ls + i);
-      const __m256d r2 = _mm256_loadu_pd(s + (j + 2) * ls + i);
-      const __m256d r3 = _mm256_loadu_pd(s + (j + 3) * ls + i);
-      const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);
-      const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
-      _mm256_storeu_pd(d + (i + 0) * ld + j, _mm256_permute2f128_pd(t0, t2, 0x20));
-      _mm256_storeu_pd(d + (i + 1) * ld + j, _mm256_permute2f128_pd(t1, t3, 0x20));
-      _mm256_storeu_pd(d + (i + 2) * ld + j, _mm256_permute2f128_pd(t0, t2, 0x31));
-      _mm256_storeu_pd(d + (i + 3) * ld + j, _mm256_permute2f128_pd(t1, t3, 0x31));
-    }
+    for (; j + 4 <= cols; j += 4)
+      storeTile(d + i * ld + j, ld, transposed(loadTile(s + j * ls + i, ls)));
     for (; j + 2 <= cols; j += 2) {  // 4 rows x 2 columns
       const __m256d r0 = _mm256_loadu_pd(s + (j + 0) * ls + i);
       const __m256d r1 = _mm256_loadu_pd(s + (j + 1) * ls + i);
