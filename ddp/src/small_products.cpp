@@ -1,6 +1,5 @@
 #include "gpcddp/ddp/small_products.hpp"
 
-#include <algorithm>
 #include <cassert>
 #include <cmath>
 
@@ -20,7 +19,7 @@ inline double multiplyAdd(double a, double b, double c) {
 #endif
 }
 
-// One entry pair of symmetricUpdate, i != j, and a diagonal entry.
+// One off-diagonal entry pair (i, j), (j, i) of symmetricUpdate.
 inline void symmetricPair(const double* q, const double* s, double* v, Eigen::Index ld,
                           Eigen::Index i, Eigen::Index j) {
   const double vij = (q[j * ld + i] + s[j * ld + i]) + s[i * ld + j];
@@ -260,17 +259,6 @@ inline void remainingColumns(const ProductOperands& x, Eigen::Index rows, Eigen:
 
 }  // namespace
 #endif
-
-bool addProductUsesKernel(Eigen::Index rows, Eigen::Index depth, Eigen::Index cols) {
-#if defined(__AVX__) && defined(__FMA__) && !defined(__AVX512F__)
-  // Eigen's blocked kernel without cache blocking (every dimension below 48).
-  return rows >= 2 && cols >= 2 && rows + cols + depth >= 20 && rows < 48 && cols < 48 &&
-         depth < 48;
-#else
-  (void)rows, (void)depth, (void)cols;
-  return false;
-#endif
-}
 
 void addProduct(const Eigen::Ref<const Eigen::MatrixXd>& A, const StridedConstMatrixRef& B,
                 Eigen::Ref<Eigen::MatrixXd> out) {

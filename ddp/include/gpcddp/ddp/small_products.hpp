@@ -55,7 +55,17 @@ void addProduct(const Eigen::Ref<const Eigen::MatrixXd>& A, const StridedConstMa
 /// products of tiny shapes, its matrix-vector kernels) can depend on how the operands are
 /// stored, so a caller that hands addProduct other operands than its original expression had
 /// (a stored transpose, a strided view) keeps that expression where this is false.
-bool addProductUsesKernel(Eigen::Index rows, Eigen::Index depth, Eigen::Index cols);
+/// (Inline: the backward pass asks it for every product.)
+inline bool addProductUsesKernel(Eigen::Index rows, Eigen::Index depth, Eigen::Index cols) {
+#if defined(__AVX__) && defined(__FMA__) && !defined(__AVX512F__)
+  // Eigen's blocked kernel without cache blocking (every dimension below 48).
+  return rows >= 2 && cols >= 2 && rows + cols + depth >= 20 && rows < 48 && cols < 48 &&
+         depth < 48;
+#else
+  (void)rows, (void)depth, (void)cols;
+  return false;
+#endif
+}
 
 /// out = A B for a small inner dimension A.cols() = B.rows() >= 1 (out sized A.rows() x
 /// B.cols(), not aliasing A or B). Meant for depths of a few (the control dimension). Each
