@@ -280,10 +280,15 @@ TEST(ExperimentApps, InterruptedRunsLeaveNoOutputUnderTheFinalName) {
     fs::create_directories(dir);
     const fs::path out = dir / ("interrupted_" + signal + ".h5");
     const fs::path status = scratch() / ("status_" + signal + ".txt");
-    // Start a run, signal it mid-way (the robot run takes ~20 s), and record its exit status.
-    const std::string script = "(" + kRobot + " --out " + out.string() + " >/dev/null 2>" +
-                               (scratch() / "int_err.txt").string() + " & pid=$!; sleep 3; kill -" +
-                               signal + " $pid; wait $pid; echo $? >" + status.string() + ")";
+    // Start a run far longer than the test (10^5 realizations: minutes even on a fast machine;
+    // memory stays flat, realizations stream out), wait until it has created its temporary file
+    // (it is then mid-way), signal it, and record its exit status. Independent of the machine's
+    // speed: a fixed sleep raced a run that had become faster than the sleep.
+    const std::string script =
+        "(" + kRobot + " --realizations 100000 --out " + out.string() + " >/dev/null 2>" +
+        (scratch() / "int_err.txt").string() + " & pid=$!; for i in $(seq 600); do ls " +
+        dir.string() + "/*.partial-* >/dev/null 2>&1 && break; sleep 0.1; done; sleep 0.5; kill -" +
+        signal + " $pid; wait $pid; echo $? >" + status.string() + ")";
     ASSERT_EQ(std::system(("bash -c '" + script + "'").c_str()), 0);
     std::ifstream in(status);
     int code = -1;
