@@ -400,11 +400,13 @@ const SolverResult& ConstrainedDdpSolver::solve(const ConstVectorRef& x0,
       // depth m instead of two.
       // The depth-m products and the transposes by the small kernels (Eigen's set-up dominated
       // them), with the rounding of the expressions they replace.
-      multiplyShallow(w.Quu, K, w.coupling);
+      w.coupling.setZero();
+      addProduct(w.Quu, K, w.coupling);
       w.coupling *= 0.5;
       w.coupling += w.Qux;
       transposeInto(K, w.Kt);
-      multiplyShallow(w.Kt, w.coupling, w.KtCoupling);
+      w.KtCoupling.setZero();
+      addProduct(w.Kt, w.coupling, w.KtCoupling);
       // Vxx = Qxx + S + S^T, made symmetric to the last bit (each off-diagonal pair becomes the
       // mean of the two, which round alike), in one pass.
       symmetricUpdate(w.Qxx, w.KtCoupling, w.Vxx);

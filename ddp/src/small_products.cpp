@@ -10,15 +10,6 @@
 namespace gpcddp::ddp {
 namespace {
 
-// a * b + c as Eigen's kernels form it: fused where the hardware fuses.
-inline double multiplyAdd(double a, double b, double c) {
-#ifdef __FMA__
-  return std::fma(a, b, c);
-#else
-  return a * b + c;
-#endif
-}
-
 // One off-diagonal entry pair (i, j), (j, i) of symmetricUpdate.
 inline void symmetricPair(const double* q, const double* s, double* v, Eigen::Index ld,
                           Eigen::Index i, Eigen::Index j) {
@@ -340,36 +331,6 @@ void transposeInto(const Eigen::MatrixXd& src, Eigen::MatrixXd& dst) {
 #endif
   for (; i < rows; ++i)
     for (Index j = 0; j < cols; ++j) d[i * ld + j] = s[j * ls + i];
-}
-
-void multiplyShallow(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, Eigen::MatrixXd& out) {
-  using Index = Eigen::Index;
-  const Index rows = A.rows(), cols = B.cols(), depth = A.cols();
-  assert(depth >= 1 && B.rows() == depth && out.rows() == rows && out.cols() == cols);
-  assert(out.data() != A.data() && out.data() != B.data());
-  const double* a = A.data();
-  // Column by column, each term a pass down the column (contiguous, vectorizable); the order
-  // of the terms per entry is that of the depth index, as in Eigen's kernel, which also adds
-  // the sum to its zeroed destination (+ 0.0: an exact zero comes out as +0).
-  for (Index c = 0; c < cols; ++c) {
-    double* __restrict o = out.data() + c * out.outerStride();
-    const double* b = B.data() + c * B.outerStride();
-    const double b0 = b[0];
-    const double* __restrict a0 = a;
-    if (depth == 2) {  // the robot's m: one pass
-      const double b1 = b[1];
-      const double* __restrict a1 = a + A.outerStride();
-      for (Index r = 0; r < rows; ++r) o[r] = multiplyAdd(a1[r], b1, a0[r] * b0) + 0.0;
-      continue;
-    }
-    for (Index r = 0; r < rows; ++r) o[r] = a0[r] * b0;
-    for (Index i = 1; i < depth; ++i) {
-      const double bi = b[i];
-      const double* __restrict ai = a + i * A.outerStride();
-      for (Index r = 0; r < rows; ++r) o[r] = multiplyAdd(ai[r], bi, o[r]);
-    }
-    for (Index r = 0; r < rows; ++r) o[r] += 0.0;  // a zero is +0, as in Eigen's result
-  }
 }
 
 }  // namespace gpcddp::ddp

@@ -1,6 +1,6 @@
-// The backward pass's small kernels: the transpose against Eigen's, and the shallow product
-// against exact integer arithmetic, extended-precision sums, and (the claim its header makes)
-// Eigen's own product to the last bit.
+// The backward pass's small kernels: the transpose against Eigen's, the value-function update
+// against its two-pass form, and the product against exact integer arithmetic,
+// extended-precision sums, and (the claim its header makes) Eigen's own product to the last bit.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,7 +11,6 @@
 #include "gpcddp/ddp/small_products.hpp"
 
 using Eigen::MatrixXd;
-using gpcddp::ddp::multiplyShallow;
 using gpcddp::ddp::transposeInto;
 
 namespace {
@@ -54,74 +53,14 @@ TEST(SmallProducts, TransposeMatchesEigenForTiledAndRaggedShapes) {
   }
 }
 
-TEST(SmallProducts, ShallowProductIsExactOnIntegers) {
-  // Small integers: every product and sum is exact, so the result is the true product.
-  std::mt19937 rng(5);
-  std::uniform_int_distribution<int> pick(-9, 9);
-  for (int depth = 1; depth <= 6; ++depth) {
-    MatrixXd a(17, depth), b(depth, 11), expected = MatrixXd::Zero(17, 11);
-    for (Eigen::Index i = 0; i < a.size(); ++i) a.data()[i] = pick(rng);
-    for (Eigen::Index i = 0; i < b.size(); ++i) b.data()[i] = pick(rng);
-    for (int r = 0; r < 17; ++r)
-      for (int c = 0; c < 11; ++c)
-        for (int i = 0; i < depth; ++i) expected(r, c) += a(r, i) * b(i, c);
-    MatrixXd out(17, 11);
-    multiplyShallow(a, b, out);
-    EXPECT_TRUE(bitwiseEqual(out, expected)) << "depth " << depth;
-  }
-}
-
-TEST(SmallProducts, ShallowProductIsAccurateAgainstExtendedPrecision) {
-  std::mt19937 rng(7);
-  for (int depth : {1, 2, 3, 4, 7})
-    for (int rows : {30, 9}) {
-      const MatrixXd a = randomMatrix(rows, depth, rng), b = randomMatrix(depth, 30, rng);
-      MatrixXd out(rows, 30);
-      multiplyShallow(a, b, out);
-      for (int r = 0; r < rows; ++r)
-        for (int c = 0; c < 30; ++c) {
-          long double sum = 0.0L, magnitude = 0.0L;
-          for (int i = 0; i < depth; ++i) {
-            sum += static_cast<long double>(a(r, i)) * b(i, c);
-            magnitude += std::fabs(static_cast<long double>(a(r, i)) * b(i, c));
-          }
-          EXPECT_LE(std::fabs(out(r, c) - static_cast<double>(sum)),
-                    depth * 1.2e-16 * static_cast<double>(magnitude))
-              << "depth " << depth << " at " << r << ", " << c;
-        }
-    }
-}
-
-TEST(SmallProducts, ShallowProductRoundsLikeEigensBlockedProduct) {
-  // The backward pass relies on this to keep its results when it swaps Eigen's product for the
-  // kernel: the shapes of the robot (m = 2) and the quadrotor (m = 4), and other even row counts.
-  std::mt19937 rng(11);
-  for (int depth = 1; depth <= 7; ++depth)
-    for (auto [rows, cols] :
-         {std::pair{30, 30}, {72, 72}, {2, 30}, {4, 72}, {12, 12}, {18, 1}, {6, 20}}) {
-      if (rows + cols + depth < 20) continue;  // Eigen takes its coefficient-wise path there
-      const MatrixXd a = randomMatrix(rows, depth, rng), b = randomMatrix(depth, cols, rng);
-      MatrixXd expected(rows, cols), out(rows, cols);
-      expected.noalias() = a * b;
-      multiplyShallow(a, b, out);
-      EXPECT_TRUE(bitwiseEqual(out, expected)) << rows << " x " << depth << " x " << cols;
-    }
-  // Transposed left operand, as in K^T (Quu K / 2 + Qux).
-  const MatrixXd K = randomMatrix(2, 30, rng), C = randomMatrix(2, 30, rng);
-  MatrixXd expected(30, 30), Kt(30, 2), out(30, 30);
-  expected.noalias() = K.transpose() * C;
-  transposeInto(K, Kt);
-  multiplyShallow(Kt, C, out);
-  EXPECT_TRUE(bitwiseEqual(out, expected));
-}
-
 TEST(SmallProducts, ExactZerosComeOutPositive) {
   // -0 * 1 + -0 * 1 is -0 in IEEE arithmetic; Eigen's product adds it to its zeroed
-  // destination and returns +0, and so does the kernel.
+  // destination and returns +0, and so does the kernel (the backward pass's depth-m products
+  // are a zeroed destination plus addProduct).
   for (int depth : {2, 3}) {
     MatrixXd a = MatrixXd::Constant(20, depth, -0.0), b = MatrixXd::Ones(depth, 20);
-    MatrixXd out(20, 20), eigen(20, 20);
-    multiplyShallow(a, b, out);
+    MatrixXd out = MatrixXd::Zero(20, 20), eigen(20, 20);
+    gpcddp::ddp::addProduct(a, b, out);
     eigen.noalias() = a * b;
     for (Eigen::Index i = 0; i < out.size(); ++i) {
       EXPECT_EQ(out.data()[i], 0.0);
@@ -236,7 +175,15 @@ TEST(SmallProducts, AddProductIsExactOnIntegers) {
   // Small integers: all sums exact, so the result is the true product plus the start.
   std::mt19937 rng(19);
   std::uniform_int_distribution<int> pick(-9, 9);
-  for (auto [rows, depth, cols] : {std::tuple{30, 30, 10}, {30, 30, 2}, {6, 17, 5}}) {
+  // The backward pass's depth-m products of the robot (m = 2) and the quadrotor (m = 4) too:
+  // Quu K and K^T (Quu K / 2 + Qux).
+  for (auto [rows, depth, cols] : {std::tuple{30, 30, 10},
+                                   {30, 30, 2},
+                                   {6, 17, 5},
+                                   {2, 2, 30},
+                                   {30, 2, 30},
+                                   {4, 4, 72},
+                                   {72, 4, 72}}) {
     MatrixXd a(rows, depth), b(depth, cols), out(rows, cols);
     for (Eigen::Index i = 0; i < a.size(); ++i) a.data()[i] = pick(rng);
     for (Eigen::Index i = 0; i < b.size(); ++i) b.data()[i] = pick(rng);

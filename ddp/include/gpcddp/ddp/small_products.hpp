@@ -67,11 +67,4 @@ inline bool addProductUsesKernel(Eigen::Index rows, Eigen::Index depth, Eigen::I
 #endif
 }
 
-/// out = A B for a small inner dimension A.cols() = B.rows() >= 1 (out sized A.rows() x
-/// B.cols(), not aliasing A or B). Meant for depths of a few (the control dimension). Each
-/// entry's terms in the order of the depth index (the first product rounded, then one FMA per
-/// term): `out.noalias() = A * B` in Eigen's blocked kernel at depths below 8 for an even
-/// number of rows (its last odd row sums differently); without FMA, a multiply and an add.
-void multiplyShallow(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, Eigen::MatrixXd& out);
-
 }  // namespace gpcddp::ddp
