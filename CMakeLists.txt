@@ -24,14 +24,22 @@ option(GPCDDP_BUILD_IPOPT_BASELINE
 # DDP's matrix products). AVX-512 stays off: GCC 12 reports false -Wmaybe-uninitialized warnings
 # in its AVX-512 intrinsics under Eigen, and it gains little at these matrix sizes. Turn the
 # option off to build portable binaries.
-option(GPCDDP_NATIVE "Compile for the build machine's CPU (-march=native, no AVX-512)" ON)
+# The instruction set is the CPU's, the tuning generic: GCC contracts a * b + c into fused
+# multiply-adds in C++ (-ffp-contract=fast is its default there, even with -std=c++20), and where
+# it does depends on the tuning (the Zen tunings avoid FMA chains), so -mtune=native made the
+# numbers depend on the build machine: an AMD build's quadrotor solve from hover ended at cost
+# 3319 where Intel's ended at 1167. With generic tuning the numbers depend only on the compiler
+# and the instruction set (an AMD build is bitwise identical to a -march=x86-64-v3 one; no
+# measurable speed difference).
+option(GPCDDP_NATIVE
+       "Compile for the build machine's instruction set (-march=native -mtune=generic, no AVX-512)" ON)
 if(GPCDDP_NATIVE)
   include(CheckCXXCompilerFlag)
   check_cxx_compiler_flag("-march=native" GPCDDP_HAS_MARCH_NATIVE)
   if(GPCDDP_HAS_MARCH_NATIVE)
     # Also a PUBLIC usage requirement of every module (see gpcddp_add_module): Eigen's object
     # layout depends on the vector width, so consumers must compile with the same flags.
-    set(GPCDDP_ARCH_FLAGS -march=native -mno-avx512f)
+    set(GPCDDP_ARCH_FLAGS -march=native -mtune=generic -mno-avx512f)
     add_compile_options(${GPCDDP_ARCH_FLAGS})
   endif()
 endif()
