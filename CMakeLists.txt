@@ -20,17 +20,17 @@ option(GPCDDP_BUILD_APPS "Build the applications" ON)
 option(GPCDDP_BUILD_IPOPT_BASELINE
        "Build bench/ipopt_vs_gpc_cddp (needs coinor-libipopt-dev and the apps)" OFF)
 # Everything is built from source on the machine that runs it (the set-up scripts do so), so
-# tuning for the build machine's CPU is safe; it lets Eigen use AVX2 and FMA (about 3x on the
-# DDP's matrix products). AVX-512 stays off: GCC 12 reports false -Wmaybe-uninitialized warnings
-# in its AVX-512 intrinsics under Eigen, and it gains little at these matrix sizes. Turn the
-# option off to build portable binaries.
-# The instruction set is the CPU's, the tuning generic: GCC contracts a * b + c into fused
-# multiply-adds in C++ (-ffp-contract=fast is its default there, even with -std=c++20), and where
-# it does depends on the tuning (the Zen tunings avoid FMA chains), so -mtune=native made the
-# numbers depend on the build machine: an AMD build's quadrotor solve from hover ended at cost
-# 3319 where Intel's ended at 1167. With generic tuning the numbers depend only on the compiler
-# and the instruction set (an AMD build is bitwise identical to a -march=x86-64-v3 one; no
-# measurable speed difference).
+# using the build machine's instruction set is safe; it lets Eigen use AVX2 and FMA (about 3x on
+# the DDP's matrix products). AVX-512 stays off: GCC 12 reports false -Wmaybe-uninitialized
+# warnings in its AVX-512 intrinsics under Eigen, and it gains little at these matrix sizes.
+# Turn the option off to build portable binaries.
+# The tuning stays generic: GCC contracts a * b + c into fused multiply-adds in C++
+# (-ffp-contract=fast is its default there, even with -std=c++20), and where it does depends on
+# the tuning (among other things the Zen tunings avoid FMA chains; turning only that off still
+# left the numbers different), so tuning for the CPU made the numbers depend on the build
+# machine: an AMD build's quadrotor solve from hover ended at cost 3319 where Intel's ended at
+# 1167. With generic tuning they depend only on the compiler and the instruction set (an AMD
+# build is bitwise identical to a -march=x86-64-v3 one; no measurable speed difference).
 option(GPCDDP_NATIVE
        "Compile for the build machine's instruction set (-march=native -mtune=generic, no AVX-512)" ON)
 if(GPCDDP_NATIVE)
