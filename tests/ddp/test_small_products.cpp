@@ -70,6 +70,32 @@ TEST(SmallProducts, ExactZerosComeOutPositive) {
   }
 }
 
+TEST(SmallProducts, ZeroedAddProductRoundsLikeEigensAssignedProduct) {
+  // The backward pass forms Quu K and K^T (Quu K / 2 + Qux) as a zeroed destination plus
+  // addProduct, in place of `out.noalias() = A * B` (and of K.transpose() * C for the second,
+  // with K^T stored by transposeInto); it relies on the same numbers, bit for bit: the shapes
+  // of the robot (m = 2) and the quadrotor (m = 4), and other depths and even row counts.
+  std::mt19937 rng(11);
+  for (int depth = 1; depth <= 7; ++depth)
+    for (auto [rows, cols] :
+         {std::pair{30, 30}, {72, 72}, {2, 30}, {4, 72}, {12, 12}, {18, 1}, {6, 20}}) {
+      if (rows + cols + depth < 20) continue;  // Eigen takes its coefficient-wise path there
+      const MatrixXd a = randomMatrix(rows, depth, rng), b = randomMatrix(depth, cols, rng);
+      MatrixXd expected(rows, cols), out = MatrixXd::Zero(rows, cols);
+      expected.noalias() = a * b;
+      gpcddp::ddp::addProduct(a, b, out);
+      EXPECT_TRUE(bitwiseEqual(out, expected)) << rows << " x " << depth << " x " << cols;
+    }
+  for (auto [m, n] : {std::pair{2, 30}, {4, 72}}) {
+    const MatrixXd K = randomMatrix(m, n, rng), C = randomMatrix(m, n, rng);
+    MatrixXd expected(n, n), Kt(n, m), out = MatrixXd::Zero(n, n);
+    expected.noalias() = K.transpose() * C;
+    transposeInto(K, Kt);
+    gpcddp::ddp::addProduct(Kt, C, out);
+    EXPECT_TRUE(bitwiseEqual(out, expected)) << "K^T C, m = " << m << ", n = " << n;
+  }
+}
+
 // The value-function update's two-pass form: V = Q + S + S^T, then each off-diagonal pair
 // replaced by its mean, the diagonal kept.
 MatrixXd twoPassSymmetricUpdate(const MatrixXd& Q, const MatrixXd& S) {
