@@ -7,7 +7,6 @@
 #include "gpcddp/ddp/gpc/chance_constraint.hpp"
 #include "gpcddp/ddp/gpc/gpc_dynamics.hpp"
 #include "gpcddp/ddp/jacobian_blocks.hpp"
-#include "gpcddp/ddp/small_products.hpp"
 
 using namespace gpcddp::ddp;
 
@@ -80,13 +79,13 @@ static void BM_BackwardProducts(benchmark::State& state, bool quadrotorSystem) {
   const int n = system->expandedSize();
   const MatrixXd A = MatrixXd::Random(n, n);
   const MatrixXd V = A * A.transpose();
-  MatrixXd VF(n, n), VFt(n, n), Q(n, n);
+  MatrixXd VF(n, n), Q(n, n);
   const JacobianBlocks dense;
   const JacobianBlocks& blocks = state.range(0) ? data->fxBlocks : dense;
   for (auto _ : state) {
     blocks.multiplyRight(V, data->fx, VF);
-    VFt = VF.transpose();
-    blocks.multiplyRight(VFt, data->fx, Q);  // fx^T V fx, V symmetric
+    Q.setZero();
+    blocks.addTransposeProduct(data->fx, VF, Q);
     benchmark::DoNotOptimize(Q.data());
   }
   state.counters["expanded_state"] = n;
@@ -94,35 +93,6 @@ static void BM_BackwardProducts(benchmark::State& state, bool quadrotorSystem) {
 }
 BENCHMARK_CAPTURE(BM_BackwardProducts, robot, false)->Arg(0)->Arg(1);
 BENCHMARK_CAPTURE(BM_BackwardProducts, quadrotor, true)->Arg(0)->Arg(1);
-
-// The small products of the robot's backward pass and gPC dynamics (rows x depth x columns):
-// Eigen's `out.noalias() += A * B` (arg 3 = 0) against addProduct (1), which gives the same
-// numbers. 30x30x10: V times a dense block run of fx; 30x30x2: V fu; 2x30x30: fu^T (V fx);
-// 3x10x27: coefficients to node values; 10x27x3 and 10x27x6: projections onto the basis.
-static void BM_SmallProduct(benchmark::State& state) {
-  const int rows = static_cast<int>(state.range(0)), depth = static_cast<int>(state.range(1)),
-            cols = static_cast<int>(state.range(2));
-  const MatrixXd A = MatrixXd::Random(rows, depth), B = MatrixXd::Random(depth, cols);
-  MatrixXd out = MatrixXd::Zero(rows, cols);
-  for (auto _ : state) {
-    if (state.range(3))
-      addProduct(A, B, out);
-    else
-      out.noalias() += A * B;
-    benchmark::DoNotOptimize(out.data());
-    benchmark::ClobberMemory();
-  }
-}
-BENCHMARK(BM_SmallProduct)
-    ->ArgsProduct({{30}, {30}, {10, 2}, {0, 1}})
-    ->Args({2, 30, 30, 0})
-    ->Args({2, 30, 30, 1})
-    ->Args({3, 10, 27, 0})
-    ->Args({3, 10, 27, 1})
-    ->Args({10, 27, 3, 0})
-    ->Args({10, 27, 3, 1})
-    ->Args({10, 27, 6, 0})
-    ->Args({10, 27, 6, 1});
 
 // The robot's chance constraints (3 obstacles) at one knot: value, and gradients + Hessians with
 // respect to the 30 gPC coefficients, at a state with spread (after 20 knots of driving).

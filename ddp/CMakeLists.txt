@@ -9,7 +9,6 @@ gpcddp_add_module(ddp
     src/box_qp.cpp
     src/solver_result.cpp
     src/jacobian_blocks.cpp
-    src/small_products.cpp
     src/constrained_ddp_solver.cpp
     src/models/wheeled_robot.cpp
     src/models/quadrotor.cpp

@@ -1,7 +1,5 @@
 #include "gpcddp/ddp/constrained_ddp_solver.hpp"
 
-#include "gpcddp/ddp/small_products.hpp"
-
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -58,13 +56,9 @@ struct ConstrainedDdpSolver::Workspace {
     QuuReg = Quu;
     Qux = MatrixXd::Zero(m, n);
     VxxFx = MatrixXd::Zero(n, n);
-    VxxFxT = MatrixXd::Zero(n, n);
-    FxtVxxFx = MatrixXd::Zero(n, n);
     VxxFu = MatrixXd::Zero(n, m);
     KtCoupling = MatrixXd::Zero(n, n);
     coupling = MatrixXd::Zero(m, n);
-    Kt = MatrixXd::Zero(n, m);
-    FuT = MatrixXd::Zero(m, n);
     deviation = VectorXd::Zero(n);
     tmpM = VectorXd::Zero(m);
     du = VectorXd::Zero(m);
@@ -87,8 +81,7 @@ struct ConstrainedDdpSolver::Workspace {
   VectorXd Vx, Qx, Qu, tmpM, du, lowerDu, upperDu, u, zeroControl;
   VectorXd deviation;  // x_trial - x_nominal at a knot of a rollout
   MatrixXd previousG;  // constraint values at the previous outer iteration
-  MatrixXd Vxx, Qxx, Quu, QuuReg, Qux, VxxFx, VxxFxT, FxtVxxFx, VxxFu, KtCoupling, coupling;
-  MatrixXd Kt, FuT;  // K^T, fu^T
+  MatrixXd Vxx, Qxx, Quu, QuuReg, Qux, VxxFx, VxxFu, KtCoupling, coupling;
   BoxQpSolver qp;
   double regularization = 0.0, regularizationStep = 1.0;
   double expected1 = 0.0, expected2 = 0.0;  // expected reduction terms of the backward pass
@@ -125,6 +118,12 @@ namespace {
 
 bool activeAt(const Constraint& c, int k, int horizon) {
   return c.dependsOnControl() ? k < horizon : k >= 1;
+}
+
+// A = (A + A^T) / 2 in place (rounding makes the value-function update slightly asymmetric).
+void symmetrize(MatrixXd& a) {
+  for (Eigen::Index j = 0; j < a.cols(); ++j)
+    for (Eigen::Index i = 0; i < j; ++i) a(i, j) = a(j, i) = 0.5 * (a(i, j) + a(j, i));
 }
 
 struct MeritValue {
@@ -342,37 +341,13 @@ const SolverResult& ConstrainedDdpSolver::solve(const ConstVectorRef& x0,
       w.Qu = d.lu;
       w.Qu.noalias() += fu.transpose() * w.Vx;
       blocks.multiplyRight(w.Vxx, fx, w.VxxFx);  // skips zero blocks of fx, scales c I ones
-      if (addProductUsesKernel(n, n, m)) {
-        w.VxxFu.setZero();  // as Eigen's product assignment does, then the same sums
-        addProduct(w.Vxx, fu, w.VxxFu);
-      } else {
-        w.VxxFu.noalias() = w.Vxx * fu;
-      }
-      if (blocks.known()) {
-        // fx^T Vxx fx = (Vxx fx)^T fx (Vxx symmetric): the same column-block product again.
-        transposeInto(w.VxxFx, w.VxxFxT);
-        blocks.multiplyRight(w.VxxFxT, fx, w.FxtVxxFx);
-        w.Qxx = d.lxx + w.FxtVxxFx;
-      } else {
-        w.Qxx = d.lxx;
-        w.Qxx.noalias() += fx.transpose() * w.VxxFx;
-      }
-      // fu^T as a stored matrix, so that the two products with it can go to addProduct too
-      // (elsewhere Eigen's expressions with the transpose, whose rounding addProduct's
-      // fallback on the stored fu^T need not have).
-      const bool quuKernel = addProductUsesKernel(m, n, m),
-                 quxKernel = addProductUsesKernel(m, n, n);
-      if (quuKernel || quxKernel) transposeInto(fu, w.FuT);
+      w.VxxFu.noalias() = w.Vxx * fu;
+      w.Qxx = d.lxx;
+      blocks.addTransposeProduct(fx, w.VxxFx, w.Qxx);  // fx^T (Vxx fx), same block structure
       w.Quu = d.luu;
-      if (quuKernel)
-        addProduct(w.FuT, w.VxxFu, w.Quu);
-      else
-        w.Quu.noalias() += fu.transpose() * w.VxxFu;
+      w.Quu.noalias() += fu.transpose() * w.VxxFu;
       w.Qux = d.lux;
-      if (quxKernel)
-        addProduct(w.FuT, w.VxxFx, w.Qux);
-      else
-        w.Qux.noalias() += fu.transpose() * w.VxxFx;
+      w.Qux.noalias() += fu.transpose() * w.VxxFx;
       w.QuuReg = w.Quu;
       w.QuuReg.diagonal().array() += w.regularization;
 
@@ -398,18 +373,13 @@ const SolverResult& ConstrainedDdpSolver::solve(const ConstVectorRef& x0,
       w.Vx.noalias() += w.Qux.transpose() * w.du;
       // K^T Quu K + K^T Qux + Qux^T K = S + S^T with S = K^T (Quu K / 2 + Qux): one product of
       // depth m instead of two.
-      // The depth-m products and the transposes by the small kernels (Eigen's set-up dominated
-      // them), with the rounding of the expressions they replace.
-      w.coupling.setZero();
-      addProduct(w.Quu, K, w.coupling);
-      w.coupling *= 0.5;
-      w.coupling += w.Qux;
-      transposeInto(K, w.Kt);
-      w.KtCoupling.setZero();
-      addProduct(w.Kt, w.coupling, w.KtCoupling);
-      // Vxx = Qxx + S + S^T, made symmetric to the last bit (each off-diagonal pair becomes the
-      // mean of the two, which round alike), in one pass.
-      symmetricUpdate(w.Qxx, w.KtCoupling, w.Vxx);
+      w.coupling = w.Qux;
+      w.coupling.noalias() += 0.5 * w.Quu * K;
+      w.KtCoupling.noalias() = K.transpose() * w.coupling;
+      w.Vxx = w.Qxx;
+      w.Vxx += w.KtCoupling;
+      w.Vxx += w.KtCoupling.transpose();
+      symmetrize(w.Vxx);
     }
     return true;
   };

@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <stdexcept>
 
-#include "gpcddp/ddp/small_products.hpp"
-
 namespace gpcddp::ddp {
 
 JacobianBlocks::JacobianBlocks(int blockSize, int blocks)
@@ -20,6 +18,24 @@ int JacobianBlocks::denseCount() const {
   return static_cast<int>(std::count(kind_.begin(), kind_.end(), Kind::Dense));
 }
 
+// Block column g of fx as runs of consecutive non-zero blocks: calls run(first, end, anyDense)
+// for each, with blocks first..end-1 non-zero and anyDense whether one of them is dense.
+template <class Run>
+void JacobianBlocks::forEachRun(int g, Run&& run) const {
+  int i = 0;
+  while (i < blocks_) {
+    if (kind(i, g) == Kind::Zero) {
+      ++i;
+      continue;
+    }
+    int end = i;
+    bool anyDense = false;
+    while (end < blocks_ && kind(end, g) != Kind::Zero) anyDense |= kind(end++, g) == Kind::Dense;
+    run(i, end, anyDense);
+    i = end;
+  }
+}
+
 void JacobianBlocks::multiplyRight(const Eigen::MatrixXd& V, const Eigen::MatrixXd& fx,
                                    Eigen::MatrixXd& out) const {
   if (!known()) {
@@ -27,47 +43,42 @@ void JacobianBlocks::multiplyRight(const Eigen::MatrixXd& V, const Eigen::Matrix
     return;
   }
   const int b = blockSize_;
-  // Column block g of V fx is the sum over i of V's column block i times block (i, g). A run of
-  // consecutive non-zero blocks that holds a dense one is one product with the run's rows of fx
-  // (its c I blocks are stored in fx too); a run of c I blocks only is a sum of scaled columns.
+  // Column block g of V fx is the sum over i of V's column block i times block (i, g). A run that
+  // holds a dense block is one product with the run's rows of fx (its c I blocks are stored in fx
+  // too); a run of c I blocks only is a sum of scaled columns.
+  out.setZero();
   for (int g = 0; g < blocks_; ++g) {
     auto target = out.middleCols(g * b, b);
-    // The column block starts at zero; a c I block that comes first is written in the same pass
-    // as its (exact) sum with that zero, s v + 0 (which turns -0 into +0 as 0 + s v does).
-    bool zeroed = false;
-    auto ensureZeroed = [&] {
-      if (!zeroed) target.setZero();
-      zeroed = true;
-    };
-    int i = 0;
-    while (i < blocks_) {
-      if (kind(i, g) == Kind::Zero) {
-        ++i;
-        continue;
-      }
-      int end = i;
-      bool anyDense = false;
-      while (end < blocks_ && kind(end, g) != Kind::Zero) anyDense |= kind(end++, g) == Kind::Dense;
+    forEachRun(g, [&](int first, int end, bool anyDense) {
+      const int rows = (end - first) * b;
       if (anyDense) {
-        ensureZeroed();
-        const int rows = (end - i) * b;
-        if (addProductUsesKernel(V.rows(), rows, b))
-          addProduct(V.middleCols(i * b, rows), fx.block(i * b, g * b, rows, b), target);
-        else
-          target.noalias() += V.middleCols(i * b, rows) * fx.block(i * b, g * b, rows, b);
+        target.noalias() += V.middleCols(first * b, rows) * fx.block(first * b, g * b, rows, b);
       } else {
-        for (int j = i; j < end; ++j) {
-          if (zeroed) {
-            target += scale(j, g) * V.middleCols(j * b, b);
-          } else {
-            target = (scale(j, g) * V.middleCols(j * b, b)).array() + 0.0;
-            zeroed = true;
-          }
-        }
+        for (int j = first; j < end; ++j) target += scale(j, g) * V.middleCols(j * b, b);
       }
-      i = end;
-    }
-    ensureZeroed();  // a column block of zero blocks only
+    });
+  }
+}
+
+void JacobianBlocks::addTransposeProduct(const Eigen::MatrixXd& fx, const Eigen::MatrixXd& B,
+                                         Eigen::MatrixXd& out) const {
+  if (!known()) {
+    out.noalias() += fx.transpose() * B;
+    return;
+  }
+  const int b = blockSize_;
+  // Row block g of fx^T B is the sum over i of block (i, g)^T times B's row block i.
+  for (int g = 0; g < blocks_; ++g) {
+    auto target = out.middleRows(g * b, b);
+    forEachRun(g, [&](int first, int end, bool anyDense) {
+      const int rows = (end - first) * b;
+      if (anyDense) {
+        target.noalias() +=
+            fx.block(first * b, g * b, rows, b).transpose() * B.middleRows(first * b, rows);
+      } else {
+        for (int j = first; j < end; ++j) target += scale(j, g) * B.middleRows(j * b, b);
+      }
+    });
   }
 }
 

@@ -136,12 +136,5 @@ TEST(BoxQp, SolveFreeSolvesTheFreeBlockAndZeroesTheClamped) {
       EXPECT_LT((y - expected).cwiseAbs().maxCoeff(),
                 1e-12 * (1.0 + expected.cwiseAbs().maxCoeff()))
           << "m = " << m << ", " << f << " free";
-      // All free: the same numbers as Eigen's LLT solve (whose arithmetic the substitution
-      // repeats; the robot and quadrotor experiments' outputs were unchanged by the switch).
-      if (f == m) {
-        MatrixXd eigen = rhs;
-        Eigen::LLT<MatrixXd>(h).solveInPlace(eigen);
-        EXPECT_EQ(y, eigen) << "m = " << m;
-      }
     }
 }

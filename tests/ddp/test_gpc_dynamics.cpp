@@ -67,7 +67,9 @@ void expectJacobiansMatch(const GpcDynamics& f, const VectorXd& X, const VectorX
   EXPECT_LT((data->fx - fdX).cwiseAbs().maxCoeff(), tol);
   EXPECT_LT((data->fu - fdU).cwiseAbs().maxCoeff(), tol);
   f.calc(*other, X, u);
-  EXPECT_EQ(other->xNext, data->xNext) << "calc and calcDiff must agree on F";
+  EXPECT_LE((other->xNext - data->xNext).cwiseAbs().maxCoeff(),
+            1e-14 * (1.0 + data->xNext.cwiseAbs().maxCoeff()))
+      << "calc and calcDiff must agree on F";
 }
 
 // dX'/dX straight from the Galerkin formula: sum_q P_qj df_i/dx_g(xi_q) Phi_qh, node by node.

@@ -63,11 +63,12 @@ TEST(JacobianBlocks, TripleProductOfTheBackwardPassIsFxTransposeVFx) {
   const MatrixXd fx = randomStructuredJacobian(blocks, rng);
   const MatrixXd A = MatrixXd::Random(30, 30);
   const MatrixXd V = A * A.transpose();  // symmetric, as the value Hessian
-  MatrixXd VF(30, 30), Q(30, 30);
+  MatrixXd VF(30, 30);
   blocks.multiplyRight(V, fx, VF);
-  const MatrixXd VFt = VF.transpose();
-  blocks.multiplyRight(VFt, fx, Q);
-  const MatrixXd reference = fx.transpose() * V * fx;
+  const MatrixXd offset = MatrixXd::Random(30, 30);
+  MatrixXd Q = offset;
+  blocks.addTransposeProduct(fx, VF, Q);
+  const MatrixXd reference = offset + fx.transpose() * V * fx;
   EXPECT_LT((Q - reference).cwiseAbs().maxCoeff(), 1e-12 * reference.cwiseAbs().maxCoeff());
 }
 
@@ -78,6 +79,10 @@ TEST(JacobianBlocks, UnknownStructureIsTheDenseProductAndCountsAreReported) {
   EXPECT_FALSE(unknown.known());
   unknown.multiplyRight(V, fx, out);
   EXPECT_EQ(out, (V * fx).eval());
+  MatrixXd sum = MatrixXd::Ones(5, 3);
+  unknown.addTransposeProduct(fx, V.transpose(), sum);
+  EXPECT_LT((sum - (MatrixXd::Ones(5, 3) + fx.transpose() * V.transpose())).cwiseAbs().maxCoeff(),
+            1e-14);
   JacobianBlocks blocks(2, 3);
   EXPECT_EQ(blocks.denseCount(), 9);
   blocks.set(0, 1, JacobianBlocks::Kind::Zero);

@@ -5,8 +5,6 @@
 
 #include <stdexcept>
 
-#include "gpcddp/ddp/small_products.hpp"
-
 namespace gpcddp::ddp {
 namespace {
 // Up to this many dense Jacobian blocks are projected one by one (measured on the robot).
@@ -60,15 +58,7 @@ void GpcDynamics::evaluateNodes(Data& d, const ConstVectorRef& X, const ConstVec
                                 bool jacobians) const {
   const GpcSystem& s = *system_;
   const int n = s.stateSize(), m = s.controlSize(), Q = s.quadrature().size();
-  // x(xi_q) for every node: C Phi^T, by the kernel that rounds like Eigen's product without
-  // its packing (the result is the one of `nodeStates = coefficients(X) * phiT_`).
-  if (addProductUsesKernel(n, s.terms(), Q)) {
-    d.coefficients = s.coefficients(X);
-    d.nodeStates.setZero();
-    addProduct(d.coefficients, phiT_, d.nodeStates);
-  } else {
-    d.nodeStates.noalias() = s.coefficients(X) * phiT_;
-  }
+  d.nodeStates.noalias() = s.coefficients(X) * phiT_;  // x(xi_q) for every node: C Phi^T
   const ParametricModel& model = s.model();
   const MatrixXd& zeta = s.parametersAtNodes();
   auto node = [&](int q) {
@@ -90,17 +80,10 @@ void GpcDynamics::evaluateNodes(Data& d, const ConstVectorRef& X, const ConstVec
 
 void GpcDynamics::projectNext(Data& d) const {
   // The coefficients of the next state, X'(i, j) = sum_q nodeNext(i, q) P(q, j) (row-major
-  // n x (K+1) in xNext). Eigen evaluates a product into a row-major destination as its
-  // transpose, P^T nodeNext^T into the column-major (K+1) x n view: the same product here.
+  // n x (K+1) in xNext).
   const int n = system_->stateSize(), K1 = system_->terms();
-  if (!addProductUsesKernel(K1, system_->quadrature().size(), n)) {
-    GpcSystem::CoefficientMap(d.xNext.data(), n, K1).noalias() =
-        d.nodeNext * system_->projector().projector();
-    return;
-  }
-  Eigen::Map<MatrixXd> nextT(d.xNext.data(), K1, n);
-  nextT.setZero();
-  addProduct(projectorT_, transposedView(d.nodeNext), nextT);
+  GpcSystem::CoefficientMap(d.xNext.data(), n, K1).noalias() =
+      d.nodeNext * system_->projector().projector();
 }
 
 void GpcDynamics::calc(DynamicsData& data, const ConstVectorRef& X, const ConstVectorRef& u) const {
@@ -164,13 +147,7 @@ void GpcDynamics::calcDiff(DynamicsData& data, const ConstVectorRef& X,
           break;
       }
     }
-  // blocksU = P^T nodeFu^T (nodeFu^T read through strides).
-  if (addProductUsesKernel(K1, system_->quadrature().size(), n * m)) {
-    d.blocksU.setZero();
-    addProduct(projectorT_, transposedView(d.nodeFu), d.blocksU);
-  } else {
-    d.blocksU.noalias() = system_->projector().projector().transpose() * d.nodeFu.transpose();
-  }
+  d.blocksU.noalias() = projectorT_ * d.nodeFu.transpose();
   for (int l = 0; l < m; ++l)
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < K1; ++j) d.fu(i * K1 + j, l) = d.blocksU(j, i + n * l);

@@ -6,14 +6,9 @@
 namespace gpcddp::ddp {
 namespace {
 
-// Continuous-time quantities shared by step() and stepJacobians() (computed once by
-// stepWithJacobians()).
-// The terms and the step are not inlined: step() and stepWithJacobians() must run the same
-// machine code, or FMA contraction (-march=native) may differ between the inlined copies and
-// their xNext with it (by an ulp; calc and calcDiff of the gPC dynamics must agree bitwise).
+// Quantities shared by step() and stepJacobians() (computed once by stepWithJacobians()).
 struct QuadrotorTerms {
-  [[gnu::noinline]] QuadrotorTerms(const ConstVectorRef& x, const ConstVectorRef& u,
-                                   const ConstVectorRef& zeta) {
+  QuadrotorTerms(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& zeta) {
     kd = zeta[0];
     kl = zeta[1];
     sphi = std::sin(x[3]);
@@ -45,8 +40,7 @@ constexpr double kMass = Quadrotor::kMass, kArm = Quadrotor::kArm, kGravity = Qu
                  kIyy = Quadrotor::kIyy, kIzz = Quadrotor::kIzz, kMeanLift = Quadrotor::kMeanLift;
 
 // x + dt f(x, u; zeta) from the shared terms.
-[[gnu::noinline]] void stepFromTerms(const QuadrotorTerms& t, const ConstVectorRef& x, double dt,
-                                     VectorRef xNext) {
+void stepFromTerms(const QuadrotorTerms& t, const ConstVectorRef& x, double dt, VectorRef xNext) {
   const double p = x[9], q = x[10], r = x[11];
   const double tth = t.sth / t.cth;
   double f[12];
@@ -66,11 +60,9 @@ constexpr double kMass = Quadrotor::kMass, kArm = Quadrotor::kArm, kGravity = Qu
 }
 
 // df/dx and df/du (what the solvers need) of the Euler step from the shared terms, and df/dzeta;
-// each shared by stepJacobians() and stepWithJacobians() (out of line for the same reason as the
-// terms).
-[[gnu::noinline]] void stateControlJacobiansFromTerms(const QuadrotorTerms& t,
-                                                      const ConstVectorRef& x, double dt,
-                                                      MatrixRef fx, MatrixRef fu) {
+// each shared by stepJacobians() and stepWithJacobians().
+void stateControlJacobiansFromTerms(const QuadrotorTerms& t, const ConstVectorRef& x, double dt,
+                                    MatrixRef fx, MatrixRef fu) {
   const double p = x[9], q = x[10], r = x[11];
   const double tth = t.sth / t.cth, sec2 = 1.0 / (t.cth * t.cth);
   fx.setZero();
@@ -126,8 +118,8 @@ constexpr double kMass = Quadrotor::kMass, kArm = Quadrotor::kArm, kGravity = Qu
   fu *= dt;
 }
 
-[[gnu::noinline]] void parameterJacobianFromTerms(const QuadrotorTerms& t, const ConstVectorRef& u,
-                                                  double dt, MatrixRef fzeta) {
+void parameterJacobianFromTerms(const QuadrotorTerms& t, const ConstVectorRef& u, double dt,
+                                MatrixRef fzeta) {
   fzeta.setZero();
   for (int i = 0; i < 3; ++i) fzeta(6 + i, 1) = t.sumU / (kMeanLift * kMass) * t.rez[i];
   fzeta(9, 1) = kArm * (u[3] - u[1]) / (kMeanLift * kIxx);

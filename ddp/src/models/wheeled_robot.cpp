@@ -8,12 +8,8 @@ namespace gpcddp::ddp {
 namespace {
 
 // Quantities shared by step() and stepJacobians() (computed once by stepWithJacobians()).
-// The terms and the step are not inlined: step() and stepWithJacobians() must run the same
-// machine code, or FMA contraction (-march=native) may differ between the inlined copies and
-// their xNext with it (by an ulp; calc and calcDiff of the gPC dynamics must agree bitwise).
 struct RobotTerms {
-  [[gnu::noinline]] RobotTerms(const ConstVectorRef& x, const ConstVectorRef& u,
-                               const ConstVectorRef& zeta)
+  RobotTerms(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& zeta)
       : d(zeta[0]),
         rR(zeta[1]),
         rL(zeta[2]),
@@ -24,17 +20,15 @@ struct RobotTerms {
   double d, rR, rL, v, omega, c, s;
 };
 
-[[gnu::noinline]] void stepFromTerms(const RobotTerms& t, const ConstVectorRef& x, double dt,
-                                     VectorRef xNext) {
+void stepFromTerms(const RobotTerms& t, const ConstVectorRef& x, double dt, VectorRef xNext) {
   xNext[0] = x[0] + t.v * t.c * dt;
   xNext[1] = x[1] + t.v * t.s * dt;
   xNext[2] = x[2] + t.omega * dt;
 }
 
 // df/dx and df/du (what the solvers need), and df/dzeta, each shared by stepJacobians() and
-// stepWithJacobians() (out of line for the same reason as the terms).
-[[gnu::noinline]] void stateControlJacobiansFromTerms(const RobotTerms& t, double dt, MatrixRef fx,
-                                                      MatrixRef fu) {
+// stepWithJacobians().
+void stateControlJacobiansFromTerms(const RobotTerms& t, double dt, MatrixRef fx, MatrixRef fu) {
   const double d = t.d, rR = t.rR, rL = t.rL, v = t.v, c = t.c, s = t.s;
   // Entry by entry (setIdentity on a run-time sized Ref loops over the 3 x 3 generically).
   fx(0, 0) = 1.0;
@@ -55,8 +49,8 @@ struct RobotTerms {
   fu(2, 1) = -rL / (2.0 * d) * dt;
 }
 
-[[gnu::noinline]] void parameterJacobianFromTerms(const RobotTerms& t, const ConstVectorRef& u,
-                                                  double dt, MatrixRef fzeta) {
+void parameterJacobianFromTerms(const RobotTerms& t, const ConstVectorRef& u, double dt,
+                                MatrixRef fzeta) {
   const double d = t.d, omega = t.omega, c = t.c, s = t.s;
   // dv/dzeta = (0, u1/2, u2/2), domega/dzeta = (-omega/d, u1/(2d), -u2/(2d))
   fzeta(0, 0) = 0.0;

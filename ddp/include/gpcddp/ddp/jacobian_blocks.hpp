@@ -46,8 +46,14 @@ class JacobianBlocks {
   /// multiplyRight((V fx)^T, fx): the backward pass uses this routine for both of its products.
   void multiplyRight(const Eigen::MatrixXd& V, const Eigen::MatrixXd& fx,
                      Eigen::MatrixXd& out) const;
+  /// out += fx^T B (B: n x c, out: n x c, not aliasing B): fx^T V fx = fx^T (V fx) in the
+  /// backward pass.
+  void addTransposeProduct(const Eigen::MatrixXd& fx, const Eigen::MatrixXd& B,
+                           Eigen::MatrixXd& out) const;
 
  private:
+  template <class Run>
+  void forEachRun(int g, Run&& run) const;
   int index(int i, int g) const {
     assert(i >= 0 && i < blocks_ && g >= 0 && g < blocks_);
     return i + blocks_ * g;
