@@ -32,3 +32,7 @@ install(TARGETS uq_quadrature RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 add_executable(gpc_quadrature_study tools/gpc_quadrature_study.cpp)
 target_link_libraries(gpc_quadrature_study PRIVATE gpcddp::ddp gpcddp::app_common CLI11::CLI11 gpcddp_warnings)
+
+add_executable(solver_convergence tools/solver_convergence.cpp)
+target_link_libraries(solver_convergence PRIVATE gpcddp::experiment CLI11::CLI11 gpcddp_warnings)
+install(TARGETS solver_convergence RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

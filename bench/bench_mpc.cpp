@@ -217,7 +217,7 @@ void BM_GpcIterationScaling(benchmark::State& state) {
   spec.quadraturePoints.assign(spec.parameters.size(), order + 1);
   ddp::SolverOptions options = spec.mpcSolver;
   options.maxIterations = 15;
-  options.costTolerance = 1e-12;  // spend the whole budget
+  options.stationarityTolerance = 1e-15;  // spend the whole budget
   options.innerToleranceInit = 1e-12;
   const auto system = mpc::makeGpcSystem(spec, false);
   mpc::GpcPlanner planner(spec, system, horizon, options, 1);

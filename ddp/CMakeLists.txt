@@ -1,5 +1,6 @@
 gpcddp_add_module(ddp
   SOURCES
+    src/dynamics_model.cpp
     src/parametric_model.cpp
     src/linear_dynamics.cpp
     src/quadratic_tracking_cost.cpp
@@ -9,7 +10,12 @@ gpcddp_add_module(ddp
     src/box_qp.cpp
     src/solver_result.cpp
     src/jacobian_blocks.cpp
-    src/constrained_ddp_solver.cpp
+    src/phr_penalty.cpp
+    src/solver/constrained_ddp_solver.cpp
+    src/solver/linearization.cpp
+    src/solver/backward_pass.cpp
+    src/solver/forward_pass.cpp
+    src/solver/multiplier_update.cpp
     src/models/wheeled_robot.cpp
     src/models/quadrotor.cpp
     src/gpc/gpc_system.cpp

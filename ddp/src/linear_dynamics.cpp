@@ -27,4 +27,12 @@ void LinearDynamics::calcDiff(DynamicsData& data, const ConstVectorRef& x,
   data.fu = b_;
 }
 
+void LinearDynamics::calcHessianProduct(DynamicsData&, const ConstVectorRef&, const ConstVectorRef&,
+                                        const ConstVectorRef&, MatrixRef Hxx, MatrixRef Hux,
+                                        MatrixRef Huu) const {
+  Hxx.setZero();
+  Hux.setZero();
+  Huu.setZero();
+}
+
 }  // namespace gpcddp::ddp

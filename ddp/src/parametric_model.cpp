@@ -18,6 +18,12 @@ void ParametricModel::stepWithJacobians(const ConstVectorRef& x, const ConstVect
   stepJacobians(x, u, zeta, fx, fu, fzeta);
 }
 
+void ParametricModel::stepHessianProduct(const ConstVectorRef&, const ConstVectorRef&,
+                                         const ConstVectorRef&, const ConstVectorRef&, MatrixRef,
+                                         MatrixRef, MatrixRef) const {
+  throw std::logic_error("ParametricModel: this model has no second derivatives");
+}
+
 FixedParameterDynamics::FixedParameterDynamics(std::shared_ptr<const ParametricModel> model,
                                                VectorXd parameters)
     : model_(std::move(model)), parameters_(std::move(parameters)) {
@@ -40,6 +46,17 @@ void FixedParameterDynamics::calc(DynamicsData& data, const ConstVectorRef& x,
 void FixedParameterDynamics::calcDiff(DynamicsData& data, const ConstVectorRef& x,
                                       const ConstVectorRef& u) const {
   model_->stepWithJacobians(x, u, parameters_, data.xNext, data.fx, data.fu);
+}
+
+}  // namespace gpcddp::ddp
+
+namespace gpcddp::ddp {
+
+void FixedParameterDynamics::calcHessianProduct(DynamicsData&, const ConstVectorRef& x,
+                                                const ConstVectorRef& u, const ConstVectorRef& w,
+                                                MatrixRef Hxx, MatrixRef Hux,
+                                                MatrixRef Huu) const {
+  model_->stepHessianProduct(x, u, parameters_, w, Hxx, Hux, Huu);
 }
 
 }  // namespace gpcddp::ddp

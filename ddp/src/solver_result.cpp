@@ -8,12 +8,12 @@ std::string toString(SolverStatus status) {
       return "converged";
     case SolverStatus::MaxIterations:
       return "max_iterations";
-    case SolverStatus::NoDescent:
-      return "no_descent";
+    case SolverStatus::Stalled:
+      return "stalled";
     case SolverStatus::Infeasible:
       return "infeasible";
-    case SolverStatus::NumericalError:
-      return "numerical_error";
+    case SolverStatus::NumericalFailure:
+      return "numerical_failure";
   }
   return "unknown";
 }

@@ -23,19 +23,29 @@ class StructureHidingDynamics final : public gpcddp::testing::ForwardingDynamics
 
 }  // namespace
 
-TEST(GpcCddp, BlockStructuredBackwardPassGivesTheDenseSolution) {
+TEST(GpcCddp, BlockStructuredBackwardPassGivesTheDenseStep) {
+  // The same iterations with and without the block structure: the first backward passes and
+  // line searches agree to rounding (the products differ only in summation order), so after a
+  // few iterations the controls, gains and feedforward terms do too.
   using namespace gpcddp::testing;
   const auto system = paperRobotGpcSystem();
   auto solve = [&](std::shared_ptr<const DynamicsModel> dynamics) {
-    ConstrainedDdpSolver solver(robotGpcCycleProblem(system, std::move(dynamics)));
+    SolverOptions options;
+    options.maxIterations = 3;
+    ConstrainedDdpSolver solver(robotGpcCycleProblem(system, std::move(dynamics)), options);
     return solver.solve(robotCycleStart(*system), robotCycleControls());
   };
   const auto gpc = std::make_shared<GpcDynamics>(system);
   const SolverResult blocks = solve(gpc);
   const SolverResult dense = solve(std::make_shared<StructureHidingDynamics>(gpc));
-  ASSERT_EQ(blocks.status, SolverStatus::Converged) << toString(blocks.status);
-  ASSERT_EQ(dense.status, SolverStatus::Converged) << toString(dense.status);
-  EXPECT_GT(blocks.multipliers.maxCoeff(), 0.0) << "the chance constraint should be active";
+  ASSERT_EQ(blocks.iterations, 3);
+  ASSERT_EQ(dense.iterations, 3);
+  EXPECT_GT(blocks.multipliers.maxCoeff() + blocks.maxViolation, 0.0)
+      << "the chance constraint should matter";
   EXPECT_NEAR(blocks.cost, dense.cost, 1e-10 * std::abs(dense.cost));
   EXPECT_LT((blocks.controls - dense.controls).cwiseAbs().maxCoeff(), 1e-8);
+  EXPECT_LT((blocks.feedforward - dense.feedforward).cwiseAbs().maxCoeff(), 1e-8);
+  for (std::size_t k = 0; k < blocks.gains.size(); ++k)
+    EXPECT_LT((blocks.gains[k] - dense.gains[k]).cwiseAbs().maxCoeff(),
+              1e-8 * (1.0 + dense.gains[k].cwiseAbs().maxCoeff()));
 }

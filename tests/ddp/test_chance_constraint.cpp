@@ -1,8 +1,10 @@
-// Chance constraint G = (r + sqrt(s lambda_max + eps^2))^2 - |zbar - c|^2: value against an
-// independent 2x2 / 3x3 closed form, gradient and Hessian against finite differences, and the
-// degenerate cases (Sigma = 0, near zero, repeated eigenvalues).
+// Chance constraint G = (r + sqrt(s l(Sigma) + eps^2))^2 - |zbar - c|^2, l = lambda_max or its
+// Schatten-norm bound: value against an independent 2x2 closed form, gradient and Hessian against
+// finite differences for both, and the degenerate cases (Sigma = 0, near zero, repeated
+// eigenvalues).
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <random>
 
@@ -20,10 +22,13 @@ namespace {
 
 using gpcddp::testing::paperRobotGpcSystem;
 
-GpcChanceConstraints robotConstraints(const std::shared_ptr<GpcSystem>& system, double eps = 1e-4) {
-  return GpcChanceConstraints(system, {0, 1},
-                              {{Eigen::Vector2d(1.0, 0.5), 0.3}, {Eigen::Vector2d(-0.5, 0.2), 0.2}},
-                              0.95, std::make_shared<GaussianScaling>(), 10, eps);
+GpcChanceConstraints robotConstraints(const std::shared_ptr<GpcSystem>& system, double eps = 1e-4,
+                                      int boundOrder = GpcChanceConstraints::kDefaultBoundOrder) {
+  GpcChanceConstraints c(system, {0, 1},
+                         {{Eigen::Vector2d(1.0, 0.5), 0.3}, {Eigen::Vector2d(-0.5, 0.2), 0.2}},
+                         0.95, std::make_shared<GaussianScaling>(), 10, eps);
+  c.setBoundOrder(boundOrder);
+  return c;
 }
 
 VectorXd randomCoefficients(const GpcSystem& system, std::mt19937& rng, double spread) {
@@ -57,34 +62,60 @@ void expectDerivativesMatch(const GpcChanceConstraints& c, const VectorXd& X, do
 
 }  // namespace
 
-TEST(ChanceConstraint, ValueMatchesClosedFormEigenvalue) {
+TEST(ChanceConstraint, ValueMatchesClosedFormEigenvalues) {
   const auto system = paperRobotGpcSystem();
-  const auto c = robotConstraints(system);
   std::mt19937 rng(1);
   const VectorXd X = randomCoefficients(*system, rng, 0.1);
   const MatrixXd sigma = system->covariance(X, {0, 1});
-  // 2x2 largest eigenvalue in closed form.
+  // 2x2 eigenvalues in closed form.
   const double tr = sigma.trace(), det = sigma.determinant();
-  const double lambda = 0.5 * tr + std::sqrt(0.25 * tr * tr - det);
+  const double lambdaMax = 0.5 * tr + std::sqrt(0.25 * tr * tr - det);
+  const double lambdaMin = tr - lambdaMax;
   const double s = GaussianScaling::chiSquareQuantile(0.95, 2);
   EXPECT_NEAR(s, 5.991464547107979, 1e-12);  // published chi2inv(0.95, 2)
-  const double rho = std::sqrt(s * lambda + 1e-8);
-  VectorXd g(2);
-  c.evaluate(3, X, VectorXd::Zero(2), g);
-  const Eigen::Vector2d mean(X[system->index(0, 0)], X[system->index(1, 0)]);
-  EXPECT_NEAR(g[0], std::pow(0.3 + rho, 2) - (mean - Eigen::Vector2d(1.0, 0.5)).squaredNorm(),
-              1e-12);
-  EXPECT_NEAR(g[1], std::pow(0.2 + rho, 2) - (mean - Eigen::Vector2d(-0.5, 0.2)).squaredNorm(),
-              1e-12);
-  EXPECT_NEAR(c.confidenceRadius(3, X), rho, 1e-14);
+  const double schatten8 = std::pow(std::pow(lambdaMax, 8) + std::pow(lambdaMin, 8), 1.0 / 8);
+  EXPECT_GE(schatten8, lambdaMax);
+  EXPECT_LE(schatten8, std::pow(2.0, 1.0 / 8) * lambdaMax);
+  for (const auto& [order, bound] : {std::pair{0, lambdaMax}, std::pair{8, schatten8}}) {
+    const auto c = robotConstraints(system, 1e-4, order);
+    const double rho = std::sqrt(s * bound + 1e-8);
+    VectorXd g(2);
+    c.evaluate(3, X, VectorXd::Zero(2), g);
+    const Eigen::Vector2d mean(X[system->index(0, 0)], X[system->index(1, 0)]);
+    EXPECT_NEAR(g[0], std::pow(0.3 + rho, 2) - (mean - Eigen::Vector2d(1.0, 0.5)).squaredNorm(),
+                1e-12)
+        << "order " << order;
+    EXPECT_NEAR(g[1], std::pow(0.2 + rho, 2) - (mean - Eigen::Vector2d(-0.5, 0.2)).squaredNorm(),
+                1e-12)
+        << "order " << order;
+    EXPECT_NEAR(c.confidenceRadius(3, X), rho, 1e-14) << "order " << order;
+  }
 }
 
 TEST(ChanceConstraint, GradientAndHessianMatchFiniteDifferences) {
   const auto system = paperRobotGpcSystem();
+  for (int order : {0, 2, 8}) {
+    const auto c = robotConstraints(system, 1e-4, order);
+    std::mt19937 rng(2);
+    for (int trial = 0; trial < 5; ++trial)
+      expectDerivativesMatch(c, randomCoefficients(*system, rng, 0.1), 1e-6, 1e-7, 1e-5);
+  }
+}
+
+TEST(ChanceConstraint, SchattenBoundIsSmoothWhereLambdaMaxIsRepeated) {
+  // Sigma = 0.0025 I plus a perturbation of 1e-9: lambda_max is not differentiable there, the
+  // Schatten bound is, and its Hessian matches finite differences (step 1e-6, well across the
+  // eigenvalue crossing).
+  const auto system = paperRobotGpcSystem();
   const auto c = robotConstraints(system);
-  std::mt19937 rng(2);
-  for (int trial = 0; trial < 5; ++trial)
-    expectDerivativesMatch(c, randomCoefficients(*system, rng, 0.1), 1e-6, 1e-7, 1e-5);
+  VectorXd X = system->deterministicCoefficients(Eigen::Vector3d(0.2, 0.1, 0.0));
+  X[system->index(0, 1)] = 0.05;
+  X[system->index(1, 2)] = 0.05;
+  X[system->index(0, 3)] = 1e-5;
+  const MatrixXd sigma = system->covariance(X, {0, 1});
+  Eigen::SelfAdjointEigenSolver<MatrixXd> eig(sigma);
+  ASSERT_LT(eig.eigenvalues()[1] - eig.eigenvalues()[0], 1e-9);
+  expectDerivativesMatch(c, X, 1e-6, 1e-7, 1e-4);
 }
 
 TEST(ChanceConstraint, NearZeroCovarianceStillMatchesFiniteDifferences) {
@@ -116,10 +147,10 @@ TEST(ChanceConstraint, ZeroCovarianceIsFiniteAndConservative) {
 }
 
 TEST(ChanceConstraint, RepeatedEigenvalueGivesASubgradientAndBoundedHessian) {
-  // Sigma = sigma^2 I: the direction X -> (1 + t) X (higher terms only) scales lambda smoothly
-  // by (1 + t)^2, so the directional derivative is exact there.
+  // lambda_max at Sigma = sigma^2 I: the direction X -> (1 + t) X (higher terms only) scales
+  // lambda smoothly by (1 + t)^2, so the directional derivative is exact there.
   const auto system = paperRobotGpcSystem();
-  const auto c = robotConstraints(system);
+  const auto c = robotConstraints(system, 1e-4, 0);
   VectorXd X = system->deterministicCoefficients(Eigen::Vector3d(0.2, 0.1, 0.0));
   X[system->index(0, 1)] = 0.05;  // x along xi_1
   X[system->index(1, 2)] = 0.05;  // y along xi_2: Sigma = 0.0025 I
@@ -147,8 +178,11 @@ TEST(ChanceConstraint, SphericalObstacleForTheQuadrotor) {
   GpcChanceConstraints c(system, {0, 1, 2}, {{Eigen::Vector3d(1.0, -1.0, 1.0), 0.4}}, 0.95,
                          std::make_shared<GaussianScaling>(), 10);
   EXPECT_NEAR(c.scalingPerKnot()[0], 7.814727903251178, 1e-12);  // chi2inv(0.95, 3)
-  std::mt19937 rng(4);
-  expectDerivativesMatch(c, randomCoefficients(*system, rng, 0.1), 1e-6, 1e-7, 1e-5);
+  for (int order : {0, 8}) {
+    c.setBoundOrder(order);
+    std::mt19937 rng(4);
+    expectDerivativesMatch(c, randomCoefficients(*system, rng, 0.1), 1e-6, 1e-7, 1e-5);
+  }
 }
 
 TEST(ChanceConstraint, RejectsBadConfiguration) {
@@ -164,4 +198,7 @@ TEST(ChanceConstraint, RejectsBadConfiguration) {
       GpcChanceConstraints(system, {0, 1}, {{Eigen::Vector3d(1, 1, 1), 0.3}}, 0.9, scaling, 10),
       std::invalid_argument);
   EXPECT_THROW(GpcChanceConstraints(system, {0, 1}, {}, 0.9, scaling, 10), std::invalid_argument);
+  GpcChanceConstraints c(system, {0, 1}, {{Eigen::Vector2d(1, 1), 0.3}}, 0.9, scaling, 10);
+  EXPECT_THROW(c.setBoundOrder(1), std::invalid_argument);
+  EXPECT_THROW(c.setBoundOrder(33), std::invalid_argument);
 }

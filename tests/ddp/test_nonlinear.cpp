@@ -99,7 +99,7 @@ TEST(NonlinearDdp, QuadrotorFromZeroControlsEndsWithAClearStatus) {
   ConstrainedDdpSolver solver(quadrotorProblem());
   const SolverResult& res = solver.solve(quadrotorStart(), MatrixXd::Zero(4, 100));
   EXPECT_TRUE(res.status == SolverStatus::Converged || res.status == SolverStatus::MaxIterations ||
-              res.status == SolverStatus::NoDescent || res.status == SolverStatus::Infeasible)
+              res.status == SolverStatus::Stalled || res.status == SolverStatus::Infeasible)
       << toString(res.status);
   EXPECT_TRUE(res.states.allFinite());
   EXPECT_TRUE(res.controls.allFinite());
@@ -144,10 +144,10 @@ TEST(NonlinearDdp, NonFiniteModelOutputIsAStatusNotANumber) {
   ConstrainedDdpSolver solver(p);
   // Start already blowing up: nothing can be evaluated.
   const SolverResult& bad = solver.solve(VectorXd::Constant(1, 1.0), MatrixXd::Zero(1, 10));
-  EXPECT_EQ(bad.status, SolverStatus::NumericalError);
+  EXPECT_EQ(bad.status, SolverStatus::NumericalFailure);
   // From a finite start, trial steps that blow up are rejected; the result stays finite.
   const SolverResult& res = solver.solve(VectorXd::Zero(1), MatrixXd::Zero(1, 10));
-  EXPECT_NE(res.status, SolverStatus::NumericalError);
+  EXPECT_NE(res.status, SolverStatus::NumericalFailure);
   EXPECT_TRUE(res.states.allFinite());
   EXPECT_TRUE(res.controls.allFinite());
   EXPECT_TRUE(std::isfinite(res.cost));

@@ -23,6 +23,13 @@ class ForwardingDynamics : public ddp::DynamicsModel {
                 const ddp::ConstVectorRef& u) const override {
     inner_->calcDiff(d, x, u);
   }
+  bool hasHessianProduct() const override { return inner_->hasHessianProduct(); }
+  void calcHessianProduct(ddp::DynamicsData& d, const ddp::ConstVectorRef& x,
+                          const ddp::ConstVectorRef& u, const ddp::ConstVectorRef& w,
+                          ddp::MatrixRef Hxx, ddp::MatrixRef Hux,
+                          ddp::MatrixRef Huu) const override {
+    inner_->calcHessianProduct(d, x, u, w, Hxx, Hux, Huu);
+  }
 
  private:
   std::shared_ptr<const ddp::DynamicsModel> inner_;

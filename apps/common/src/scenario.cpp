@@ -103,7 +103,7 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
   Scenario sc;
   mpc::ExperimentSpec& s = sc.spec;
   s.modelName = in.text(root, "model", "model");
-  if (s.modelName != expectedModel)
+  if (!expectedModel.empty() && s.modelName != expectedModel)
     in.fail("model", "is '" + s.modelName + "': this program runs '" + expectedModel + "'");
   s.dt = in.number(root, "dt", "dt", 0.0, 1.0, true);
   s.horizon = in.integer(root, "N", "N", 1, 100000);
@@ -225,9 +225,13 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
     if (in.has(sv, "mpc_first_max_iterations"))
       s.mpcFirstMaxIterations =
           in.integer(sv, "mpc_first_max_iterations", "solver.mpc_first_max_iterations", 1, 100000);
-    if (in.has(sv, "mpc_cost_tolerance"))
-      s.mpcSolver.costTolerance =
-          in.number(sv, "mpc_cost_tolerance", "solver.mpc_cost_tolerance", 0.0, 1.0, true);
+    if (in.has(sv, "stationarity_tolerance"))
+      s.openLoopSolver.stationarityTolerance = s.mpcSolver.stationarityTolerance = in.number(
+          sv, "stationarity_tolerance", "solver.stationarity_tolerance", 0.0, 1.0, true);
+    if (in.has(sv, "mpc_stationarity_tolerance"))
+      s.mpcSolver.stationarityTolerance =
+          in.number(sv, "mpc_stationarity_tolerance", "solver.mpc_stationarity_tolerance", 0.0,
+                    1.0, true);
     if (in.has(sv, "mpc_warm_start_multipliers")) {
       const json& v = sv["mpc_warm_start_multipliers"];
       if (!v.is_boolean()) in.fail("solver.mpc_warm_start_multipliers", "must be true or false");

@@ -27,6 +27,58 @@ SmallMatrix positionCovariance(const GpcSystem& system, const std::vector<int>& 
   return sigma;
 }
 
+// The bound on lambda_max(Sigma) that the confidence radius uses, from the eigenvalues
+// (ascending, >= 0): order 0 is lambda_max itself (the paper's), order p >= 2 the Schatten
+// p-norm (sum_i lambda_i^p)^(1/p), a smooth upper bound of lambda_max, at most dim^(1/p) times it.
+double spectralBound(const SmallVector& lambdas, int dim, int order) {
+  const double top = lambdas[dim - 1];
+  if (order == 0 || top <= 0.0) return top;
+  double sum = 0.0;
+  for (int i = 0; i < dim; ++i) sum += std::pow(lambdas[i] / top, order);
+  return top * std::pow(sum, 1.0 / order);
+}
+
+// A spectral function phi(lambda(Sigma)) with what its Hessian in Sigma needs (Lewis 1996):
+// g_i = dphi/dlambda_i, M_ik = d2phi/dlambda_i dlambda_k and the divided differences
+// D_ik = (g_i - g_k) / (lambda_i - lambda_k) (i != k, the limit where they coincide). Then
+//   d phi = sum_i g_i v_i^T dSigma v_i,
+//   d2 phi[H, H] = sum_ik M_ik (v_i^T H v_i)(v_k^T H v_k) + sum_{i!=k} D_ik (v_i^T H v_k)^2.
+struct Spectral {
+  double value = 0.0;
+  double g[3] = {0, 0, 0};
+  double M[3][3] = {};
+  double D[3][3] = {};
+};
+
+Spectral spectralDerivatives(const SmallVector& lambdas, int dim, int order, double gapMin) {
+  Spectral f;
+  const double top = lambdas[dim - 1];
+  f.value = spectralBound(lambdas, dim, order);
+  if (order == 0 || f.value <= 0.0) {
+    // lambda_max: not differentiable where it is repeated; the solver's eigenvector gives a
+    // valid subgradient and the gaps are floored (gapMin), which bounds the Hessian. At Sigma = 0
+    // (every order) this is also the convention: dSigma vanishes there, only <G, d2Sigma> stays.
+    f.g[dim - 1] = 1.0;
+    for (int k = 0; k < dim - 1; ++k)
+      f.D[k][dim - 1] = f.D[dim - 1][k] = 1.0 / std::max(top - lambdas[k], gapMin);
+    return f;
+  }
+  double r[3];  // lambda_i / phi, in [0, 1]
+  for (int i = 0; i < dim; ++i) r[i] = lambdas[i] / f.value;
+  for (int i = 0; i < dim; ++i) f.g[i] = std::pow(r[i], order - 1);
+  for (int i = 0; i < dim; ++i)
+    for (int k = 0; k < dim; ++k) {
+      f.M[i][k] =
+          (order - 1) / f.value * ((i == k ? std::pow(r[i], order - 2) : 0.0) - f.g[i] * f.g[k]);
+      if (i == k) continue;
+      // (r_i^(p-1) - r_k^(p-1)) / (r_i - r_k) / phi = sum_m r_i^m r_k^(p-2-m) / phi.
+      double sum = 0.0;
+      for (int e = 0; e <= order - 2; ++e) sum += std::pow(r[i], e) * std::pow(r[k], order - 2 - e);
+      f.D[i][k] = sum / f.value;
+    }
+  return f;
+}
+
 }  // namespace
 
 GpcChanceConstraints::GpcChanceConstraints(std::shared_ptr<const GpcSystem> system,
@@ -59,9 +111,18 @@ GpcChanceConstraints::GpcChanceConstraints(std::shared_ptr<const GpcSystem> syst
   if (!(probability_ > 0.0 && probability_ < 1.0))
     throw std::invalid_argument("GpcChanceConstraints: probability p must be in (0, 1)");
   if (!(epsilon_ > 0.0)) throw std::invalid_argument("GpcChanceConstraints: epsilon must be > 0");
+  setBoundOrder(kDefaultBoundOrder);
   if (horizon < 1) throw std::invalid_argument("GpcChanceConstraints: horizon must be >= 1");
   s_ =
       Eigen::VectorXd::Constant(horizon + 1, GaussianScaling::chiSquareQuantile(probability_, dim));
+}
+
+void GpcChanceConstraints::setBoundOrder(int order) {
+  if (order != 0 && (order < 2 || order > kMaxBoundOrder))
+    throw std::invalid_argument("GpcChanceConstraints: bound order " + std::to_string(order) +
+                                " is out of range: 0 (lambda_max) or 2.." +
+                                std::to_string(kMaxBoundOrder));
+  boundOrder_ = order;
 }
 
 void GpcChanceConstraints::setScaling(const Eigen::VectorXd& s) {
@@ -78,8 +139,8 @@ double GpcChanceConstraints::confidenceRadius(int k, const ConstVectorRef& X) co
   const int dim = static_cast<int>(positions_.size());
   const SmallMatrix sigma = positionCovariance(*system_, positions_, X);
   Eigen::SelfAdjointEigenSolver<SmallMatrix> eig(sigma, Eigen::EigenvaluesOnly);
-  const double lambda = std::max(0.0, eig.eigenvalues()[dim - 1]);
-  return std::sqrt(s_[k] * lambda + epsilon_ * epsilon_);
+  const double bound = spectralBound(eig.eigenvalues().cwiseMax(0.0), dim, boundOrder_);
+  return std::sqrt(s_[k] * bound + epsilon_ * epsilon_);
 }
 
 void GpcChanceConstraints::evaluate(int k, const ConstVectorRef& X, const ConstVectorRef&,
@@ -102,78 +163,98 @@ void GpcChanceConstraints::derivatives(int k, const ConstVectorRef& X, const Con
   const int dim = static_cast<int>(positions_.size()), K1 = system_->terms();
   const auto& gamma = system_->basis().norms();
   const double s = s_[k];
-  // Position coefficients Z (dim x K1) and covariance.
+  // Position coefficients Z (dim x K1), covariance and its eigen-decomposition.
   auto z = [&](int a, int j) { return X[system_->index(positions_[a], j)]; };
   Eigen::SelfAdjointEigenSolver<SmallMatrix> eig(positionCovariance(*system_, positions_, X));
-  const double lambda = std::max(0.0, eig.eigenvalues()[dim - 1]);
-  const SmallVector v = eig.eigenvectors().col(dim - 1);
-  const double rho = std::sqrt(s * lambda + epsilon_ * epsilon_);
-  const double gapMin = gapFloor * std::max(lambda, epsilon_ * epsilon_ / s);
+  const SmallVector lambdas = eig.eigenvalues().cwiseMax(0.0);
+  const SmallMatrix& V = eig.eigenvectors();
+  const double gapMin = gapFloor * std::max(lambdas[dim - 1], epsilon_ * epsilon_ / s);
+  const Spectral f = spectralDerivatives(lambdas, dim, boundOrder_, gapMin);
+  const double rho = std::sqrt(s * f.value + epsilon_ * epsilon_);
 
   // Local variables y = (a, j), flat index a * K1 + j, are the position coefficients; the
   // coefficients of position a sit at rows positions[a] K1 + j of X. The local Hessians are
   // stored column-major ([q * nLocal + p] holds entry (p, q)), so that the final Hessians are
   // written one contiguous column segment at a time. Scratch is thread-local (sized on first
   // use), so concurrent knots never share it and repeated calls do not allocate.
-  const int nLocal = dim * K1;
+  const int nLocal = dim * K1, pairs = dim * (dim + 1) / 2;
   auto first = [&](int a) { return system_->index(positions_[a], 0); };
   thread_local std::vector<double> scratch;
-  const std::size_t need = static_cast<std::size_t>(nLocal) * (nLocal + 3) + K1;
+  const std::size_t need = static_cast<std::size_t>(nLocal) * (nLocal + pairs + dim + 2) +
+                           static_cast<std::size_t>(dim) * K1;
   if (scratch.size() < need) scratch.resize(need);
-  double* w = scratch.data();             // K1: w_j = v^T Z_j
-  double* gradLambda = w + K1;            // nLocal
-  double* gradRho = gradLambda + nLocal;  // nLocal
-  double* t = gradRho + nLocal;           // nLocal
-  double* hessLambda = t + nLocal;        // nLocal x nLocal
+  double* w = scratch.data();            // dim x K1: w[i * K1 + j] = v_i^T Z_j
+  double* T = w + dim * K1;              // pairs x nLocal: T_ik(y) = v_i^T dSigma/dy v_k, i <= k
+  double* U = T + pairs * nLocal;        // dim x nLocal: U_i = sum_k M_ik T_kk
+  double* gradBound = U + dim * nLocal;  // nLocal
+  double* gradRho = gradBound + nLocal;  // nLocal
+  double* hess = gradRho + nLocal;       // nLocal x nLocal: of the bound, then of rho
   auto at = [nLocal](double* m, int p, int q) -> double& { return m[q * nLocal + p]; };
-  for (int j = 0; j < K1; ++j) {
-    w[j] = 0.0;
-    for (int a = 0; a < dim; ++a) w[j] += v[a] * z(a, j);
-  }
-  for (std::size_t o = 0; o < obstacles_.size(); ++o) {
-    d.gx.row(static_cast<Eigen::Index>(o)).setZero();
-    d.gxx[o].setZero();
-    d.gu.row(static_cast<Eigen::Index>(o)).setZero();
-    d.guu[o].setZero();
-    d.gux[o].setZero();
-  }
-  // d lambda / d Z(a, j) = 2 gamma_j v_a w_j  (j >= 1)
-  for (int a = 0; a < dim; ++a)
-    for (int j = 0; j < K1; ++j)
-      gradLambda[a * K1 + j] = j == 0 ? 0.0 : 2.0 * gamma[j] * v[a] * w[j];
-  // v^T d2Sigma v = 2 gamma_j delta_jh v_a v_b
-  std::fill(hessLambda, hessLambda + nLocal * nLocal, 0.0);
-  for (int a = 0; a < dim; ++a)
-    for (int b = 0; b < dim; ++b)
-      for (int j = 1; j < K1; ++j)
-        at(hessLambda, a * K1 + j, b * K1 + j) += 2.0 * gamma[j] * v[a] * v[b];
-  // Eigenvector part (Nelson): 2 sum_k t_k t_k^T / (lambda - lambda_k),
-  // t_k(a, j) = v^T dSigma/dZ(a,j) u_k = gamma_j (u_k,a w_j + v_a u_k^T Z_j).
-  for (int kk = 0; kk < dim - 1; ++kk) {
-    const SmallVector uk = eig.eigenvectors().col(kk);
-    const double gap = std::max(lambda - eig.eigenvalues()[kk], gapMin);
+  auto pairIndex = [dim](int i, int k) { return i * dim - i * (i - 1) / 2 + (k - i); };  // i <= k
+  for (int i = 0; i < dim; ++i)
     for (int j = 0; j < K1; ++j) {
-      double y = 0.0;
-      for (int b = 0; b < dim; ++b) y += uk[b] * z(b, j);
-      for (int a = 0; a < dim; ++a)
-        t[a * K1 + j] = j == 0 ? 0.0 : gamma[j] * (uk[a] * w[j] + v[a] * y);
+      double sum = 0.0;
+      for (int a = 0; a < dim; ++a) sum += V(a, i) * z(a, j);
+      w[i * K1 + j] = sum;
     }
-    for (int q = 0; q < nLocal; ++q)
-      for (int p = 0; p < nLocal; ++p) at(hessLambda, p, q) += 2.0 * t[p] * t[q] / gap;
+  // dSigma/dZ(a, j) = gamma_j (e_a Z_j^T + Z_j e_a^T), j >= 1 (the mean does not enter Sigma).
+  for (int i = 0; i < dim; ++i)
+    for (int k = i; k < dim; ++k) {
+      double* t = T + pairIndex(i, k) * nLocal;
+      for (int a = 0; a < dim; ++a)
+        for (int j = 0; j < K1; ++j)
+          t[a * K1 + j] =
+              j == 0 ? 0.0 : gamma[j] * (V(a, i) * w[k * K1 + j] + w[i * K1 + j] * V(a, k));
+    }
+  // Gradient of the bound: sum_i g_i T_ii.
+  for (int p = 0; p < nLocal; ++p) {
+    double sum = 0.0;
+    for (int i = 0; i < dim; ++i) sum += f.g[i] * T[pairIndex(i, i) * nLocal + p];
+    gradBound[p] = sum;
   }
-  // rho = sqrt(s lambda + eps^2)
-  for (int p = 0; p < nLocal; ++p) gradRho[p] = s * gradLambda[p] / (2.0 * rho);
-  // Hessian of rho, once for all obstacles, in place of the Hessian of lambda.
-  double* hessRho = hessLambda;
+  // Hessian of the bound: sum_ik M_ik T_ii T_kk^T + 2 sum_{i<k} D_ik T_ik T_ik^T (the spectral
+  // part) + <G, d2Sigma>, with G = sum_i g_i v_i v_i^T and d2Sigma/dZ(a,j)dZ(b,h) =
+  // gamma_j delta_jh (e_a e_b^T + e_b e_a^T), i.e. the term 2 gamma_j delta_jh G_ab.
+  for (int i = 0; i < dim; ++i)
+    for (int p = 0; p < nLocal; ++p) {
+      double sum = 0.0;
+      for (int k = 0; k < dim; ++k) sum += f.M[i][k] * T[pairIndex(k, k) * nLocal + p];
+      U[i * nLocal + p] = sum;
+    }
+  std::fill(hess, hess + static_cast<std::size_t>(nLocal) * nLocal, 0.0);
+  for (int q = 0; q < nLocal; ++q)
+    for (int p = 0; p < nLocal; ++p) {
+      double sum = 0.0;
+      for (int i = 0; i < dim; ++i) {
+        sum += T[pairIndex(i, i) * nLocal + p] * U[i * nLocal + q];
+        for (int k = i + 1; k < dim; ++k) {
+          const double* t = T + pairIndex(i, k) * nLocal;
+          sum += 2.0 * f.D[i][k] * t[p] * t[q];
+        }
+      }
+      at(hess, p, q) = sum;
+    }
+  for (int a = 0; a < dim; ++a)
+    for (int b = 0; b < dim; ++b) {
+      double G = 0.0;
+      for (int i = 0; i < dim; ++i) G += f.g[i] * V(a, i) * V(b, i);
+      for (int j = 1; j < K1; ++j) at(hess, a * K1 + j, b * K1 + j) += 2.0 * gamma[j] * G;
+    }
+  // rho = sqrt(s bound + eps^2); its Hessian in place of the bound's.
+  for (int p = 0; p < nLocal; ++p) gradRho[p] = s * gradBound[p] / (2.0 * rho);
   for (int q = 0; q < nLocal; ++q)
     for (int p = 0; p < nLocal; ++p)
-      at(hessRho, p, q) = s * at(hessLambda, p, q) / (2.0 * rho) -
-                          s * s * gradLambda[p] * gradLambda[q] / (4.0 * rho * rho * rho);
+      at(hess, p, q) = s * at(hess, p, q) / (2.0 * rho) -
+                       s * s * gradBound[p] * gradBound[q] / (4.0 * rho * rho * rho);
 
   for (std::size_t o = 0; o < obstacles_.size(); ++o) {
-    const double reach = obstacles_[o].radius + rho;
-    auto& hess = d.gxx[o];
     const auto row = static_cast<Eigen::Index>(o);
+    d.gx.row(row).setZero();
+    d.gu.row(row).setZero();
+    d.gxx[o].setZero();
+    d.guu[o].setZero();
+    d.gux[o].setZero();
+    const double reach = obstacles_[o].radius + rho;
     for (int a = 0; a < dim; ++a)
       for (int j = 0; j < K1; ++j) {
         double grad = 2.0 * reach * gradRho[a * K1 + j];
@@ -181,12 +262,13 @@ void GpcChanceConstraints::derivatives(int k, const ConstVectorRef& X, const Con
         d.gx(row, first(a) + j) = grad;
       }
     // Column (b, h) of the Hessian, position block a: rows first(a) .. first(a) + K1 - 1.
+    auto& out = d.gxx[o];
     for (int b = 0; b < dim; ++b)
       for (int h = 0; h < K1; ++h) {
         const int q = b * K1 + h;
-        double* column = hess.col(first(b) + h).data();
+        double* column = out.col(first(b) + h).data();
         const double gq = gradRho[q];
-        const double* hessColumn = &at(hessRho, 0, q);
+        const double* hessColumn = &at(hess, 0, q);
         for (int a = 0; a < dim; ++a) {
           double* target = column + first(a);
           const double* gp = gradRho + a * K1;
@@ -195,7 +277,7 @@ void GpcChanceConstraints::derivatives(int k, const ConstVectorRef& X, const Con
         }
       }
     // The mean's distance term -||zbar - z_c||^2: -2 on the diagonal of the mean coefficients.
-    for (int a = 0; a < dim; ++a) hess(first(a), first(a)) -= 2.0;
+    for (int a = 0; a < dim; ++a) out(first(a), first(a)) -= 2.0;
   }
 }
 

@@ -21,7 +21,14 @@ struct GpcDynamics::Data final : DynamicsData {
         nodeFu(s.stateSize() * s.controlSize(), s.quadrature().size()),
         nodeFxDense(s.quadrature().size(), s.stateSize() * s.stateSize()),
         blocksX(s.terms() * s.terms(), s.stateSize() * s.stateSize()),
-        blocksU(s.terms(), s.stateSize() * s.controlSize()) {
+        blocksU(s.terms(), s.stateSize() * s.controlSize()),
+        hessianStates(s.stateSize(), s.quadrature().size()),
+        hessianWeights(s.stateSize(), s.quadrature().size()),
+        nodeHxx(s.stateSize() * s.stateSize(), s.quadrature().size()),
+        nodeHux(s.controlSize() * s.stateSize(), s.quadrature().size()),
+        nodeHuu(s.controlSize() * s.controlSize(), s.quadrature().size()),
+        hessianBlock(s.terms() * s.terms()),
+        hessianValues(s.quadrature().size()) {
     fxBlocks = JacobianBlocks(s.terms(), s.stateSize());
   }
   MatrixXd coefficients;          // n x (K+1): X as a column-major matrix
@@ -32,6 +39,11 @@ struct GpcDynamics::Data final : DynamicsData {
   MatrixXd nodeFxDense;  // Q x (dense blocks): df_i/dx_g over the nodes of each dense block
   MatrixXd blocksX;      // (K+1)^2 x (dense blocks): vec of each dense block
   MatrixXd blocksU;      // (K+1) x n m
+  // calcHessianProduct's own scratch (calc overwrites nodeStates during line searches).
+  MatrixXd hessianStates, hessianWeights;  // n x Q: x(xi_q), W_iq
+  MatrixXd nodeHxx, nodeHux, nodeHuu;      // column q: the model's vec(H) at node q
+  VectorXd hessianBlock;                   // (K+1)^2
+  VectorXd hessianValues;                  // Q: one entry of H over the nodes, contiguous
 };
 
 GpcDynamics::GpcDynamics(std::shared_ptr<const GpcSystem> system, bool parallelNodes)
@@ -46,6 +58,10 @@ GpcDynamics::GpcDynamics(std::shared_ptr<const GpcSystem> system, bool parallelN
   for (int q = 0; q < Q; ++q)
     for (int h = 0; h < K1; ++h)
       for (int j = 0; j < K1; ++j) outerFlat_(j + K1 * h, q) = proj(q, j) * phi(q, h);
+  phiOuter_.resize(K1 * K1, Q);
+  for (int q = 0; q < Q; ++q)
+    for (int h = 0; h < K1; ++h)
+      for (int j = 0; j < K1; ++j) phiOuter_(j + K1 * h, q) = phi(q, j) * phi(q, h);
   const MatrixXd gram = proj.transpose() * phi;
   gramIsIdentity_ = (gram - MatrixXd::Identity(K1, K1)).cwiseAbs().maxCoeff() <= 1e-12;
 }
@@ -151,6 +167,43 @@ void GpcDynamics::calcDiff(DynamicsData& data, const ConstVectorRef& X,
   for (int l = 0; l < m; ++l)
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < K1; ++j) d.fu(i * K1 + j, l) = d.blocksU(j, i + n * l);
+}
+
+void GpcDynamics::calcHessianProduct(DynamicsData& data, const ConstVectorRef& X,
+                                     const ConstVectorRef& u, const ConstVectorRef& w,
+                                     MatrixRef Hxx, MatrixRef Hux, MatrixRef Huu) const {
+  auto& d = static_cast<Data&>(data);
+  const GpcSystem& s = *system_;
+  const int n = s.stateSize(), m = s.controlSize(), K1 = s.terms(), Q = s.quadrature().size();
+  d.hessianStates.noalias() = s.coefficients(X) * phiT_;
+  d.hessianWeights.noalias() = s.coefficients(w) * projectorT_;  // W_iq = sum_j w_ij P_qj
+  const ParametricModel& model = s.model();
+  const MatrixXd& zeta = s.parametersAtNodes();
+  for (int q = 0; q < Q; ++q) {
+    Eigen::Map<MatrixXd> hxx(d.nodeHxx.col(q).data(), n, n), hux(d.nodeHux.col(q).data(), m, n),
+        huu(d.nodeHuu.col(q).data(), m, m);
+    model.stepHessianProduct(d.hessianStates.col(q), u, zeta.col(q), d.hessianWeights.col(q), hxx,
+                             hux, huu);
+  }
+  Hxx.setZero();
+  for (int g2 = 0; g2 < n; ++g2)
+    for (int g = 0; g < n; ++g) {
+      d.hessianValues = d.nodeHxx.row(g + n * g2).transpose();
+      if ((d.hessianValues.array() == 0.0).all()) continue;
+      d.hessianBlock.noalias() = phiOuter_ * d.hessianValues;
+      Hxx.block(g * K1, g2 * K1, K1, K1) =
+          Eigen::Map<const MatrixXd>(d.hessianBlock.data(), K1, K1);
+    }
+  Hux.setZero();
+  for (int g = 0; g < n; ++g)
+    for (int l = 0; l < m; ++l) {
+      d.hessianValues = d.nodeHux.row(l + m * g).transpose();
+      if ((d.hessianValues.array() == 0.0).all()) continue;
+      d.hessianBlock.head(K1).noalias() = phiT_ * d.hessianValues;
+      Hux.row(l).segment(g * K1, K1) = d.hessianBlock.head(K1).transpose();
+    }
+  for (int l2 = 0; l2 < m; ++l2)
+    for (int l = 0; l < m; ++l) Huu(l, l2) = d.nodeHuu.row(l + m * l2).sum();
 }
 
 }  // namespace gpcddp::ddp

@@ -160,4 +160,63 @@ void Quadrotor::stepWithJacobians(const ConstVectorRef& x, const ConstVectorRef&
   stateControlJacobiansFromTerms(t, x, dt_, fx, fu);
 }
 
+void Quadrotor::stepHessianProduct(const ConstVectorRef& x, const ConstVectorRef& u,
+                                   const ConstVectorRef& zeta, const ConstVectorRef& w,
+                                   MatrixRef Hxx, MatrixRef Hux, MatrixRef Huu) const {
+  const QuadrotorTerms t(x, u, zeta);
+  constexpr int phi = 3, theta = 4, psi = 5, p = 9, q = 10, r = 11;
+  const double qr = x[q], rr = x[r];
+  const double a = t.sphi * qr + t.cphi * rr, b = t.cphi * qr - t.sphi * rr;
+  const double tth = t.sth / t.cth, sec = 1.0 / t.cth, sec2 = sec * sec;
+  Hxx.setZero();
+  Hux.setZero();
+  Huu.setZero();  // f is linear in u
+  // Adds v to entry (i, j) of the symmetric Hxx (and to (j, i)).
+  auto add = [&](int i, int j, double v) {
+    Hxx(i, j) += v;
+    if (i != j) Hxx(j, i) += v;
+  };
+  // Euler-angle rates: f3 = p + tan(theta) a, f4 = b, f5 = a / cos(theta), with
+  // a = sin(phi) q + cos(phi) r, b = da/dphi, db/dphi = -a.
+  const double w3 = w[3], w4 = w[4], w5 = w[5];
+  add(phi, phi, -w3 * tth * a - w4 * b - w5 * a * sec);
+  add(phi, theta, w3 * sec2 * b + w5 * b * sec * tth);
+  add(phi, q, w3 * t.cphi * tth - w4 * t.sphi + w5 * t.cphi * sec);
+  add(phi, r, -w3 * t.sphi * tth - w4 * t.cphi - w5 * t.sphi * sec);
+  add(theta, theta, w3 * 2.0 * sec2 * tth * a + w5 * a * sec * (tth * tth + sec2));
+  add(theta, q, w3 * sec2 * t.sphi + w5 * t.sphi * sec * tth);
+  add(theta, r, w3 * sec2 * t.cphi + w5 * t.cphi * sec * tth);
+  // Translation: f_{6+i} = (T / m) (R e_z)_i, T = (k_l / mean k_l) sum u.
+  const double sphi = t.sphi, cphi = t.cphi, sth = t.sth, cth = t.cth, spsi = t.spsi, cpsi = t.cpsi;
+  // First derivatives of R e_z by (phi, theta, psi), rows i = 0..2.
+  const double d1[3][3] = {
+      {-cpsi * sth * sphi + spsi * cphi, cpsi * cth * cphi, -spsi * sth * cphi + cpsi * sphi},
+      {-spsi * sth * sphi - cpsi * cphi, spsi * cth * cphi, cpsi * sth * cphi + spsi * sphi},
+      {-cth * sphi, -sth * cphi, 0.0}};
+  // Second derivatives: (phi phi, theta theta, psi psi, phi theta, phi psi, theta psi).
+  const double d2[3][6] = {{-t.rez[0], -cpsi * sth * cphi, -t.rez[0], -cpsi * cth * sphi,
+                            spsi * sth * sphi + cpsi * cphi, -spsi * cth * cphi},
+                           {-t.rez[1], -spsi * sth * cphi, -t.rez[1], -spsi * cth * sphi,
+                            -cpsi * sth * sphi + spsi * cphi, cpsi * cth * cphi},
+                           {-cth * cphi, -cth * cphi, 0.0, sth * sphi, 0.0, 0.0}};
+  const double tm = t.thrust / kMass, lm = t.liftScale / kMass;
+  for (int i = 0; i < 3; ++i) {
+    const double wi = w[6 + i];
+    add(phi, phi, wi * tm * d2[i][0]);
+    add(theta, theta, wi * tm * d2[i][1]);
+    add(psi, psi, wi * tm * d2[i][2]);
+    add(phi, theta, wi * tm * d2[i][3]);
+    add(phi, psi, wi * tm * d2[i][4]);
+    add(theta, psi, wi * tm * d2[i][5]);
+    for (int angle = 0; angle < 3; ++angle)
+      for (int j = 0; j < kControls; ++j) Hux(j, phi + angle) += wi * lm * d1[i][angle];
+  }
+  // Body rates: the gyroscopic products q r, p r, p q.
+  add(q, r, -w[9] * (kIzz - kIyy) / kIxx);
+  add(p, r, -w[10] * (kIxx - kIzz) / kIyy);
+  add(p, q, -w[11] * (kIyy - kIxx) / kIzz);
+  Hxx *= dt_;
+  Hux *= dt_;
+}
+
 }  // namespace gpcddp::ddp

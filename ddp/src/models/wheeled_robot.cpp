@@ -92,4 +92,20 @@ void WheeledRobot::stepWithJacobians(const ConstVectorRef& x, const ConstVectorR
   stateControlJacobiansFromTerms(t, dt_, fx, fu);
 }
 
+void WheeledRobot::stepHessianProduct(const ConstVectorRef& x, const ConstVectorRef& u,
+                                      const ConstVectorRef& zeta, const ConstVectorRef& w,
+                                      MatrixRef Hxx, MatrixRef Hux, MatrixRef Huu) const {
+  // Only x+ = x + v cos(theta) dt and y+ = y + v sin(theta) dt are nonlinear: in theta (twice)
+  // and in theta and u (v is linear in u); nothing is quadratic in u.
+  const RobotTerms t(x, u, zeta);
+  const double along = w[0] * t.c + w[1] * t.s;    // d/dtheta of (w0 cos + w1 sin), negated
+  const double across = -w[0] * t.s + w[1] * t.c;  // d/dtheta of (w0 cos + w1 sin)
+  Hxx.setZero();
+  Hxx(2, 2) = -t.v * along * dt_;
+  Hux.setZero();
+  Hux(0, 2) = 0.5 * t.rR * across * dt_;
+  Hux(1, 2) = 0.5 * t.rL * across * dt_;
+  Huu.setZero();
+}
+
 }  // namespace gpcddp::ddp

@@ -1,29 +1,29 @@
 #pragma once
-// Constrained DDP: control-limited DDP (box QP feedforward, feedback on the free subspace,
-// Gauss–Newton expansion, adaptive regularization, backtracking line search) inside an
-// augmented-Lagrangian outer loop with the PHR penalty for the inequality constraints
-// (Aoyama et al. 2021, "Constrained Differential Dynamic Programming Revisited").
+// Constrained DDP: control-limited DDP (box-QP feedforward, feedback on the free subspace,
+// Gauss–Newton expansion of the dynamics, adaptive regularization, Armijo line search on the
+// merit) inside an augmented-Lagrangian outer loop with the PHR penalty for the inequality
+// constraints (Aoyama et al. 2021, "Constrained Differential Dynamic Programming Revisited";
+// Birgin & Martinez 2014 for the multiplier and penalty schedule).
+//
+// One solve is the sequence of steps the members below name:
+//   linearize        derivatives of dynamics, cost and penalty along the nominal trajectory
+//   stationarity     the exact projected gradient of the merit (adjoint recursion)
+//   backwardPass     the Riccati recursion with the box QP at every knot
+//   lineSearch       closed-loop rollouts with step alpha until the merit decreases enough
+//   updateMultipliers  lambda <- max(0, lambda + mu g); raise mu where g did not shrink
+// and terminates by measured first-order tests (SolverOptions, SolverResult::status).
 //
 // All workspaces are sized in the constructor; solve() does not allocate (verified by a test).
 // A solver is not thread-safe; use one per thread.
 
 #include <functional>
 #include <memory>
-#include <vector>
 
-#include "gpcddp/ddp/box_qp.hpp"
 #include "gpcddp/ddp/problem.hpp"
 #include "gpcddp/ddp/solver_options.hpp"
 #include "gpcddp/ddp/solver_result.hpp"
 
 namespace gpcddp::ddp {
-
-/// PHR penalty of one inequality row g <= 0: P = (max(0, lambda + mu g)^2 - lambda^2) / (2 mu).
-struct PhrPenalty {
-  static double value(double lambda, double mu, double g);
-  static double gradient(double lambda, double mu, double g);   ///< dP/dg = max(0, lambda + mu g)
-  static double curvature(double lambda, double mu, double g);  ///< d2P/dg2 = mu or 0
-};
 
 class ConstrainedDdpSolver {
  public:
@@ -40,6 +40,12 @@ class ConstrainedDdpSolver {
   /// Multipliers and penalties (rows x (N+1)) to start the next solve with (receding horizon).
   void warmStartMultipliers(const ConstMatrixRef& multipliers, const ConstMatrixRef& penalties);
 
+  /// The largest violation max(g, 0) of the trajectory rolled out from x0 with the controls
+  /// (m x N, clamped into the box) under the problem's constraints, with the constants the
+  /// constraints derive from that trajectory (e.g. s(p)); infinity for a non-finite rollout.
+  /// Lets a receding-horizon controller check a candidate plan. Does not allocate.
+  double violationOf(const ConstVectorRef& x0, const ConstMatrixRef& controls);
+
   void setCallback(Callback callback) { callback_ = std::move(callback); }
   const SolverResult& result() const { return result_; }
   const OptimalControlProblem& problem() const { return problem_; }
@@ -47,6 +53,33 @@ class ConstrainedDdpSolver {
 
  private:
   struct Workspace;
+  struct Merit {
+    double cost = 0.0;
+    double penalty = 0.0;
+    double total() const { return cost + penalty; }
+  };
+  enum class InnerOutcome { Stationary, Stalled, InnerBudget, Budget, NumericalFailure };
+
+  // Trajectories and their merit.
+  bool rollout(const ConstVectorRef& x0, double alpha, bool closedLoop);
+  Merit evaluateMerit(bool trial);
+  double maxViolation(bool trial) const;
+  void acceptTrial();
+  // The steps of an iteration.
+  bool linearize(bool withDynamics);
+  double stationarity();
+  bool backwardPass(bool secondOrder);
+  /// The backward pass at the current regularization: with the dynamics' second-order terms
+  /// where enabled, and where that expansion is not convex in u, by Gauss–Newton.
+  bool backwardPassWithFallback();
+  double lineSearch(const ConstVectorRef& x0, Merit& trialMerit);
+  InnerOutcome solveSubproblem(const ConstVectorRef& x0, int outer, double tolerance);
+  /// Returns false when the violated rows' penalties are all at their maximum.
+  bool updateMultipliers(int outer);
+  void increaseRegularization();
+  void decreaseRegularization();
+  const SolverResult& finish(SolverStatus status);
+
   OptimalControlProblem problem_;
   SolverOptions options_;
   std::unique_ptr<Workspace> ws_;

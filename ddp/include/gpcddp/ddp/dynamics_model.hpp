@@ -51,6 +51,20 @@ class DynamicsModel {
   /// data.xNext, data.fx, data.fu at (x, u). Must not allocate.
   virtual void calcDiff(DynamicsData& data, const ConstVectorRef& x,
                         const ConstVectorRef& u) const = 0;
+
+  /// Whether calcHessianProduct() is available. The solver then expands the dynamics to second
+  /// order (full DDP: the terms V_x . f_xx, f_ux, f_uu in Q); otherwise it uses the
+  /// Gauss–Newton expansion (iLQR).
+  virtual bool hasHessianProduct() const { return false; }
+  /// The second derivatives of f contracted with a weight vector w (size n):
+  ///   Hxx = sum_i w_i d2f_i/dx2 (n x n), Hux = sum_i w_i d2f_i/du dx (m x n),
+  ///   Huu = sum_i w_i d2f_i/du2 (m x m),
+  /// at (x, u); every entry of the three is written. May use its own scratch in data, but must
+  /// not change xNext, fx, fu or fxBlocks. Must not allocate. The default throws
+  /// std::logic_error (hasHessianProduct() is false).
+  virtual void calcHessianProduct(DynamicsData& data, const ConstVectorRef& x,
+                                  const ConstVectorRef& u, const ConstVectorRef& w, MatrixRef Hxx,
+                                  MatrixRef Hux, MatrixRef Huu) const;
 };
 
 }  // namespace gpcddp::ddp

@@ -15,6 +15,11 @@ class LinearDynamics final : public DynamicsModel {
   void calc(DynamicsData& data, const ConstVectorRef& x, const ConstVectorRef& u) const override;
   void calcDiff(DynamicsData& data, const ConstVectorRef& x,
                 const ConstVectorRef& u) const override;
+  bool hasHessianProduct() const override { return true; }
+  /// Zero: the dynamics are linear.
+  void calcHessianProduct(DynamicsData& data, const ConstVectorRef& x, const ConstVectorRef& u,
+                          const ConstVectorRef& w, MatrixRef Hxx, MatrixRef Hux,
+                          MatrixRef Huu) const override;
 
  private:
   MatrixXd a_, b_;

@@ -38,6 +38,16 @@ class ParametricModel {
   virtual void stepWithJacobians(const ConstVectorRef& x, const ConstVectorRef& u,
                                  const ConstVectorRef& zeta, VectorRef xNext, MatrixRef fx,
                                  MatrixRef fu) const;
+
+  /// Whether stepHessianProduct() is implemented (then the nominal and the gPC dynamics built
+  /// on this model offer the solver their second-order terms).
+  virtual bool hasHessianProduct() const { return false; }
+  /// Hxx = sum_i w_i d2f_i/dx2 (n x n), Hux = sum_i w_i d2f_i/du dx (m x n) and
+  /// Huu = sum_i w_i d2f_i/du2 (m x m) at (x, u; zeta), for a weight vector w (n); every entry
+  /// is written. Must not allocate. The default throws std::logic_error.
+  virtual void stepHessianProduct(const ConstVectorRef& x, const ConstVectorRef& u,
+                                  const ConstVectorRef& zeta, const ConstVectorRef& w,
+                                  MatrixRef Hxx, MatrixRef Hux, MatrixRef Huu) const;
 };
 
 /// The parametric model with the parameters fixed (e.g. at their means) as a DynamicsModel.
@@ -51,6 +61,10 @@ class FixedParameterDynamics final : public DynamicsModel {
   void calc(DynamicsData& data, const ConstVectorRef& x, const ConstVectorRef& u) const override;
   void calcDiff(DynamicsData& data, const ConstVectorRef& x,
                 const ConstVectorRef& u) const override;
+  bool hasHessianProduct() const override { return model_->hasHessianProduct(); }
+  void calcHessianProduct(DynamicsData& data, const ConstVectorRef& x, const ConstVectorRef& u,
+                          const ConstVectorRef& w, MatrixRef Hxx, MatrixRef Hux,
+                          MatrixRef Huu) const override;
 
   const VectorXd& parameters() const { return parameters_; }
 

@@ -1,39 +1,55 @@
 #pragma once
 // Settings of the constrained DDP solver. Defaults suit the paper's problems.
+//
+// Termination is by measured first-order tests (see SolverResult):
+//   stationarity  ||P grad_U L||_inf <= stationarityTolerance * (1 + |L|), L the augmented-
+//                 Lagrangian merit, P the projection onto the control box's tangent cone;
+//   feasibility   max_k,i max(g_ki, 0) <= constraintTolerance.
 
 namespace gpcddp::ddp {
 
 struct SolverOptions {
-  // Inner loop: control-limited DDP (iLQR / Gauss–Newton: no second derivatives of f).
-  int maxIterations = 500;              ///< total DDP iterations over all outer iterations
-  int maxInnerIterations = 100;         ///< per outer iteration
-  double costTolerance = 1e-7;          ///< relative cost change that ends the last inner loop
-  double innerToleranceInit = 1e-3;     ///< relative cost change that ends the first inner loop
-  double innerToleranceDecrease = 0.1;  ///< factor on the inner tolerance per outer iteration
-  double gradientTolerance = 1e-5;  ///< mean_k max_i |k_i| / (|u_i| + 1) that ends an inner loop
+  // --- budgets ---------------------------------------------------------------------------
+  int maxIterations = 500;      ///< DDP iterations (backward pass + line search), all outer
+  int maxOuterIterations = 30;  ///< augmented-Lagrangian (multiplier) updates + 1
+  /// DDP iterations per subproblem: a subproblem that has not reached its stationarity by then
+  /// hands over to the multiplier and penalty update (an ill-conditioned subproblem is better
+  /// changed than solved).
+  int maxInnerIterations = 100;
+  // --- first-order tolerances of a Converged result --------------------------------------
+  double stationarityTolerance = 1e-7;  ///< relative to 1 + |merit|, see above
+  double constraintTolerance = 1e-4;    ///< largest violation max(g, 0) accepted
+  // --- inner loop: control-limited DDP -------------------------------------------------
+  /// Expand the dynamics to second order (full DDP) where the model provides its Hessian
+  /// product (DynamicsModel::hasHessianProduct); else, and when false, Gauss–Newton (iLQR).
+  bool secondOrderDynamics = true;
+  /// Stationarity (relative, as above) that ends the first inner loop; it shrinks by
+  /// innerToleranceDecrease per outer iteration down to stationarityTolerance.
+  double innerToleranceInit = 1e-4;
+  double innerToleranceDecrease = 0.1;
   // Regularization rho I added to Q_uu (Tassa, Erez & Todorov 2012 schedule: multiplied by a
   // growing factor on failure, shrunk on success and set to 0 below regularizationMin, so that
-  // the steps become exact Newton steps near the solution).
+  // the steps become exact Gauss–Newton steps near the solution).
   double regularizationInit = 0.0;
   double regularizationMin = 1e-8;
   double regularizationMax = 1e10;
   double regularizationFactor = 1.6;
-  // Backtracking line search on the expected reduction.
+  // Backtracking (Armijo) line search on the merit, against the expected reduction.
   int lineSearchSteps = 12;
   double lineSearchDecrease = 0.5;
   double acceptanceRatio = 1e-4;  ///< accept if actual/expected reduction > this
-  /// An accepted step below this raises the regularization instead of lowering it (0: off; it can
-  /// help strongly nonlinear problems but can also stall progress, so it is off by default).
-  double shortStep = 0.0;
-  // Outer loop: augmented Lagrangian with the PHR penalty (Birgin & Martinez).
-  int maxOuterIterations = 30;
-  double constraintTolerance = 1e-4;  ///< max g allowed at convergence
+  /// Accepted steps whose merit reduction stays below this fraction of 1 + |merit| for
+  /// stallIterations iterations in a row end the inner loop as stalled (rounding floor).
+  double stallReduction = 1e-13;
+  int stallIterations = 3;
+  // --- outer loop: augmented Lagrangian, PHR penalty (Birgin & Martinez) ------------------
   double penaltyInit = 10.0;
   double penaltyScale = 10.0;
   double penaltyMax = 1e9;
-  double violationDecrease = 0.25;    ///< raise penalty unless violation <= this * previous
+  double violationDecrease = 0.25;    ///< raise a row's penalty unless its g <= this * previous
   bool useConstraintHessians = true;  ///< include lambda * g_xx terms (else Gauss–Newton only)
-  // Evaluate derivatives along the trajectory with oneTBB (bitwise identical for any thread count).
+  // Evaluate derivatives along the trajectory with oneTBB (the same numbers for any thread
+  // count: every knot is evaluated by one thread into its own data).
   bool parallelDerivatives = false;
 };
 

@@ -9,11 +9,18 @@
 namespace gpcddp::ddp {
 
 enum class SolverStatus {
-  Converged,      ///< inner loop converged and every constraint within tolerance
-  MaxIterations,  ///< iteration budget spent before convergence
-  NoDescent,      ///< no step reduced the objective, even at the largest regularization
-  Infeasible,     ///< constraints still violated with the penalty at its maximum
-  NumericalError  ///< a model, cost or constraint returned a non-finite number
+  /// Both first-order tests met: stationarity and violation within their tolerances.
+  Converged,
+  /// No further progress: no step reduced the merit even at the largest regularization, or the
+  /// reductions stayed at the rounding floor, before the first-order tests were met.
+  Stalled,
+  /// The iteration budget was spent before both tests were met (e.g. a real-time budget).
+  MaxIterations,
+  /// Constraints still violated with the violated rows' penalties at their maximum and no
+  /// decrease of the violation.
+  Infeasible,
+  /// A model, cost or constraint returned a non-finite number.
+  NumericalFailure
 };
 
 std::string toString(SolverStatus status);
@@ -28,6 +35,7 @@ struct IterationInfo {
   double regularization = 0.0;
   double stepSize = 0.0;  ///< accepted line-search step (0 if rejected)
   double expectedReduction = 0.0;
+  double stationarity = 0.0;  ///< ||P grad_U L||_inf at the (new) nominal
 };
 
 /// Where a solve's wall time went (seconds, summed over the solve), for profiling and the
@@ -59,11 +67,18 @@ struct SolverResult {
   MatrixXd feedforward;         ///< m x N feedforward terms of the last backward pass
   MatrixXd multipliers;         ///< constraint rows x (N+1), lambda >= 0 (0 where unused)
   MatrixXd penalties;           ///< constraint rows x (N+1), mu > 0
-  int iterations = 0;           ///< total DDP iterations
-  int outerIterations = 0;
+  int iterations = 0;           ///< inner (DDP) iterations, summed over the outer iterations
+  int outerIterations = 0;      ///< augmented-Lagrangian subproblems solved
+  /// ||P grad_U L||_inf: the largest component of the merit's gradient with respect to the
+  /// controls, projected onto the control box (components pushing against an active bound are
+  /// 0), at the returned trajectory with the returned multipliers; exact (adjoint recursion).
+  double stationarity = 0.0;
+  /// stationarity / (1 + |merit|): the quantity compared with stationarityTolerance.
+  double relativeStationarity = 0.0;
   std::vector<double> costHistory;  ///< objective after each DDP iteration
   double cost = 0.0;                ///< objective at the solution (without penalty)
   double maxViolation = 0.0;        ///< max over knots and rows of max(g, 0)
+  double merit = 0.0;               ///< cost plus the augmented-Lagrangian penalty
   double wallTime = 0.0;            ///< seconds
   SolverTiming timing;
 };

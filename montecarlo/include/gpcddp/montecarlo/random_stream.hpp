@@ -21,7 +21,13 @@ inline std::uint64_t splitmix64(std::uint64_t& state) {
 }
 
 /// Distinguishes independent uses of one seed (parameters of realizations, germs of s(p), ...).
-enum class StreamPurpose : std::uint64_t { Germs = 1, Realizations = 2, Noise = 3 };
+// (index * 4 + purpose: purpose 0 is never used, so Perturbations = 4 is distinct from the rest.)
+enum class StreamPurpose : std::uint64_t {
+  Germs = 1,
+  Realizations = 2,
+  Noise = 3,
+  Perturbations = 4
+};
 
 class RandomStream {
  public:

@@ -21,7 +21,7 @@ struct Scenario {
 };
 
 /// Reads and validates a scenario file; expectedModel ("wheeled_robot" / "quadrotor") must match
-/// its "model" field.
+/// its "model" field (empty: any model).
 Scenario readScenario(const std::filesystem::path& path, const std::string& expectedModel);
 /// The same from JSON text (for tests and fuzzing); `origin` names it in messages.
 Scenario parseScenario(const std::string& text, const std::string& expectedModel,

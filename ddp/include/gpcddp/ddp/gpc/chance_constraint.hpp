@@ -1,18 +1,27 @@
 #pragma once
 // Chance constraints P[z_k outside obstacle] >= p for circular (2-D) or spherical (3-D)
 // obstacles, made deterministic with the confidence region of the gPC state (paper, Sec. IV-A):
-//   G = (r_c + rho)^2 - ||zbar - z_c||^2 <= 0,   rho = sqrt(s(p) lambda_max(Sigma) + eps^2),
-// zbar, Sigma the mean and covariance of the position z from the coefficients X. One row per
-// obstacle; a pure state constraint (knots 1..N).
+//   G = (r_c + rho)^2 - ||zbar - z_c||^2 <= 0,   rho = sqrt(s(p) l(Sigma) + eps^2),
+// zbar, Sigma the mean and covariance of the position z from the coefficients X, and l(Sigma) the
+// paper's lambda_max(Sigma) or, by default, a smooth upper bound of it: the Schatten p-norm
+//   l_p(Sigma) = (sum_i lambda_i^p)^(1/p),  lambda_max <= l_p <= dim^(1/p) lambda_max
+// (p = 8: at most 9 % (2-D) / 15 % (3-D) above lambda_max, i.e. 4.4 % / 7.1 % in radius, and only
+// where Sigma is nearly isotropic; exact where one direction dominates). lambda_max is not
+// differentiable where its eigenvalue is repeated, which the robot's position covariance passes
+// through (along-track and cross-track spread crossing); its floored Hessian there does not
+// belong to any function and stalled the solver's line searches, where l_p is twice
+// continuously differentiable and its derivatives are exact. One row per obstacle; a pure state
+// constraint (knots 1..N).
 //
-// Derivatives with respect to X are analytic: d lambda_max = v^T dSigma v and the second-order
-// term 2 sum_k (v^T dSigma u_k)^2 / (lambda_max - lambda_k) from the eigenvector derivative
-// (Nelson 1976). Degenerate cases:
+// Derivatives with respect to X are analytic, through the spectral-function calculus
+// (Lewis 1996): d l = sum_i g_i v_i^T dSigma v_i, and the Hessian from the second derivatives of
+// l in the eigenvalues and its divided differences (for lambda_max these are Nelson's (1976)
+// eigenvector terms 2 (v^T dSigma u_k)^2 / (lambda_max - lambda_k)). Degenerate cases:
 //  * Sigma = 0 (right after an MPC reset) and sqrt at 0: eps > 0 (default 1e-4, in the position's
 //    units) keeps rho smooth with bounded derivatives; it only ever enlarges the region, by at
 //    most eps, so the constraint stays conservative.
-//  * repeated largest eigenvalue: lambda_max is not differentiable there; the gradient uses the
-//    solver's eigenvector (a valid subgradient) and each gap lambda_max - lambda_k is floored at
+//  * lambda_max with a repeated largest eigenvalue: the gradient uses the solver's eigenvector
+//    (a valid subgradient) and each gap lambda_max - lambda_k is floored at
 //    gapFloor * max(lambda_max, eps^2 / s), which bounds the Hessian.
 // s(p) per knot is a constant during each derivative evaluation and line search: it is refreshed
 // from the ConfidenceScaling source each time the solver accepts a new nominal trajectory.
@@ -34,6 +43,8 @@ struct BallObstacle {
 class GpcChanceConstraints final : public Constraint {
  public:
   static constexpr int kMaxDimension = 3;
+  /// Order p of the Schatten-norm bound of lambda_max used by default; 0 selects lambda_max.
+  static constexpr int kDefaultBoundOrder = 8, kMaxBoundOrder = 32;
 
   /// positions: state indices of z (2 or 3); horizon: N (s(p) has N+1 entries).
   GpcChanceConstraints(std::shared_ptr<const GpcSystem> system, std::vector<int> positions,
@@ -51,6 +62,10 @@ class GpcChanceConstraints final : public Constraint {
 
   /// s(p) per knot from the last refresh.
   const Eigen::VectorXd& scalingPerKnot() const { return s_; }
+  /// The bound of lambda_max in the radius: 0 for lambda_max itself, or p in 2..kMaxBoundOrder
+  /// for the Schatten p-norm; throws std::invalid_argument otherwise.
+  void setBoundOrder(int order);
+  int boundOrder() const { return boundOrder_; }
   /// Sets s(p) for every knot (e.g. in tests), until the next refresh.
   void setScaling(const Eigen::VectorXd& s);
   /// The confidence radius rho at knot k for expanded state X.
@@ -68,6 +83,7 @@ class GpcChanceConstraints final : public Constraint {
   double probability_;
   std::shared_ptr<ConfidenceScaling> scaling_;
   double epsilon_;
+  int boundOrder_ = kDefaultBoundOrder;
   Eigen::VectorXd s_;
 };
 

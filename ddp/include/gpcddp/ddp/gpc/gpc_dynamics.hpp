@@ -29,6 +29,15 @@ class GpcDynamics final : public DynamicsModel {
   void calc(DynamicsData& data, const ConstVectorRef& X, const ConstVectorRef& u) const override;
   void calcDiff(DynamicsData& data, const ConstVectorRef& X,
                 const ConstVectorRef& u) const override;
+  /// The model's second derivatives through the same quadrature: with weights W_iq =
+  /// sum_j w_ij P_qj and H_q the model's Hessian product at node q with weights W_.q,
+  ///   Hxx(gh, g'h') = sum_q H_q,xx(g, g') Phi_h(xi_q) Phi_h'(xi_q),
+  ///   Hux(l, gh) = sum_q H_q,ux(l, g) Phi_h(xi_q),  Huu = sum_q H_q,uu
+  /// (only the (g, g') pairs that are non-zero at some node are formed).
+  bool hasHessianProduct() const override { return system_->model().hasHessianProduct(); }
+  void calcHessianProduct(DynamicsData& data, const ConstVectorRef& X, const ConstVectorRef& u,
+                          const ConstVectorRef& w, MatrixRef Hxx, MatrixRef Hux,
+                          MatrixRef Huu) const override;
 
   const GpcSystem& system() const { return *system_; }
   bool parallelNodes() const { return parallel_; }
@@ -43,6 +52,7 @@ class GpcDynamics final : public DynamicsModel {
   Eigen::MatrixXd phiT_;        // (K+1) x Q
   Eigen::MatrixXd projectorT_;  // (K+1) x Q: the projector's transpose, stored for the products
   Eigen::MatrixXd outerFlat_;   // (K+1)^2 x Q: column q is vec(P_q Phi_q^T)
+  Eigen::MatrixXd phiOuter_;    // (K+1)^2 x Q: column q is vec(Phi_q Phi_q^T)
   bool gramIsIdentity_;         // sum_q P_qj Phi_qh = delta_jh to 1e-12
 };
 

@@ -46,6 +46,10 @@ class Quadrotor final : public ParametricModel {
   void stepWithJacobians(const ConstVectorRef& x, const ConstVectorRef& u,
                          const ConstVectorRef& zeta, VectorRef xNext, MatrixRef fx,
                          MatrixRef fu) const override;
+  bool hasHessianProduct() const override { return true; }
+  void stepHessianProduct(const ConstVectorRef& x, const ConstVectorRef& u,
+                          const ConstVectorRef& zeta, const ConstVectorRef& w, MatrixRef Hxx,
+                          MatrixRef Hux, MatrixRef Huu) const override;
 
  private:
   double dt_;

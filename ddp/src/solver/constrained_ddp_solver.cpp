@@ -1,0 +1,275 @@
+// The constrained DDP solver's set-up and its two loops: the outer augmented-Lagrangian loop
+// (solve) and the inner DDP loop on one subproblem (solveSubproblem), with their tests.
+#include "gpcddp/ddp/constrained_ddp_solver.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "solver_workspace.hpp"
+
+namespace gpcddp::ddp {
+
+ConstrainedDdpSolver::Workspace::Workspace(const OptimalControlProblem& p)
+    : n(p.stateSize()),
+      m(p.controlSize()),
+      horizon(p.horizon),
+      rows(p.constraintRows()),
+      constraints(p.constraints),
+      qp(m) {
+  int offset = 0;
+  for (const auto& c : constraints) {
+    offsets.push_back(offset);
+    offset += c->count();
+  }
+  X = Xtrial = MatrixXd::Zero(n, horizon + 1);
+  U = Utrial = MatrixXd::Zero(m, horizon);
+  G = Gtrial = previousG = MatrixXd::Zero(rows, horizon + 1);
+  lambda = MatrixXd::Zero(rows, horizon + 1);
+  mu = MatrixXd::Constant(rows, horizon + 1, 1.0);
+  for (int k = 0; k < horizon; ++k) dynamics.push_back(p.dynamics->createData());
+  for (int k = 0; k <= horizon; ++k) {
+    derivatives.emplace_back(n, m);
+    constraintDerivatives.emplace_back();
+    for (const auto& c : constraints) constraintDerivatives.back().emplace_back(c->count(), n, m);
+    constraintDerivativesCurrent.emplace_back(constraints.size(), 0);
+  }
+  gains.assign(horizon, MatrixXd::Zero(m, n));
+  feedforward = MatrixXd::Zero(m, horizon);
+  Vx = Qx = VectorXd::Zero(n);
+  Qu = VectorXd::Zero(m);
+  Vxx = Qxx = VxxFx = KtCoupling = MatrixXd::Zero(n, n);
+  Quu = QuuReg = MatrixXd::Zero(m, m);
+  Qux = coupling = MatrixXd::Zero(m, n);
+  VxxFu = MatrixXd::Zero(n, m);
+  lowerDu = upperDu = du = VectorXd::Zero(m);
+  Hxx = MatrixXd::Zero(n, n);
+  Hux = MatrixXd::Zero(m, n);
+  Huu = MatrixXd::Zero(m, m);
+  costate = costateNext = VectorXd::Zero(n);
+  gradientU = VectorXd::Zero(m);
+  u = tmpM = zeroControl = VectorXd::Zero(m);
+  deviation = VectorXd::Zero(n);
+}
+
+ConstrainedDdpSolver::ConstrainedDdpSolver(OptimalControlProblem problem, SolverOptions options)
+    : problem_(std::move(problem)), options_(options) {
+  problem_.validate();
+  ws_ = std::make_unique<Workspace>(problem_);
+  const int n = ws_->n, m = ws_->m, N = ws_->horizon, rows = ws_->rows;
+  result_.states = MatrixXd::Zero(n, N + 1);
+  result_.controls = MatrixXd::Zero(m, N);
+  result_.gains.assign(N, MatrixXd::Zero(m, n));
+  result_.feedforward = MatrixXd::Zero(m, N);
+  result_.multipliers = MatrixXd::Zero(rows, N + 1);
+  result_.penalties = MatrixXd::Zero(rows, N + 1);
+  result_.costHistory.reserve(options_.maxIterations + 2);
+}
+
+ConstrainedDdpSolver::~ConstrainedDdpSolver() = default;
+
+void ConstrainedDdpSolver::warmStartMultipliers(const ConstMatrixRef& multipliers,
+                                                const ConstMatrixRef& penalties) {
+  if (multipliers.rows() != ws_->rows || multipliers.cols() != ws_->horizon + 1 ||
+      penalties.rows() != ws_->rows || penalties.cols() != ws_->horizon + 1)
+    throw std::invalid_argument("warmStartMultipliers: expected rows x (N+1) matrices");
+  if (!multipliers.allFinite() || !penalties.allFinite())
+    throw std::invalid_argument("warmStartMultipliers: multipliers and penalties must be finite");
+  ws_->lambda = multipliers.cwiseMax(0.0);
+  ws_->mu = penalties.cwiseMax(std::numeric_limits<double>::min()).cwiseMin(options_.penaltyMax);
+  ws_->warmMultipliers = true;
+}
+
+void ConstrainedDdpSolver::increaseRegularization() {
+  Workspace& w = *ws_;
+  const SolverOptions& o = options_;
+  w.regularizationStep =
+      std::max(o.regularizationFactor, w.regularizationStep * o.regularizationFactor);
+  w.regularization = std::max(o.regularizationMin, w.regularization * w.regularizationStep);
+}
+
+void ConstrainedDdpSolver::decreaseRegularization() {
+  Workspace& w = *ws_;
+  const SolverOptions& o = options_;
+  w.regularizationStep =
+      std::min(1.0 / o.regularizationFactor, w.regularizationStep / o.regularizationFactor);
+  w.regularization *= w.regularizationStep;
+  if (w.regularization < o.regularizationMin) w.regularization = 0.0;
+}
+
+double ConstrainedDdpSolver::violationOf(const ConstVectorRef& x0, const ConstMatrixRef& controls) {
+  Workspace& w = *ws_;
+  const int N = w.horizon;
+  if (x0.size() != w.n || controls.rows() != w.m || controls.cols() != N)
+    throw std::invalid_argument("violationOf: x0 must have n entries and the controls m x N");
+  w.Utrial = controls.cwiseMax(problem_.controlLower.replicate(1, N))
+                 .cwiseMin(problem_.controlUpper.replicate(1, N));
+  if (!w.Utrial.allFinite() || !rollout(x0, 0.0, false))
+    return std::numeric_limits<double>::infinity();
+  for (const auto& c : w.constraints) c->onNominalTrajectory(w.Xtrial, w.Utrial);
+  evaluateMerit(true);
+  return maxViolation(true);
+}
+
+const SolverResult& ConstrainedDdpSolver::finish(SolverStatus status) {
+  const Workspace& w = *ws_;
+  SolverResult& r = result_;
+  r.status = status;
+  r.states = w.X;
+  r.controls = w.U;
+  for (int k = 0; k < w.horizon; ++k) r.gains[k] = w.gains[k];
+  r.feedforward = w.feedforward;
+  r.multipliers = w.lambda;
+  r.penalties = w.mu;
+  r.cost = w.merit.cost;
+  r.merit = w.merit.total();
+  r.relativeStationarity = r.stationarity / (1.0 + std::abs(r.merit));
+  r.maxViolation = maxViolation(false);
+  r.wallTime = std::chrono::duration<double>(std::chrono::steady_clock::now() - w.start).count();
+  return r;
+}
+
+bool ConstrainedDdpSolver::backwardPassWithFallback() {
+  // Far from a solution (large multipliers, large violations) the exact expansion can be very
+  // indefinite: the Gauss–Newton one at the same regularization is then a better step than the
+  // exact one at a much larger regularization.
+  if (ws_->secondOrder && backwardPass(true)) return true;
+  return backwardPass(false);
+}
+
+ConstrainedDdpSolver::InnerOutcome ConstrainedDdpSolver::solveSubproblem(const ConstVectorRef& x0,
+                                                                         int outer,
+                                                                         double tolerance) {
+  Workspace& w = *ws_;
+  const SolverOptions& o = options_;
+  SolverResult& r = result_;
+  int stalledSteps = 0;
+  for (int inner = 0;; ++inner) {
+    if (r.stationarity <= tolerance * (1.0 + std::abs(w.merit.total())))
+      return InnerOutcome::Stationary;
+    if (r.iterations >= o.maxIterations) return InnerOutcome::Budget;
+    if (inner >= o.maxInnerIterations) return InnerOutcome::InnerBudget;
+    // Backward pass, raising the regularization until Q_uu is positive definite.
+    bool ok = backwardPassWithFallback();
+    while (!ok && w.regularization < o.regularizationMax) {
+      increaseRegularization();
+      ok = backwardPassWithFallback();
+    }
+    if (!ok) return InnerOutcome::Stalled;
+    ++r.iterations;
+    Merit trial;
+    const double alpha = lineSearch(x0, trial);
+    IterationInfo info;
+    info.iteration = r.iterations;
+    info.outerIteration = outer;
+    info.regularization = w.regularization;
+    info.expectedReduction = -(alpha * w.expected1 + alpha * alpha * w.expected2);
+    if (alpha > 0.0) {
+      const double reduction = w.merit.total() - trial.total();
+      acceptTrial();
+      w.merit = evaluateMerit(false);  // the constraints' constants may have changed
+      if (!std::isfinite(w.merit.total()) || !linearize(true))
+        return InnerOutcome::NumericalFailure;
+      r.stationarity = stationarity();
+      decreaseRegularization();
+      r.costHistory.push_back(w.merit.cost);
+      stalledSteps =
+          reduction <= o.stallReduction * (1.0 + std::abs(w.merit.total())) ? stalledSteps + 1 : 0;
+      info.stepSize = alpha;
+    } else {
+      increaseRegularization();
+    }
+    info.cost = w.merit.cost;
+    info.merit = w.merit.total();
+    info.maxViolation = maxViolation(false);
+    info.stationarity = r.stationarity;
+    if (callback_) callback_(info);
+    if (stalledSteps >= o.stallIterations || w.regularization >= o.regularizationMax)
+      return InnerOutcome::Stalled;
+  }
+}
+
+const SolverResult& ConstrainedDdpSolver::solve(const ConstVectorRef& x0,
+                                                const ConstMatrixRef& initialControls) {
+  Workspace& w = *ws_;
+  const SolverOptions& o = options_;
+  SolverResult& r = result_;
+  const int N = w.horizon;
+  if (x0.size() != w.n) throw std::invalid_argument("solve: x0 has the wrong size");
+  if (initialControls.rows() != w.m || initialControls.cols() != N)
+    throw std::invalid_argument("solve: initial controls must be m x N");
+  w.start = std::chrono::steady_clock::now();
+  r.costHistory.clear();
+  r.iterations = r.outerIterations = 0;
+  r.stationarity = std::numeric_limits<double>::infinity();
+  r.timing = SolverTiming{};
+  if (!w.warmMultipliers) {
+    w.lambda.setZero();
+    w.mu.setConstant(o.penaltyInit);
+  }
+  w.warmMultipliers = false;
+  w.secondOrder = o.secondOrderDynamics && problem_.dynamics->hasHessianProduct();
+  w.previousG.setZero();
+  w.regularization = o.regularizationInit;
+  w.regularizationStep = 1.0;
+  w.feedforward.setZero();
+  for (auto& K : w.gains) K.setZero();
+
+  // The initial nominal trajectory: the initial controls, clamped, rolled out open loop.
+  w.Utrial = initialControls.cwiseMax(problem_.controlLower.replicate(1, N))
+                 .cwiseMin(problem_.controlUpper.replicate(1, N));
+  const bool finiteStart = w.Utrial.allFinite() && rollout(x0, 0.0, false);
+  acceptTrial();
+  w.merit = Merit{NAN, 0.0};
+  if (!finiteStart) return finish(SolverStatus::NumericalFailure);
+  w.merit = evaluateMerit(false);
+  if (!std::isfinite(w.merit.total()) || !linearize(true))
+    return finish(SolverStatus::NumericalFailure);
+  r.stationarity = stationarity();
+  r.costHistory.push_back(w.merit.cost);
+
+  // Outer loop: each subproblem is solved to a stationarity that tightens with the outer
+  // iterations (the multipliers are still wrong early on), down to the final tolerance.
+  double tolerance = w.rows == 0 ? o.stationarityTolerance
+                                 : std::max(o.stationarityTolerance, o.innerToleranceInit);
+  double previousViolation = std::numeric_limits<double>::infinity();
+  SolverStatus status = SolverStatus::MaxIterations;
+  for (int outer = 0; outer < o.maxOuterIterations; ++outer) {
+    r.outerIterations = outer + 1;
+    const InnerOutcome outcome = solveSubproblem(x0, outer, tolerance);
+    if (outcome == InnerOutcome::NumericalFailure) return finish(SolverStatus::NumericalFailure);
+    const double violation = maxViolation(false);
+    const bool feasible = violation <= o.constraintTolerance;
+    const bool stationary =
+        r.stationarity <= o.stationarityTolerance * (1.0 + std::abs(w.merit.total()));
+    if (feasible && stationary) {
+      status = SolverStatus::Converged;
+      break;
+    }
+    if (outcome == InnerOutcome::Budget) {
+      status = SolverStatus::MaxIterations;
+      break;
+    }
+    if (outcome == InnerOutcome::Stalled && feasible && tolerance <= o.stationarityTolerance) {
+      status = SolverStatus::Stalled;
+      break;
+    }
+    tolerance = std::max(o.stationarityTolerance, tolerance * o.innerToleranceDecrease);
+    const bool canRaise = updateMultipliers(outer);
+    if (!feasible && !canRaise && violation >= previousViolation) {
+      status = SolverStatus::Infeasible;
+      break;
+    }
+    previousViolation = violation;
+    // The same nominal under the new multipliers and penalties: only the penalty terms change.
+    w.merit = evaluateMerit(false);
+    if (!std::isfinite(w.merit.total()) || !linearize(false))
+      return finish(SolverStatus::NumericalFailure);
+    r.stationarity = stationarity();
+    w.regularization = o.regularizationInit;
+    w.regularizationStep = 1.0;
+  }
+  return finish(status);
+}
+
+}  // namespace gpcddp::ddp
