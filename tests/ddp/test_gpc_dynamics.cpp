@@ -148,6 +148,57 @@ TEST(GpcDynamics, JacobianBlocksMatchTheGalerkinSumNodeByNode) {
                                15);
 }
 
+// The gPC Hessian product against central differences of (F_X^T w, F_u^T w).
+void expectHessianProductMatches(const GpcDynamics& f, const VectorXd& X, const VectorXd& u,
+                                 const VectorXd& w, double tol) {
+  const int n = f.stateSize(), m = f.controlSize();
+  ASSERT_TRUE(f.hasHessianProduct());
+  auto data = f.createData();
+  MatrixXd hxx(n, n), hux(m, n), huu(m, m);
+  f.calcHessianProduct(*data, X, u, w, hxx, hux, huu);
+  VectorXd xu(n + m);
+  xu << X, u;
+  auto other = f.createData();
+  const MatrixXd fd = centralDifference(
+      [&](const VectorXd& z, VectorXd& out) {
+        f.calcDiff(*other, z.head(n), z.tail(m));
+        out.resize(n + m);
+        out << other->fx.transpose() * w, other->fu.transpose() * w;
+      },
+      xu, n + m, 1e-6);
+  const double scale = 1.0 + fd.cwiseAbs().maxCoeff();
+  EXPECT_LT((hxx - fd.topLeftCorner(n, n)).cwiseAbs().maxCoeff(), tol * scale);
+  EXPECT_LT((hux - fd.bottomLeftCorner(m, n)).cwiseAbs().maxCoeff(), tol * scale);
+  EXPECT_LT((huu - fd.bottomRightCorner(m, m)).cwiseAbs().maxCoeff(), tol * scale);
+  EXPECT_LT((hxx - hxx.transpose()).cwiseAbs().maxCoeff(), 1e-12 * scale);
+}
+
+TEST(GpcDynamics, HessianProductMatchesFiniteDifferences) {
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> U(-1, 1);
+  const auto robot = paperRobotGpcSystem(2, 3);
+  const GpcDynamics fr(robot);
+  for (int trial = 0; trial < 3; ++trial) {
+    VectorXd X = robot->deterministicCoefficients(Eigen::Vector3d(U(rng), U(rng), 2 * U(rng)));
+    VectorXd w(X.size());
+    for (int i = 0; i < X.size(); ++i) {
+      w[i] = U(rng);
+      if (i % robot->terms() != 0) X[i] = 0.05 * U(rng);
+    }
+    expectHessianProductMatches(fr, X, Eigen::Vector2d(40 * U(rng), 40 * U(rng)), w, 1e-7);
+  }
+  const auto quadrotor = gpcddp::testing::paperQuadrotorGpcSystem();
+  const GpcDynamics fq(quadrotor);
+  VectorXd x(12);
+  for (int i = 0; i < 12; ++i) x[i] = 0.5 * U(rng);
+  VectorXd Xq = quadrotor->deterministicCoefficients(x), wq(Xq.size());
+  for (int i = 0; i < Xq.size(); ++i) {
+    wq[i] = U(rng);
+    if (i % quadrotor->terms() != 0) Xq[i] = 0.02 * U(rng);
+  }
+  expectHessianProductMatches(fq, Xq, Eigen::Vector4d(1.1, 1.3, 0.9, 1.2), wq, 1e-7);
+}
+
 TEST(GpcDynamics, UnderResolvedQuadratureKeepsConstantBlocksDense) {
   // With 2 points per dimension the discrete Gram matrix of a degree-2 basis is not the identity,
   // so a constant df_i/dx_g gives c G, not c I: no block may be declared c I.

@@ -61,6 +61,32 @@ void expectCombinedCallMatchesSeparateCalls(const ParametricModel& model, const 
   EXPECT_TRUE(close(fuC, fu));
 }
 
+// The Hessian product sum_i w_i d2f_i against central differences of the Jacobians' products
+// (fx^T w, fu^T w) with respect to (x, u).
+void expectHessianProductMatchesFiniteDifferences(const ParametricModel& model, const VectorXd& x,
+                                                  const VectorXd& u, const VectorXd& zeta,
+                                                  const VectorXd& w, double tol) {
+  const int n = model.stateSize(), m = model.controlSize(), p = model.parameterSize();
+  ASSERT_TRUE(model.hasHessianProduct());
+  MatrixXd hxx(n, n), hux(m, n), huu(m, m);
+  model.stepHessianProduct(x, u, zeta, w, hxx, hux, huu);
+  VectorXd xu(n + m);
+  xu << x, u;
+  const MatrixXd fd = centralDifference(
+      [&](const VectorXd& z, VectorXd& out) {
+        MatrixXd fx(n, n), fu(n, m), fz(n, p);
+        model.stepJacobians(z.head(n), z.tail(m), zeta, fx, fu, fz);
+        out.resize(n + m);
+        out << fx.transpose() * w, fu.transpose() * w;
+      },
+      xu, n + m, 1e-6);
+  const double scale = 1.0 + fd.cwiseAbs().maxCoeff();
+  EXPECT_LT((hxx - fd.topLeftCorner(n, n)).cwiseAbs().maxCoeff(), tol * scale) << "Hxx\n" << hxx;
+  EXPECT_LT((hux - fd.bottomLeftCorner(m, n)).cwiseAbs().maxCoeff(), tol * scale) << "Hux\n" << hux;
+  EXPECT_LT((huu - fd.bottomRightCorner(m, m)).cwiseAbs().maxCoeff(), tol * scale);
+  EXPECT_EQ(hxx, hxx.transpose());
+}
+
 }  // namespace
 
 TEST(WheeledRobot, StepMatchesPaperEquations) {
@@ -84,6 +110,18 @@ TEST(WheeledRobot, JacobiansMatchFiniteDifferences) {
     const Eigen::Vector2d u(100 * U(rng), 100 * U(rng));
     const Eigen::Vector3d zeta(0.2 + 0.05 * U(rng), 0.2 + 0.05 * U(rng), 0.2 + 0.05 * U(rng));
     expectJacobiansMatchFiniteDifferences(robot, x, u, zeta, 1e-7);
+  }
+}
+
+TEST(WheeledRobot, HessianProductMatchesFiniteDifferences) {
+  const WheeledRobot robot(0.02);
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> U(-1, 1);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Eigen::Vector3d x(U(rng), U(rng), 3 * U(rng)), w(U(rng), U(rng), U(rng));
+    const Eigen::Vector2d u(100 * U(rng), 100 * U(rng));
+    const Eigen::Vector3d zeta(0.2 + 0.05 * U(rng), 0.2 + 0.05 * U(rng), 0.2 + 0.05 * U(rng));
+    expectHessianProductMatchesFiniteDifferences(robot, x, u, zeta, w, 1e-7);
   }
 }
 
@@ -131,12 +169,28 @@ TEST(Quadrotor, JacobiansMatchFiniteDifferences) {
   }
 }
 
+TEST(Quadrotor, HessianProductMatchesFiniteDifferences) {
+  const Quadrotor quad(0.02);
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> U(-1, 1);
+  for (int trial = 0; trial < 20; ++trial) {
+    VectorXd x(12), u(4), w(12);
+    for (int i = 0; i < 12; ++i) x[i] = U(rng);
+    for (int i = 0; i < 12; ++i) w[i] = U(rng);
+    x.segment(3, 3) *= 1.2;  // tilted, still away from the theta = pi/2 singularity
+    for (int i = 0; i < 4; ++i) u[i] = 1.5 + 1.5 * U(rng);
+    const Eigen::Vector2d zeta(Quadrotor::kMeanDrag * (1 + 0.3 * U(rng)),
+                               Quadrotor::kMeanLift * (1 + 0.3 * U(rng)));
+    expectHessianProductMatchesFiniteDifferences(quad, x, u, zeta, w, 1e-7);
+  }
+}
+
 TEST(Models, RejectBadTimeStep) {
   EXPECT_THROW(WheeledRobot(0.0), std::invalid_argument);
   EXPECT_THROW(Quadrotor(-0.1), std::invalid_argument);
 }
 
-TEST(ParametricModels, CombinedStepAndJacobiansEqualTheSeparateCallsBitwise) {
+TEST(ParametricModels, CombinedStepAndJacobiansEqualTheSeparateCalls) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> U(-1, 1);
   const WheeledRobot robot(0.02);

@@ -1,0 +1,123 @@
+// The solver's first-order tests against independent computations: the reported stationarity is
+// the projected gradient of the augmented-Lagrangian merit (checked by central differences of a
+// merit evaluated here from the problem's parts), a Converged result meets both tolerances, and a
+// solve that cannot make progress ends Stalled, not Converged.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "../support/forwarding_dynamics.hpp"
+#include "../support/reference_problems.hpp"
+#include "gpcddp/ddp/constrained_ddp_solver.hpp"
+#include "gpcddp/ddp/phr_penalty.hpp"
+
+using namespace gpcddp::ddp;
+
+namespace {
+
+// The merit of controls U (m x N) from x0 with multipliers lambda and penalties mu, from the
+// problem's dynamics, cost and constraints (no solver code).
+double merit(const OptimalControlProblem& p, const VectorXd& x0, const MatrixXd& U,
+             const MatrixXd& lambda, const MatrixXd& mu) {
+  auto data = p.dynamics->createData();
+  VectorXd x = x0;
+  double total = 0.0;
+  for (int k = 0; k <= p.horizon; ++k) {
+    const VectorXd u = k < p.horizon ? VectorXd(U.col(k)) : VectorXd::Zero(U.rows());
+    total += k < p.horizon ? p.cost->running(k, x, u) : p.cost->terminal(x);
+    int row = 0;
+    for (const auto& c : p.constraints) {
+      VectorXd g(c->count());
+      const bool active = c->dependsOnControl() ? k < p.horizon : k >= 1;
+      if (active) {
+        c->evaluate(k, x, c->dependsOnControl() ? u : VectorXd::Zero(U.rows()), g);
+        for (int i = 0; i < c->count(); ++i)
+          total += PhrPenalty::value(lambda(row + i, k), mu(row + i, k), g[i]);
+      }
+      row += c->count();
+    }
+    if (k < p.horizon) {
+      p.dynamics->calc(*data, x, u);
+      x = data->xNext;
+    }
+  }
+  return total;
+}
+
+// A dynamics model whose control Jacobian has the wrong sign: every DDP step goes uphill.
+class WrongSignControlJacobian final : public gpcddp::testing::ForwardingDynamics {
+ public:
+  using ForwardingDynamics::ForwardingDynamics;
+  void calcDiff(DynamicsData& d, const ConstVectorRef& x, const ConstVectorRef& u) const override {
+    ForwardingDynamics::calcDiff(d, x, u);
+    d.fu = -d.fu;
+  }
+  bool hasHessianProduct() const override { return false; }
+};
+
+}  // namespace
+
+TEST(SolverFirstOrder, StationarityIsTheProjectedMeritGradient) {
+  const std::vector<gpcddp::testing::CircleObstacle> obstacles = {{1.5, 1.5, 0.5},
+                                                                  {0.6, 1.6, 0.35}};
+  const OptimalControlProblem p = gpcddp::testing::robotProblem(obstacles, {3, 3, 0}, 100.0, 30);
+  SolverOptions options;
+  options.maxIterations = 0;  // report the initial nominal's measures only
+  ConstrainedDdpSolver solver(p, options);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> U01(-1, 1);
+  MatrixXd U(2, 30);
+  for (Eigen::Index i = 0; i < U.size(); ++i) U.data()[i] = 20.0 + 0.5 * U01(rng);  // ~straight
+  U.col(3).setConstant(100.0);                           // at the upper bound (straight on, faster)
+  U.col(20).setConstant(-100.0);                         // at the lower bound (backwards)
+  const VectorXd x0 = Eigen::Vector3d(0.0, 0.0, 0.785);  // towards the first obstacle
+  const SolverResult& r = solver.solve(x0, U);
+  ASSERT_EQ(r.status, SolverStatus::MaxIterations);
+  ASSERT_GT(r.maxViolation, 0.0) << "the obstacles should be hit, so the penalty counts";
+  // Central differences of the merit with the solve's multipliers (0) and penalties.
+  const double h = 1e-5;
+  double expected = 0.0;
+  for (int k = 0; k < 30; ++k)
+    for (int i = 0; i < 2; ++i) {
+      MatrixXd up = U, down = U;
+      up(i, k) += h;
+      down(i, k) -= h;
+      const double g = (merit(p, x0, up, r.multipliers, r.penalties) -
+                        merit(p, x0, down, r.multipliers, r.penalties)) /
+                       (2 * h);
+      const bool blocked = (U(i, k) >= 100.0 && g < 0.0) || (U(i, k) <= -100.0 && g > 0.0);
+      if (!blocked) expected = std::max(expected, std::abs(g));
+    }
+  EXPECT_NEAR(r.stationarity, expected, 1e-5 * (1.0 + expected));
+  EXPECT_NEAR(r.merit, merit(p, x0, U, r.multipliers, r.penalties), 1e-9 * std::abs(r.merit));
+}
+
+TEST(SolverFirstOrder, ConvergedMeetsBothTolerancesAtTheReturnedPoint) {
+  const std::vector<gpcddp::testing::CircleObstacle> obstacles = {{1.5, 1.5, 0.5}};
+  const OptimalControlProblem p = gpcddp::testing::robotProblem(obstacles, {3, 3, 0});
+  ConstrainedDdpSolver solver(p);
+  const SolverResult& r = solver.solve(Eigen::Vector3d::Zero(), MatrixXd::Zero(2, 60));
+  ASSERT_EQ(r.status, SolverStatus::Converged) << toString(r.status);
+  const SolverOptions defaults;
+  EXPECT_LE(r.maxViolation, defaults.constraintTolerance);
+  EXPECT_LE(r.stationarity, defaults.stationarityTolerance * (1.0 + std::abs(r.merit)));
+  EXPECT_NEAR(r.relativeStationarity, r.stationarity / (1.0 + std::abs(r.merit)), 1e-15);
+  // The same measure from a fresh solve that starts at the returned controls and stops at once.
+  SolverOptions once;
+  once.maxIterations = 0;
+  ConstrainedDdpSolver check(p, once);
+  check.warmStartMultipliers(r.multipliers, r.penalties);
+  const SolverResult& again = check.solve(Eigen::Vector3d::Zero(), r.controls);
+  EXPECT_NEAR(again.stationarity, r.stationarity, 1e-9 * (1.0 + r.stationarity));
+}
+
+TEST(SolverFirstOrder, NoProgressEndsStalledNotConverged) {
+  const std::vector<gpcddp::testing::CircleObstacle> obstacles = {};
+  OptimalControlProblem p = gpcddp::testing::robotProblem(obstacles, {3, 3, 0});
+  p.dynamics = std::make_shared<WrongSignControlJacobian>(p.dynamics);
+  ConstrainedDdpSolver solver(p);
+  const SolverResult& r = solver.solve(Eigen::Vector3d::Zero(), MatrixXd::Constant(2, 60, 10.0));
+  EXPECT_EQ(r.status, SolverStatus::Stalled) << toString(r.status);
+  EXPECT_GT(r.relativeStationarity, SolverOptions{}.stationarityTolerance);
+  EXPECT_EQ(r.costHistory.size(), 1u) << "no step can be accepted";
+}
