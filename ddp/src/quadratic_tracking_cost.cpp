@@ -35,6 +35,12 @@ void QuadraticTrackingCost::setDesired(MatrixXd desired) {
   desired_ = std::move(desired);
 }
 
+void QuadraticTrackingCost::setDesiredColumn(int k, const ConstVectorRef& x) {
+  if (k < 0 || k >= desired_.cols() || x.size() != desired_.rows())
+    throw std::invalid_argument("QuadraticTrackingCost: desired column out of range");
+  desired_.col(k) = x;
+}
+
 QuadraticTrackingCost::Weight::Weight(const MatrixXd& m)
     : diagonal(m.rows() == m.cols() &&
                (m.array() != 0.0).count() == (m.diagonal().array() != 0.0).count()),

@@ -48,11 +48,13 @@ Realization simulateRealization(const SimulationSetup& setup, const Policy& poli
   r.states = MatrixXd::Zero(n, N + 1);
   r.controls = MatrixXd::Zero(m, N);
   r.solveTime = VectorXd::Zero(N);
+  r.cycleOutcome = Eigen::VectorXi::Zero(N);
   r.states.col(0) = setup.x0;
   auto controller = policy.start(realization);
   VectorXd x = setup.x0, u(m), next(n);
   for (int k = 0; k < N; ++k) {
     r.solveTime[k] = controller->control(k, x, u);
+    r.cycleOutcome[k] = controller->cycleOutcome();
     r.controls.col(k) = u;
     setup.model->step(x, u, parameters, next);
     if (!next.allFinite() || !u.allFinite()) {

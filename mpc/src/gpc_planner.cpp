@@ -2,6 +2,7 @@
 
 #include "gpcddp/ddp/gpc/gpc_cost.hpp"
 #include "gpcddp/ddp/gpc/gpc_dynamics.hpp"
+#include "gpcddp/ddp/quadratic_tracking_cost.hpp"
 #include "gpcddp/montecarlo/monte_carlo_scaling.hpp"
 
 namespace gpcddp::mpc {
@@ -36,11 +37,11 @@ std::shared_ptr<ddp::ConfidenceScaling> makeScaling(const ExperimentSpec& spec,
 
 ddp::OptimalControlProblem GpcPlanner::makeProblem(
     const ExperimentSpec& spec, const std::shared_ptr<const ddp::GpcSystem>& system, int horizon,
-    const std::shared_ptr<ddp::GpcChanceConstraints>& constraints) {
+    const std::shared_ptr<ddp::GpcChanceConstraints>& constraints,
+    const std::shared_ptr<ddp::QuadraticTrackingCost>& cost) {
   ddp::OptimalControlProblem p;
   p.dynamics = std::make_shared<ddp::GpcDynamics>(system);
-  p.cost = ddp::makeExpectedCost(*system, spec.stateWeight, spec.terminalWeight, spec.controlWeight,
-                                 spec.goal);
+  p.cost = cost;
   if (constraints) p.constraints.push_back(constraints);
   p.controlLower = spec.controlLower;
   p.controlUpper = spec.controlUpper;
@@ -63,8 +64,16 @@ GpcPlanner::GpcPlanner(const ExperimentSpec& spec, std::shared_ptr<const ddp::Gp
                        int horizon, const ddp::SolverOptions& options, std::uint64_t seed)
     : system_(std::move(system)),
       horizon_(horizon),
+      cost_(ddp::makeExpectedCost(*system_, spec.stateWeight, spec.terminalWeight,
+                                  spec.controlWeight, spec.goal)),
+      expandedTarget_(VectorXd::Zero(system_->expandedSize())),
       constraints_(makeConstraints(spec, system_, horizon, seed)),
-      solver_(makeProblem(spec, system_, horizon, constraints_), options) {}
+      solver_(makeProblem(spec, system_, horizon, constraints_, cost_), options) {}
+
+void GpcPlanner::setTarget(const VectorXd& x) {
+  for (int i = 0; i < system_->stateSize(); ++i) expandedTarget_[system_->index(i, 0)] = x[i];
+  cost_->setDesiredColumn(0, expandedTarget_);
+}
 
 const ddp::SolverResult& GpcPlanner::solve(const VectorXd& X0, const MatrixXd& controls) {
   return solver_.solve(X0, controls);
@@ -72,6 +81,33 @@ const ddp::SolverResult& GpcPlanner::solve(const VectorXd& X0, const MatrixXd& c
 
 void GpcPlanner::warmStart(const MatrixXd& multipliers, const MatrixXd& penalties) {
   solver_.warmStartMultipliers(multipliers, penalties);
+}
+
+std::shared_ptr<const GuidePath> makeGuidePath(const ExperimentSpec& spec) {
+  const auto dim = static_cast<Eigen::Index>(spec.positions.size());
+  VectorXd start(dim), goal(dim);
+  for (Eigen::Index a = 0; a < dim; ++a) {
+    start[a] = spec.x0[spec.positions[static_cast<std::size_t>(a)]];
+    goal[a] = spec.goal[spec.positions[static_cast<std::size_t>(a)]];
+  }
+  auto path = GuidePath::plan(start, goal, spec.obstacles, spec.guideSettings);
+  if (!path) return nullptr;
+  return std::make_shared<const GuidePath>(std::move(*path));
+}
+
+VectorXd guideTarget(const ExperimentSpec& spec, const VectorXd& state, double& progress) {
+  const GuidePath& guide = *spec.guidePath;
+  const auto dim = static_cast<Eigen::Index>(spec.positions.size());
+  VectorXd z(dim);
+  for (Eigen::Index a = 0; a < dim; ++a) z[a] = state[spec.positions[static_cast<std::size_t>(a)]];
+  progress = guide.project(z, progress);
+  const VectorXd carrot = guide.pointAt(guide.visibleAhead(z, progress, spec.obstacles,
+                                                           0.5 * spec.guideSettings.clearance,
+                                                           spec.guideSettings.resolution));
+  VectorXd target = spec.goal;
+  for (Eigen::Index a = 0; a < dim; ++a)
+    target[spec.positions[static_cast<std::size_t>(a)]] = carrot[a];
+  return target;
 }
 
 MatrixXd shiftColumns(const MatrixXd& m) {

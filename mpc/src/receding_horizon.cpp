@@ -1,6 +1,7 @@
 #include "gpcddp/mpc/receding_horizon.hpp"
 
 #include <boost/random/normal_distribution.hpp>
+#include <chrono>
 
 #include "gpcddp/ddp/ball_obstacle_constraint.hpp"
 #include "gpcddp/ddp/quadratic_tracking_cost.hpp"
@@ -9,20 +10,54 @@
 namespace gpcddp::mpc {
 namespace {
 
-bool usable(const ddp::SolverResult& r, double tolerance) {
-  // A real-time budget may end a solve at MaxIterations; that is fine if the plan is feasible.
-  return r.status == ddp::SolverStatus::Converged ||
-         (r.status == ddp::SolverStatus::MaxIterations && r.maxViolation <= tolerance);
-}
-
 bool hasNoise(const ExperimentSpec& spec) {
   return spec.measurementNoiseStd.size() > 0 && spec.measurementNoiseStd.maxCoeff() > 0.0;
+}
+
+// Column k + 1 -> k, the last column repeated.
+void shiftInPlace(MatrixXd& m) {
+  for (Eigen::Index j = 0; j + 1 < m.cols(); ++j) m.col(j) = m.col(j + 1);
+}
+
+double secondsSince(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
 }  // namespace
 
 MatrixXd initialControls(const ExperimentSpec& spec, int horizon) {
   return spec.initialControl.replicate(1, horizon);
+}
+
+MatrixXd safeControls(const ExperimentSpec& spec, int horizon) {
+  return (spec.safeControl.size() > 0 ? spec.safeControl : spec.initialControl)
+      .replicate(1, horizon);
+}
+
+WarmStart::WarmStart(const MatrixXd& controls, int rows)
+    : controls_(controls),
+      multipliers_(MatrixXd::Zero(rows, controls.cols() + 1)),
+      penalties_(MatrixXd::Zero(rows, controls.cols() + 1)) {}
+
+void WarmStart::applyMultipliers(ddp::ConstrainedDdpSolver& solver, bool enabled,
+                                 bool withPenalties) {
+  if (!enabled || !hasMultipliers_ || multipliers_.rows() == 0) return;
+  if (withPenalties) {
+    solver.warmStartMultipliers(multipliers_, penalties_);
+    return;
+  }
+  initialPenalties_.setConstant(penalties_.rows(), penalties_.cols(), solver.options().penaltyInit);
+  solver.warmStartMultipliers(multipliers_, initialPenalties_);
+}
+
+void WarmStart::shiftFrom(const MatrixXd& applied, const ddp::SolverResult& result) {
+  controls_ = applied;
+  shiftInPlace(controls_);
+  multipliers_ = result.multipliers;
+  penalties_ = result.penalties;
+  shiftInPlace(multipliers_);
+  shiftInPlace(penalties_);
+  warm_ = hasMultipliers_ = true;
 }
 
 GpcMpcController::GpcMpcController(const ExperimentSpec& spec, std::uint64_t seed, int realization,
@@ -35,10 +70,14 @@ GpcMpcController::GpcMpcController(const ExperimentSpec& spec, std::uint64_t see
       noisy_(hasNoise(spec)),
       seed_(seed),
       realization_(realization),
-      controls_(initialPlan ? *initialPlan : initialControls(spec, spec.predictionHorizon)),
-      warm_(initialPlan != nullptr) {}
+      warm_(initialPlan ? *initialPlan : initialControls(spec, spec.predictionHorizon),
+            planner_.solver().problem().constraintRows()),
+      selector_(system_->expandedSize(), system_->controlSize(), spec.predictionHorizon),
+      safe_(safeControls(spec, spec.predictionHorizon)),
+      warmFromPlan_(initialPlan != nullptr) {}
 
 double GpcMpcController::control(int k, const VectorXd& x, VectorXd& u) {
+  const auto start = std::chrono::steady_clock::now();
   VectorXd measured = x;
   if (noisy_) {
     montecarlo::RandomStream stream(seed_,
@@ -50,42 +89,50 @@ double GpcMpcController::control(int k, const VectorXd& x, VectorXd& u) {
   }
   // Reset: mean := measurement, higher coefficients := 0 (or the measurement-noise terms).
   const VectorXd X0 = system_->initialCoefficients(measured);
-  if (multipliers_.size() > 0 && spec_.mpcWarmStartMultipliers)
-    planner_.warmStart(multipliers_, penalties_);
+  if (spec_.guidePath) planner_.setTarget(guideTarget(spec_, measured, progress_));
+  ddp::ConstrainedDdpSolver& solver = planner_.solver();
+  warm_.applyMultipliers(solver, spec_.mpcWarmStartMultipliers, spec_.mpcWarmStartPenalties);
   // The first solve starts cold and gets a larger budget; later ones are warm-started.
-  planner_.solver().options().maxIterations =
-      warm_ ? spec_.mpcSolver.maxIterations : spec_.mpcFirstMaxIterations;
-  const ddp::SolverResult& r = planner_.solve(X0, controls_);
-  if (!usable(r, spec_.mpcSolver.constraintTolerance)) status_ |= kSolverFailure;
-  if (r.maxViolation > spec_.mpcSolver.constraintTolerance) status_ |= kConstraintViolated;
-  u = r.controls.col(0);
+  solver.options().maxIterations =
+      k > 0 || warmFromPlan_ ? spec_.mpcSolver.maxIterations : spec_.mpcFirstMaxIterations;
+  const ddp::SolverResult& r = planner_.solve(X0, warm_.controls());
+  // The previous plan: the last cycle's, shifted, or the plan made before the start.
+  const bool previous = k > 0 || warmFromPlan_;
+  outcome_ = selector_.select(solver, X0, previous ? &warm_.controls() : nullptr, safe_,
+                              spec_.mpcSolver.constraintTolerance);
+  if (outcome_ == CycleOutcome::LeastViolation) status_ |= kUnsafeCycle;
+  u = selector_.controls().col(0);
   if (cycles_) {
     CyclePrediction c;
-    c.mean.resize(system_->stateSize(), r.states.cols());
-    for (Eigen::Index j = 0; j < r.states.cols(); ++j) {
-      c.mean.col(j) = system_->mean(r.states.col(j));
-      c.covariance.push_back(system_->covariance(r.states.col(j)));
+    const MatrixXd& states = selector_.states();
+    c.mean.resize(system_->stateSize(), states.cols());
+    for (Eigen::Index j = 0; j < states.cols(); ++j) {
+      c.mean.col(j) = system_->mean(states.col(j));
+      c.covariance.push_back(system_->covariance(states.col(j)));
     }
-    c.scaling = spec_.obstacles.empty() ? VectorXd::Zero(r.states.cols())
+    c.scaling = spec_.obstacles.empty() ? VectorXd::Zero(states.cols())
                                         : planner_.constraints().scalingPerKnot();
     c.solverStatus = static_cast<int>(r.status);
+    c.outcome = static_cast<int>(outcome_);
     cycles_->push_back(std::move(c));
   }
-  controls_ = shiftColumns(r.controls);
-  multipliers_ = shiftColumns(r.multipliers);
-  penalties_ = shiftColumns(r.penalties);
-  warm_ = true;
-  return r.wallTime;
+  warm_.shiftFrom(selector_.controls(), r);
+  return secondsSince(start);
 }
 
-ddp::OptimalControlProblem makeDeterministicProblem(const ExperimentSpec& spec, int horizon) {
+std::shared_ptr<ddp::QuadraticTrackingCost> makeDeterministicCost(const ExperimentSpec& spec) {
+  return std::make_shared<ddp::QuadraticTrackingCost>(spec.stateWeight, spec.terminalWeight,
+                                                      spec.controlWeight, spec.goal);
+}
+
+ddp::OptimalControlProblem makeDeterministicProblem(const ExperimentSpec& spec, int horizon,
+                                                    std::shared_ptr<const ddp::Cost> cost) {
   ddp::OptimalControlProblem p;
   VectorXd mean(static_cast<Eigen::Index>(spec.parameters.size()));
   for (std::size_t i = 0; i < spec.parameters.size(); ++i)
     mean[static_cast<Eigen::Index>(i)] = spec.parameters[i].mean();
   p.dynamics = std::make_shared<ddp::FixedParameterDynamics>(spec.model, mean);
-  p.cost = std::make_shared<ddp::QuadraticTrackingCost>(spec.stateWeight, spec.terminalWeight,
-                                                        spec.controlWeight, spec.goal);
+  p.cost = cost ? std::move(cost) : makeDeterministicCost(spec);
   for (const auto& o : spec.obstacles)
     p.constraints.push_back(
         std::make_shared<ddp::BallObstacleConstraint>(spec.positions, o.center, o.radius));
@@ -97,25 +144,29 @@ ddp::OptimalControlProblem makeDeterministicProblem(const ExperimentSpec& spec, 
 
 DeterministicMpcController::DeterministicMpcController(const ExperimentSpec& spec,
                                                        const MatrixXd* initialPlan)
-    : solver_(makeDeterministicProblem(spec, spec.predictionHorizon), spec.mpcSolver),
-      maxIterations_(spec.mpcSolver.maxIterations),
-      firstMaxIterations_(spec.mpcFirstMaxIterations),
-      warmMultipliers_(spec.mpcWarmStartMultipliers),
-      controls_(initialPlan ? *initialPlan : initialControls(spec, spec.predictionHorizon)),
-      warm_(initialPlan != nullptr) {}
+    : spec_(spec),
+      cost_(makeDeterministicCost(spec)),
+      solver_(makeDeterministicProblem(spec, spec.predictionHorizon, cost_), spec.mpcSolver),
+      warm_(initialPlan ? *initialPlan : initialControls(spec, spec.predictionHorizon),
+            solver_.problem().constraintRows()),
+      selector_(spec.model->stateSize(), spec.model->controlSize(), spec.predictionHorizon),
+      safe_(safeControls(spec, spec.predictionHorizon)),
+      warmFromPlan_(initialPlan != nullptr) {}
 
-double DeterministicMpcController::control(int, const VectorXd& x, VectorXd& u) {
-  if (multipliers_.size() > 0 && warmMultipliers_)
-    solver_.warmStartMultipliers(multipliers_, penalties_);
-  solver_.options().maxIterations = warm_ ? maxIterations_ : firstMaxIterations_;
-  const ddp::SolverResult& r = solver_.solve(x, controls_);
-  if (!usable(r, solver_.options().constraintTolerance)) status_ |= kSolverFailure;
-  u = r.controls.col(0);
-  controls_ = shiftColumns(r.controls);
-  multipliers_ = shiftColumns(r.multipliers);
-  penalties_ = shiftColumns(r.penalties);
-  warm_ = true;
-  return r.wallTime;
+double DeterministicMpcController::control(int k, const VectorXd& x, VectorXd& u) {
+  const auto start = std::chrono::steady_clock::now();
+  if (spec_.guidePath) cost_->setDesiredColumn(0, guideTarget(spec_, x, progress_));
+  warm_.applyMultipliers(solver_, spec_.mpcWarmStartMultipliers, spec_.mpcWarmStartPenalties);
+  solver_.options().maxIterations =
+      k > 0 || warmFromPlan_ ? spec_.mpcSolver.maxIterations : spec_.mpcFirstMaxIterations;
+  const ddp::SolverResult& r = solver_.solve(x, warm_.controls());
+  const bool previous = k > 0 || warmFromPlan_;
+  outcome_ = selector_.select(solver_, x, previous ? &warm_.controls() : nullptr, safe_,
+                              spec_.mpcSolver.constraintTolerance);
+  if (outcome_ == CycleOutcome::LeastViolation) status_ |= kUnsafeCycle;
+  u = selector_.controls().col(0);
+  warm_.shiftFrom(selector_.controls(), r);
+  return secondsSince(start);
 }
 
 GpcMpcPolicy::GpcMpcPolicy(const ExperimentSpec& spec, std::uint64_t seed,
@@ -126,6 +177,8 @@ GpcMpcPolicy::GpcMpcPolicy(const ExperimentSpec& spec, std::uint64_t seed,
   ddp::SolverOptions options = spec.mpcSolver;
   options.maxIterations = spec.mpcFirstMaxIterations;
   GpcPlanner planner(spec, system, spec.predictionHorizon, options, seed);
+  double progress = 0.0;
+  if (spec.guidePath) planner.setTarget(guideTarget(spec, spec.x0, progress));
   const ddp::SolverResult& r = planner.solve(system->initialCoefficients(spec.x0),
                                              initialControls(spec, spec.predictionHorizon));
   plan_ = r.controls;
@@ -142,7 +195,11 @@ DeterministicMpcPolicy::DeterministicMpcPolicy(const ExperimentSpec& spec) : spe
   if (!spec.mpcPlanBeforeStart) return;
   ddp::SolverOptions options = spec.mpcSolver;
   options.maxIterations = spec.mpcFirstMaxIterations;
-  ddp::ConstrainedDdpSolver solver(makeDeterministicProblem(spec, spec.predictionHorizon), options);
+  const auto cost = makeDeterministicCost(spec);
+  double progress = 0.0;
+  if (spec.guidePath) cost->setDesiredColumn(0, guideTarget(spec, spec.x0, progress));
+  ddp::ConstrainedDdpSolver solver(makeDeterministicProblem(spec, spec.predictionHorizon, cost),
+                                   options);
   const ddp::SolverResult& r = solver.solve(spec.x0, initialControls(spec, spec.predictionHorizon));
   plan_ = r.controls;
   planTime_ = r.wallTime;

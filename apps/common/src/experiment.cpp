@@ -88,6 +88,12 @@ ExperimentResult runExperiment(const Scenario& scenario, const std::vector<std::
         statistics.add(r, row);
         collisions.row(i) = row.transpose();
         if (r.status == montecarlo::RealizationStatus::SolverIssue) ++m.solverIssueRealizations;
+        if (!m.hasPlan)
+          for (Eigen::Index k = 0; k < r.cycleOutcome.size(); ++k) {
+            const int code = r.cycleOutcome[k];
+            if (code >= 0 && code < static_cast<int>(m.cycleOutcomes.size()))
+              ++m.cycleOutcomes[code];
+          }
         if (r.status == montecarlo::RealizationStatus::NonFiniteState) {
           ++m.nonFiniteRealizations;
           continue;

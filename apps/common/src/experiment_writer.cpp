@@ -8,6 +8,12 @@ namespace gpcddp::apps {
 
 using Element = io::H5Writer::Element;
 
+namespace {
+constexpr const char* kCycleOutcomeCodes =
+    "0 converged, 1 feasible_at_budget, 2 previous_plan, 3 safe_control, 4 least_violation "
+    "(what the cycle applied; mpc/plan_selection.hpp)";
+}  // namespace
+
 ExperimentWriter::ExperimentWriter(const std::string& path, const Scenario& scenario,
                                    int realizations, std::uint64_t seed)
     : writer_(std::make_unique<io::H5Writer>(path)),
@@ -68,6 +74,8 @@ void ExperimentWriter::beginMethod(const std::string& method) {
   writer_->createRowStream(g + "/solve_time", {N}, Element::Float64, chunk);
   writer_->createRowStream(g + "/status", {}, Element::Int64, chunk);
   writer_->createRowStream(g + "/collided", {}, Element::Int64, chunk);
+  if (method != "gpc_cddp")
+    writer_->createRowStream(g + "/cycle_outcome", {N}, Element::Int64, chunk);
 }
 
 void ExperimentWriter::append(const std::string& method, int,
@@ -76,7 +84,7 @@ void ExperimentWriter::append(const std::string& method, int,
   const std::string g = "/" + method + "/realizations";
   const std::size_t rows = chunk.size();
   std::vector<double> params, x, u, solve;
-  std::vector<std::int64_t> status, collided;
+  std::vector<std::int64_t> status, collided, outcomes;
   for (std::size_t i = 0; i < rows; ++i) {
     const montecarlo::Realization& r = chunk[i];
     params.insert(params.end(), r.parameters.data(), r.parameters.data() + r.parameters.size());
@@ -85,6 +93,8 @@ void ExperimentWriter::append(const std::string& method, int,
     u.insert(u.end(), r.controls.data(), r.controls.data() + r.controls.size());
     solve.insert(solve.end(), r.solveTime.data(), r.solveTime.data() + r.solveTime.size());
     status.push_back(static_cast<std::int64_t>(r.status));
+    outcomes.insert(outcomes.end(), r.cycleOutcome.data(),
+                    r.cycleOutcome.data() + r.cycleOutcome.size());
     collided.push_back(collisions.row(static_cast<Eigen::Index>(i)).maxCoeff() > 0 ? 1 : 0);
   }
   writer_->appendRows(g + "/params", rows, params.data());
@@ -93,6 +103,7 @@ void ExperimentWriter::append(const std::string& method, int,
   writer_->appendRows(g + "/solve_time", rows, solve.data());
   writer_->appendRows(g + "/status", rows, status.data());
   writer_->appendRows(g + "/collided", rows, collided.data());
+  if (method != "gpc_cddp") writer_->appendRows(g + "/cycle_outcome", rows, outcomes.data());
 }
 
 void ExperimentWriter::finish(const ExperimentResult& res) {
@@ -119,11 +130,22 @@ void ExperimentWriter::finish(const ExperimentResult& res) {
 
   for (const MethodOutcome& mo : res.methods) {
     const std::string g = "/" + mo.name;
-    w.setAttribute(g + "/realizations/status", "codes", "0 ok, 1 solver issue, 2 non-finite state");
+    w.setAttribute(g + "/realizations/status", "codes",
+                   mo.hasPlan
+                       ? "0 ok, 1 solver issue (the plan did not converge), 2 non-finite state"
+                       : "0 ok, 1 solver issue (a cycle without a feasible candidate: "
+                         "cycle_outcome 4), 2 non-finite state");
     w.setAttribute(g + "/realizations/collided", "meaning",
                    "1 if the realization entered an obstacle at some knot");
     const auto& st = mo.statistics;
     w.createGroup(g + "/summary");
+    if (!mo.hasPlan) {
+      w.setAttribute(g + "/realizations/cycle_outcome", "codes", kCycleOutcomeCodes);
+      Eigen::VectorXd counts(static_cast<Eigen::Index>(mo.cycleOutcomes.size()));
+      for (std::size_t i = 0; i < mo.cycleOutcomes.size(); ++i)
+        counts[static_cast<Eigen::Index>(i)] = static_cast<double>(mo.cycleOutcomes[i]);
+      w.setAttribute(g + "/summary", "cycle_outcome_counts", counts);
+    }
     w.setAttribute(g + "/summary", "reach_rate", mo.reachRate);
     w.setAttribute(g + "/summary", "collision_prob", st.collisionProbability.estimate);
     w.setAttribute(g + "/summary", "collision_ci_low", st.collisionProbability.lower);
@@ -174,10 +196,11 @@ void ExperimentWriter::finish(const ExperimentResult& res) {
                         h1 = static_cast<std::size_t>(mo.cycles[0].mean.cols());
       std::vector<double> mean, cov;
       Eigen::MatrixXd scaling(static_cast<Eigen::Index>(cycles), static_cast<Eigen::Index>(h1));
-      std::vector<std::int64_t> solverStatus;
+      std::vector<std::int64_t> solverStatus, outcome;
       for (std::size_t c = 0; c < cycles; ++c) {
         scaling.row(static_cast<Eigen::Index>(c)) = mo.cycles[c].scaling.transpose();
         solverStatus.push_back(mo.cycles[c].solverStatus);
+        outcome.push_back(mo.cycles[c].outcome);
       }
       for (const auto& c : mo.cycles) {
         for (Eigen::Index j = 0; j < c.mean.cols(); ++j)
@@ -192,9 +215,10 @@ void ExperimentWriter::finish(const ExperimentResult& res) {
                    cov.data());
       w.writeMatrix(g + "/cycles/s_p", scaling);
       w.writeIntegers(g + "/cycles/solver_status", solverStatus);
-      w.setAttribute(
-          g + "/cycles/solver_status", "codes",
-          "0 converged, 1 max_iterations, 2 no_descent, 3 infeasible, 4 numerical_error");
+      w.setAttribute(g + "/cycles/solver_status", "codes",
+                     "0 converged, 1 stalled, 2 max_iterations, 3 infeasible, 4 numerical_failure");
+      w.writeIntegers(g + "/cycles/outcome", outcome);
+      w.setAttribute(g + "/cycles/outcome", "codes", kCycleOutcomeCodes);
     }
   }
   w.commit();

@@ -7,6 +7,7 @@
 
 #include "gpcddp/ddp/models/quadrotor.hpp"
 #include "gpcddp/ddp/models/wheeled_robot.hpp"
+#include "gpcddp/mpc/gpc_planner.hpp"
 
 namespace gpcddp::apps {
 namespace {
@@ -213,6 +214,13 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
                          ? in.vector(root, "initial_control", "initial_control", m)
                          : Eigen::VectorXd::Zero(m);
   s.initialControl = s.initialControl.cwiseMax(s.controlLower).cwiseMin(s.controlUpper);
+  s.safeControl = in.has(root, "safe_control") ? in.vector(root, "safe_control", "safe_control", m)
+                                               : Eigen::VectorXd::Zero(m);
+  for (int i = 0; i < m; ++i)
+    if (s.safeControl[i] < s.controlLower[i] || s.safeControl[i] > s.controlUpper[i])
+      in.fail("safe_control[" + std::to_string(i) + "]",
+              "= " + str(s.safeControl[i]) + " is outside the control bounds [" +
+                  str(s.controlLower[i]) + ", " + str(s.controlUpper[i]) + "]");
 
   if (in.has(root, "solver")) {
     const json& sv = root["solver"];
@@ -226,27 +234,26 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
       s.mpcFirstMaxIterations =
           in.integer(sv, "mpc_first_max_iterations", "solver.mpc_first_max_iterations", 1, 100000);
     if (in.has(sv, "stationarity_tolerance"))
-      s.openLoopSolver.stationarityTolerance = s.mpcSolver.stationarityTolerance = in.number(
-          sv, "stationarity_tolerance", "solver.stationarity_tolerance", 0.0, 1.0, true);
+      s.openLoopSolver.stationarityTolerance = s.mpcSolver.stationarityTolerance =
+          in.number(sv, "stationarity_tolerance", "solver.stationarity_tolerance", 0.0, 1.0, true);
     if (in.has(sv, "mpc_stationarity_tolerance"))
-      s.mpcSolver.stationarityTolerance =
-          in.number(sv, "mpc_stationarity_tolerance", "solver.mpc_stationarity_tolerance", 0.0,
-                    1.0, true);
-    if (in.has(sv, "mpc_warm_start_multipliers")) {
-      const json& v = sv["mpc_warm_start_multipliers"];
-      if (!v.is_boolean()) in.fail("solver.mpc_warm_start_multipliers", "must be true or false");
-      s.mpcWarmStartMultipliers = v.get<bool>();
-    }
+      s.mpcSolver.stationarityTolerance = in.number(
+          sv, "mpc_stationarity_tolerance", "solver.mpc_stationarity_tolerance", 0.0, 1.0, true);
+    auto flag = [&](const char* key, bool& target) {
+      if (!in.has(sv, key)) return;
+      const json& v = sv[key];
+      if (!v.is_boolean()) in.fail(std::string("solver.") + key, "must be true or false");
+      target = v.get<bool>();
+    };
+    flag("mpc_warm_start_multipliers", s.mpcWarmStartMultipliers);
+    flag("mpc_warm_start_penalties", s.mpcWarmStartPenalties);
+    flag("mpc_keep_feasibility", s.mpcSolver.keepFeasibility);
     if (in.has(sv, "constraint_tolerance")) {
       const double tol =
           in.number(sv, "constraint_tolerance", "solver.constraint_tolerance", 0.0, 1.0, true);
       s.openLoopSolver.constraintTolerance = s.mpcSolver.constraintTolerance = tol;
     }
-    if (in.has(sv, "mpc_plan_before_start")) {
-      const json& v = sv["mpc_plan_before_start"];
-      if (!v.is_boolean()) in.fail("solver.mpc_plan_before_start", "must be true or false");
-      s.mpcPlanBeforeStart = v.get<bool>();
-    }
+    flag("mpc_plan_before_start", s.mpcPlanBeforeStart);
     if (in.has(sv, "mpc_constraint_tolerance"))
       s.mpcSolver.constraintTolerance = in.number(
           sv, "mpc_constraint_tolerance", "solver.mpc_constraint_tolerance", 0.0, 1.0, true);
@@ -270,6 +277,28 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
       in.has(root, "measurement_noise_std")
           ? in.vector(root, "measurement_noise_std", "measurement_noise_std", n, 0.0)
           : Eigen::VectorXd::Zero(n);
+  if (in.has(root, "guide")) {
+    const json& g = root["guide"];
+    if (!g.is_object()) in.fail("guide", "must be an object");
+    bool enabled = true;
+    if (in.has(g, "enabled")) {
+      if (!g["enabled"].is_boolean()) in.fail("guide.enabled", "must be true or false");
+      enabled = g["enabled"].get<bool>();
+    }
+    if (in.has(g, "clearance"))
+      s.guideSettings.clearance = in.number(g, "clearance", "guide.clearance", 0.0, 1e3);
+    if (in.has(g, "resolution"))
+      s.guideSettings.resolution = in.number(g, "resolution", "guide.resolution", 1e-3, 10.0);
+    if (enabled) {
+      try {
+        s.guidePath = mpc::makeGuidePath(s);
+      } catch (const std::invalid_argument& e) {
+        in.fail("guide.resolution", std::string("is too fine for this layout (") + e.what() + ")");
+      }
+      if (!s.guidePath)
+        in.fail("guide", "finds no collision-free path from x0 to x_goal around the obstacles");
+    }
+  }
   if (in.has(root, "goal_tolerance"))
     s.goalTolerance = in.number(root, "goal_tolerance", "goal_tolerance", 0.0, 1e6, true);
   if (in.has(root, "realizations"))

@@ -111,6 +111,8 @@ double ConstrainedDdpSolver::violationOf(const ConstVectorRef& x0, const ConstMa
   return maxViolation(true);
 }
 
+const MatrixXd& ConstrainedDdpSolver::candidateStates() const { return ws_->Xtrial; }
+
 const SolverResult& ConstrainedDdpSolver::finish(SolverStatus status) {
   const Workspace& w = *ws_;
   SolverResult& r = result_;

@@ -82,6 +82,7 @@ double ConstrainedDdpSolver::lineSearch(const ConstVectorRef& x0, Merit& trialMe
   const SolverOptions& o = options_;
   SolverResult& r = result_;
   const double current = w.merit.total();
+  const bool holdFeasibility = o.keepFeasibility && maxViolation(false) <= o.constraintTolerance;
   double alpha = 1.0;
   for (int s = 0; s < o.lineSearchSteps; ++s, alpha *= o.lineSearchDecrease) {
     const auto t0 = Clock::now();
@@ -90,6 +91,7 @@ double ConstrainedDdpSolver::lineSearch(const ConstVectorRef& x0, Merit& trialMe
     if (finite) trialMerit = evaluateMerit(true);
     r.timing.forwardPass += std::chrono::duration<double>(Clock::now() - t0).count();
     if (!finite || !std::isfinite(trialMerit.total())) continue;
+    if (holdFeasibility && maxViolation(true) > o.constraintTolerance) continue;
     // Armijo against the quadratic model's prediction; where the model predicts no decrease
     // (rounding level), any actual decrease is taken.
     const double expected = -(alpha * w.expected1 + alpha * alpha * w.expected2);

@@ -45,6 +45,8 @@ class ConstrainedDdpSolver {
   /// constraints derive from that trajectory (e.g. s(p)); infinity for a non-finite rollout.
   /// Lets a receding-horizon controller check a candidate plan. Does not allocate.
   double violationOf(const ConstVectorRef& x0, const ConstMatrixRef& controls);
+  /// The trajectory (n x (N+1)) of the last violationOf() call, valid until the next solve.
+  const MatrixXd& candidateStates() const;
 
   void setCallback(Callback callback) { callback_ = std::move(callback); }
   const SolverResult& result() const { return result_; }

@@ -22,6 +22,8 @@ class QuadraticTrackingCost final : public Cost {
 
   /// Replaces the desired trajectory (same number of rows; 1 or N+1 columns).
   void setDesired(MatrixXd desired);
+  /// Overwrites column k of the desired trajectory in place (no allocation).
+  void setDesiredColumn(int k, const ConstVectorRef& x);
   const MatrixXd& desired() const { return desired_; }
   const MatrixXd& stateWeight() const { return a_; }
   const MatrixXd& terminalWeight() const { return aFinal_; }

@@ -38,6 +38,10 @@ struct SolverOptions {
   int lineSearchSteps = 12;
   double lineSearchDecrease = 0.5;
   double acceptanceRatio = 1e-4;  ///< accept if actual/expected reduction > this
+  /// Once the nominal trajectory is feasible (violation <= constraintTolerance), accept only
+  /// steps that keep it so: every later iterate is then a feasible plan, whatever the budget
+  /// (for receding-horizon solves warm-started from a feasible plan).
+  bool keepFeasibility = false;
   /// Accepted steps whose merit reduction stays below this fraction of 1 + |merit| for
   /// stallIterations iterations in a row end the inner loop as stalled (rounding floor).
   double stallReduction = 1e-13;

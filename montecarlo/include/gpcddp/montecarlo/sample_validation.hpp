@@ -23,8 +23,11 @@ class ControllerInstance {
   virtual ~ControllerInstance() = default;
   /// Writes the control for knot k at measured state x into u; returns the seconds spent.
   virtual double control(int k, const VectorXd& x, VectorXd& u) = 0;
-  /// Outcome code of the controller's solver over the run (0 = every solve converged).
+  /// Outcome code of the controller's solver over the run (0 = nothing to report).
   virtual int status() const { return 0; }
+  /// What the last control() call applied (a receding-horizon controller's cycle outcome, e.g.
+  /// mpc::CycleOutcome; 0 for a controller that has none).
+  virtual int cycleOutcome() const { return 0; }
 };
 
 class Policy {
@@ -59,6 +62,7 @@ struct Realization {
   MatrixXd states;      ///< n x (N+1)
   MatrixXd controls;    ///< m x N
   VectorXd solveTime;   ///< N, seconds per applied control
+  Eigen::VectorXi cycleOutcome;  ///< N, ControllerInstance::cycleOutcome() after each control
   RealizationStatus status = RealizationStatus::Ok;
   int controllerStatus = 0;
 };

@@ -11,6 +11,7 @@
 #include "gpcddp/ddp/gpc/gpc_system.hpp"
 #include "gpcddp/ddp/parametric_model.hpp"
 #include "gpcddp/ddp/solver_options.hpp"
+#include "gpcddp/mpc/guide_path.hpp"
 
 namespace gpcddp::mpc {
 
@@ -18,6 +19,14 @@ using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
 enum class ScalingSource { Gaussian, MonteCarlo };
+
+/// The solver settings of receding-horizon solves: once feasible, the iterates stay feasible, so
+/// a solve that its real-time budget stops still returns a feasible plan when it started from one.
+inline ddp::SolverOptions recedingHorizonSolverOptions() {
+  ddp::SolverOptions o;
+  o.keepFeasibility = true;
+  return o;
+}
 
 struct ExperimentSpec {
   std::string modelName;  ///< "wheeled_robot" or "quadrotor"
@@ -34,23 +43,31 @@ struct ExperimentSpec {
   std::vector<ddp::BallObstacle> obstacles;
   MatrixXd stateWeight, terminalWeight, controlWeight;  ///< A, A_f, R (deterministic units)
   VectorXd controlLower, controlUpper;
-  VectorXd initialControl;            ///< warm start of every solve from scratch
-  ddp::SolverOptions openLoopSolver;  ///< gPC CDDP over N
-  ddp::SolverOptions mpcSolver;       ///< each receding-horizon solve
-  int mpcFirstMaxIterations = 200;    ///< the first (cold-started) MPC solve
+  VectorXd initialControl;  ///< warm start of every solve from scratch
+  /// The control a receding-horizon cycle falls back to, held over the horizon, when neither its
+  /// solve's plan nor the previous plan is feasible for the new prediction (mpc/plan_selection):
+  /// the robot's standstill (0), the quadrotor's hover forces.
+  VectorXd safeControl;
+  ddp::SolverOptions openLoopSolver;                              ///< gPC CDDP over N
+  ddp::SolverOptions mpcSolver = recedingHorizonSolverOptions();  ///< each receding-horizon solve
+  int mpcFirstMaxIterations = 200;  ///< the first (cold-started) MPC solve
   /// Solve the first cycle from x0 once, before the loop starts (as a controller is switched on
   /// with a plan), with mpcFirstMaxIterations; every realization's first online solve is then
   /// warm-started from it and runs on the mpcSolver budget like the others.
   bool mpcPlanBeforeStart = true;
-  /// Warm-start the AL multipliers and penalties of each MPC solve from the previous cycle (the
-  /// controls always are). Off by default: measured on the robot, the shifted multipliers of the
-  /// previous cycle (a different problem after the gPC reset) cut the reach rate from 95-100 %
-  /// to 75-85 %.
-  bool mpcWarmStartMultipliers = false;
+  /// Warm-start the AL multipliers and penalties of each MPC solve from the previous cycle,
+  /// shifted by one knot (the controls always are).
+  bool mpcWarmStartMultipliers = true;
+  /// With mpcWarmStartMultipliers: carry the penalties too (else they restart at penaltyInit).
+  bool mpcWarmStartPenalties = false;
   ScalingSource scaling = ScalingSource::Gaussian;
   long scalingSamples = 20000;   ///< M for the Monte Carlo s(p)
   VectorXd measurementNoiseStd;  ///< per state; empty or zeros: exact state
-  double goalTolerance = 0.1;    ///< final position error counted as reached [m]
+  /// The receding-horizon methods' cost-to-go: track a guide path (mpc/guide_path.hpp) instead
+  /// of the goal. Computed once from the scenario (makeGuidePath); null: track the goal.
+  std::shared_ptr<const GuidePath> guidePath;
+  GuidePathSettings guideSettings;
+  double goalTolerance = 0.1;  ///< final position error counted as reached [m]
 };
 
 }  // namespace gpcddp::mpc

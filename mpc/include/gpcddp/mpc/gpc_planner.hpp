@@ -7,6 +7,7 @@
 
 #include "gpcddp/ddp/constrained_ddp_solver.hpp"
 #include "gpcddp/ddp/gpc/chance_constraint.hpp"
+#include "gpcddp/ddp/quadratic_tracking_cost.hpp"
 #include "gpcddp/mpc/experiment_spec.hpp"
 
 namespace gpcddp::mpc {
@@ -30,6 +31,9 @@ class GpcPlanner {
   const ddp::SolverResult& solve(const VectorXd& X0, const MatrixXd& controls);
   /// Warm start of the multipliers for the next solve.
   void warmStart(const MatrixXd& multipliers, const MatrixXd& penalties);
+  /// Sets the desired state of every knot (deterministic, n entries: the mean terms of the
+  /// expected cost's target), in place of spec.goal.
+  void setTarget(const VectorXd& x);
 
   const ddp::GpcSystem& system() const { return *system_; }
   const ddp::GpcChanceConstraints& constraints() const { return *constraints_; }
@@ -40,14 +44,28 @@ class GpcPlanner {
  private:
   static ddp::OptimalControlProblem makeProblem(
       const ExperimentSpec& spec, const std::shared_ptr<const ddp::GpcSystem>& system, int horizon,
-      const std::shared_ptr<ddp::GpcChanceConstraints>& constraints);
+      const std::shared_ptr<ddp::GpcChanceConstraints>& constraints,
+      const std::shared_ptr<ddp::QuadraticTrackingCost>& cost);
   std::shared_ptr<const ddp::GpcSystem> system_;
   int horizon_;
+  std::shared_ptr<ddp::QuadraticTrackingCost> cost_;
+  VectorXd expandedTarget_;
   std::shared_ptr<ddp::GpcChanceConstraints> constraints_;
   ddp::ConstrainedDdpSolver solver_;
 };
 
 /// Shifts a warm start by one knot: column k+1 -> k, the last column repeated.
 MatrixXd shiftColumns(const MatrixXd& m);
+
+/// The guide path of a spec (its start, goal, obstacles and guideSettings), or null when none
+/// exists with that clearance on the grid.
+std::shared_ptr<const GuidePath> makeGuidePath(const ExperimentSpec& spec);
+
+/// The guide's target for a receding-horizon cycle from state x: advances `progress` (arc
+/// length, never decreasing) to the projection of x's position and returns spec.goal with its
+/// positions replaced by the farthest guide point that x's position sees with half the guide's
+/// clearance (GuidePath::visibleAhead): the goal itself wherever the straight line to it is
+/// free, so that the guide changes nothing there. spec.guidePath must be set.
+VectorXd guideTarget(const ExperimentSpec& spec, const VectorXd& state, double& progress);
 
 }  // namespace gpcddp::mpc

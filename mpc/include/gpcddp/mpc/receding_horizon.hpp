@@ -1,11 +1,12 @@
 #pragma once
 // The receding-horizon controllers (paper, Section III-C) and their policies for the Monte Carlo
 // validation:
-//  * gPC MPC CDDP: at every step solve gPC CDDP over H from the measured state, warm-started from
-//    the previous solution shifted by one knot (controls always; multipliers and penalties when
-//    ExperimentSpec::mpcWarmStartMultipliers is set); apply the first control;
-//    reset the gPC coefficients (mean := measurement, higher terms := 0, or the measurement-noise
-//    terms when noise is on).
+//  * gPC MPC CDDP: at every step reset the gPC coefficients to the measured state (mean :=
+//    measurement, higher terms := 0, or the measurement-noise terms when noise is on), solve gPC
+//    CDDP over H warm-started from the previous plan shifted by one knot (controls always;
+//    multipliers and penalties when ExperimentSpec::mpcWarmStartMultipliers is set), choose what
+//    to apply (mpc/plan_selection: the solve's plan if its predicted constraints hold, else a
+//    safe alternative) and apply its first control.
 //  * MPC CDDP: the same loop on the deterministic model with the mean parameters and the plain
 //    obstacle radii (no uncertainty).
 
@@ -14,9 +15,11 @@
 #include <vector>
 
 #include "gpcddp/ddp/constrained_ddp_solver.hpp"
+#include "gpcddp/ddp/quadratic_tracking_cost.hpp"
 #include "gpcddp/montecarlo/sample_validation.hpp"
 #include "gpcddp/mpc/experiment_spec.hpp"
 #include "gpcddp/mpc/gpc_planner.hpp"
+#include "gpcddp/mpc/plan_selection.hpp"
 
 namespace gpcddp::mpc {
 
@@ -27,10 +30,33 @@ struct CyclePrediction {
   std::vector<MatrixXd> covariance;
   VectorXd scaling;
   int solverStatus = 0;  ///< ddp::SolverStatus of the cycle's solve
+  int outcome = 0;       ///< CycleOutcome: what was applied (its prediction is the one above)
 };
 
 /// Status bits of a controller run (montecarlo::ControllerInstance::status()).
-enum ControllerStatusBits : int { kSolverFailure = 1, kConstraintViolated = 2 };
+enum ControllerStatusBits : int {
+  kUnsafeCycle = 1,  ///< some cycle had no feasible candidate (CycleOutcome::LeastViolation)
+};
+
+/// The warm start of the next receding-horizon solve: the applied plan and the solve's
+/// multipliers and penalties, each shifted by one knot in place (the last column repeated).
+class WarmStart {
+ public:
+  /// controls: the first solve's initial controls (m x H); rows: constraint rows.
+  WarmStart(const MatrixXd& controls, int rows);
+  /// Sets the solver's multipliers (if enabled and available) before a solve, with the carried
+  /// penalties or (withPenalties false) the solver's initial penalty.
+  void applyMultipliers(ddp::ConstrainedDdpSolver& solver, bool enabled, bool withPenalties);
+  /// After a cycle: plan applied, result of its solve.
+  void shiftFrom(const MatrixXd& applied, const ddp::SolverResult& result);
+  const MatrixXd& controls() const { return controls_; }
+  /// Whether a previous cycle exists (controls() is then its plan, shifted).
+  bool warm() const { return warm_; }
+
+ private:
+  MatrixXd controls_, multipliers_, penalties_, initialPenalties_;
+  bool warm_ = false, hasMultipliers_ = false;
+};
 
 class GpcMpcController final : public montecarlo::ControllerInstance {
  public:
@@ -42,6 +68,7 @@ class GpcMpcController final : public montecarlo::ControllerInstance {
                    const MatrixXd* initialPlan = nullptr);
   double control(int k, const VectorXd& x, VectorXd& u) override;
   int status() const override { return status_; }
+  int cycleOutcome() const override { return static_cast<int>(outcome_); }
   /// The solve of the last control() call (iterations, timing breakdown, ...).
   const ddp::SolverResult& lastResult() const { return planner_.result(); }
 
@@ -53,8 +80,12 @@ class GpcMpcController final : public montecarlo::ControllerInstance {
   bool noisy_;
   std::uint64_t seed_;
   int realization_;
-  MatrixXd controls_, multipliers_, penalties_;
-  bool warm_ = false;
+  WarmStart warm_;
+  PlanSelector selector_;
+  MatrixXd safe_;          // the safe control held over H
+  bool warmFromPlan_;      // the first cycle starts from a plan made before the start
+  double progress_ = 0.0;  // along the guide path
+  CycleOutcome outcome_ = CycleOutcome::Converged;
   int status_ = 0;
 };
 
@@ -64,15 +95,20 @@ class DeterministicMpcController final : public montecarlo::ControllerInstance {
                                       const MatrixXd* initialPlan = nullptr);
   double control(int k, const VectorXd& x, VectorXd& u) override;
   int status() const override { return status_; }
+  int cycleOutcome() const override { return static_cast<int>(outcome_); }
   /// The solve of the last control() call.
   const ddp::SolverResult& lastResult() const { return solver_.result(); }
 
  private:
+  const ExperimentSpec& spec_;
+  std::shared_ptr<ddp::QuadraticTrackingCost> cost_;
   ddp::ConstrainedDdpSolver solver_;
-  int maxIterations_, firstMaxIterations_;
-  bool warmMultipliers_;
-  MatrixXd controls_, multipliers_, penalties_;
-  bool warm_ = false;
+  WarmStart warm_;
+  PlanSelector selector_;
+  MatrixXd safe_;
+  bool warmFromPlan_;
+  double progress_ = 0.0;
+  CycleOutcome outcome_ = CycleOutcome::Converged;
   int status_ = 0;
 };
 
@@ -108,10 +144,16 @@ class DeterministicMpcPolicy final : public montecarlo::Policy {
   double planTime_ = 0.0;
 };
 
-/// The deterministic MPC CDDP problem (nominal model, plain radii) over the spec's H.
-ddp::OptimalControlProblem makeDeterministicProblem(const ExperimentSpec& spec, int horizon);
+/// The deterministic MPC CDDP problem (nominal model, plain radii) over the spec's H, with the
+/// given cost (default: tracking spec.goal).
+ddp::OptimalControlProblem makeDeterministicProblem(
+    const ExperimentSpec& spec, int horizon, std::shared_ptr<const ddp::Cost> cost = nullptr);
+/// The deterministic tracking cost of spec.goal.
+std::shared_ptr<ddp::QuadraticTrackingCost> makeDeterministicCost(const ExperimentSpec& spec);
 
 /// spec.initialControl repeated over the horizon.
 MatrixXd initialControls(const ExperimentSpec& spec, int horizon);
+/// spec.safeControl repeated over the horizon (spec.initialControl where it is empty).
+MatrixXd safeControls(const ExperimentSpec& spec, int horizon);
 
 }  // namespace gpcddp::mpc

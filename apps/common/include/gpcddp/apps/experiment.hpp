@@ -11,6 +11,7 @@
 // realization order (bitwise identical for any thread count) and handed to a RealizationSink
 // (the HDF5 writer streams them to disk); none is kept.
 
+#include <array>
 #include <atomic>
 #include <memory>
 #include <stdexcept>
@@ -48,6 +49,8 @@ struct MethodOutcome {
   int problemRealizations = 0;      ///< realizations whose status is not Ok
   int solverIssueRealizations = 0;  ///< some solve failed or ended infeasible (status 1)
   int nonFiniteRealizations = 0;    ///< non-finite state or control (status 2): in no statistic
+  /// Receding-horizon methods: how many cycles ended with each mpc::CycleOutcome (0..4).
+  std::array<long, 5> cycleOutcomes{};
   bool hasPlan = false;
   OpenLoopPlan plan;                         ///< gpc_cddp only
   std::vector<mpc::CyclePrediction> cycles;  ///< gpc_mpc_cddp, realization 0

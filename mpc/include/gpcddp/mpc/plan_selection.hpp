@@ -1,0 +1,49 @@
+#pragma once
+// What a receding-horizon cycle applies. The solve's plan when its predicted constraints hold
+// (to the MPC constraint tolerance); otherwise a safe alternative, in this order:
+//   the previous cycle's plan shifted by one knot, if it is feasible for the new prediction;
+//   the safe control (e.g. the robot's standstill) held over the horizon, if it is feasible;
+//   else the candidate with the least predicted violation (the only case that is a failure).
+// Each cycle's choice is recorded as a CycleOutcome (the HDF5 dataset
+// /<method>/realizations/cycle_outcome).
+
+#include <Eigen/Core>
+
+#include "gpcddp/ddp/constrained_ddp_solver.hpp"
+
+namespace gpcddp::mpc {
+
+enum class CycleOutcome : int {
+  Converged = 0,         ///< the solve converged; its plan applied
+  FeasibleAtBudget = 1,  ///< the solve ended at its budget (or stalled), its plan feasible
+  PreviousPlan = 2,      ///< the solve's plan infeasible; the previous plan, shifted, feasible
+  SafeControl = 3,       ///< neither; the safe control held over the horizon feasible
+  LeastViolation = 4     ///< no candidate feasible: the least violating one applied
+};
+
+/// Short names for tables and files ("converged", "feasible_at_budget", ...).
+const char* toString(CycleOutcome outcome);
+
+class PlanSelector {
+ public:
+  /// Storage for plans of `horizon` knots of m controls and n (expanded) states.
+  PlanSelector(int stateSize, int controlSize, int horizon);
+
+  /// After solver.solve(x0, ...): chooses what to apply (see above) and keeps its controls and
+  /// predicted states. previous: the previous cycle's plan shifted by one knot (nullptr on the
+  /// first cycle); safe: the safe control held over the horizon (m x H). The solver's
+  /// trajectory-dependent constants (s(p)) are left at those of the chosen plan.
+  CycleOutcome select(ddp::ConstrainedDdpSolver& solver, const Eigen::VectorXd& x0,
+                      const Eigen::MatrixXd* previous, const Eigen::MatrixXd& safe,
+                      double tolerance);
+
+  const Eigen::MatrixXd& controls() const { return controls_; }  ///< m x H
+  const Eigen::MatrixXd& states() const { return states_; }      ///< n x (H+1)
+  double violation() const { return violation_; }                ///< predicted, of the chosen plan
+
+ private:
+  Eigen::MatrixXd controls_, states_;
+  double violation_ = 0.0;
+};
+
+}  // namespace gpcddp::mpc

@@ -1,0 +1,71 @@
+#include "gpcddp/mpc/plan_selection.hpp"
+
+#include <limits>
+
+namespace gpcddp::mpc {
+
+const char* toString(CycleOutcome outcome) {
+  switch (outcome) {
+    case CycleOutcome::Converged:
+      return "converged";
+    case CycleOutcome::FeasibleAtBudget:
+      return "feasible_at_budget";
+    case CycleOutcome::PreviousPlan:
+      return "previous_plan";
+    case CycleOutcome::SafeControl:
+      return "safe_control";
+    case CycleOutcome::LeastViolation:
+      return "least_violation";
+  }
+  return "unknown";
+}
+
+PlanSelector::PlanSelector(int stateSize, int controlSize, int horizon)
+    : controls_(Eigen::MatrixXd::Zero(controlSize, horizon)),
+      states_(Eigen::MatrixXd::Zero(stateSize, horizon + 1)) {}
+
+CycleOutcome PlanSelector::select(ddp::ConstrainedDdpSolver& solver, const Eigen::VectorXd& x0,
+                                  const Eigen::MatrixXd* previous, const Eigen::MatrixXd& safe,
+                                  double tolerance) {
+  const ddp::SolverResult& r = solver.result();
+  const bool solved = r.status != ddp::SolverStatus::NumericalFailure;
+  if (solved && r.maxViolation <= tolerance) {
+    controls_ = r.controls;
+    states_ = r.states;
+    violation_ = r.maxViolation;
+    return r.status == ddp::SolverStatus::Converged ? CycleOutcome::Converged
+                                                    : CycleOutcome::FeasibleAtBudget;
+  }
+  // The solve's plan as the fallback of last resort (kept before the checks overwrite the
+  // solver's candidate trajectory).
+  controls_ = r.controls;
+  states_ = r.states;
+  violation_ = solved ? r.maxViolation : std::numeric_limits<double>::infinity();
+  const Eigen::MatrixXd* best = nullptr;  // nullptr: the solve's plan
+  double bestViolation = violation_;
+  for (const Eigen::MatrixXd* candidate : {previous, &safe}) {
+    if (!candidate) continue;
+    const double v = solver.violationOf(x0, *candidate);
+    if (v <= tolerance) {
+      controls_ = *candidate;
+      states_ = solver.candidateStates();
+      violation_ = v;
+      return candidate == previous ? CycleOutcome::PreviousPlan : CycleOutcome::SafeControl;
+    }
+    if (v < bestViolation) {
+      best = candidate;
+      bestViolation = v;
+    }
+  }
+  if (best) {
+    solver.violationOf(x0, *best);  // its trajectory and constants again
+    controls_ = *best;
+    states_ = solver.candidateStates();
+    violation_ = bestViolation;
+  } else {
+    solver.violationOf(x0, controls_);  // the solve's own plan: restore its constants (s(p))
+  }
+  return CycleOutcome::LeastViolation;
+}
+
+}  // namespace gpcddp::mpc
