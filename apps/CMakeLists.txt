@@ -8,10 +8,11 @@ target_link_libraries(gpcddp_app_common PRIVATE CLI11::CLI11 gpcddp_warnings)
 # The experiment layer shared by wheeled_robot and quadrotor (scenario files, runner, HDF5 output).
 add_library(gpcddp_experiment common/src/scenario.cpp common/src/experiment.cpp common/src/experiment_writer.cpp
             common/src/experiment_cli.cpp
-            common/src/progress_bar.cpp)
+            common/src/progress_bar.cpp common/src/stop_signals.cpp common/src/layout_generator.cpp)
 add_library(gpcddp::experiment ALIAS gpcddp_experiment)
 target_link_libraries(gpcddp_experiment PUBLIC gpcddp::mpc gpcddp::h5io gpcddp::app_common
-                      PRIVATE nlohmann_json::nlohmann_json CLI11::CLI11 gpcddp_warnings)
+                      PUBLIC nlohmann_json::nlohmann_json
+                      PRIVATE CLI11::CLI11 gpcddp_warnings)
 
 if(GPCDDP_BUILD_FUZZERS)
   target_compile_options(gpcddp_app_common PRIVATE -fsanitize=fuzzer-no-link)
@@ -36,3 +37,9 @@ target_link_libraries(gpc_quadrature_study PRIVATE gpcddp::ddp gpcddp::app_commo
 add_executable(solver_convergence tools/solver_convergence.cpp)
 target_link_libraries(solver_convergence PRIVATE gpcddp::experiment CLI11::CLI11 gpcddp_warnings)
 install(TARGETS solver_convergence RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+add_executable(scenario_sweep tools/scenario_sweep.cpp)
+target_link_libraries(scenario_sweep PRIVATE gpcddp::experiment nlohmann_json::nlohmann_json
+                      CLI11::CLI11 gpcddp_warnings)
+target_compile_definitions(scenario_sweep PRIVATE GPCDDP_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+install(TARGETS scenario_sweep RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

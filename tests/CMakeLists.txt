@@ -67,4 +67,4 @@ gpcddp_add_test(test_montecarlo
   SOURCES montecarlo/test_montecarlo.cpp montecarlo/test_streaming_statistics.cpp
   LIBS gpcddp::montecarlo)
 
-gpcddp_add_test(test_mpc SOURCES mpc/test_mpc.cpp LIBS gpcddp::mpc)
+gpcddp_add_test(test_mpc SOURCES mpc/test_mpc.cpp mpc/test_guide_path.cpp LIBS gpcddp::mpc)

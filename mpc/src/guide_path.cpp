@@ -228,7 +228,13 @@ std::optional<GuidePath> GuidePath::plan(const VectorXd& start, const VectorXd& 
   MatrixXd waypoints(dim, static_cast<Eigen::Index>(kept.size()));
   for (std::size_t j = 0; j < kept.size(); ++j)
     waypoints.col(static_cast<Eigen::Index>(j)) = kept[j];
-  return GuidePath(std::move(waypoints));
+  GuidePath path(std::move(waypoints));
+  // The clearance holds wherever start and goal allow it (a path from a start inside the zone
+  // leaves it from there); otherwise the obstacles leave no such path.
+  const double required = std::min(
+      {settings.clearance, pointClearance(start, obstacles), pointClearance(goal, obstacles)});
+  if (path.clearanceFrom(obstacles) < required - h) return std::nullopt;
+  return path;
 }
 
 }  // namespace gpcddp::mpc

@@ -48,7 +48,7 @@ const std::vector<std::string>& allMethods() {
 
 ExperimentResult runExperiment(const Scenario& scenario, const std::vector<std::string>& methods,
                                int realizations, std::uint64_t seed, bool progress,
-                               const std::atomic<bool>* stop, RealizationSink* sink) {
+                               const std::atomic<int>* stop, RealizationSink* sink) {
   const auto start = Clock::now();
   const mpc::ExperimentSpec& spec = scenario.spec;
   ExperimentResult out;
@@ -67,7 +67,7 @@ ExperimentResult runExperiment(const Scenario& scenario, const std::vector<std::
     std::unique_ptr<ProgressBar> bar;
     if (progress) bar = std::make_unique<ProgressBar>(m.name, realizations);
     auto tick = [&] {
-      if (stop && stop->load()) throw Interrupted("interrupted");  // unwinds the TBB loop
+      if (stop && stop->load() != 0) throw Interrupted("interrupted");  // unwinds the TBB loop
       if (bar) bar->advance();
     };
     montecarlo::ValidationAccumulator statistics(spec.model->stateSize(), knots, obstacleSet(spec),

@@ -5,26 +5,16 @@
 
 #include <CLI/CLI.hpp>
 #include <atomic>
-#include <csignal>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 
 #include "gpcddp/apps/experiment.hpp"
 #include "gpcddp/apps/experiment_writer.hpp"
+#include "gpcddp/apps/stop_signals.hpp"
 
 namespace gpcddp::apps {
-namespace {
-
-// SIGINT only sets this flag; the experiment polls it after each realization and stops cleanly
-// (no output file). A second SIGINT falls back to the default action.
-std::atomic<bool> interruptRequested{false};
-extern "C" void onInterrupt(int) {
-  interruptRequested.store(true);
-  std::signal(SIGINT, SIG_DFL);
-}
-
-}  // namespace
+namespace {}  // namespace
 
 std::optional<ExperimentOptions> parseExperimentOptions(int argc, const char* const* argv,
                                                         const std::string& model,
@@ -91,10 +81,10 @@ int run(int argc, char** argv, const std::string& model, const std::string& defa
   if (o.threads > 0)
     limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
                                                   static_cast<std::size_t>(o.threads));
-  std::signal(SIGINT, onInterrupt);
+  const std::atomic<int>& stop = installStopSignals();
   ExperimentWriter writer(o.out, scenario, realizations, seed);
   const ExperimentResult result =
-      runExperiment(scenario, methods, realizations, seed, true, &interruptRequested, &writer);
+      runExperiment(scenario, methods, realizations, seed, true, &stop, &writer);
   writer.finish(result);
   std::cout << summaryTable(result) << "wrote " << o.out << "\n";
   return 0;
@@ -108,8 +98,10 @@ int experimentMain(int argc, char** argv, const std::string& model,
     try {
       return run(argc, argv, model, defaultConfig);
     } catch (const Interrupted&) {
-      std::cerr << model << ": interrupted (SIGINT): stopped, no output written\n";
-      return 130;
+      const int signal = installStopSignals().load();
+      std::cerr << model << ": interrupted (" << stopSignalName(signal)
+                << "): stopped, no output written\n";
+      return 128 + signal;
     }
   });
 }

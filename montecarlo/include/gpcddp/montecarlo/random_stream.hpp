@@ -20,14 +20,16 @@ inline std::uint64_t splitmix64(std::uint64_t& state) {
   return z ^ (z >> 31);
 }
 
-/// Distinguishes independent uses of one seed (parameters of realizations, germs of s(p), ...).
-// (index * 4 + purpose: purpose 0 is never used, so Perturbations = 4 is distinct from the rest.)
+/// Distinguishes independent uses of one seed (parameters of realizations, germs of s(p), ...);
+/// the stream of (index, purpose) is keyed by index * kStreamPurposes + purpose.
 enum class StreamPurpose : std::uint64_t {
   Germs = 1,
   Realizations = 2,
   Noise = 3,
-  Perturbations = 4
+  Perturbations = 4,  ///< of initial controls (apps/tools/solver_convergence)
+  Layouts = 5         ///< of generated scenario layouts (apps layout generator)
 };
+inline constexpr std::uint64_t kStreamPurposes = 8;
 
 class RandomStream {
  public:
@@ -35,7 +37,8 @@ class RandomStream {
 
   RandomStream(std::uint64_t seed, std::uint64_t index,
                StreamPurpose purpose = StreamPurpose::Germs) {
-    std::uint64_t i = index * 4 + static_cast<std::uint64_t>(purpose) + 0x632BE59BD9B4E019ull;
+    std::uint64_t i =
+        index * kStreamPurposes + static_cast<std::uint64_t>(purpose) + 0x632BE59BD9B4E019ull;
     std::uint64_t mix = seed ^ splitmix64(i);
     std::uint64_t sm = splitmix64(mix);
     for (auto& s : s_) s = splitmix64(sm);

@@ -35,8 +35,8 @@ struct GuidePathSettings {
 class GuidePath {
  public:
   /// The shortest path with the clearance, or nullopt when none exists on the grid. Start and
-  /// goal may lie within the clearance (not inside an obstacle): the path then leaves / enters
-  /// that zone along the straight segment. Throws std::invalid_argument on mismatched
+  /// goal may lie within the clearance (not inside an obstacle): the path then keeps at least
+  /// their own clearance (less one cell). Throws std::invalid_argument on mismatched
   /// dimensions, a non-positive resolution or a grid above maxCells.
   static std::optional<GuidePath> plan(const Eigen::VectorXd& start, const Eigen::VectorXd& goal,
                                        const std::vector<ddp::BallObstacle>& obstacles,

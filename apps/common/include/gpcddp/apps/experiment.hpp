@@ -79,19 +79,19 @@ class RealizationSink {
                       const Eigen::MatrixXd& collisions) = 0;
 };
 
-/// Thrown by runExperiment when `stop` became true (e.g. on SIGINT): nothing is written.
+/// Thrown by runExperiment when `stop` became non-zero (a stop signal): nothing is written.
 class Interrupted : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
 
 /// Runs the methods (names from allMethods()). progress: draw progress bars on a terminal.
-/// stop (optional) is polled after every realization; when set, Interrupted is thrown.
+/// stop (optional) is polled after every realization; when non-zero, Interrupted is thrown.
 /// sink (optional) receives the realizations as they are done (ExperimentWriter streams them
 /// to HDF5).
 ExperimentResult runExperiment(const Scenario& scenario, const std::vector<std::string>& methods,
                                int realizations, std::uint64_t seed, bool progress,
-                               const std::atomic<bool>* stop = nullptr,
+                               const std::atomic<int>* stop = nullptr,
                                RealizationSink* sink = nullptr);
 
 /// The per-method summary table.

@@ -1,0 +1,112 @@
+#!/usr/bin/python3
+"""Figures of a stress-suite file (scenario_sweep's HDF5 output).
+
+<prefix>_layouts.png   every layout: obstacles, guide path, the gPC MPC CDDP realizations (green)
+                       and the deterministic MPC CDDP ones (grey); title: reach and the largest
+                       per-knot collision rate of the gPC MPC
+<prefix>_table.png     per layout and method: reach and the largest per-knot collision rate with
+                       its Clopper-Pearson 95 % interval, and the bound 1 - p
+
+usage: plot_sweep.py SWEEP.h5 [--out-prefix PREFIX] [--max-realizations K]
+"""
+import argparse
+import json
+import math
+import os
+import sys
+
+import h5py
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.patches import Circle  # noqa: E402
+
+METHODS = [("gpc_cddp", "gPC CDDP (open loop)", "#1f77b4"),
+           ("gpc_mpc_cddp", "gPC MPC CDDP", "#2e8b57"),
+           ("mpc_cddp", "MPC CDDP (deterministic)", "#7f7f7f")]
+
+
+def layouts_figure(f, prefix, k_max):
+    count = int(f["sweep"].attrs["layouts"])
+    cols = min(5, count)
+    rows = math.ceil(count / cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(3.2 * cols, 3.2 * rows), squeeze=False)
+    reach = f["sweep/gpc_mpc_cddp/reach"][:]
+    knot = f["sweep/gpc_mpc_cddp/max_knot_collision_rate"][:]
+    for i in range(rows * cols):
+        ax = axes[i // cols][i % cols]
+        if i >= count:
+            ax.axis("off")
+            continue
+        g = f[f"layouts/{i}"]
+        scenario = json.loads(g.attrs["config"])
+        for o in scenario["obstacles"]:
+            ax.add_patch(Circle(o["center"], o["radius"], color="#e7a1c6", alpha=0.9, zorder=1))
+        if "guide" in g:
+            path = g["guide"][:]
+            ax.plot(path[:, 0], path[:, 1], "k--", lw=0.8, zorder=3)
+        for method, _, color in METHODS[2:0:-1]:
+            x = g[f"{method}/x"]
+            for r in range(min(k_max, x.shape[0])):
+                ax.plot(x[r, :, 0], x[r, :, 1], color=color, lw=0.4, alpha=0.4, zorder=2)
+        x0, xg = scenario["x0"], scenario["x_goal"]
+        ax.plot(x0[0], x0[1], "ko", ms=4, zorder=5)
+        ax.plot(xg[0], xg[1], "k*", ms=9, zorder=5)
+        ax.set_aspect("equal")
+        ax.set_title(f"{i}: reach {reach[i]:.2f}, knot coll. {knot[i]:.2f}", fontsize=8)
+        ax.tick_params(labelsize=6)
+    fig.suptitle("Stress layouts: gPC MPC CDDP (green), deterministic MPC CDDP (grey), guide "
+                 "(dashed)", fontsize=10)
+    fig.tight_layout()
+    name = f"{prefix}_layouts.png"
+    fig.savefig(name, dpi=110)
+    plt.close(fig)
+    return name
+
+
+def table_figure(f, prefix):
+    count = int(f["sweep"].attrs["layouts"])
+    bound = 1.0 - json.loads(f["sweep/config"][0])["p"]
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(max(6, 0.45 * count + 2), 6), sharex=True)
+    index = np.arange(count)
+    width = 0.27
+    for j, (method, label, color) in enumerate(METHODS):
+        s = f[f"sweep/{method}"]
+        top.bar(index + (j - 1) * width, s["reach"][:], width, color=color, label=label)
+        rate = s["max_knot_collision_rate"][:]
+        low, high = s["max_knot_ci_low"][:], s["max_knot_ci_high"][:]
+        bottom.errorbar(index + (j - 1) * width, rate, yerr=[rate - low, high - rate], fmt="o",
+                        color=color, ms=3, capsize=2, label=label)
+    top.axhline(0.8, color="k", lw=0.8, ls=":")
+    top.set_ylabel("reach rate")
+    top.set_ylim(0, 1.05)
+    top.legend(fontsize=7, loc="lower left")
+    bottom.axhline(bound, color="r", lw=0.8, ls="--", label=f"1 - p = {bound:.2f}")
+    bottom.set_ylabel("largest per-knot\ncollision rate [95% CI]")
+    bottom.set_xlabel("layout")
+    bottom.set_xticks(index)
+    bottom.legend(fontsize=7, loc="upper left")
+    fig.tight_layout()
+    name = f"{prefix}_table.png"
+    fig.savefig(name, dpi=110)
+    plt.close(fig)
+    return name
+
+
+def main(argv):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("sweep")
+    parser.add_argument("--out-prefix")
+    parser.add_argument("--max-realizations", type=int, default=40)
+    args = parser.parse_args(argv)
+    prefix = args.out_prefix or os.path.splitext(args.sweep)[0]
+    with h5py.File(args.sweep, "r") as f:
+        for name in (layouts_figure(f, prefix, args.max_realizations), table_figure(f, prefix)):
+            print(f"wrote {name}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

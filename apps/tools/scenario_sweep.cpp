@@ -1,0 +1,213 @@
+// scenario_sweep: the stress suite of the wheeled robot. Generates K seeded layouts (obstacles
+// across the straight line, goals in every direction; apps/layout_generator.hpp), runs all three
+// methods on each with R realizations, and writes one HDF5 table (per layout and method: reach,
+// the largest per-knot collision rate with its Clopper-Pearson interval, the trajectory
+// collision probability with its interval, issues, cycle outcomes) plus every layout's scenario
+// and trajectories for figures (apps/plot_sweep.py).
+//
+//   scenario_sweep [--config TEMPLATE] [--layouts K] [--layout-seed L] [--realizations R]
+//                  [--seed S] [--threads T] [--out FILE.h5] [--overwrite] [--save-layouts DIR]
+
+#include <tbb/global_control.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "gpcddp/apps/experiment.hpp"
+#include "gpcddp/apps/layout_generator.hpp"
+#include "gpcddp/apps/stop_signals.hpp"
+#include "gpcddp/io/h5_writer.hpp"
+#include "gpcddp/montecarlo/clopper_pearson.hpp"
+
+namespace {
+
+using namespace gpcddp;
+namespace fs = std::filesystem;
+
+// Keeps every method's trajectories of one layout (R x (N+1) x n, row-major) for the figures.
+class TrajectorySink final : public apps::RealizationSink {
+ public:
+  void beginMethod(const std::string& method) override { x_[method].clear(); }
+  void append(const std::string& method, int, const std::vector<montecarlo::Realization>& chunk,
+              const Eigen::MatrixXd&) override {
+    auto& x = x_[method];
+    for (const auto& r : chunk)
+      x.insert(x.end(), r.states.data(), r.states.data() + r.states.size());
+  }
+  const std::vector<double>& trajectories(const std::string& method) { return x_[method]; }
+
+ private:
+  std::map<std::string, std::vector<double>> x_;
+};
+
+struct Row {
+  double reach, maxKnot, maxKnotLow, maxKnotHigh, collision, collisionLow, collisionHigh;
+  int issues;
+  std::array<long, 5> outcomes;
+  double medianSolve, maxSolve;
+};
+
+Row summarize(const apps::MethodOutcome& m) {
+  const auto& st = m.statistics;
+  Row row{};
+  row.reach = m.reachRate;
+  Eigen::Index worst = 0;
+  row.maxKnot = st.knotCollisionRate.size() ? st.knotCollisionRate.maxCoeff(&worst) : 0.0;
+  const long trials = std::max(1, st.finiteRealizations);
+  const auto knot = montecarlo::clopperPearson(std::lround(row.maxKnot * trials), trials);
+  row.maxKnotLow = knot.lower;
+  row.maxKnotHigh = knot.upper;
+  row.collision = st.collisionProbability.estimate;
+  row.collisionLow = st.collisionProbability.lower;
+  row.collisionHigh = st.collisionProbability.upper;
+  row.issues = m.problemRealizations;
+  row.outcomes = m.cycleOutcomes;
+  row.medianSolve = m.medianSolveTime;
+  row.maxSolve = m.maxSolveTime;
+  return row;
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{"Stress suite: all three methods on seeded robot layouts with blocked paths"};
+  std::string config = GPCDDP_DATA_DIR "/wheeled_robot.json", out = "results/scenario_sweep.h5",
+              saveLayouts;
+  int layouts = 20, realizations = 100, threads = 0;
+  long long layoutSeed = 1, seed = -1;
+  bool overwrite = false;
+  app.add_option("--config", config, "template scenario (JSON)")->capture_default_str();
+  app.add_option("--layouts", layouts, "number of layouts K >= 1")->capture_default_str();
+  app.add_option("--layout-seed", layoutSeed, "seed of the layouts (>= 0)")->capture_default_str();
+  app.add_option("--realizations", realizations, "realizations R >= 1 per layout")
+      ->capture_default_str();
+  app.add_option("--seed", seed, "seed of the realizations (default: the template's)");
+  app.add_option("--threads", threads, "worker threads T >= 1 (default: all cores)");
+  app.add_option("--out", out, "output HDF5 file")->capture_default_str();
+  app.add_flag("--overwrite", overwrite, "replace an existing output file");
+  app.add_option("--save-layouts", saveLayouts, "also write each layout's scenario file here");
+  if (!apps::parseCommandLine(app, argc, argv)) return 0;
+  if (layouts < 1 || layouts > 10000)
+    throw apps::UsageError("--layouts " + std::to_string(layouts) + " is out of range: 1..10000");
+  if (realizations < 1)
+    throw apps::UsageError("--realizations " + std::to_string(realizations) +
+                           " is out of range: must be >= 1");
+  if (layoutSeed < 0) throw apps::UsageError("--layout-seed must be >= 0");
+  if (app.count("--seed") && seed < 0) throw apps::UsageError("--seed must be >= 0");
+  if (app.count("--threads") && threads < 1) throw apps::UsageError("--threads must be >= 1");
+  apps::requireWritableOutput("--out", out);
+  if (!overwrite && fs::exists(out))
+    throw apps::UsageError("--out '" + out + "' exists: pass --overwrite to replace it");
+  if (!saveLayouts.empty() && !fs::is_directory(saveLayouts))
+    throw apps::UsageError("--save-layouts '" + saveLayouts + "' is not a directory");
+  const apps::Scenario base = apps::readScenario(config, "wheeled_robot");
+  std::ifstream in(config);
+  const nlohmann::json templateJson = nlohmann::json::parse(in);
+  const std::uint64_t realizationSeed = seed >= 0 ? static_cast<std::uint64_t>(seed) : base.seed;
+
+  std::unique_ptr<tbb::global_control> limit;
+  if (threads > 0)
+    limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                  static_cast<std::size_t>(threads));
+  const std::atomic<int>& stop = apps::installStopSignals();
+  io::H5Writer w(out);
+  w.createGroup("/sweep");
+  w.setAttribute("/sweep", "layouts", layouts);
+  w.setAttribute("/sweep", "layout_seed", static_cast<std::int64_t>(layoutSeed));
+  w.setAttribute("/sweep", "realizations", realizations);
+  w.setAttribute("/sweep", "seed", static_cast<std::int64_t>(realizationSeed));
+  w.setAttribute("/sweep", "template", config);
+  const std::vector<std::string>& methods = apps::allMethods();
+  std::map<std::string, std::vector<Row>> rows;
+  std::vector<std::string> configs;
+  std::printf("%-6s %-13s %7s %22s %24s %7s\n", "layout", "method", "reach",
+              "max knot coll. [95% CI]", "trajectory coll. [95% CI]", "issues");
+  for (int i = 0; i < layouts; ++i) {
+    const nlohmann::json layout =
+        apps::generateLayout(templateJson, static_cast<std::uint64_t>(layoutSeed), i);
+    const std::string text = layout.dump(2);
+    configs.push_back(text);
+    if (!saveLayouts.empty())
+      std::ofstream(fs::path(saveLayouts) / ("layout_" + std::to_string(i) + ".json")) << text;
+    const apps::Scenario scenario =
+        apps::parseScenario(text, "wheeled_robot", "layout " + std::to_string(i));
+    TrajectorySink sink;
+    const apps::ExperimentResult result =
+        apps::runExperiment(scenario, methods, realizations, realizationSeed, false, &stop, &sink);
+    const std::string g = "/layouts/" + std::to_string(i);
+    w.createGroup(g);
+    w.setAttribute(g, "config", text);
+    if (scenario.spec.guidePath)
+      w.writeMatrix(g + "/guide", scenario.spec.guidePath->waypoints().transpose());
+    for (const auto& m : result.methods) {
+      const Row row = summarize(m);
+      rows[m.name].push_back(row);
+      const auto& x = sink.trajectories(m.name);
+      const std::size_t knots = static_cast<std::size_t>(scenario.spec.horizon) + 1, n = 3;
+      w.writeArray(g + "/" + m.name + "/x", {static_cast<std::size_t>(realizations), knots, n},
+                   x.data());
+      char line[256];
+      std::snprintf(line, sizeof line,
+                    "%-6d %-13s %7.3f %7.3f [%5.3f, %5.3f] %8.3f [%5.3f, %5.3f] %7d\n", i,
+                    m.name.c_str(), row.reach, row.maxKnot, row.maxKnotLow, row.maxKnotHigh,
+                    row.collision, row.collisionLow, row.collisionHigh, row.issues);
+      std::cout << line << std::flush;
+    }
+  }
+  w.writeStrings("/sweep/config", configs);
+  for (const auto& [method, list] : rows) {
+    const std::string g = "/sweep/" + method;
+    auto column = [&](const char* name, auto field) {
+      Eigen::VectorXd v(static_cast<Eigen::Index>(list.size()));
+      for (std::size_t i = 0; i < list.size(); ++i)
+        v[static_cast<Eigen::Index>(i)] = field(list[i]);
+      w.writeVector(g + "/" + name, v);
+    };
+    column("reach", [](const Row& r) { return r.reach; });
+    column("max_knot_collision_rate", [](const Row& r) { return r.maxKnot; });
+    column("max_knot_ci_low", [](const Row& r) { return r.maxKnotLow; });
+    column("max_knot_ci_high", [](const Row& r) { return r.maxKnotHigh; });
+    column("collision_prob", [](const Row& r) { return r.collision; });
+    column("collision_ci_low", [](const Row& r) { return r.collisionLow; });
+    column("collision_ci_high", [](const Row& r) { return r.collisionHigh; });
+    column("issues", [](const Row& r) { return static_cast<double>(r.issues); });
+    column("median_solve_time", [](const Row& r) { return r.medianSolve; });
+    column("max_solve_time", [](const Row& r) { return r.maxSolve; });
+    Eigen::MatrixXd outcomes(static_cast<Eigen::Index>(list.size()), 5);
+    for (std::size_t i = 0; i < list.size(); ++i)
+      for (int c = 0; c < 5; ++c)
+        outcomes(static_cast<Eigen::Index>(i), c) = static_cast<double>(list[i].outcomes[c]);
+    w.writeMatrix(g + "/cycle_outcome_counts", outcomes);
+  }
+  w.commit();
+  // The stress criteria of the gPC MPC.
+  const double bound = 1.0 - base.spec.probability;
+  int withinBound = 0, reached = 0;
+  for (const Row& r : rows["gpc_mpc_cddp"]) {
+    withinBound += r.maxKnot <= bound;
+    reached += r.reach >= 0.8;
+  }
+  std::printf(
+      "gpc_mpc_cddp: max knot collision rate <= %.2f in %d of %d layouts, reach >= 0.8 in %d\n"
+      "wrote %s\n",
+      bound, withinBound, layouts, reached, out.c_str());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return gpcddp::apps::runGuarded("scenario_sweep", [&] {
+    try {
+      return run(argc, argv);
+    } catch (const gpcddp::apps::Interrupted&) {
+      const int signal = gpcddp::apps::installStopSignals().load();
+      std::cerr << "scenario_sweep: interrupted (" << gpcddp::apps::stopSignalName(signal)
+                << "): stopped, no output written\n";
+      return 128 + signal;
+    }
+  });
+}
