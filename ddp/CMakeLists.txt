@@ -6,6 +6,7 @@ gpcddp_add_module(ddp
     src/quadratic_tracking_cost.cpp
     src/constraint.cpp
     src/ball_obstacle_constraint.cpp
+    src/state_bound_constraint.cpp
     src/problem.cpp
     src/box_qp.cpp
     src/solver_result.cpp
@@ -23,4 +24,5 @@ gpcddp_add_module(ddp
     src/gpc/gpc_cost.cpp
     src/gpc/confidence_scaling.cpp
     src/gpc/chance_constraint.cpp
+    src/gpc/state_bound_chance_constraint.cpp
   PUBLIC_DEPS gpcddp::uq Eigen3::Eigen TBB::tbb)

@@ -41,17 +41,21 @@ if(GPCDDP_BUILD_APPS)
   add_dependencies(test_apps_io uq_quadrature)
 
   gpcddp_add_test(test_experiment_apps SOURCES apps/test_experiment_apps.cpp
-                  LIBS gpcddp::ddp gpcddp::h5io nlohmann_json::nlohmann_json COST 100)
+                  LIBS gpcddp::ddp gpcddp::montecarlo gpcddp::h5io nlohmann_json::nlohmann_json
+                  COST 100)
   target_compile_definitions(test_experiment_apps PRIVATE
     GPCDDP_WHEELED_ROBOT_PATH="$<TARGET_FILE:wheeled_robot>"
     GPCDDP_QUADROTOR_PATH="$<TARGET_FILE:quadrotor>"
+    GPCDDP_SCENARIO_SWEEP_PATH="$<TARGET_FILE:scenario_sweep>"
     GPCDDP_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
-  add_dependencies(test_experiment_apps wheeled_robot quadrotor)
+  add_dependencies(test_experiment_apps wheeled_robot quadrotor scenario_sweep)
 
   gpcddp_add_test(test_app_layer SOURCES apps/test_fuzz_regressions.cpp apps/test_progress_bar.cpp
+                  apps/test_layout_generator.cpp
                   LIBS gpcddp::experiment)
   target_compile_definitions(test_app_layer PRIVATE
-    GPCDDP_FUZZ_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz")
+    GPCDDP_FUZZ_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz"
+    GPCDDP_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 endif()
 
 # The consumer is built without sanitizer flags, so it cannot link a sanitized install.

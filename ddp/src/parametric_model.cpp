@@ -54,8 +54,7 @@ namespace gpcddp::ddp {
 
 void FixedParameterDynamics::calcHessianProduct(DynamicsData&, const ConstVectorRef& x,
                                                 const ConstVectorRef& u, const ConstVectorRef& w,
-                                                MatrixRef Hxx, MatrixRef Hux,
-                                                MatrixRef Huu) const {
+                                                MatrixRef Hxx, MatrixRef Hux, MatrixRef Huu) const {
   model_->stepHessianProduct(x, u, parameters_, w, Hxx, Hux, Huu);
 }
 

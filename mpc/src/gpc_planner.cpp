@@ -2,6 +2,7 @@
 
 #include "gpcddp/ddp/gpc/gpc_cost.hpp"
 #include "gpcddp/ddp/gpc/gpc_dynamics.hpp"
+#include "gpcddp/ddp/gpc/state_bound_chance_constraint.hpp"
 #include "gpcddp/ddp/quadratic_tracking_cost.hpp"
 #include "gpcddp/montecarlo/monte_carlo_scaling.hpp"
 
@@ -43,6 +44,9 @@ ddp::OptimalControlProblem GpcPlanner::makeProblem(
   p.dynamics = std::make_shared<ddp::GpcDynamics>(system);
   p.cost = cost;
   if (constraints) p.constraints.push_back(constraints);
+  if (!spec.stateBounds.empty())
+    p.constraints.push_back(std::make_shared<ddp::GpcStateBoundConstraints>(
+        system, spec.stateBounds, spec.probability));
   p.controlLower = spec.controlLower;
   p.controlUpper = spec.controlUpper;
   p.horizon = horizon;

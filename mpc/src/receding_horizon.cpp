@@ -5,6 +5,7 @@
 
 #include "gpcddp/ddp/ball_obstacle_constraint.hpp"
 #include "gpcddp/ddp/quadratic_tracking_cost.hpp"
+#include "gpcddp/ddp/state_bound_constraint.hpp"
 #include "gpcddp/montecarlo/random_stream.hpp"
 
 namespace gpcddp::mpc {
@@ -136,6 +137,8 @@ ddp::OptimalControlProblem makeDeterministicProblem(const ExperimentSpec& spec, 
   for (const auto& o : spec.obstacles)
     p.constraints.push_back(
         std::make_shared<ddp::BallObstacleConstraint>(spec.positions, o.center, o.radius));
+  if (!spec.stateBounds.empty())
+    p.constraints.push_back(std::make_shared<ddp::StateBoundConstraint>(spec.stateBounds));
   p.controlLower = spec.controlLower;
   p.controlUpper = spec.controlUpper;
   p.horizon = horizon;

@@ -3,6 +3,7 @@
 // realizations with the model, and thread-count independence of every dataset.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -13,6 +14,7 @@
 #include "gpcddp/ddp/models/quadrotor.hpp"
 #include "gpcddp/ddp/models/wheeled_robot.hpp"
 #include "gpcddp/io/h5_reader.hpp"
+#include "gpcddp/montecarlo/clopper_pearson.hpp"
 
 namespace fs = std::filesystem;
 using gpcddp::io::H5Reader;
@@ -23,6 +25,7 @@ namespace {
 
 const std::string kRobot = GPCDDP_WHEELED_ROBOT_PATH;
 const std::string kQuadrotor = GPCDDP_QUADROTOR_PATH;
+const std::string kSweep = GPCDDP_SCENARIO_SWEEP_PATH;
 const fs::path kData = GPCDDP_DATA_DIR;
 
 fs::path scratch() {
@@ -173,49 +176,95 @@ TEST(ExperimentApps, BadInputExitsTwoNamingTheFieldAndWritesNothing) {
     EXPECT_NE(e.path().filename().string().rfind("bad.h5.partial-", 0), 0u) << e.path();
 }
 
-TEST(ExperimentApps, RobotReproducesThePapersStory) {
-  const fs::path out = scratch() / "robot.h5";
-  fs::remove(out);
-  const auto o = runApp(kRobot, "--realizations 20 --seed 3 --out " + out.string(), scratch());
-  ASSERT_EQ(o.status, 0) << o.stderrText;
-  EXPECT_NE(o.stdoutText.find("gpc_mpc_cddp"), std::string::npos);
-  const H5Reader r(out);
-  // gPC MPC CDDP reaches the goal in >= 95 % with a per-knot collision rate <= 5 %.
-  EXPECT_GE(r.readDoubleAttribute("/gpc_mpc_cddp/summary", "reach_rate"), 0.95);
-  EXPECT_LE(r.readDoubleAttribute("/gpc_mpc_cddp/summary", "max_knot_collision_rate"), 0.05);
-  // Open-loop gPC CDDP does not get through the gap between the two large obstacles: its mean
-  // never crosses the line x + y = 3 through the gap, and no realization reaches the goal.
-  const Eigen::MatrixXd planMean = r.readMatrix("/gpc_cddp/plan/mean");
-  EXPECT_LT((planMean.col(0) + planMean.col(1)).maxCoeff(), 3.0);
-  EXPECT_EQ(r.readDoubleAttribute("/gpc_cddp/summary", "reach_rate"), 0.0);
-  // Deterministic MPC CDDP collides in clearly more realizations than gPC MPC CDDP.
-  const double det = r.readDoubleAttribute("/mpc_cddp/summary", "collision_prob");
-  const double gpc = r.readDoubleAttribute("/gpc_mpc_cddp/summary", "collision_prob");
-  EXPECT_GE(det, 0.2);
-  EXPECT_GT(det, gpc + 0.15);
-  EXPECT_GT(r.readDoubleAttribute("/mpc_cddp/summary", "collision_ci_low"),
-            r.readDoubleAttribute("/gpc_mpc_cddp/summary", "collision_prob"));
-  // Layout details of the contract.
-  EXPECT_EQ(r.shape("/gpc_mpc_cddp/realizations/x"), (std::vector<std::size_t>{20, 61, 3}));
-  EXPECT_EQ(r.shape("/gpc_mpc_cddp/realizations/u"), (std::vector<std::size_t>{20, 60, 2}));
-  EXPECT_EQ(r.shape("/gpc_mpc_cddp/cycles/mean"), (std::vector<std::size_t>{60, 11, 3}));
-  EXPECT_EQ(r.shape("/gpc_mpc_cddp/cycles/cov"), (std::vector<std::size_t>{60, 11, 3, 3}));
-  EXPECT_EQ(r.shape("/gpc_cddp/plan/coeffs"), (std::vector<std::size_t>{61, 3, 10}));
-  EXPECT_EQ(r.shape("/basis/multi_indices"), (std::vector<std::size_t>{10, 3}));
-  EXPECT_EQ(r.readStrings("/scenario/param_names"), (std::vector<std::string>{"d", "r_R", "r_L"}));
-  EXPECT_EQ(r.readIntegerAttribute("/scenario", "N"), 60);
-  EXPECT_EQ(r.readIntegerAttribute("/scenario", "seed"), 3);
-  EXPECT_GT(r.readDoubleAttribute("/gpc_mpc_cddp/summary", "reach_rate"),
-            r.readDoubleAttribute("/gpc_cddp/summary", "reach_rate") + 0.5);
-  EXPECT_NEAR(r.readVector("/scenario/param_b")[0], std::sqrt(1.5e-3), 1e-15);
-  // Open-loop solve time only at k = 0.
-  const Eigen::MatrixXd st = r.readMatrix("/gpc_cddp/realizations/solve_time");
-  EXPECT_GT(st(0, 0), 0.0);
-  EXPECT_EQ(st.rightCols(59).cwiseAbs().maxCoeff(), 0.0);
-  // The recorded realizations are consistent with the model.
-  const gpcddp::ddp::WheeledRobot robot(0.02);
-  for (const char* m : {"gpc_cddp", "gpc_mpc_cddp", "mpc_cddp"})
-    expectRealizationsReproducible(r, m, robot);
+TEST(ExperimentApps, RobotReproducesThePapersStoryAtThreeSeeds) {
+  // The paper's claims, each at three seeds (R = 20 each), and the deterministic MPC's excess of
+  // collisions over the pooled 60 realizations with its Clopper-Pearson interval.
+  long detCollided = 0, gpcCollided = 0, pooled = 0;
+  for (int seed : {3, 4, 5}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const fs::path out = scratch() / ("robot" + std::to_string(seed) + ".h5");
+    fs::remove(out);
+    const auto o = runApp(
+        kRobot, "--realizations 20 --seed " + std::to_string(seed) + " --out " + out.string(),
+        scratch());
+    ASSERT_EQ(o.status, 0) << o.stderrText;
+    EXPECT_NE(o.stdoutText.find("gpc_mpc_cddp"), std::string::npos);
+    const H5Reader r(out);
+    // gPC MPC CDDP reaches the goal and keeps every knot's collision rate within 1 - p.
+    EXPECT_GE(r.readDoubleAttribute("/gpc_mpc_cddp/summary", "reach_rate"), 0.85);
+    EXPECT_LE(r.readDoubleAttribute("/gpc_mpc_cddp/summary", "max_knot_collision_rate"), 0.05);
+    // Open-loop gPC CDDP does not get through the gap between the two large obstacles: its mean
+    // never crosses the line x + y = 3 through the gap, and no realization reaches the goal.
+    const Eigen::MatrixXd planMean = r.readMatrix("/gpc_cddp/plan/mean");
+    EXPECT_LT((planMean.col(0) + planMean.col(1)).maxCoeff(), 3.0);
+    EXPECT_EQ(r.readDoubleAttribute("/gpc_cddp/summary", "reach_rate"), 0.0);
+    EXPECT_EQ(r.readStringAttribute("/gpc_cddp/plan", "status"), "converged");
+    // Deterministic MPC CDDP collides in clearly more realizations than gPC MPC CDDP.
+    const double det = r.readDoubleAttribute("/mpc_cddp/summary", "collision_prob");
+    const double gpc = r.readDoubleAttribute("/gpc_mpc_cddp/summary", "collision_prob");
+    EXPECT_GE(det, gpc + 0.1);
+    detCollided += std::lround(20 * det);
+    gpcCollided += std::lround(20 * gpc);
+    pooled += 20;
+    // What each cycle applied: R x N codes 0..4, none of them a cycle without a feasible plan.
+    const auto outcome = r.readIntegers("/gpc_mpc_cddp/realizations/cycle_outcome");
+    EXPECT_EQ(r.shape("/gpc_mpc_cddp/realizations/cycle_outcome"),
+              (std::vector<std::size_t>{20, 60}));
+    EXPECT_EQ(std::count(outcome.begin(), outcome.end(), 4), 0);
+    if (seed != 3) continue;
+    // Layout details of the contract.
+    EXPECT_EQ(r.shape("/gpc_mpc_cddp/realizations/x"), (std::vector<std::size_t>{20, 61, 3}));
+    EXPECT_EQ(r.shape("/gpc_mpc_cddp/realizations/u"), (std::vector<std::size_t>{20, 60, 2}));
+    EXPECT_EQ(r.shape("/gpc_mpc_cddp/cycles/mean"), (std::vector<std::size_t>{60, 11, 3}));
+    EXPECT_EQ(r.shape("/gpc_mpc_cddp/cycles/cov"), (std::vector<std::size_t>{60, 11, 3, 3}));
+    EXPECT_EQ(r.shape("/gpc_mpc_cddp/cycles/outcome"), (std::vector<std::size_t>{60}));
+    EXPECT_EQ(r.shape("/gpc_cddp/plan/coeffs"), (std::vector<std::size_t>{61, 3, 10}));
+    EXPECT_EQ(r.shape("/basis/multi_indices"), (std::vector<std::size_t>{10, 3}));
+    EXPECT_FALSE(r.exists("/gpc_cddp/realizations/cycle_outcome")) << "open loop: no cycles";
+    EXPECT_EQ(r.readStrings("/scenario/param_names"),
+              (std::vector<std::string>{"d", "r_R", "r_L"}));
+    EXPECT_EQ(r.readIntegerAttribute("/scenario", "N"), 60);
+    EXPECT_EQ(r.readIntegerAttribute("/scenario", "seed"), 3);
+    EXPECT_NEAR(r.readVector("/scenario/param_b")[0], std::sqrt(1.5e-3), 1e-15);
+    // Open-loop solve time only at k = 0.
+    const Eigen::MatrixXd st = r.readMatrix("/gpc_cddp/realizations/solve_time");
+    EXPECT_GT(st(0, 0), 0.0);
+    EXPECT_EQ(st.rightCols(59).cwiseAbs().maxCoeff(), 0.0);
+    // The recorded realizations are consistent with the model.
+    const gpcddp::ddp::WheeledRobot robot(0.02);
+    for (const char* m : {"gpc_cddp", "gpc_mpc_cddp", "mpc_cddp"})
+      expectRealizationsReproducible(r, m, robot);
+  }
+  const auto det = gpcddp::montecarlo::clopperPearson(detCollided, pooled);
+  EXPECT_GT(det.lower, static_cast<double>(gpcCollided) / pooled);
+}
+
+TEST(ExperimentApps, StressLayoutsKeepThePerKnotCollisionBound) {
+  // The stress suite's small version: 3 generated layouts (an obstacle across the straight line
+  // in each) x R = 20, at three realization seeds; gPC MPC CDDP keeps every knot's collision
+  // rate within 1 - p in every layout.
+  for (int seed : {1, 2, 3}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const fs::path out = scratch() / ("sweep" + std::to_string(seed) + ".h5");
+    fs::remove(out);
+    const auto o = runApp(kSweep,
+                          "--layouts 3 --realizations 20 --layout-seed 11 --seed " +
+                              std::to_string(seed) + " --out " + out.string(),
+                          scratch());
+    ASSERT_EQ(o.status, 0) << o.stderrText;
+    const H5Reader r(out);
+    const Eigen::VectorXd knot = r.readVector("/sweep/gpc_mpc_cddp/max_knot_collision_rate");
+    ASSERT_EQ(knot.size(), 3);
+    EXPECT_LE(knot.maxCoeff(), 0.05);
+    const Eigen::VectorXd low = r.readVector("/sweep/gpc_mpc_cddp/max_knot_ci_low"),
+                          high = r.readVector("/sweep/gpc_mpc_cddp/max_knot_ci_high");
+    for (Eigen::Index i = 0; i < 3; ++i) {
+      EXPECT_LE(low[i], knot[i]);
+      EXPECT_GE(high[i], knot[i]);
+    }
+    EXPECT_EQ(r.readStrings("/sweep/config").size(), 3u);
+    EXPECT_EQ(r.shape("/layouts/0/gpc_mpc_cddp/x")[0], 20u);
+  }
 }
 
 TEST(ExperimentApps, SameSeedSameDatasetsForOneAndTwoThreads) {

@@ -77,29 +77,33 @@ TEST(ChanceConstraint, ValueMatchesClosedFormEigenvalues) {
   EXPECT_GE(schatten8, lambdaMax);
   EXPECT_LE(schatten8, std::pow(2.0, 1.0 / 8) * lambdaMax);
   for (const auto& [order, bound] : {std::pair{0, lambdaMax}, std::pair{8, schatten8}}) {
-    const auto c = robotConstraints(system, 1e-4, order);
+    auto c = robotConstraints(system, 1e-4, order);
     const double rho = std::sqrt(s * bound + 1e-8);
-    VectorXd g(2);
-    c.evaluate(3, X, VectorXd::Zero(2), g);
     const Eigen::Vector2d mean(X[system->index(0, 0)], X[system->index(1, 0)]);
-    EXPECT_NEAR(g[0], std::pow(0.3 + rho, 2) - (mean - Eigen::Vector2d(1.0, 0.5)).squaredNorm(),
-                1e-12)
-        << "order " << order;
-    EXPECT_NEAR(g[1], std::pow(0.2 + rho, 2) - (mean - Eigen::Vector2d(-0.5, 0.2)).squaredNorm(),
-                1e-12)
-        << "order " << order;
+    const double d0 = (mean - Eigen::Vector2d(1.0, 0.5)).norm(),
+                 d1 = (mean - Eigen::Vector2d(-0.5, 0.2)).norm();
+    VectorXd g(2);
+    c.evaluate(3, X, VectorXd::Zero(2), g);  // the distance form (default)
+    EXPECT_NEAR(g[0], 0.3 + rho - d0, 1e-12) << "order " << order;
+    EXPECT_NEAR(g[1], 0.2 + rho - d1, 1e-12) << "order " << order;
+    c.setForm(ObstacleForm::Squared);
+    c.evaluate(3, X, VectorXd::Zero(2), g);
+    EXPECT_NEAR(g[0], std::pow(0.3 + rho, 2) - d0 * d0, 1e-12) << "order " << order;
+    EXPECT_NEAR(g[1], std::pow(0.2 + rho, 2) - d1 * d1, 1e-12) << "order " << order;
     EXPECT_NEAR(c.confidenceRadius(3, X), rho, 1e-14) << "order " << order;
   }
 }
 
 TEST(ChanceConstraint, GradientAndHessianMatchFiniteDifferences) {
   const auto system = paperRobotGpcSystem();
-  for (int order : {0, 2, 8}) {
-    const auto c = robotConstraints(system, 1e-4, order);
-    std::mt19937 rng(2);
-    for (int trial = 0; trial < 5; ++trial)
-      expectDerivativesMatch(c, randomCoefficients(*system, rng, 0.1), 1e-6, 1e-7, 1e-5);
-  }
+  for (const ObstacleForm form : {ObstacleForm::Distance, ObstacleForm::Squared})
+    for (int order : {0, 2, 8}) {
+      auto c = robotConstraints(system, 1e-4, order);
+      c.setForm(form);
+      std::mt19937 rng(2);
+      for (int trial = 0; trial < 5; ++trial)
+        expectDerivativesMatch(c, randomCoefficients(*system, rng, 0.1), 1e-6, 1e-7, 1e-5);
+    }
 }
 
 TEST(ChanceConstraint, SchattenBoundIsSmoothWhereLambdaMaxIsRepeated) {
@@ -129,7 +133,8 @@ TEST(ChanceConstraint, NearZeroCovarianceStillMatchesFiniteDifferences) {
 
 TEST(ChanceConstraint, ZeroCovarianceIsFiniteAndConservative) {
   const auto system = paperRobotGpcSystem();
-  const auto c = robotConstraints(system);
+  auto c = robotConstraints(system);
+  c.setForm(ObstacleForm::Squared);
   const VectorXd X = system->deterministicCoefficients(Eigen::Vector3d(0.2, 0.1, 0.0));
   VectorXd g(2);
   c.evaluate(1, X, VectorXd::Zero(2), g);
@@ -180,6 +185,7 @@ TEST(ChanceConstraint, SphericalObstacleForTheQuadrotor) {
   EXPECT_NEAR(c.scalingPerKnot()[0], 7.814727903251178, 1e-12);  // chi2inv(0.95, 3)
   for (int order : {0, 8}) {
     c.setBoundOrder(order);
+    c.setForm(order == 0 ? ObstacleForm::Squared : ObstacleForm::Distance);
     std::mt19937 rng(4);
     expectDerivativesMatch(c, randomCoefficients(*system, rng, 0.1), 1e-6, 1e-7, 1e-5);
   }

@@ -122,21 +122,35 @@ TEST(ClopperPearson, MatchesTabulatedIntervals) {
   EXPECT_THROW(clopperPearson(5, 4), std::invalid_argument);
 }
 
+// The estimate's 95 % interval holds the exact s(p) at 16 or more of 20 seeds: a 95 % interval
+// misses at 5 % of them, so fewer than 16 has probability 0.003 (binomial(20, 0.95)).
+template <class Estimate>
+void expectCoverageOverSeeds(Estimate&& estimate, double exact) {
+  int covered = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const ScalingEstimate e = estimate(seed);
+    covered += e.quantile.lower <= exact && exact <= e.quantile.upper;
+  }
+  EXPECT_GE(covered, 16) << "exact " << exact;
+}
+
 TEST(MonteCarloScaling, GaussianPositionGivesChiSquareQuantile) {
   const auto system = robotSystem();
-  MonteCarloScaling scaling(*system, 200000, 11);
   // z linear in the Gaussian germs: x = 0.1 xi_1 + 0.05 xi_2, y = -0.02 xi_1 + 0.08 xi_3.
   Eigen::VectorXd X = system->deterministicCoefficients(Eigen::Vector3d(1, 2, 0));
   X[system->index(0, 1)] = 0.1;
   X[system->index(0, 2)] = 0.05;
   X[system->index(1, 1)] = -0.02;
   X[system->index(1, 3)] = 0.08;
-  const ScalingEstimate e = scaling.estimate(*system, {0, 1}, X, 0.95);
+  auto estimate = [&](std::uint64_t seed) {
+    MonteCarloScaling scaling(*system, 50000, seed);
+    return scaling.estimate(*system, {0, 1}, X, 0.95);
+  };
+  const ScalingEstimate e = estimate(1);
   EXPECT_EQ(e.rank, 2);
   EXPECT_NEAR(e.gaussian, 5.991464547107979, 1e-12);
-  EXPECT_LE(e.quantile.lower, chi2inv(0.95, 2));
-  EXPECT_GE(e.quantile.upper, chi2inv(0.95, 2));
-  EXPECT_LT(e.quantile.upper - e.quantile.lower, 0.2);
+  EXPECT_LT(e.quantile.upper - e.quantile.lower, 0.4);
+  expectCoverageOverSeeds(estimate, chi2inv(0.95, 2));
 }
 
 TEST(MonteCarloScaling, NonGaussianClosedForms) {
@@ -146,25 +160,26 @@ TEST(MonteCarloScaling, NonGaussianClosedForms) {
     const auto system = std::make_shared<GpcSystem>(
         std::make_shared<Carrier>(), std::vector<RandomVariable>{RandomVariable::normal(0, 1)},
         std::vector<UncertainInitialState>{}, GpcSettings{2, {3}});
-    MonteCarloScaling scaling(*system, 200000, 5);
     const Eigen::Vector3d X(1.0, 0.0, 1.0);
-    const ScalingEstimate e = scaling.estimate(*system, {0}, X, 0.95);
-    const double exact = std::pow(chi2inv(0.95, 1) - 1, 2) / 2;
-    EXPECT_LE(e.quantile.lower, exact);
-    EXPECT_GE(e.quantile.upper, exact);
-    EXPECT_NEAR(e.gaussian, chi2inv(0.95, 1), 1e-12);
+    auto estimate = [&](std::uint64_t seed) {
+      MonteCarloScaling scaling(*system, 50000, seed);
+      return scaling.estimate(*system, {0}, X, 0.95);
+    };
+    expectCoverageOverSeeds(estimate, std::pow(chi2inv(0.95, 1) - 1, 2) / 2);
+    EXPECT_NEAR(estimate(1).gaussian, chi2inv(0.95, 1), 1e-12);
   }
   // z = xi with xi ~ U[-1, 1]: D = 3 xi^2, s(p) = 3 p^2.
   {
     const auto system = std::make_shared<GpcSystem>(
         std::make_shared<Carrier>(), std::vector<RandomVariable>{RandomVariable::uniform(-1, 1)},
         std::vector<UncertainInitialState>{}, GpcSettings{1, {2}});
-    MonteCarloScaling scaling(*system, 200000, 6);
     const Eigen::Vector2d X(0.5, 1.0);
-    const ScalingEstimate e = scaling.estimate(*system, {0}, X, 0.9);
-    EXPECT_LE(e.quantile.lower, 3 * 0.81);
-    EXPECT_GE(e.quantile.upper, 3 * 0.81);
-    EXPECT_LT(e.quantile.upper - e.quantile.lower, 0.05);
+    auto estimate = [&](std::uint64_t seed) {
+      MonteCarloScaling scaling(*system, 50000, seed);
+      return scaling.estimate(*system, {0}, X, 0.9);
+    };
+    expectCoverageOverSeeds(estimate, 3 * 0.81);
+    EXPECT_LT(estimate(1).quantile.upper - estimate(1).quantile.lower, 0.1);
   }
 }
 
@@ -180,8 +195,12 @@ TEST(MonteCarloScaling, SingularAndZeroCovariance) {
   const ScalingEstimate one = scaling.estimate(*system, {0, 1}, X, 0.95);
   EXPECT_EQ(one.rank, 1);
   EXPECT_TRUE(std::isfinite(one.quantile.value));
-  EXPECT_LE(one.quantile.lower, chi2inv(0.95, 1));
-  EXPECT_GE(one.quantile.upper, chi2inv(0.95, 1));
+  expectCoverageOverSeeds(
+      [&](std::uint64_t seed) {
+        MonteCarloScaling seeded(*system, 50000, seed);
+        return seeded.estimate(*system, {0, 1}, X, 0.95);
+      },
+      chi2inv(0.95, 1));
 }
 
 TEST(MonteCarlo, BitwiseIdenticalForOneTwoAndEightThreads) {

@@ -2,10 +2,14 @@
 // first control of a cycle against an independent gPC CDDP solve of the same problem.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <initializer_list>
 
+#include "gpcddp/ddp/ball_obstacle_constraint.hpp"
 #include "gpcddp/ddp/models/wheeled_robot.hpp"
+#include "gpcddp/ddp/quadratic_tracking_cost.hpp"
 #include "gpcddp/mpc/gpc_planner.hpp"
+#include "gpcddp/mpc/plan_selection.hpp"
 #include "gpcddp/mpc/receding_horizon.hpp"
 
 using namespace gpcddp;
@@ -91,4 +95,65 @@ TEST(RecedingHorizon, MeasurementNoiseResetCarriesTheNoiseCovariance) {
   EXPECT_NEAR(cycles[0].covariance[0](1, 1), 4e-4, 1e-15);
   EXPECT_EQ(cycles[0].covariance[0](2, 2), 0.0);
   EXPECT_TRUE(u.allFinite());
+}
+
+namespace {
+
+// The deterministic robot heading for a disc 0.6 m ahead (nominal parameters, H = 10).
+ddp::OptimalControlProblem discAhead() {
+  ddp::OptimalControlProblem p;
+  p.dynamics = std::make_shared<ddp::FixedParameterDynamics>(
+      std::make_shared<ddp::WheeledRobot>(0.02), Eigen::Vector3d(0.2, 0.2, 0.2));
+  p.cost = std::make_shared<ddp::QuadraticTrackingCost>(
+      MatrixXd(Eigen::Vector3d(10, 10, 0).asDiagonal()),
+      MatrixXd(Eigen::Vector3d(100, 100, 0).asDiagonal()), 5e-3 * MatrixXd::Identity(2, 2),
+      vec({3, 0, 0}));
+  p.constraints.push_back(
+      std::make_shared<ddp::BallObstacleConstraint>(std::vector<int>{0, 1}, vec({0.8, 0}), 0.2));
+  p.controlLower = VectorXd::Constant(2, -100);
+  p.controlUpper = VectorXd::Constant(2, 100);
+  p.horizon = 10;
+  return p;
+}
+
+}  // namespace
+
+TEST(PlanSelection, AppliesTheSolveWhenFeasibleElseTheSafeAlternatives) {
+  const VectorXd x0 = VectorXd::Zero(3);
+  const MatrixXd standstill = MatrixXd::Zero(2, 10), full = MatrixXd::Constant(2, 10, 100.0);
+  mpc::PlanSelector selector(3, 2, 10);
+  // A solve that converges: its plan.
+  {
+    ddp::ConstrainedDdpSolver solver(discAhead());
+    solver.solve(x0, standstill);
+    ASSERT_EQ(solver.result().status, ddp::SolverStatus::Converged);
+    EXPECT_EQ(selector.select(solver, x0, &standstill, standstill, 1e-4),
+              mpc::CycleOutcome::Converged);
+    EXPECT_EQ(selector.controls(), solver.result().controls);
+  }
+  // One iteration from full speed into the disc: infeasible. The previous plan (standstill) is
+  // feasible and applied; without one, the safe control is; with neither, the least violating.
+  ddp::SolverOptions once;
+  once.maxIterations = 1;
+  ddp::ConstrainedDdpSolver solver(discAhead(), once);
+  solver.solve(x0, full);
+  ASSERT_GT(solver.result().maxViolation, 1e-2);
+  EXPECT_EQ(selector.select(solver, x0, &standstill, full, 1e-4), mpc::CycleOutcome::PreviousPlan);
+  EXPECT_EQ(selector.controls(), standstill);
+  EXPECT_EQ(selector.states().col(10), x0) << "its predicted trajectory: standing still";
+  solver.solve(x0, full);
+  EXPECT_EQ(selector.select(solver, x0, &full, standstill, 1e-4), mpc::CycleOutcome::SafeControl);
+  EXPECT_EQ(selector.controls(), standstill);
+  EXPECT_EQ(selector.select(solver, x0, nullptr, standstill, 1e-4), mpc::CycleOutcome::SafeControl);
+  // Everything infeasible: the candidate with the least predicted violation, reported.
+  const MatrixXd half = MatrixXd::Constant(2, 10, 60.0);
+  solver.solve(x0, full);
+  const double solveViolation = solver.result().maxViolation;
+  const double halfViolation = solver.violationOf(x0, half);
+  const double fullViolation = solver.violationOf(x0, full);
+  solver.solve(x0, full);
+  const mpc::CycleOutcome outcome = selector.select(solver, x0, &half, full, 1e-4);
+  EXPECT_EQ(outcome, mpc::CycleOutcome::LeastViolation);
+  EXPECT_NEAR(selector.violation(), std::min({solveViolation, halfViolation, fullViolation}),
+              1e-12);
 }

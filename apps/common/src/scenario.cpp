@@ -1,5 +1,6 @@
 #include "gpcddp/apps/scenario.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -193,6 +194,29 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
     if ((goal - b.center).norm() <= b.radius)
       in.fail(path, "contains the goal x_goal: the task cannot be completed");
     s.obstacles.push_back(b);
+  }
+
+  if (in.has(root, "state_bounds")) {
+    const json& bounds = root["state_bounds"];
+    if (!bounds.is_array()) in.fail("state_bounds", "must be an array of bound objects");
+    const auto stateNames = model->stateNames();
+    for (std::size_t b = 0; b < bounds.size(); ++b) {
+      const std::string path = "state_bounds[" + std::to_string(b) + "]";
+      const std::string name = in.text(bounds[b], "state", path + ".state");
+      const auto it = std::find(stateNames.begin(), stateNames.end(), name);
+      if (it == stateNames.end()) {
+        std::string allowed;
+        for (const auto& n : stateNames) allowed += (allowed.empty() ? "" : ", ") + n;
+        in.fail(path + ".state", "is '" + name + "': allowed " + allowed);
+      }
+      ddp::StateBound bound;
+      bound.state = static_cast<int>(it - stateNames.begin());
+      bound.lower = in.number(bounds[b], "lower", path + ".lower", -1e300, 1e300);
+      bound.upper = in.number(bounds[b], "upper", path + ".upper", bound.lower, 1e300, true);
+      if (s.x0[bound.state] < bound.lower || s.x0[bound.state] > bound.upper)
+        in.fail(path, "excludes the start x0 (" + name + " = " + str(s.x0[bound.state]) + ")");
+      s.stateBounds.push_back(bound);
+    }
   }
 
   const json& cost = in.at(root, "cost", "cost");

@@ -117,6 +117,10 @@ GpcChanceConstraints::GpcChanceConstraints(std::shared_ptr<const GpcSystem> syst
       Eigen::VectorXd::Constant(horizon + 1, GaussianScaling::chiSquareQuantile(probability_, dim));
 }
 
+void GpcChanceConstraints::setForm(ObstacleForm form) {
+  form_ = form;
+}
+
 void GpcChanceConstraints::setBoundOrder(int order) {
   if (order != 0 && (order < 2 || order > kMaxBoundOrder))
     throw std::invalid_argument("GpcChanceConstraints: bound order " + std::to_string(order) +
@@ -154,7 +158,9 @@ void GpcChanceConstraints::evaluate(int k, const ConstVectorRef& X, const ConstV
       dist2 += e * e;
     }
     const double reach = obstacles_[o].radius + rho;
-    g[static_cast<Eigen::Index>(o)] = reach * reach - dist2;
+    g[static_cast<Eigen::Index>(o)] = form_ == ObstacleForm::Squared
+                                          ? reach * reach - dist2
+                                          : reach - std::sqrt(dist2 + kDistanceSmoothing);
   }
 }
 
@@ -255,14 +261,26 @@ void GpcChanceConstraints::derivatives(int k, const ConstVectorRef& X, const Con
     d.guu[o].setZero();
     d.gux[o].setZero();
     const double reach = obstacles_[o].radius + rho;
+    // Squared form: G = reach^2 - |e|^2, dG = 2 reach drho - 2 e, d2G = 2 drho drho^T +
+    // 2 reach d2rho - 2 I. Distance form: G = reach - |e|, dG = drho - e / |e|,
+    // d2G = d2rho - (I - e e^T / |e|^2) / |e|, |e| smoothed (kDistanceSmoothing).
+    const bool squared = form_ == ObstacleForm::Squared;
+    double e[kMax] = {0, 0, 0}, dist2 = kDistanceSmoothing;
+    for (int a = 0; a < dim; ++a) {
+      e[a] = z(a, 0) - obstacles_[o].center[a];
+      dist2 += e[a] * e[a];
+    }
+    const double dist = std::sqrt(dist2);
+    const double rhoScale = squared ? 2.0 * reach : 1.0;
     for (int a = 0; a < dim; ++a)
       for (int j = 0; j < K1; ++j) {
-        double grad = 2.0 * reach * gradRho[a * K1 + j];
-        if (j == 0) grad -= 2.0 * (z(a, 0) - obstacles_[o].center[a]);
+        double grad = rhoScale * gradRho[a * K1 + j];
+        if (j == 0) grad -= squared ? 2.0 * e[a] : e[a] / dist;
         d.gx(row, first(a) + j) = grad;
       }
     // Column (b, h) of the Hessian, position block a: rows first(a) .. first(a) + K1 - 1.
     auto& out = d.gxx[o];
+    const double outerScale = squared ? 2.0 : 0.0;
     for (int b = 0; b < dim; ++b)
       for (int h = 0; h < K1; ++h) {
         const int q = b * K1 + h;
@@ -273,11 +291,14 @@ void GpcChanceConstraints::derivatives(int k, const ConstVectorRef& X, const Con
           double* target = column + first(a);
           const double* gp = gradRho + a * K1;
           const double* hp = hessColumn + a * K1;
-          for (int j = 0; j < K1; ++j) target[j] = 2.0 * gp[j] * gq + 2.0 * reach * hp[j];
+          for (int j = 0; j < K1; ++j) target[j] = outerScale * gp[j] * gq + rhoScale * hp[j];
         }
       }
-    // The mean's distance term -||zbar - z_c||^2: -2 on the diagonal of the mean coefficients.
-    for (int a = 0; a < dim; ++a) out(first(a), first(a)) -= 2.0;
+    // The mean's distance term on the mean coefficients.
+    for (int a = 0; a < dim; ++a)
+      for (int b = 0; b < dim; ++b)
+        out(first(a), first(b)) -=
+            squared ? (a == b ? 2.0 : 0.0) : ((a == b ? 1.0 : 0.0) - e[a] * e[b] / dist2) / dist;
   }
 }
 

@@ -17,7 +17,7 @@ struct SolverOptions {
   /// changed than solved).
   int maxInnerIterations = 100;
   // --- first-order tolerances of a Converged result --------------------------------------
-  double stationarityTolerance = 1e-7;  ///< relative to 1 + |merit|, see above
+  double stationarityTolerance = 1e-6;  ///< relative to 1 + |merit|, see above
   double constraintTolerance = 1e-4;    ///< largest violation max(g, 0) accepted
   // --- inner loop: control-limited DDP -------------------------------------------------
   /// Expand the dynamics to second order (full DDP) where the model provides its Hessian

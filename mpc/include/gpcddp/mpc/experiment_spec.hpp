@@ -11,6 +11,7 @@
 #include "gpcddp/ddp/gpc/gpc_system.hpp"
 #include "gpcddp/ddp/parametric_model.hpp"
 #include "gpcddp/ddp/solver_options.hpp"
+#include "gpcddp/ddp/state_bound_constraint.hpp"
 #include "gpcddp/mpc/guide_path.hpp"
 
 namespace gpcddp::mpc {
@@ -19,14 +20,6 @@ using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
 enum class ScalingSource { Gaussian, MonteCarlo };
-
-/// The solver settings of receding-horizon solves: once feasible, the iterates stay feasible, so
-/// a solve that its real-time budget stops still returns a feasible plan when it started from one.
-inline ddp::SolverOptions recedingHorizonSolverOptions() {
-  ddp::SolverOptions o;
-  o.keepFeasibility = true;
-  return o;
-}
 
 struct ExperimentSpec {
   std::string modelName;  ///< "wheeled_robot" or "quadrotor"
@@ -41,6 +34,10 @@ struct ExperimentSpec {
   VectorXd x0, goal;
   std::vector<int> positions;  ///< state indices of the position
   std::vector<ddp::BallObstacle> obstacles;
+  /// Bounds on single states (e.g. the quadrotor's roll and pitch), as chance constraints with
+  /// probability p on the gPC state (GpcStateBoundConstraints) and plain bounds for the
+  /// deterministic MPC; empty: none.
+  std::vector<ddp::StateBound> stateBounds;
   MatrixXd stateWeight, terminalWeight, controlWeight;  ///< A, A_f, R (deterministic units)
   VectorXd controlLower, controlUpper;
   VectorXd initialControl;  ///< warm start of every solve from scratch
@@ -48,9 +45,9 @@ struct ExperimentSpec {
   /// solve's plan nor the previous plan is feasible for the new prediction (mpc/plan_selection):
   /// the robot's standstill (0), the quadrotor's hover forces.
   VectorXd safeControl;
-  ddp::SolverOptions openLoopSolver;                              ///< gPC CDDP over N
-  ddp::SolverOptions mpcSolver = recedingHorizonSolverOptions();  ///< each receding-horizon solve
-  int mpcFirstMaxIterations = 200;  ///< the first (cold-started) MPC solve
+  ddp::SolverOptions openLoopSolver;  ///< gPC CDDP over N
+  ddp::SolverOptions mpcSolver;       ///< each receding-horizon solve
+  int mpcFirstMaxIterations = 200;    ///< the first (cold-started) MPC solve
   /// Solve the first cycle from x0 once, before the loop starts (as a controller is switched on
   /// with a plan), with mpcFirstMaxIterations; every realization's first online solve is then
   /// warm-started from it and runs on the mpcSolver budget like the others.

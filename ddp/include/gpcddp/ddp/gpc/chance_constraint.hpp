@@ -1,7 +1,8 @@
 #pragma once
 // Chance constraints P[z_k outside obstacle] >= p for circular (2-D) or spherical (3-D)
 // obstacles, made deterministic with the confidence region of the gPC state (paper, Sec. IV-A):
-//   G = (r_c + rho)^2 - ||zbar - z_c||^2 <= 0,   rho = sqrt(s(p) l(Sigma) + eps^2),
+//   G = r_c + rho - ||zbar - z_c|| <= 0,   rho = sqrt(s(p) l(Sigma) + eps^2)
+// (or the paper's squared form (r_c + rho)^2 - ||zbar - z_c||^2, see ObstacleForm),
 // zbar, Sigma the mean and covariance of the position z from the coefficients X, and l(Sigma) the
 // paper's lambda_max(Sigma) or, by default, a smooth upper bound of it: the Schatten p-norm
 //   l_p(Sigma) = (sum_i lambda_i^p)^(1/p),  lambda_max <= l_p <= dim^(1/p) lambda_max
@@ -35,6 +36,12 @@
 
 namespace gpcddp::ddp {
 
+/// How an obstacle row measures the clearance: the paper's squared form
+/// (r_c + rho)^2 - ||zbar - z_c||^2, or the distance form r_c + rho - ||zbar - z_c|| (the same
+/// zero set; in metres, linear in rho and in the distance, so that large spreads and deep
+/// violations do not dominate the penalty with their fourth powers; the default).
+enum class ObstacleForm { Squared, Distance };
+
 struct BallObstacle {
   Eigen::VectorXd center;  ///< 2 or 3 coordinates
   double radius = 0.0;
@@ -45,6 +52,8 @@ class GpcChanceConstraints final : public Constraint {
   static constexpr int kMaxDimension = 3;
   /// Order p of the Schatten-norm bound of lambda_max used by default; 0 selects lambda_max.
   static constexpr int kDefaultBoundOrder = 8, kMaxBoundOrder = 32;
+  /// Added to ||zbar - z_c||^2 in the distance form (m^2): differentiable at the centre.
+  static constexpr double kDistanceSmoothing = 1e-12;
 
   /// positions: state indices of z (2 or 3); horizon: N (s(p) has N+1 entries).
   GpcChanceConstraints(std::shared_ptr<const GpcSystem> system, std::vector<int> positions,
@@ -62,6 +71,8 @@ class GpcChanceConstraints final : public Constraint {
 
   /// s(p) per knot from the last refresh.
   const Eigen::VectorXd& scalingPerKnot() const { return s_; }
+  void setForm(ObstacleForm form);
+  ObstacleForm form() const { return form_; }
   /// The bound of lambda_max in the radius: 0 for lambda_max itself, or p in 2..kMaxBoundOrder
   /// for the Schatten p-norm; throws std::invalid_argument otherwise.
   void setBoundOrder(int order);
@@ -84,6 +95,7 @@ class GpcChanceConstraints final : public Constraint {
   std::shared_ptr<ConfidenceScaling> scaling_;
   double epsilon_;
   int boundOrder_ = kDefaultBoundOrder;
+  ObstacleForm form_ = ObstacleForm::Distance;
   Eigen::VectorXd s_;
 };
 
