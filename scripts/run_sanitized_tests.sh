@@ -16,10 +16,11 @@ CC=clang CXX=clang++ cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=RelWithDebInf
 cmake --build "$build_dir" -j "${GPCDDP_JOBS:-$(nproc)}"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:halt_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-# Two tests run in the normal build only: the quadrotor experiment's outcome test (the whole
-# experiment at R = 4: 4-8 minutes under the sanitizers) and the one-vs-two-threads determinism
-# test (the robot experiment twice: 54 s here); their code paths (the quadrotor model, the gPC
-# solver, the app layer, realizations on two threads) are exercised here by the other tests.
+# Three tests run in the normal build only: the quadrotor experiment's outcome test (the whole
+# experiment three times), the stress suite (9 layout runs) and the one-vs-two-threads
+# determinism test (the robot experiment twice); their code paths (the quadrotor model, the gPC
+# solver, the guide, the app layer, realizations on two threads) are exercised here by the other
+# tests.
 ctest --test-dir "$build_dir" --output-on-failure -j "$(nproc)" \
-  -E 'ExperimentApps.(QuadrotorMpcEndsCloserWithLessSpreadThanOpenLoop|SameSeedSameDatasetsForOneAndTwoThreads)'
+  -E 'ExperimentApps.(QuadrotorMpcEndsCloser.*|StressLayouts.*|SameSeedSameDatasetsForOneAndTwoThreads)'
 scripts/run_fuzzers.sh "$build_dir" "${GPCDDP_FUZZ_SECONDS:-30}"

@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
+#include <tuple>
 
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -292,33 +294,48 @@ TEST(ExperimentApps, SameSeedSameDatasetsForOneAndTwoThreads) {
             files[1]->readFlat("/gpc_mpc_cddp/cycles/cov"));
 }
 
-TEST(ExperimentApps, QuadrotorMpcEndsCloserWithLessSpreadThanOpenLoop) {
-  const fs::path out = scratch() / "quad.h5";
-  fs::remove(out);
-  const auto o = runApp(kQuadrotor, "--realizations 4 --seed 2 --out " + out.string(), scratch());
-  ASSERT_EQ(o.status, 0) << o.stderrText;
-  const H5Reader r(out);
-  auto finalStats = [&](const std::string& m) {
-    const auto shape = r.shape("/" + m + "/realizations/x");
-    const auto x = r.readFlat("/" + m + "/realizations/x");
-    const std::size_t R = shape[0], K = shape[1], n = shape[2];
-    Eigen::MatrixXd last(3, static_cast<Eigen::Index>(R));
-    for (std::size_t i = 0; i < R; ++i)
-      for (int a = 0; a < 3; ++a)
-        last(a, static_cast<Eigen::Index>(i)) = x[(i * K + K - 1) * n + a];
-    const Eigen::Vector3d mean = last.rowwise().mean();
-    const double spread = std::sqrt((last.colwise() - mean).squaredNorm() / static_cast<double>(R));
-    return std::pair{last.colwise().norm().mean(), spread};
-  };
-  const auto [olDist, olSpread] = finalStats("gpc_cddp");
-  const auto [mpcDist, mpcSpread] = finalStats("gpc_mpc_cddp");
-  EXPECT_LT(mpcDist, olDist);
-  EXPECT_LT(mpcSpread, olSpread);
-  EXPECT_LE(r.readDoubleAttribute("/gpc_mpc_cddp/summary", "collision_prob"),
-            r.readDoubleAttribute("/gpc_cddp/summary", "collision_prob"));
-  const gpcddp::ddp::Quadrotor quad(0.02);
-  for (const char* m : {"gpc_cddp", "gpc_mpc_cddp", "mpc_cddp"})
-    expectRealizationsReproducible(r, m, quad);
+TEST(ExperimentApps, QuadrotorMpcEndsCloserWithLessSpreadThanOpenLoopAtThreeSeeds) {
+  for (int seed : {2, 3, 4}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const fs::path out = scratch() / ("quad" + std::to_string(seed) + ".h5");
+    fs::remove(out);
+    const auto o = runApp(
+        kQuadrotor, "--realizations 4 --seed " + std::to_string(seed) + " --out " + out.string(),
+        scratch());
+    ASSERT_EQ(o.status, 0) << o.stderrText;
+    const H5Reader r(out);
+    auto finalStats = [&](const std::string& m) {
+      const auto shape = r.shape("/" + m + "/realizations/x");
+      const auto x = r.readFlat("/" + m + "/realizations/x");
+      const std::size_t R = shape[0], K = shape[1], n = shape[2];
+      Eigen::MatrixXd last(3, static_cast<Eigen::Index>(R));
+      double tilt = 0.0;
+      for (std::size_t i = 0; i < R; ++i) {
+        for (int a = 0; a < 3; ++a)
+          last(a, static_cast<Eigen::Index>(i)) = x[(i * K + K - 1) * n + a];
+        for (std::size_t k = 0; k < K; ++k)  // roll and pitch: the tilt stays below 90 deg
+          tilt =
+              std::max({tilt, std::abs(x[(i * K + k) * n + 3]), std::abs(x[(i * K + k) * n + 4])});
+      }
+      const Eigen::Vector3d mean = last.rowwise().mean();
+      const double spread =
+          std::sqrt((last.colwise() - mean).squaredNorm() / static_cast<double>(R));
+      return std::tuple{last.colwise().norm().mean(), spread, tilt};
+    };
+    const auto [olDist, olSpread, olTilt] = finalStats("gpc_cddp");
+    const auto [mpcDist, mpcSpread, mpcTilt] = finalStats("gpc_mpc_cddp");
+    EXPECT_LT(mpcDist, olDist);
+    EXPECT_LT(mpcSpread, olSpread);
+    EXPECT_LT(olTilt, std::numbers::pi / 2);
+    EXPECT_LT(mpcTilt, std::numbers::pi / 2);
+    EXPECT_EQ(r.readStringAttribute("/gpc_cddp/plan", "status"), "converged");
+    EXPECT_LE(r.readDoubleAttribute("/gpc_mpc_cddp/summary", "collision_prob"),
+              r.readDoubleAttribute("/gpc_cddp/summary", "collision_prob"));
+    if (seed != 2) continue;
+    const gpcddp::ddp::Quadrotor quad(0.02);
+    for (const char* m : {"gpc_cddp", "gpc_mpc_cddp", "mpc_cddp"})
+      expectRealizationsReproducible(r, m, quad);
+  }
 }
 
 TEST(ExperimentApps, InterruptedRunsLeaveNoOutputUnderTheFinalName) {

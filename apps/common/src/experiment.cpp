@@ -130,6 +130,8 @@ ExperimentResult runExperiment(const Scenario& scenario, const std::vector<std::
       m.plan.states = r.states;
       m.plan.solveTime = r.wallTime;
       m.plan.iterations = r.iterations;
+      m.plan.outerIterations = r.outerIterations;
+      m.plan.relativeStationarity = r.relativeStationarity;
       m.plan.status = ddp::toString(r.status);
       m.plan.maxViolation = r.maxViolation;
       m.plan.scaling = spec.obstacles.empty() ? Eigen::VectorXd::Zero(spec.horizon + 1)

@@ -187,6 +187,8 @@ void ExperimentWriter::finish(const ExperimentResult& res) {
       w.writeVector(g + "/plan/s_p", p.scaling);
       w.setAttribute(g + "/plan", "solve_time", p.solveTime);
       w.setAttribute(g + "/plan", "iterations", p.iterations);
+      w.setAttribute(g + "/plan", "outer_iterations", p.outerIterations);
+      w.setAttribute(g + "/plan", "relative_stationarity", p.relativeStationarity);
       w.setAttribute(g + "/plan", "status", p.status);
       w.setAttribute(g + "/plan", "max_violation", p.maxViolation);
       w.setAttribute(g + "/plan", "quadrature_points", points);

@@ -32,9 +32,10 @@ struct OpenLoopPlan {
   Eigen::MatrixXd states;    ///< n(K+1) x (N+1) gPC coefficients
   Eigen::VectorXd scaling;   ///< s(p) per knot
   double solveTime = 0.0;
-  int iterations = 0;
+  int iterations = 0, outerIterations = 0;
   std::string status;
   double maxViolation = 0.0;
+  double relativeStationarity = 0.0;  ///< SolverResult::relativeStationarity
 };
 
 struct MethodOutcome {
