@@ -1,4 +1,4 @@
-// The README's library example, verbatim, with its results checked against closed forms.
+// The uq example of docs/library.md, verbatim, with its results checked against closed forms.
 #include <gtest/gtest.h>
 
 #include <gpcddp/uq/uq.hpp>
