@@ -37,6 +37,7 @@ MatrixXd safeControls(const ExperimentSpec& spec, int horizon) {
 
 WarmStart::WarmStart(const MatrixXd& controls, int rows)
     : controls_(controls),
+      applied_(controls),
       multipliers_(MatrixXd::Zero(rows, controls.cols() + 1)),
       penalties_(MatrixXd::Zero(rows, controls.cols() + 1)) {}
 
@@ -52,13 +53,15 @@ void WarmStart::applyMultipliers(ddp::ConstrainedDdpSolver& solver, bool enabled
 }
 
 void WarmStart::shiftFrom(const MatrixXd& applied, const ddp::SolverResult& result) {
-  controls_ = applied;
+  applied_ = applied;
+  shiftInPlace(applied_);
+  controls_ = result.controls;
   shiftInPlace(controls_);
   multipliers_ = result.multipliers;
   penalties_ = result.penalties;
   shiftInPlace(multipliers_);
   shiftInPlace(penalties_);
-  warm_ = hasMultipliers_ = true;
+  hasMultipliers_ = true;
 }
 
 GpcMpcController::GpcMpcController(const ExperimentSpec& spec, std::uint64_t seed, int realization,
@@ -99,7 +102,7 @@ double GpcMpcController::control(int k, const VectorXd& x, VectorXd& u) {
   const ddp::SolverResult& r = planner_.solve(X0, warm_.controls());
   // The previous plan: the last cycle's, shifted, or the plan made before the start.
   const bool previous = k > 0 || warmFromPlan_;
-  outcome_ = selector_.select(solver, X0, previous ? &warm_.controls() : nullptr, safe_,
+  outcome_ = selector_.select(solver, X0, previous ? &warm_.applied() : nullptr, safe_,
                               spec_.mpcSolver.constraintTolerance);
   if (outcome_ == CycleOutcome::LeastViolation) status_ |= kUnsafeCycle;
   u = selector_.controls().col(0);
@@ -164,7 +167,7 @@ double DeterministicMpcController::control(int k, const VectorXd& x, VectorXd& u
       k > 0 || warmFromPlan_ ? spec_.mpcSolver.maxIterations : spec_.mpcFirstMaxIterations;
   const ddp::SolverResult& r = solver_.solve(x, warm_.controls());
   const bool previous = k > 0 || warmFromPlan_;
-  outcome_ = selector_.select(solver_, x, previous ? &warm_.controls() : nullptr, safe_,
+  outcome_ = selector_.select(solver_, x, previous ? &warm_.applied() : nullptr, safe_,
                               spec_.mpcSolver.constraintTolerance);
   if (outcome_ == CycleOutcome::LeastViolation) status_ |= kUnsafeCycle;
   u = selector_.controls().col(0);

@@ -38,24 +38,28 @@ enum ControllerStatusBits : int {
   kUnsafeCycle = 1,  ///< some cycle had no feasible candidate (CycleOutcome::LeastViolation)
 };
 
-/// The warm start of the next receding-horizon solve: the applied plan and the solve's
-/// multipliers and penalties, each shifted by one knot in place (the last column repeated).
+/// What a receding-horizon cycle carries to the next one, each shifted by one knot in place (the
+/// last column repeated): the solve's plan, multipliers and penalties (the next solve starts from
+/// them: after a fallback the optimization continues where the budget stopped it), and the plan
+/// that was applied (the next cycle's fallback candidate).
 class WarmStart {
  public:
-  /// controls: the first solve's initial controls (m x H); rows: constraint rows.
+  /// controls: the first solve's initial controls (m x H), also its previous plan; rows:
+  /// constraint rows.
   WarmStart(const MatrixXd& controls, int rows);
   /// Sets the solver's multipliers (if enabled and available) before a solve, with the carried
   /// penalties or (withPenalties false) the solver's initial penalty.
   void applyMultipliers(ddp::ConstrainedDdpSolver& solver, bool enabled, bool withPenalties);
-  /// After a cycle: plan applied, result of its solve.
+  /// After a cycle: the plan applied, and the result of its solve.
   void shiftFrom(const MatrixXd& applied, const ddp::SolverResult& result);
+  /// The next solve's initial controls.
   const MatrixXd& controls() const { return controls_; }
-  /// Whether a previous cycle exists (controls() is then its plan, shifted).
-  bool warm() const { return warm_; }
+  /// The plan applied last, shifted.
+  const MatrixXd& applied() const { return applied_; }
 
  private:
-  MatrixXd controls_, multipliers_, penalties_, initialPenalties_;
-  bool warm_ = false, hasMultipliers_ = false;
+  MatrixXd controls_, applied_, multipliers_, penalties_, initialPenalties_;
+  bool hasMultipliers_ = false;
 };
 
 class GpcMpcController final : public montecarlo::ControllerInstance {
