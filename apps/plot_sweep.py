@@ -61,7 +61,7 @@ def layouts_figure(f, prefix, k_max):
                  "(dashed)", fontsize=10)
     fig.tight_layout()
     name = f"{prefix}_layouts.png"
-    fig.savefig(name, dpi=110)
+    fig.savefig(name, dpi=75)
     plt.close(fig)
     return name
 

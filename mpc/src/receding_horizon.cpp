@@ -64,6 +64,31 @@ void WarmStart::shiftFrom(const MatrixXd& applied, const ddp::SolverResult& resu
   hasMultipliers_ = true;
 }
 
+RecedingHorizonCycle::RecedingHorizonCycle(const ExperimentSpec& spec, int stateSize,
+                                           int constraintRows, const MatrixXd* initialPlan)
+    : spec_(spec),
+      warm_(initialPlan ? *initialPlan : initialControls(spec, spec.predictionHorizon),
+            constraintRows),
+      selector_(stateSize, spec.model->controlSize(), spec.predictionHorizon),
+      safe_(safeControls(spec, spec.predictionHorizon)),
+      warmFromPlan_(initialPlan != nullptr) {}
+
+const ddp::SolverResult& RecedingHorizonCycle::run(ddp::ConstrainedDdpSolver& solver, int k,
+                                                   const VectorXd& x0) {
+  warm_.applyMultipliers(solver, spec_.mpcWarmStartMultipliers, spec_.mpcWarmStartPenalties);
+  // The first solve starts cold and gets a larger budget; later ones are warm-started.
+  const bool previous = k > 0 || warmFromPlan_;
+  solver.options().maxIterations =
+      previous ? spec_.mpcSolver.maxIterations : spec_.mpcFirstMaxIterations;
+  const ddp::SolverResult& r = solver.solve(x0, warm_.controls());
+  // The previous plan: the last cycle's, shifted, or the plan made before the start.
+  outcome_ = selector_.select(solver, x0, previous ? &warm_.applied() : nullptr, safe_,
+                              spec_.mpcSolver.constraintTolerance);
+  if (outcome_ == CycleOutcome::LeastViolation) status_ |= kUnsafeCycle;
+  warm_.shiftFrom(selector_.controls(), r);
+  return r;
+}
+
 GpcMpcController::GpcMpcController(const ExperimentSpec& spec, std::uint64_t seed, int realization,
                                    std::vector<CyclePrediction>* cycles,
                                    const MatrixXd* initialPlan)
@@ -74,11 +99,8 @@ GpcMpcController::GpcMpcController(const ExperimentSpec& spec, std::uint64_t see
       noisy_(hasNoise(spec)),
       seed_(seed),
       realization_(realization),
-      warm_(initialPlan ? *initialPlan : initialControls(spec, spec.predictionHorizon),
-            planner_.solver().problem().constraintRows()),
-      selector_(system_->expandedSize(), system_->controlSize(), spec.predictionHorizon),
-      safe_(safeControls(spec, spec.predictionHorizon)),
-      warmFromPlan_(initialPlan != nullptr) {}
+      cycle_(spec, system_->expandedSize(), planner_.solver().problem().constraintRows(),
+             initialPlan) {}
 
 double GpcMpcController::control(int k, const VectorXd& x, VectorXd& u) {
   const auto start = std::chrono::steady_clock::now();
@@ -94,21 +116,11 @@ double GpcMpcController::control(int k, const VectorXd& x, VectorXd& u) {
   // Reset: mean := measurement, higher coefficients := 0 (or the measurement-noise terms).
   const VectorXd X0 = system_->initialCoefficients(measured);
   if (spec_.guidePath) planner_.setTarget(guideTarget(spec_, measured, progress_));
-  ddp::ConstrainedDdpSolver& solver = planner_.solver();
-  warm_.applyMultipliers(solver, spec_.mpcWarmStartMultipliers, spec_.mpcWarmStartPenalties);
-  // The first solve starts cold and gets a larger budget; later ones are warm-started.
-  solver.options().maxIterations =
-      k > 0 || warmFromPlan_ ? spec_.mpcSolver.maxIterations : spec_.mpcFirstMaxIterations;
-  const ddp::SolverResult& r = planner_.solve(X0, warm_.controls());
-  // The previous plan: the last cycle's, shifted, or the plan made before the start.
-  const bool previous = k > 0 || warmFromPlan_;
-  outcome_ = selector_.select(solver, X0, previous ? &warm_.applied() : nullptr, safe_,
-                              spec_.mpcSolver.constraintTolerance);
-  if (outcome_ == CycleOutcome::LeastViolation) status_ |= kUnsafeCycle;
-  u = selector_.controls().col(0);
+  const ddp::SolverResult& r = cycle_.run(planner_.solver(), k, X0);
+  u = cycle_.controls().col(0);
   if (cycles_) {
     CyclePrediction c;
-    const MatrixXd& states = selector_.states();
+    const MatrixXd& states = cycle_.states();
     c.mean.resize(system_->stateSize(), states.cols());
     for (Eigen::Index j = 0; j < states.cols(); ++j) {
       c.mean.col(j) = system_->mean(states.col(j));
@@ -117,10 +129,9 @@ double GpcMpcController::control(int k, const VectorXd& x, VectorXd& u) {
     c.scaling = spec_.obstacles.empty() ? VectorXd::Zero(states.cols())
                                         : planner_.constraints().scalingPerKnot();
     c.solverStatus = static_cast<int>(r.status);
-    c.outcome = static_cast<int>(outcome_);
+    c.outcome = static_cast<int>(cycle_.outcome());
     cycles_->push_back(std::move(c));
   }
-  warm_.shiftFrom(selector_.controls(), r);
   return secondsSince(start);
 }
 
@@ -153,25 +164,13 @@ DeterministicMpcController::DeterministicMpcController(const ExperimentSpec& spe
     : spec_(spec),
       cost_(makeDeterministicCost(spec)),
       solver_(makeDeterministicProblem(spec, spec.predictionHorizon, cost_), spec.mpcSolver),
-      warm_(initialPlan ? *initialPlan : initialControls(spec, spec.predictionHorizon),
-            solver_.problem().constraintRows()),
-      selector_(spec.model->stateSize(), spec.model->controlSize(), spec.predictionHorizon),
-      safe_(safeControls(spec, spec.predictionHorizon)),
-      warmFromPlan_(initialPlan != nullptr) {}
+      cycle_(spec, spec.model->stateSize(), solver_.problem().constraintRows(), initialPlan) {}
 
 double DeterministicMpcController::control(int k, const VectorXd& x, VectorXd& u) {
   const auto start = std::chrono::steady_clock::now();
   if (spec_.guidePath) cost_->setDesiredColumn(0, guideTarget(spec_, x, progress_));
-  warm_.applyMultipliers(solver_, spec_.mpcWarmStartMultipliers, spec_.mpcWarmStartPenalties);
-  solver_.options().maxIterations =
-      k > 0 || warmFromPlan_ ? spec_.mpcSolver.maxIterations : spec_.mpcFirstMaxIterations;
-  const ddp::SolverResult& r = solver_.solve(x, warm_.controls());
-  const bool previous = k > 0 || warmFromPlan_;
-  outcome_ = selector_.select(solver_, x, previous ? &warm_.applied() : nullptr, safe_,
-                              spec_.mpcSolver.constraintTolerance);
-  if (outcome_ == CycleOutcome::LeastViolation) status_ |= kUnsafeCycle;
-  u = selector_.controls().col(0);
-  warm_.shiftFrom(selector_.controls(), r);
+  cycle_.run(solver_, k, x);
+  u = cycle_.controls().col(0);
   return secondsSince(start);
 }
 

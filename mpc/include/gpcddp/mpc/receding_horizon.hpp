@@ -62,6 +62,33 @@ class WarmStart {
   bool hasMultipliers_ = false;
 };
 
+/// The cycle both receding-horizon controllers run: the warm start (multipliers, the budget of a
+/// cold or warm solve), the solve from the warm start, the plan selection, and the warm start of
+/// the next cycle. What differs between them (the gPC reset, the guide's target, the recorded
+/// predictions) stays in the controllers.
+class RecedingHorizonCycle {
+ public:
+  /// initialPlan (optional): the plan of a solve made before the start.
+  RecedingHorizonCycle(const ExperimentSpec& spec, int stateSize, int constraintRows,
+                       const MatrixXd* initialPlan);
+  /// Cycle k from (expanded) state x0 with `solver`; returns the solve's result.
+  const ddp::SolverResult& run(ddp::ConstrainedDdpSolver& solver, int k, const VectorXd& x0);
+  /// The plan applied (m x H) and its predicted states (n x (H+1)).
+  const MatrixXd& controls() const { return selector_.controls(); }
+  const MatrixXd& states() const { return selector_.states(); }
+  CycleOutcome outcome() const { return outcome_; }
+  int status() const { return status_; }
+
+ private:
+  const ExperimentSpec& spec_;
+  WarmStart warm_;
+  PlanSelector selector_;
+  MatrixXd safe_;      // the safe control held over H
+  bool warmFromPlan_;  // the first cycle starts from a plan made before the start
+  CycleOutcome outcome_ = CycleOutcome::Converged;
+  int status_ = 0;
+};
+
 class GpcMpcController final : public montecarlo::ControllerInstance {
  public:
   /// cycles: if set, each cycle's prediction is appended there (the paper's Figure 2c).
@@ -71,8 +98,8 @@ class GpcMpcController final : public montecarlo::ControllerInstance {
                    std::vector<CyclePrediction>* cycles = nullptr,
                    const MatrixXd* initialPlan = nullptr);
   double control(int k, const VectorXd& x, VectorXd& u) override;
-  int status() const override { return status_; }
-  int cycleOutcome() const override { return static_cast<int>(outcome_); }
+  int status() const override { return cycle_.status(); }
+  int cycleOutcome() const override { return static_cast<int>(cycle_.outcome()); }
   /// The solve of the last control() call (iterations, timing breakdown, ...).
   const ddp::SolverResult& lastResult() const { return planner_.result(); }
 
@@ -84,13 +111,8 @@ class GpcMpcController final : public montecarlo::ControllerInstance {
   bool noisy_;
   std::uint64_t seed_;
   int realization_;
-  WarmStart warm_;
-  PlanSelector selector_;
-  MatrixXd safe_;          // the safe control held over H
-  bool warmFromPlan_;      // the first cycle starts from a plan made before the start
+  RecedingHorizonCycle cycle_;
   double progress_ = 0.0;  // along the guide path
-  CycleOutcome outcome_ = CycleOutcome::Converged;
-  int status_ = 0;
 };
 
 class DeterministicMpcController final : public montecarlo::ControllerInstance {
@@ -98,8 +120,8 @@ class DeterministicMpcController final : public montecarlo::ControllerInstance {
   explicit DeterministicMpcController(const ExperimentSpec& spec,
                                       const MatrixXd* initialPlan = nullptr);
   double control(int k, const VectorXd& x, VectorXd& u) override;
-  int status() const override { return status_; }
-  int cycleOutcome() const override { return static_cast<int>(outcome_); }
+  int status() const override { return cycle_.status(); }
+  int cycleOutcome() const override { return static_cast<int>(cycle_.outcome()); }
   /// The solve of the last control() call.
   const ddp::SolverResult& lastResult() const { return solver_.result(); }
 
@@ -107,13 +129,8 @@ class DeterministicMpcController final : public montecarlo::ControllerInstance {
   const ExperimentSpec& spec_;
   std::shared_ptr<ddp::QuadraticTrackingCost> cost_;
   ddp::ConstrainedDdpSolver solver_;
-  WarmStart warm_;
-  PlanSelector selector_;
-  MatrixXd safe_;
-  bool warmFromPlan_;
+  RecedingHorizonCycle cycle_;
   double progress_ = 0.0;
-  CycleOutcome outcome_ = CycleOutcome::Converged;
-  int status_ = 0;
 };
 
 /// Factories over realizations (each realization gets its own controller and solver).
