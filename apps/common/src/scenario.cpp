@@ -89,49 +89,16 @@ class Reader {
   std::string origin_;
 };
 
-}  // namespace
+// The sections of a scenario file, each into the spec (fields named by their path in messages).
 
-Scenario parseScenario(const std::string& textIn, const std::string& expectedModel,
-                       const std::string& origin) {
-  json root;
-  try {
-    root = json::parse(textIn);
-  } catch (const json::exception& e) {
-    // parse_error, and out_of_range for numbers beyond double (e.g. 1e999: no inf in JSON).
-    throw UsageError(origin + ": not valid JSON (" + std::string(e.what()) + ")");
-  }
-  Reader in(origin);
-  if (!root.is_object()) in.fail("(root)", "must be a JSON object");
-  Scenario sc;
-  mpc::ExperimentSpec& s = sc.spec;
-  s.modelName = in.text(root, "model", "model");
-  if (!expectedModel.empty() && s.modelName != expectedModel)
-    in.fail("model", "is '" + s.modelName + "': this program runs '" + expectedModel + "'");
-  s.dt = in.number(root, "dt", "dt", 0.0, 1.0, true);
-  s.horizon = in.integer(root, "N", "N", 1, 100000);
-  s.predictionHorizon = in.integer(root, "H", "H", 1, s.horizon);
-  s.degree = in.integer(root, "order", "order", 0, 6);
-  s.probability = in.number(root, "p", "p", 0.0, 1.0, true, true);
-
-  std::shared_ptr<const ddp::ParametricModel> model;
-  if (s.modelName == "wheeled_robot") {
-    model = std::make_shared<ddp::WheeledRobot>(s.dt);
-    s.positions = {0, 1};
-  } else if (s.modelName == "quadrotor") {
-    model = std::make_shared<ddp::Quadrotor>(s.dt);
-    s.positions = {0, 1, 2};
-  } else {
-    in.fail("model", "is unknown: allowed wheeled_robot, quadrotor");
-  }
-  s.model = model;
-  const int n = model->stateSize(), m = model->controlSize(), dp = model->parameterSize();
-  const int dim = static_cast<int>(s.positions.size());
-
+void parseParameters(const Reader& in, const json& root, const ddp::ParametricModel& model,
+                     mpc::ExperimentSpec& s) {
+  const int dp = model.parameterSize();
   // Uncertain parameters, in the model's order.
   const json& params = in.at(root, "parameters", "parameters");
   if (!params.is_array() || static_cast<int>(params.size()) != dp)
     in.fail("parameters", "must be an array of " + std::to_string(dp) + " parameter objects");
-  const auto names = model->parameterNames();
+  const auto names = model.parameterNames();
   for (int i = 0; i < dp; ++i) {
     const std::string path = "parameters[" + std::to_string(i) + "]";
     const json& p = params[static_cast<std::size_t>(i)];
@@ -172,10 +139,10 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
     s.quadraturePoints.assign(static_cast<std::size_t>(germs),
                               ddp::GpcSettings::kDefaultQuadraturePoints);
   }
+}
 
-  s.x0 = in.vector(root, "x0", "x0", n);
-  s.goal = in.vector(root, "x_goal", "x_goal", n);
-
+void parseObstacles(const Reader& in, const json& root, mpc::ExperimentSpec& s) {
+  const int dim = static_cast<int>(s.positions.size());
   const json& obstacles = in.at(root, "obstacles", "obstacles");
   if (!obstacles.is_array() || obstacles.empty())
     in.fail("obstacles", "must be a non-empty array of obstacles");
@@ -195,11 +162,14 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
       in.fail(path, "contains the goal x_goal: the task cannot be completed");
     s.obstacles.push_back(b);
   }
+}
 
+void parseStateBounds(const Reader& in, const json& root, const ddp::ParametricModel& model,
+                      mpc::ExperimentSpec& s) {
   if (in.has(root, "state_bounds")) {
     const json& bounds = root["state_bounds"];
     if (!bounds.is_array()) in.fail("state_bounds", "must be an array of bound objects");
-    const auto stateNames = model->stateNames();
+    const auto stateNames = model.stateNames();
     for (std::size_t b = 0; b < bounds.size(); ++b) {
       const std::string path = "state_bounds[" + std::to_string(b) + "]";
       const std::string name = in.text(bounds[b], "state", path + ".state");
@@ -218,7 +188,10 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
       s.stateBounds.push_back(bound);
     }
   }
+}
 
+void parseCostAndControls(const Reader& in, const json& root, mpc::ExperimentSpec& s) {
+  const int n = s.model->stateSize(), m = s.model->controlSize();
   const json& cost = in.at(root, "cost", "cost");
   s.stateWeight = in.vector(cost, "state_weight", "cost.state_weight", n, 0.0).asDiagonal();
   s.terminalWeight =
@@ -245,7 +218,9 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
       in.fail("safe_control[" + std::to_string(i) + "]",
               "= " + str(s.safeControl[i]) + " is outside the control bounds [" +
                   str(s.controlLower[i]) + ", " + str(s.controlUpper[i]) + "]");
+}
 
+void parseSolver(const Reader& in, const json& root, mpc::ExperimentSpec& s) {
   if (in.has(root, "solver")) {
     const json& sv = root["solver"];
     if (in.has(sv, "open_loop_max_iterations"))
@@ -285,22 +260,9 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
       s.openLoopSolver.penaltyInit = s.mpcSolver.penaltyInit =
           in.number(sv, "penalty_init", "solver.penalty_init", 1e-6, 1e6, true);
   }
-  if (in.has(root, "scaling")) {
-    const json& sp = root["scaling"];
-    const std::string source = in.text(sp, "source", "scaling.source");
-    if (source == "gaussian")
-      s.scaling = mpc::ScalingSource::Gaussian;
-    else if (source == "monte_carlo")
-      s.scaling = mpc::ScalingSource::MonteCarlo;
-    else
-      in.fail("scaling.source", "is '" + source + "': allowed gaussian, monte_carlo");
-    if (in.has(sp, "samples"))
-      s.scalingSamples = in.integer(sp, "samples", "scaling.samples", 100, 10000000);
-  }
-  s.measurementNoiseStd =
-      in.has(root, "measurement_noise_std")
-          ? in.vector(root, "measurement_noise_std", "measurement_noise_std", n, 0.0)
-          : Eigen::VectorXd::Zero(n);
+}
+
+void parseGuide(const Reader& in, const json& root, mpc::ExperimentSpec& s) {
   if (in.has(root, "guide")) {
     const json& g = root["guide"];
     if (!g.is_object()) in.fail("guide", "must be an object");
@@ -323,6 +285,70 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
         in.fail("guide", "finds no collision-free path from x0 to x_goal around the obstacles");
     }
   }
+}
+
+}  // namespace
+
+Scenario parseScenario(const std::string& textIn, const std::string& expectedModel,
+                       const std::string& origin) {
+  json root;
+  try {
+    root = json::parse(textIn);
+  } catch (const json::exception& e) {
+    // parse_error, and out_of_range for numbers beyond double (e.g. 1e999: no inf in JSON).
+    throw UsageError(origin + ": not valid JSON (" + std::string(e.what()) + ")");
+  }
+  Reader in(origin);
+  if (!root.is_object()) in.fail("(root)", "must be a JSON object");
+  Scenario sc;
+  mpc::ExperimentSpec& s = sc.spec;
+  s.modelName = in.text(root, "model", "model");
+  if (!expectedModel.empty() && s.modelName != expectedModel)
+    in.fail("model", "is '" + s.modelName + "': this program runs '" + expectedModel + "'");
+  s.dt = in.number(root, "dt", "dt", 0.0, 1.0, true);
+  s.horizon = in.integer(root, "N", "N", 1, 100000);
+  s.predictionHorizon = in.integer(root, "H", "H", 1, s.horizon);
+  s.degree = in.integer(root, "order", "order", 0, 6);
+  s.probability = in.number(root, "p", "p", 0.0, 1.0, true, true);
+
+  std::shared_ptr<const ddp::ParametricModel> model;
+  if (s.modelName == "wheeled_robot") {
+    model = std::make_shared<ddp::WheeledRobot>(s.dt);
+    s.positions = {0, 1};
+  } else if (s.modelName == "quadrotor") {
+    model = std::make_shared<ddp::Quadrotor>(s.dt);
+    s.positions = {0, 1, 2};
+  } else {
+    in.fail("model", "is unknown: allowed wheeled_robot, quadrotor");
+  }
+  s.model = model;
+  const int n = model->stateSize();
+
+  parseParameters(in, root, *model, s);
+  s.x0 = in.vector(root, "x0", "x0", n);
+  s.goal = in.vector(root, "x_goal", "x_goal", n);
+
+  parseObstacles(in, root, s);
+  parseStateBounds(in, root, *model, s);
+  parseCostAndControls(in, root, s);
+  parseSolver(in, root, s);
+  if (in.has(root, "scaling")) {
+    const json& sp = root["scaling"];
+    const std::string source = in.text(sp, "source", "scaling.source");
+    if (source == "gaussian")
+      s.scaling = mpc::ScalingSource::Gaussian;
+    else if (source == "monte_carlo")
+      s.scaling = mpc::ScalingSource::MonteCarlo;
+    else
+      in.fail("scaling.source", "is '" + source + "': allowed gaussian, monte_carlo");
+    if (in.has(sp, "samples"))
+      s.scalingSamples = in.integer(sp, "samples", "scaling.samples", 100, 10000000);
+  }
+  s.measurementNoiseStd =
+      in.has(root, "measurement_noise_std")
+          ? in.vector(root, "measurement_noise_std", "measurement_noise_std", n, 0.0)
+          : Eigen::VectorXd::Zero(n);
+  parseGuide(in, root, s);
   if (in.has(root, "goal_tolerance"))
     s.goalTolerance = in.number(root, "goal_tolerance", "goal_tolerance", 0.0, 1e6, true);
   if (in.has(root, "realizations"))
