@@ -27,7 +27,7 @@ gpcddp_add_test(test_ddp
           ddp/test_gpc_cddp.cpp ddp/test_jacobian_blocks.cpp
           ddp/test_block_backward_pass.cpp ddp/test_solver_work.cpp
           ddp/test_quadratic_tracking_cost.cpp ddp/test_solver_first_order.cpp
-          ddp/test_readme_gpc_cddp.cpp
+          ddp/test_readme_gpc_cddp.cpp ddp/test_deterministic_constraints.cpp
   LIBS gpcddp::ddp COST 10)
 
 # Counts heap allocations with a replaced global operator new: its own executable.
@@ -52,8 +52,8 @@ if(GPCDDP_BUILD_APPS)
   add_dependencies(test_experiment_apps wheeled_robot quadrotor scenario_sweep)
 
   gpcddp_add_test(test_app_layer SOURCES apps/test_fuzz_regressions.cpp apps/test_progress_bar.cpp
-                  apps/test_layout_generator.cpp
-                  LIBS gpcddp::experiment)
+                  apps/test_layout_generator.cpp apps/test_scenario_schema.cpp
+                  LIBS gpcddp::experiment nlohmann_json::nlohmann_json)
   target_compile_definitions(test_app_layer PRIVATE
     GPCDDP_FUZZ_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz"
     GPCDDP_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

@@ -10,6 +10,7 @@
 
 #include <tbb/global_control.h>
 
+#include <unistd.h>
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
@@ -72,6 +73,10 @@ Row summarize(const apps::MethodOutcome& m) {
   return row;
 }
 
+fs::path layoutFile(const std::string& dir, int index) {
+  return fs::path(dir) / ("layout_" + std::to_string(index) + ".json");
+}
+
 int run(int argc, char** argv) {
   CLI::App app{"Stress suite: all three methods on seeded robot layouts with blocked paths"};
   std::string config = GPCDDP_DATA_DIR "/wheeled_robot.json", out = "results/scenario_sweep.h5",
@@ -101,8 +106,14 @@ int run(int argc, char** argv) {
   apps::requireWritableOutput("--out", out);
   if (!overwrite && fs::exists(out))
     throw apps::UsageError("--out '" + out + "' exists: pass --overwrite to replace it");
-  if (!saveLayouts.empty() && !fs::is_directory(saveLayouts))
-    throw apps::UsageError("--save-layouts '" + saveLayouts + "' is not a directory");
+  if (app.count("--save-layouts")) {
+    if (saveLayouts.empty() || !fs::is_directory(saveLayouts))
+      throw apps::UsageError("--save-layouts '" + saveLayouts + "' is not a directory");
+    for (int i = 0; i < layouts; ++i)
+      if (!overwrite && fs::exists(layoutFile(saveLayouts, i)))
+        throw apps::UsageError("--save-layouts: '" + layoutFile(saveLayouts, i).string() +
+                               "' exists: pass --overwrite to replace it");
+  }
   const apps::Scenario base = apps::readScenario(config, "wheeled_robot");
   std::ifstream in(config);
   const nlohmann::json templateJson = nlohmann::json::parse(in);
@@ -126,12 +137,13 @@ int run(int argc, char** argv) {
   std::printf("%-6s %-13s %7s %22s %24s %7s\n", "layout", "method", "reach",
               "max knot coll. [95% CI]", "trajectory coll. [95% CI]", "issues");
   for (int i = 0; i < layouts; ++i) {
-    const nlohmann::json layout =
+    nlohmann::json layout =
         apps::generateLayout(templateJson, static_cast<std::uint64_t>(layoutSeed), i);
+    // The sweep's R and seed, so that the layout file alone reruns this row.
+    layout["realizations"] = realizations;
+    layout["seed"] = realizationSeed;
     const std::string text = layout.dump(2);
     configs.push_back(text);
-    if (!saveLayouts.empty())
-      std::ofstream(fs::path(saveLayouts) / ("layout_" + std::to_string(i) + ".json")) << text;
     const apps::Scenario scenario =
         apps::parseScenario(text, "wheeled_robot", "layout " + std::to_string(i));
     TrajectorySink sink;
@@ -158,8 +170,10 @@ int run(int argc, char** argv) {
     }
   }
   w.writeStrings("/sweep/config", configs);
-  for (const auto& [method, list] : rows) {
-    const std::string g = "/sweep/" + method;
+  for (const auto& entry : rows) {
+    // Not a structured binding: C++17 lambdas cannot capture one (clang refuses).
+    const std::vector<Row>& list = entry.second;
+    const std::string g = "/sweep/" + entry.first;
     auto column = [&](const char* name, auto field) {
       Eigen::VectorXd v(static_cast<Eigen::Index>(list.size()));
       for (std::size_t i = 0; i < list.size(); ++i)
@@ -173,16 +187,32 @@ int run(int argc, char** argv) {
     column("collision_prob", [](const Row& r) { return r.collision; });
     column("collision_ci_low", [](const Row& r) { return r.collisionLow; });
     column("collision_ci_high", [](const Row& r) { return r.collisionHigh; });
-    column("issues", [](const Row& r) { return static_cast<double>(r.issues); });
     column("median_solve_time", [](const Row& r) { return r.medianSolve; });
     column("max_solve_time", [](const Row& r) { return r.maxSolve; });
-    Eigen::MatrixXd outcomes(static_cast<Eigen::Index>(list.size()), 5);
-    for (std::size_t i = 0; i < list.size(); ++i)
+    std::vector<std::int64_t> issues;
+    Eigen::Matrix<int, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> outcomes(
+        static_cast<Eigen::Index>(list.size()), 5);
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      issues.push_back(list[i].issues);
       for (int c = 0; c < 5; ++c)
-        outcomes(static_cast<Eigen::Index>(i), c) = static_cast<double>(list[i].outcomes[c]);
-    w.writeMatrix(g + "/cycle_outcome_counts", outcomes);
+        outcomes(static_cast<Eigen::Index>(i), c) = static_cast<int>(list[i].outcomes[c]);
+    }
+    w.writeIntegers(g + "/issues", issues);
+    w.writeIntegerMatrix(g + "/cycle_outcome_counts", outcomes);
   }
   w.commit();
+  // Only a finished sweep leaves layout files, each written whole under a temporary name.
+  if (!saveLayouts.empty())
+    for (int i = 0; i < layouts; ++i) {
+      const fs::path file = layoutFile(saveLayouts, i);
+      const fs::path partial = file.string() + ".partial-" + std::to_string(::getpid());
+      {
+        std::ofstream f(partial);
+        f << configs[static_cast<std::size_t>(i)] << "\n";
+        if (!f.flush()) throw std::runtime_error("cannot write " + partial.string());
+      }
+      fs::rename(partial, file);
+    }
   // The stress criteria of the gPC MPC.
   const double bound = 1.0 - base.spec.probability;
   int withinBound = 0, reached = 0;

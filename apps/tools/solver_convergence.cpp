@@ -1,7 +1,7 @@
 // solver_convergence: does the open-loop gPC CDDP plan of a scenario converge, and to the same
 // solution, from different starts? Solves the scenario's full-horizon problem (N, the
 // open-loop solver settings) from
-//   zero     the scenario's initial_control (0 in both scenarios),
+//   initial  the scenario's initial_control (0 in both scenarios),
 //   hover    the hover forces m g / 4 (quadrotor only),
 //   and --perturbations random relative perturbations of each of them per --sizes eps:
 //   u = u0 + eps s xi, xi ~ N(0, 1) per entry, s = |u0| where u0 != 0 and the control box's
@@ -15,6 +15,7 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <boost/random/normal_distribution.hpp>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -61,9 +62,10 @@ int run(int argc, char** argv) {
   long long seed = 1;
   bool trace = false, gaussNewton = false;
   app.add_option("--config", config, "scenario file (JSON)")->required();
-  app.add_option("--perturbations", perturbations, "perturbed starts per start and size (>= 0)");
+  app.add_option("--perturbations", perturbations, "perturbed starts per start and size (>= 0)")
+      ->capture_default_str();
   app.add_option("--sizes", sizes, "comma-separated relative sizes eps > 0")->capture_default_str();
-  app.add_option("--seed", seed, "seed of the perturbations (>= 0)");
+  app.add_option("--seed", seed, "seed of the perturbations (>= 0)")->capture_default_str();
   app.add_flag("--trace", trace, "print every iteration of every solve");
   app.add_flag("--gauss-newton", gaussNewton,
                "expand the dynamics to first order only (iLQR), for comparison");
@@ -74,14 +76,11 @@ int run(int argc, char** argv) {
   for (std::size_t start = 0; start <= sizes.size();) {
     const std::size_t comma = std::min(sizes.find(',', start), sizes.size());
     const std::string item = sizes.substr(start, comma - start);
-    std::size_t used = 0;
+    // from_chars: decimal or scientific only (no hex, no locale), and the whole item.
     double value = 0.0;
-    try {
-      value = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != item.size() || !(value > 0.0) || !std::isfinite(value))
+    const auto [end, error] = std::from_chars(item.data(), item.data() + item.size(), value);
+    if (item.empty() || error != std::errc() || end != item.data() + item.size() ||
+        !(value > 0.0) || !std::isfinite(value))
       throw apps::UsageError("--sizes: '" + item + "' is not a number > 0");
     eps.push_back(value);
     start = comma + 1;
@@ -93,7 +92,7 @@ int run(int argc, char** argv) {
   mpc::GpcPlanner planner(spec, system, spec.horizon, spec.openLoopSolver, scenario.seed);
   const Eigen::VectorXd X0 = system->initialCoefficients(spec.x0);
 
-  std::vector<Start> starts = {{"zero", mpc::initialControls(spec, spec.horizon)}};
+  std::vector<Start> starts = {{"initial", mpc::initialControls(spec, spec.horizon)}};
   if (spec.modelName == "quadrotor")
     starts.push_back({"hover", MatrixXd::Constant(spec.model->controlSize(), spec.horizon,
                                                   ddp::Quadrotor::hoverForce())});
@@ -121,7 +120,7 @@ int run(int argc, char** argv) {
       int converged = 0;
       double worst = 0.0;
       char label[32];
-      std::snprintf(label, sizeof label, "%.0e", e);
+      std::snprintf(label, sizeof label, "%g", e);
       for (int i = 0; i < perturbations; ++i) {
         const ddp::SolverResult& r = planner.solve(
             X0, perturbed(s.controls, spec, e, static_cast<std::uint64_t>(seed), index++));

@@ -1,13 +1,14 @@
 // uq_quadrature: writes the Gauss rule of a polynomial family's probability density to HDF5.
 //
 //   uq_quadrature --family hermite|legendre|laguerre|jacobi --order N [--alpha A] [--beta B]
-//                 --out FILE.h5
+//                 --out FILE.h5 [--overwrite]
 //
 // Output: /nodes, /weights (float64, length N, nodes ascending, weights summing to 1) and root
 // attributes family, order, alpha, beta. Bad arguments: one-line error, exit status 2, no file.
 
 #include <CLI/CLI.hpp>
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 
 #include "gpcddp/apps/usage_error.hpp"
@@ -18,6 +19,8 @@ namespace {
 
 using gpcddp::apps::UsageError;
 using gpcddp::uq::PolynomialFamily;
+
+constexpr double kMaxShape = 1e6;  // alpha, beta upper bound
 
 std::string formatValue(double v) {
   std::ostringstream s;
@@ -36,6 +39,8 @@ int run(int argc, char** argv) {
   auto* alphaOption = app.add_option("--alpha", alpha, "Laguerre alpha or Jacobi alpha (> -1)");
   auto* betaOption = app.add_option("--beta", beta, "Jacobi beta (> -1)");
   app.add_option("--out", out, "output HDF5 file")->required();
+  bool overwrite = false;
+  app.add_flag("--overwrite", overwrite, "replace an existing output file");
   if (!gpcddp::apps::parseCommandLine(app, argc, argv)) return 0;
 
   if (family != "hermite" && family != "legendre" && family != "laguerre" && family != "jacobi")
@@ -50,11 +55,15 @@ int run(int argc, char** argv) {
     throw UsageError("--alpha applies only to laguerre and jacobi, not " + family);
   if (betaOption->count() && family != "jacobi")
     throw UsageError("--beta applies only to jacobi, not " + family);
-  if (!std::isfinite(alpha) || alpha <= -1.0)
-    throw UsageError("--alpha " + formatValue(alpha) + " is out of range: must be > -1");
-  if (!std::isfinite(beta) || beta <= -1.0)
-    throw UsageError("--beta " + formatValue(beta) + " is out of range: must be > -1");
+  // A documented bound on the shape parameters: near the double range the recurrence
+  // overflows and the eigensolver fails, far beyond any density a model would use.
+  if (!std::isfinite(alpha) || alpha <= -1.0 || alpha > kMaxShape)
+    throw UsageError("--alpha " + formatValue(alpha) + " is out of range: allowed (-1, 1e6]");
+  if (!std::isfinite(beta) || beta <= -1.0 || beta > kMaxShape)
+    throw UsageError("--beta " + formatValue(beta) + " is out of range: allowed (-1, 1e6]");
   gpcddp::apps::requireWritableOutput("--out", out);
+  if (!overwrite && std::filesystem::exists(out))
+    throw UsageError("--out '" + out + "' exists: pass --overwrite to replace it");
 
   const PolynomialFamily f = family == "hermite"    ? PolynomialFamily::hermite()
                              : family == "legendre" ? PolynomialFamily::legendre()

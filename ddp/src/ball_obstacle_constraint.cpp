@@ -16,14 +16,15 @@ BallObstacleConstraint::BallObstacleConstraint(std::vector<int> positionIndices,
 
 void BallObstacleConstraint::evaluate(int, const ConstVectorRef& x, const ConstVectorRef&,
                                       VectorRef g) const {
-  double dist2 = 0.0;
+  double dist2 = kDistanceSmoothing;
   for (std::size_t i = 0; i < indices_.size(); ++i) {
     const double e = x[indices_[i]] - center_[static_cast<Eigen::Index>(i)];
     dist2 += e * e;
   }
-  g[0] = radius_ * radius_ - dist2;
+  g[0] = radius_ - std::sqrt(dist2);
 }
 
+// dg = -e / |e|, d2g = -(I - e e^T / |e|^2) / |e| on the position coordinates.
 void BallObstacleConstraint::derivatives(int, const ConstVectorRef& x, const ConstVectorRef&,
                                          ConstraintDerivatives& d) const {
   d.gx.setZero();
@@ -31,10 +32,21 @@ void BallObstacleConstraint::derivatives(int, const ConstVectorRef& x, const Con
   d.gxx[0].setZero();
   d.guu[0].setZero();
   d.gux[0].setZero();
+  double dist2 = kDistanceSmoothing;
   for (std::size_t i = 0; i < indices_.size(); ++i) {
-    const int j = indices_[i];
-    d.gx(0, j) = -2.0 * (x[j] - center_[static_cast<Eigen::Index>(i)]);
-    d.gxx[0](j, j) = -2.0;
+    const double e = x[indices_[i]] - center_[static_cast<Eigen::Index>(i)];
+    dist2 += e * e;
+  }
+  const double dist = std::sqrt(dist2);
+  for (std::size_t a = 0; a < indices_.size(); ++a) {
+    const int ja = indices_[a];
+    const double ea = x[ja] - center_[static_cast<Eigen::Index>(a)];
+    d.gx(0, ja) = -ea / dist;
+    for (std::size_t b = 0; b < indices_.size(); ++b) {
+      const int jb = indices_[b];
+      const double eb = x[jb] - center_[static_cast<Eigen::Index>(b)];
+      d.gxx[0](ja, jb) = ea * eb / (dist2 * dist) - (a == b ? 1.0 / dist : 0.0);
+    }
   }
 }
 

@@ -54,13 +54,16 @@ ddp::OptimalControlProblem GpcPlanner::makeProblem(
 }
 
 namespace {
+// The solver accepts a constraint violation up to its tolerance; in the distance form that is a
+// length, so the radii grow by it and a converged plan keeps the confidence region outside the
+// true obstacle rather than up to a tolerance inside it.
 std::shared_ptr<ddp::GpcChanceConstraints> makeConstraints(
     const ExperimentSpec& spec, const std::shared_ptr<const ddp::GpcSystem>& system, int horizon,
-    std::uint64_t seed) {
+    std::uint64_t seed, double tolerance) {
   if (spec.obstacles.empty()) return nullptr;
-  return std::make_shared<ddp::GpcChanceConstraints>(system, spec.positions, spec.obstacles,
-                                                     spec.probability,
-                                                     makeScaling(spec, *system, seed), horizon);
+  return std::make_shared<ddp::GpcChanceConstraints>(
+      system, spec.positions, ddp::inflatedObstacles(spec.obstacles, tolerance), spec.probability,
+      makeScaling(spec, *system, seed), horizon);
 }
 }  // namespace
 
@@ -71,7 +74,7 @@ GpcPlanner::GpcPlanner(const ExperimentSpec& spec, std::shared_ptr<const ddp::Gp
       cost_(ddp::makeExpectedCost(*system_, spec.stateWeight, spec.terminalWeight,
                                   spec.controlWeight, spec.goal)),
       expandedTarget_(VectorXd::Zero(system_->expandedSize())),
-      constraints_(makeConstraints(spec, system_, horizon, seed)),
+      constraints_(makeConstraints(spec, system_, horizon, seed, options.constraintTolerance)),
       solver_(makeProblem(spec, system_, horizon, constraints_, cost_), options) {}
 
 void GpcPlanner::setTarget(const VectorXd& x) {

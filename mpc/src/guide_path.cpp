@@ -233,7 +233,10 @@ std::optional<GuidePath> GuidePath::plan(const VectorXd& start, const VectorXd& 
   // leaves it from there); otherwise the obstacles leave no such path.
   const double required = std::min(
       {settings.clearance, pointClearance(start, obstacles), pointClearance(goal, obstacles)});
-  if (path.clearanceFrom(obstacles) < required - h) return std::nullopt;
+  // Between cell centres the grid path may dip into the zone by up to a cell, never by more
+  // than half of it, and never into an obstacle.
+  if (path.clearanceFrom(obstacles) < std::max(0.0, required - std::min(h, 0.5 * required)))
+    return std::nullopt;
   return path;
 }
 

@@ -26,6 +26,19 @@ double secondsSince(std::chrono::steady_clock::time_point t) {
 
 }  // namespace
 
+VectorXd measuredState(const ExperimentSpec& spec, std::uint64_t seed, int realization, int k,
+                       const VectorXd& x) {
+  VectorXd measured = x;
+  if (!hasNoise(spec)) return measured;
+  // One stream per (realization, knot): the draw does not depend on which thread runs it.
+  montecarlo::RandomStream stream(seed, static_cast<std::uint64_t>(realization) * 1000003ull + k,
+                                  montecarlo::StreamPurpose::Noise);
+  boost::random::normal_distribution<double> n01;
+  for (Eigen::Index i = 0; i < x.size(); ++i)
+    measured[i] += spec.measurementNoiseStd[i] * n01(stream);
+  return measured;
+}
+
 MatrixXd initialControls(const ExperimentSpec& spec, int horizon) {
   return spec.initialControl.replicate(1, horizon);
 }
@@ -96,7 +109,6 @@ GpcMpcController::GpcMpcController(const ExperimentSpec& spec, std::uint64_t see
       system_(makeGpcSystem(spec, hasNoise(spec))),
       planner_(spec, system_, spec.predictionHorizon, spec.mpcSolver, seed),
       cycles_(cycles),
-      noisy_(hasNoise(spec)),
       seed_(seed),
       realization_(realization),
       cycle_(spec, system_->expandedSize(), planner_.solver().problem().constraintRows(),
@@ -104,15 +116,7 @@ GpcMpcController::GpcMpcController(const ExperimentSpec& spec, std::uint64_t see
 
 double GpcMpcController::control(int k, const VectorXd& x, VectorXd& u) {
   const auto start = std::chrono::steady_clock::now();
-  VectorXd measured = x;
-  if (noisy_) {
-    montecarlo::RandomStream stream(seed_,
-                                    static_cast<std::uint64_t>(realization_) * 1000003ull + k,
-                                    montecarlo::StreamPurpose::Noise);
-    boost::random::normal_distribution<double> n01;
-    for (Eigen::Index i = 0; i < x.size(); ++i)
-      measured[i] += spec_.measurementNoiseStd[i] * n01(stream);
-  }
+  const VectorXd measured = measuredState(spec_, seed_, realization_, k, x);
   // Reset: mean := measurement, higher coefficients := 0 (or the measurement-noise terms).
   const VectorXd X0 = system_->initialCoefficients(measured);
   if (spec_.guidePath) planner_.setTarget(guideTarget(spec_, measured, progress_));
@@ -148,7 +152,8 @@ ddp::OptimalControlProblem makeDeterministicProblem(const ExperimentSpec& spec, 
     mean[static_cast<Eigen::Index>(i)] = spec.parameters[i].mean();
   p.dynamics = std::make_shared<ddp::FixedParameterDynamics>(spec.model, mean);
   p.cost = cost ? std::move(cost) : makeDeterministicCost(spec);
-  for (const auto& o : spec.obstacles)
+  // Radii grown by the solver's tolerance on the violation (a length in the distance form).
+  for (const auto& o : ddp::inflatedObstacles(spec.obstacles, spec.mpcSolver.constraintTolerance))
     p.constraints.push_back(
         std::make_shared<ddp::BallObstacleConstraint>(spec.positions, o.center, o.radius));
   if (!spec.stateBounds.empty())
@@ -160,16 +165,21 @@ ddp::OptimalControlProblem makeDeterministicProblem(const ExperimentSpec& spec, 
 }
 
 DeterministicMpcController::DeterministicMpcController(const ExperimentSpec& spec,
+                                                       std::uint64_t seed, int realization,
                                                        const MatrixXd* initialPlan)
     : spec_(spec),
+      seed_(seed),
+      realization_(realization),
       cost_(makeDeterministicCost(spec)),
       solver_(makeDeterministicProblem(spec, spec.predictionHorizon, cost_), spec.mpcSolver),
       cycle_(spec, spec.model->stateSize(), solver_.problem().constraintRows(), initialPlan) {}
 
 double DeterministicMpcController::control(int k, const VectorXd& x, VectorXd& u) {
   const auto start = std::chrono::steady_clock::now();
-  if (spec_.guidePath) cost_->setDesiredColumn(0, guideTarget(spec_, x, progress_));
-  cycle_.run(solver_, k, x);
+  // The same noisy measurement the gPC MPC of this realization sees (same seed, same streams).
+  const VectorXd measured = measuredState(spec_, seed_, realization_, k, x);
+  if (spec_.guidePath) cost_->setDesiredColumn(0, guideTarget(spec_, measured, progress_));
+  cycle_.run(solver_, k, measured);
   u = cycle_.controls().col(0);
   return secondsSince(start);
 }
@@ -196,7 +206,8 @@ std::unique_ptr<montecarlo::ControllerInstance> GpcMpcPolicy::start(int realizat
                                             plan_.size() > 0 ? &plan_ : nullptr);
 }
 
-DeterministicMpcPolicy::DeterministicMpcPolicy(const ExperimentSpec& spec) : spec_(spec) {
+DeterministicMpcPolicy::DeterministicMpcPolicy(const ExperimentSpec& spec, std::uint64_t seed)
+    : spec_(spec), seed_(seed) {
   if (!spec.mpcPlanBeforeStart) return;
   ddp::SolverOptions options = spec.mpcSolver;
   options.maxIterations = spec.mpcFirstMaxIterations;
@@ -210,8 +221,10 @@ DeterministicMpcPolicy::DeterministicMpcPolicy(const ExperimentSpec& spec) : spe
   planTime_ = r.wallTime;
 }
 
-std::unique_ptr<montecarlo::ControllerInstance> DeterministicMpcPolicy::start(int) const {
-  return std::make_unique<DeterministicMpcController>(spec_, plan_.size() > 0 ? &plan_ : nullptr);
+std::unique_ptr<montecarlo::ControllerInstance> DeterministicMpcPolicy::start(
+    int realization) const {
+  return std::make_unique<DeterministicMpcController>(spec_, seed_, realization,
+                                                      plan_.size() > 0 ? &plan_ : nullptr);
 }
 
 }  // namespace gpcddp::mpc

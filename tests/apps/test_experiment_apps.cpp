@@ -269,6 +269,41 @@ TEST(ExperimentApps, StressLayoutsKeepThePerKnotCollisionBound) {
   }
 }
 
+TEST(ExperimentApps, SweepSavesLayoutFilesThatRerunTheirRow) {
+  const fs::path dir = scratch() / "saved_layouts", out = scratch() / "sweep_saved.h5";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  fs::remove(out);
+  const std::string args = "--layouts 1 --realizations 3 --layout-seed 4 --seed 7 --out " +
+                           out.string() + " --save-layouts " + dir.string();
+  auto o = runApp(kSweep, args, scratch());
+  ASSERT_EQ(o.status, 0) << o.stderrText;
+  const fs::path layout = dir / "layout_0.json";
+  ASSERT_TRUE(fs::exists(layout));
+  std::ifstream in(layout);
+  const json saved = json::parse(in);
+  EXPECT_EQ(saved["realizations"].get<int>(), 3);
+  EXPECT_EQ(saved["seed"].get<int>(), 7);
+  // The file alone gives the sweep's trajectories, bit for bit.
+  const fs::path rerun = scratch() / "sweep_rerun.h5";
+  fs::remove(rerun);
+  o = runApp(kRobot, "--config " + layout.string() + " --out " + rerun.string(), scratch());
+  ASSERT_EQ(o.status, 0) << o.stderrText;
+  for (const char* method : {"gpc_cddp", "gpc_mpc_cddp", "mpc_cddp"})
+    EXPECT_EQ(H5Reader(rerun).readFlat(std::string("/") + method + "/realizations/x"),
+              H5Reader(out).readFlat(std::string("/layouts/0/") + method + "/x"))
+        << method;
+  // Existing layout files are kept without --overwrite; an empty directory name is refused.
+  fs::remove(out);
+  o = runApp(kSweep, args, scratch());
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.stderrText.find("layout_0.json' exists"), std::string::npos) << o.stderrText;
+  EXPECT_FALSE(fs::exists(out));
+  o = runApp(kSweep, "--layouts 1 --out " + out.string() + " --save-layouts ''", scratch());
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.stderrText.find("--save-layouts"), std::string::npos) << o.stderrText;
+}
+
 TEST(ExperimentApps, SameSeedSameDatasetsForOneAndTwoThreads) {
   std::vector<std::unique_ptr<H5Reader>> files;
   for (int threads : {1, 2}) {

@@ -1,5 +1,6 @@
 // The uq_quadrature tool end to end: output file contents, and bad arguments (exit 2, no file).
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -67,6 +68,8 @@ TEST(UqQuadratureTool, BadArgumentsExitTwoNamingTheArgumentAndWriteNothing) {
       {"--family jacobi --order 4 --beta nan", "--beta"},
       {"--family hermite --order 4 --alpha 1", "--alpha"},
       {"--order 4", "--family"},
+      {"--family jacobi --order 4 --alpha 1e308", "--alpha"},
+      {"--family laguerre --order 4 --alpha 2e6", "--alpha"},
   };
   for (const auto& c : cases) {
     fs::remove(out);
@@ -80,6 +83,30 @@ TEST(UqQuadratureTool, BadArgumentsExitTwoNamingTheArgumentAndWriteNothing) {
   EXPECT_EQ(o.status, 2);
   EXPECT_NE(o.stderrText.find("--out"), std::string::npos) << o.stderrText;
   EXPECT_FALSE(fs::exists("/nonexistent-dir-gpcddp/x.h5"));
+  // An existing output is kept without --overwrite, replaced with it.
+  const fs::path kept = scratchDir() / "kept.h5";
+  fs::remove(kept);
+  ASSERT_EQ(runTool("--family hermite --order 2 --out " + kept.string()).status, 0);
+  const Outcome again = runTool("--family hermite --order 5 --out " + kept.string());
+  EXPECT_EQ(again.status, 2);
+  EXPECT_NE(again.stderrText.find("--overwrite"), std::string::npos) << again.stderrText;
+  EXPECT_EQ(gpcddp::io::H5Reader(kept).readVector("/nodes").size(), 2);
+  ASSERT_EQ(runTool("--family hermite --order 5 --overwrite --out " + kept.string()).status, 0);
+  EXPECT_EQ(gpcddp::io::H5Reader(kept).readVector("/nodes").size(), 5);
+  // An existing output that is not a regular file (a FIFO) is never replaced, even with
+  // --overwrite; an output under a regular file is named as such.
+  const fs::path fifo = scratchDir() / "fifo.h5";
+  fs::remove(fifo);
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const Outcome toFifo = runTool("--family hermite --order 2 --overwrite --out " + fifo.string());
+  EXPECT_EQ(toFifo.status, 2);
+  EXPECT_NE(toFifo.stderrText.find("not a regular file"), std::string::npos) << toFifo.stderrText;
+  EXPECT_TRUE(fs::is_fifo(fifo));
+  fs::remove(fifo);
+  const Outcome underFile = runTool("--family hermite --order 2 --out " + kept.string() + "/x.h5");
+  EXPECT_EQ(underFile.status, 2);
+  EXPECT_NE(underFile.stderrText.find("is not a directory"), std::string::npos)
+      << underFile.stderrText;
   // No stray temporary files are left in the scratch directory.
   for (const auto& entry : fs::directory_iterator(scratchDir()))
     EXPECT_EQ(entry.path().string().find(".partial-"), std::string::npos) << entry.path();

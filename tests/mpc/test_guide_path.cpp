@@ -111,3 +111,23 @@ TEST(GuidePath, RejectsBadInput) {
                std::invalid_argument);
   EXPECT_THROW(GuidePath(Eigen::MatrixXd(2, 0)), std::invalid_argument);
 }
+
+TEST(GuidePath, CoarseGridsNeverCutIntoAnObstacle) {
+  // Cells as large as the obstacles: a path, when one is returned, keeps at least half the
+  // clearance from every obstacle, whatever the grid's offset against them.
+  const std::vector<BallObstacle> discs = {{Vector2d(0.0, 0.0), 0.5}, {Vector2d(1.2, 0.9), 0.4}};
+  int planned = 0;
+  for (double resolution : {0.3, 0.5, 0.7, 1.0})
+    for (double offset : {0.0, 0.13, 0.29}) {
+      GuidePathSettings settings;
+      settings.clearance = 0.3;
+      settings.resolution = resolution;
+      const auto path = GuidePath::plan(Vector2d(-2.0 + offset, 0.1), Vector2d(2.5, 0.4 - offset),
+                                        discs, settings);
+      if (!path) continue;
+      ++planned;
+      EXPECT_GE(path->clearanceFrom(discs), 0.5 * settings.clearance - 1e-12)
+          << "resolution " << resolution << " offset " << offset;
+    }
+  EXPECT_GT(planned, 0);
+}

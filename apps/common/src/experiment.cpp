@@ -155,7 +155,7 @@ ExperimentResult runExperiment(const Scenario& scenario, const std::vector<std::
       const mpc::GpcMpcPolicy policy(spec, seed, &m.cycles);  // realization 0 records its cycles
       runMethod(m, policy, nullptr, {});
     } else if (name == "mpc_cddp") {
-      const mpc::DeterministicMpcPolicy policy(spec);
+      const mpc::DeterministicMpcPolicy policy(spec, seed);
       runMethod(m, policy, nullptr, {});
     } else {
       throw UsageError("--method '" + name +
@@ -171,21 +171,36 @@ ExperimentResult runExperiment(const Scenario& scenario, const std::vector<std::
 std::string summaryTable(const ExperimentResult& res) {
   std::ostringstream s;
   char line[512];
-  std::snprintf(line, sizeof line, "%-14s %8s %10s %24s %12s %12s %9s %8s\n", "method", "reach",
-                "max knot", "collision prob [95% CI]", "solve med", "solve max", "total", "issues");
+  std::snprintf(line, sizeof line, "%-14s %8s %10s %24s %12s %12s %9s %9s %8s\n", "method", "reach",
+                "max knot", "collision prob [95% CI]", "solve med", "solve max", "fallback",
+                "total", "issues");
   s << line;
-  std::snprintf(line, sizeof line, "%-14s %8s %10s %24s %12s %12s %9s %8s\n", "", "rate",
-                "coll. rate", "(trajectory)", "[ms]", "[ms]", "[s]", "");
+  std::snprintf(line, sizeof line, "%-14s %8s %10s %24s %12s %12s %9s %9s %8s\n", "", "rate",
+                "coll. rate", "(trajectory)", "[ms]", "[ms]", "cycles", "[s]", "");
   s << line;
   for (const auto& m : res.methods) {
     const auto& c = m.statistics.collisionProbability;
     char ci[64];
     std::snprintf(ci, sizeof ci, "%.3f [%.3f, %.3f]", c.estimate, c.lower, c.upper);
+    // Receding horizon: the share of cycles that did not apply their own solve's plan
+    // (outcomes previous_plan, safe_control, least_violation), so a stalling setup is visible.
+    char fallback[32] = "-";
+    if (!m.hasPlan) {
+      long all = 0, fallbacks = 0;
+      for (std::size_t code = 0; code < m.cycleOutcomes.size(); ++code) {
+        all += m.cycleOutcomes[code];
+        if (code >= 2) fallbacks += m.cycleOutcomes[code];
+      }
+      if (all > 0)
+        std::snprintf(fallback, sizeof fallback, "%.3f",
+                      static_cast<double>(fallbacks) / static_cast<double>(all));
+    }
     std::snprintf(
-        line, sizeof line, "%-14s %8.3f %10.3f %24s %12.3f %12.3f %9.2f %8d\n", m.name.c_str(),
+        line, sizeof line, "%-14s %8.3f %10.3f %24s %12.3f %12.3f %9s %9.2f %8d\n", m.name.c_str(),
         m.reachRate,
         m.statistics.knotCollisionRate.size() ? m.statistics.knotCollisionRate.maxCoeff() : 0.0, ci,
-        1e3 * m.medianSolveTime, 1e3 * m.maxSolveTime, m.totalTime, m.problemRealizations);
+        1e3 * m.medianSolveTime, 1e3 * m.maxSolveTime, fallback, m.totalTime,
+        m.problemRealizations);
     s << line;
   }
   std::snprintf(line, sizeof line, "realizations %d, seed %llu, total %.2f s\n", res.realizations,

@@ -32,7 +32,7 @@ ExperimentWriter::ExperimentWriter(const std::string& path, const Scenario& scen
   w.setAttribute("/scenario", "model", spec.modelName);
   w.setAttribute("/scenario", "realizations", realizations);
   w.setAttribute("/scenario", "scaling_source",
-                 spec.scaling == mpc::ScalingSource::MonteCarlo ? "monte_carlo" : "gaussian_chi2");
+                 spec.scaling == mpc::ScalingSource::MonteCarlo ? "monte_carlo" : "gaussian");
   w.setAttribute("/scenario", "config", scenario.source.string());
   w.writeVector("/scenario/x0", spec.x0);
   w.writeVector("/scenario/x_goal", spec.goal);
@@ -121,30 +121,28 @@ void ExperimentWriter::finish(const ExperimentResult& res) {
     families += f.name();
   }
   w.setAttribute("/basis", "families", families);
-  Eigen::VectorXd points(static_cast<Eigen::Index>(sys.quadrature().pointsPerDimension().size()));
-  for (Eigen::Index i = 0; i < points.size(); ++i)
-    points[i] = sys.quadrature().pointsPerDimension()[static_cast<std::size_t>(i)];
-  w.setAttribute("/basis", "quadrature_points", points);
+  const auto& perDimension = sys.quadrature().pointsPerDimension();
+  w.setAttribute("/basis", "quadrature_points",
+                 std::vector<std::int64_t>(perDimension.begin(), perDimension.end()));
   w.setAttribute("/basis", "quadrature_rule",
                  "tensor-product Gauss (Golub-Welsch), per-dimension points in quadrature_points");
 
   for (const MethodOutcome& mo : res.methods) {
     const std::string g = "/" + mo.name;
-    w.setAttribute(g + "/realizations/status", "codes",
-                   mo.hasPlan
-                       ? "0 ok, 1 solver issue (the plan did not converge), 2 non-finite state"
-                       : "0 ok, 1 solver issue (a cycle without a feasible candidate: "
-                         "cycle_outcome 4), 2 non-finite state");
+    w.setAttribute(
+        g + "/realizations/status", "codes",
+        mo.hasPlan
+            ? "0 ok, 1 solver issue (the plan did not converge), 2 non-finite state or control"
+            : "0 ok, 1 solver issue (a cycle without a feasible candidate: "
+              "cycle_outcome 4), 2 non-finite state or control");
     w.setAttribute(g + "/realizations/collided", "meaning",
                    "1 if the realization entered an obstacle at some knot");
     const auto& st = mo.statistics;
     w.createGroup(g + "/summary");
     if (!mo.hasPlan) {
       w.setAttribute(g + "/realizations/cycle_outcome", "codes", kCycleOutcomeCodes);
-      Eigen::VectorXd counts(static_cast<Eigen::Index>(mo.cycleOutcomes.size()));
-      for (std::size_t i = 0; i < mo.cycleOutcomes.size(); ++i)
-        counts[static_cast<Eigen::Index>(i)] = static_cast<double>(mo.cycleOutcomes[i]);
-      w.setAttribute(g + "/summary", "cycle_outcome_counts", counts);
+      w.setAttribute(g + "/summary", "cycle_outcome_counts",
+                     std::vector<std::int64_t>(mo.cycleOutcomes.begin(), mo.cycleOutcomes.end()));
     }
     w.setAttribute(g + "/summary", "reach_rate", mo.reachRate);
     w.setAttribute(g + "/summary", "collision_prob", st.collisionProbability.estimate);
@@ -191,7 +189,8 @@ void ExperimentWriter::finish(const ExperimentResult& res) {
       w.setAttribute(g + "/plan", "relative_stationarity", p.relativeStationarity);
       w.setAttribute(g + "/plan", "status", p.status);
       w.setAttribute(g + "/plan", "max_violation", p.maxViolation);
-      w.setAttribute(g + "/plan", "quadrature_points", points);
+      w.setAttribute(g + "/plan", "quadrature_points",
+                     std::vector<std::int64_t>(perDimension.begin(), perDimension.end()));
     }
     if (!mo.cycles.empty()) {
       const std::size_t cycles = mo.cycles.size(),

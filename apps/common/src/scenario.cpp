@@ -3,8 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
+#include <memory>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
+#include <vector>
 
 #include "gpcddp/ddp/models/quadrotor.hpp"
 #include "gpcddp/ddp/models/wheeled_robot.hpp"
@@ -38,6 +42,42 @@ class Reader {
   bool has(const json& obj, const std::string& key) const {
     return obj.is_object() && obj.contains(key);
   }
+  // Strict schema: obj must be an object whose keys are all in `allowed`; an unknown key (a
+  // typo would otherwise be ignored and its default used) is named with the nearest valid one.
+  void onlyKeys(const json& obj, const std::string& path,
+                std::initializer_list<const char*> allowed) const {
+    if (!obj.is_object()) fail(path, "must be an object");
+    for (auto it = obj.begin(); it != obj.end(); ++it) {
+      const std::string& key = it.key();
+      if (std::any_of(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; }))
+        continue;
+      std::string nearest, list;
+      std::size_t best = std::numeric_limits<std::size_t>::max();
+      for (const char* a : allowed) {
+        list += (list.empty() ? "" : ", ") + std::string(a);
+        const std::size_t d = editDistance(key, a);
+        if (d < best) best = d, nearest = a;
+      }
+      const std::string field = path.empty() ? key : path + "." + key;
+      if (best <= std::max<std::size_t>(2, key.size() / 3))
+        fail(field, "is not a known field: did you mean '" + nearest + "'?");
+      fail(field, "is not a known field: allowed " + list);
+    }
+  }
+  static std::size_t editDistance(const std::string& a, const std::string& b) {
+    std::vector<std::size_t> row(b.size() + 1);
+    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+      std::size_t diagonal = row[0];
+      row[0] = i;
+      for (std::size_t j = 1; j <= b.size(); ++j) {
+        const std::size_t up = row[j];
+        row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1])});
+        diagonal = up;
+      }
+    }
+    return row[b.size()];
+  }
 
   double number(const json& obj, const std::string& key, const std::string& path, double lo,
                 double hi, bool loOpen = false, bool hiOpen = false) const {
@@ -53,13 +93,20 @@ class Reader {
   }
   int integer(const json& obj, const std::string& key, const std::string& path, long lo,
               long hi) const {
+    return static_cast<int>(integer64(obj, key, path, lo, hi));
+  }
+  long long integer64(const json& obj, const std::string& key, const std::string& path,
+                      long long lo, long long hi) const {
     const json& v = at(obj, key, path);
     if (!v.is_number_integer()) fail(path, "must be an integer");
-    const long x = v.get<long>();
-    if (x < lo || x > hi)
-      fail(path, "= " + std::to_string(x) + " is out of range: allowed [" + std::to_string(lo) +
-                     ", " + std::to_string(hi) + "]");
-    return static_cast<int>(x);
+    const auto range =
+        "is out of range: allowed [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+    // Above the signed 64-bit range nlohmann stores an unsigned: compare it as one.
+    if (v.is_number_unsigned() && v.get<unsigned long long>() > static_cast<unsigned long long>(hi))
+      fail(path, "= " + std::to_string(v.get<unsigned long long>()) + " " + range);
+    const long long x = v.get<long long>();
+    if (x < lo || x > hi) fail(path, "= " + std::to_string(x) + " " + range);
+    return x;
   }
   std::string text(const json& obj, const std::string& key, const std::string& path) const {
     const json& v = at(obj, key, path);
@@ -102,12 +149,16 @@ void parseParameters(const Reader& in, const json& root, const ddp::ParametricMo
   for (int i = 0; i < dp; ++i) {
     const std::string path = "parameters[" + std::to_string(i) + "]";
     const json& p = params[static_cast<std::size_t>(i)];
+    if (!p.is_object()) in.fail(path, "must be an object");
     const std::string name = in.text(p, "name", path + ".name");
     if (name != names[static_cast<std::size_t>(i)])
       in.fail(path + ".name",
               "is '" + name + "', expected '" + names[static_cast<std::size_t>(i)] + "'");
     const std::string dist = in.text(p, "distribution", path + ".distribution");
     if (dist == "normal") {
+      in.onlyKeys(p, path, {"name", "distribution", "mean", "variance", "std"});
+      if (in.has(p, "variance") && in.has(p, "std"))
+        in.fail(path, "gives both 'variance' and 'std': give one");
       const double mean = in.number(p, "mean", path + ".mean", -1e300, 1e300);
       double std = 0;
       if (in.has(p, "variance"))
@@ -116,8 +167,11 @@ void parseParameters(const Reader& in, const json& root, const ddp::ParametricMo
         std = in.number(p, "std", path + ".std", 0.0, 1e300);
       s.parameters.push_back(uq::RandomVariable::normal(mean, std));
     } else if (dist == "uniform") {
+      in.onlyKeys(p, path, {"name", "distribution", "low", "high", "mean", "delta"});
+      if ((in.has(p, "mean") || in.has(p, "delta")) && (in.has(p, "low") || in.has(p, "high")))
+        in.fail(path, "mixes 'mean'/'delta' with 'low'/'high': give one pair");
       double low, high;
-      if (in.has(p, "delta")) {
+      if (in.has(p, "delta") || in.has(p, "mean")) {
         const double mean = in.number(p, "mean", path + ".mean", -1e300, 1e300);
         const double delta = in.number(p, "delta", path + ".delta", 0.0, 1e300);
         low = mean - delta;
@@ -148,6 +202,7 @@ void parseObstacles(const Reader& in, const json& root, mpc::ExperimentSpec& s) 
     in.fail("obstacles", "must be a non-empty array of obstacles");
   for (std::size_t o = 0; o < obstacles.size(); ++o) {
     const std::string path = "obstacles[" + std::to_string(o) + "]";
+    in.onlyKeys(obstacles[o], path, {"center", "radius"});
     ddp::BallObstacle b;
     b.center = in.vector(obstacles[o], "center", path + ".center", dim);
     b.radius = in.number(obstacles[o], "radius", path + ".radius", 0.0, 1e6, true);
@@ -172,6 +227,7 @@ void parseStateBounds(const Reader& in, const json& root, const ddp::ParametricM
     const auto stateNames = model.stateNames();
     for (std::size_t b = 0; b < bounds.size(); ++b) {
       const std::string path = "state_bounds[" + std::to_string(b) + "]";
+      in.onlyKeys(bounds[b], path, {"state", "lower", "upper"});
       const std::string name = in.text(bounds[b], "state", path + ".state");
       const auto it = std::find(stateNames.begin(), stateNames.end(), name);
       if (it == stateNames.end()) {
@@ -193,6 +249,7 @@ void parseStateBounds(const Reader& in, const json& root, const ddp::ParametricM
 void parseCostAndControls(const Reader& in, const json& root, mpc::ExperimentSpec& s) {
   const int n = s.model->stateSize(), m = s.model->controlSize();
   const json& cost = in.at(root, "cost", "cost");
+  in.onlyKeys(cost, "cost", {"state_weight", "terminal_weight", "control_weight"});
   s.stateWeight = in.vector(cost, "state_weight", "cost.state_weight", n, 0.0).asDiagonal();
   s.terminalWeight =
       in.vector(cost, "terminal_weight", "cost.terminal_weight", n, 0.0).asDiagonal();
@@ -202,6 +259,7 @@ void parseCostAndControls(const Reader& in, const json& root, mpc::ExperimentSpe
   s.controlWeight = r.asDiagonal();
 
   const json& bounds = in.at(root, "control_bounds", "control_bounds");
+  in.onlyKeys(bounds, "control_bounds", {"lower", "upper"});
   s.controlLower = in.vector(bounds, "lower", "control_bounds.lower", m);
   s.controlUpper = in.vector(bounds, "upper", "control_bounds.upper", m);
   for (int i = 0; i < m; ++i)
@@ -210,19 +268,29 @@ void parseCostAndControls(const Reader& in, const json& root, mpc::ExperimentSpe
   s.initialControl = in.has(root, "initial_control")
                          ? in.vector(root, "initial_control", "initial_control", m)
                          : Eigen::VectorXd::Zero(m);
-  s.initialControl = s.initialControl.cwiseMax(s.controlLower).cwiseMin(s.controlUpper);
   s.safeControl = in.has(root, "safe_control") ? in.vector(root, "safe_control", "safe_control", m)
                                                : Eigen::VectorXd::Zero(m);
-  for (int i = 0; i < m; ++i)
-    if (s.safeControl[i] < s.controlLower[i] || s.safeControl[i] > s.controlUpper[i])
-      in.fail("safe_control[" + std::to_string(i) + "]",
-              "= " + str(s.safeControl[i]) + " is outside the control bounds [" +
-                  str(s.controlLower[i]) + ", " + str(s.controlUpper[i]) + "]");
+  const auto requireWithinBounds = [&](const Eigen::VectorXd& u, const std::string& field) {
+    for (int i = 0; i < m; ++i)
+      if (u[i] < s.controlLower[i] || u[i] > s.controlUpper[i])
+        in.fail(field + "[" + std::to_string(i) + "]",
+                "= " + str(u[i]) + " is outside the control bounds [" + str(s.controlLower[i]) +
+                    ", " + str(s.controlUpper[i]) + "]");
+  };
+  // Both default to 0: a box that excludes 0 needs them given.
+  requireWithinBounds(s.initialControl, "initial_control");
+  requireWithinBounds(s.safeControl, "safe_control");
 }
 
 void parseSolver(const Reader& in, const json& root, mpc::ExperimentSpec& s) {
   if (in.has(root, "solver")) {
     const json& sv = root["solver"];
+    in.onlyKeys(
+        sv, "solver",
+        {"open_loop_max_iterations", "mpc_max_iterations", "mpc_first_max_iterations",
+         "stationarity_tolerance", "mpc_stationarity_tolerance", "mpc_warm_start_multipliers",
+         "mpc_warm_start_penalties", "mpc_keep_feasibility", "constraint_tolerance",
+         "mpc_plan_before_start", "mpc_constraint_tolerance", "penalty_init"});
     if (in.has(sv, "open_loop_max_iterations"))
       s.openLoopSolver.maxIterations =
           in.integer(sv, "open_loop_max_iterations", "solver.open_loop_max_iterations", 1, 100000);
@@ -265,7 +333,7 @@ void parseSolver(const Reader& in, const json& root, mpc::ExperimentSpec& s) {
 void parseGuide(const Reader& in, const json& root, mpc::ExperimentSpec& s) {
   if (in.has(root, "guide")) {
     const json& g = root["guide"];
-    if (!g.is_object()) in.fail("guide", "must be an object");
+    in.onlyKeys(g, "guide", {"enabled", "clearance", "resolution"});
     bool enabled = true;
     if (in.has(g, "enabled")) {
       if (!g["enabled"].is_boolean()) in.fail("guide.enabled", "must be true or false");
@@ -274,7 +342,7 @@ void parseGuide(const Reader& in, const json& root, mpc::ExperimentSpec& s) {
     if (in.has(g, "clearance"))
       s.guideSettings.clearance = in.number(g, "clearance", "guide.clearance", 0.0, 1e3);
     if (in.has(g, "resolution"))
-      s.guideSettings.resolution = in.number(g, "resolution", "guide.resolution", 1e-3, 10.0);
+      s.guideSettings.resolution = in.number(g, "resolution", "guide.resolution", 1e-3, 1.0);
     if (enabled) {
       try {
         s.guidePath = mpc::makeGuidePath(s);
@@ -282,9 +350,59 @@ void parseGuide(const Reader& in, const json& root, mpc::ExperimentSpec& s) {
         in.fail("guide.resolution", std::string("is too fine for this layout (") + e.what() + ")");
       }
       if (!s.guidePath)
-        in.fail("guide", "finds no collision-free path from x0 to x_goal around the obstacles");
+        in.fail("guide",
+                "finds no path from x0 to x_goal that keeps guide.clearance = " +
+                    str(s.guideSettings.clearance) +
+                    " from the obstacles at guide.resolution = " + str(s.guideSettings.resolution) +
+                    " (a finer resolution or a smaller clearance may find one)");
     }
   }
+}
+
+// A parser callback that refuses a key given twice in one object (nlohmann keeps the last one
+// silently), naming it by its path of keys.
+json::parser_callback_t duplicateKeyGuard(const std::string& origin) {
+  struct Level {
+    std::set<std::string> keys;
+    std::string name;  // the key that opened this object ("" for the root or an array element)
+  };
+  auto levels = std::make_shared<std::vector<Level>>();
+  auto lastKey = std::make_shared<std::string>();
+  return [=](int, json::parse_event_t event, json& parsed) {
+    switch (event) {
+      case json::parse_event_t::object_start:
+        levels->push_back({{}, *lastKey});
+        lastKey->clear();
+        break;
+      case json::parse_event_t::object_end:
+        // The next element of an enclosing array is named like this one.
+        if (!levels->empty()) {
+          *lastKey = levels->back().name;
+          levels->pop_back();
+        }
+        break;
+      case json::parse_event_t::array_start:
+        if (!lastKey->empty()) *lastKey += "[]";
+        break;
+      case json::parse_event_t::array_end:
+        lastKey->clear();
+        break;
+      case json::parse_event_t::key: {
+        const std::string key = parsed.get<std::string>();
+        if (!levels->empty() && !levels->back().keys.insert(key).second) {
+          std::string path;
+          for (const Level& l : *levels)
+            if (!l.name.empty()) path += l.name + ".";
+          throw UsageError(origin + ": field '" + path + key + "' is given twice");
+        }
+        *lastKey = key;
+        break;
+      }
+      case json::parse_event_t::value:
+        break;
+    }
+    return true;
+  };
 }
 
 }  // namespace
@@ -293,13 +411,40 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
                        const std::string& origin) {
   json root;
   try {
-    root = json::parse(textIn);
+    root = json::parse(textIn, duplicateKeyGuard(origin));
   } catch (const json::exception& e) {
     // parse_error, and out_of_range for numbers beyond double (e.g. 1e999: no inf in JSON).
     throw UsageError(origin + ": not valid JSON (" + std::string(e.what()) + ")");
   }
   Reader in(origin);
   if (!root.is_object()) in.fail("(root)", "must be a JSON object");
+  // "layout": the stress-suite generator's provenance record (seed, index, guide length), read
+  // by no one.
+  in.onlyKeys(root, "",
+              {"model",
+               "dt",
+               "N",
+               "H",
+               "order",
+               "quadrature_points",
+               "p",
+               "x0",
+               "x_goal",
+               "parameters",
+               "obstacles",
+               "state_bounds",
+               "cost",
+               "control_bounds",
+               "initial_control",
+               "safe_control",
+               "guide",
+               "solver",
+               "scaling",
+               "measurement_noise_std",
+               "goal_tolerance",
+               "realizations",
+               "seed",
+               "layout"});
   Scenario sc;
   mpc::ExperimentSpec& s = sc.spec;
   s.modelName = in.text(root, "model", "model");
@@ -334,6 +479,7 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
   parseSolver(in, root, s);
   if (in.has(root, "scaling")) {
     const json& sp = root["scaling"];
+    in.onlyKeys(sp, "scaling", {"source", "samples"});
     const std::string source = in.text(sp, "source", "scaling.source");
     if (source == "gaussian")
       s.scaling = mpc::ScalingSource::Gaussian;
@@ -354,11 +500,14 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
   if (in.has(root, "realizations"))
     sc.realizations = in.integer(root, "realizations", "realizations", 1, 100000000);
   if (in.has(root, "seed"))
-    sc.seed = static_cast<std::uint64_t>(in.integer(root, "seed", "seed", 0, 2147483647));
+    sc.seed = static_cast<std::uint64_t>(
+        in.integer64(root, "seed", "seed", 0, std::numeric_limits<long long>::max()));
   return sc;
 }
 
 Scenario readScenario(const std::filesystem::path& path, const std::string& expectedModel) {
+  if (std::filesystem::is_directory(path))
+    throw UsageError("--config '" + path.string() + "' is a directory, not a scenario file");
   std::ifstream file(path);
   if (!file) throw UsageError("--config '" + path.string() + "' cannot be read");
   std::stringstream buffer;

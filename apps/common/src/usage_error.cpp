@@ -15,8 +15,12 @@ void requireWritableOutput(const std::string& option, const std::filesystem::pat
   std::filesystem::path dir = path.parent_path();
   if (dir.empty()) dir = ".";
   if (!std::filesystem::is_directory(dir, error))
-    throw UsageError(option + " '" + path.string() + "': directory '" + dir.string() +
-                     "' does not exist");
+    throw UsageError(
+        option + " '" + path.string() + "': '" + dir.string() +
+        (std::filesystem::exists(dir, error) ? "' is not a directory" : "' does not exist"));
+  // Existing non-regular outputs (a FIFO, a device) are never replaced, even with --overwrite.
+  if (std::filesystem::exists(path, error) && !std::filesystem::is_regular_file(path, error))
+    throw UsageError(option + " '" + path.string() + "' exists and is not a regular file");
   if (::access(dir.c_str(), W_OK) != 0)
     throw UsageError(option + " '" + path.string() + "': directory '" + dir.string() +
                      "' is not writable");

@@ -218,6 +218,18 @@ void H5Writer::setAttribute(const std::string& objectPath, const std::string& na
   });
 }
 
+void H5Writer::setAttribute(const std::string& objectPath, const std::string& name,
+                            const std::vector<std::int64_t>& values) {
+  detail::guard(finalPath_, objectPath + "@" + name, [&] {
+    detail::withObject(impl_->file, objectPath, [&](H5::H5Object& object) {
+      const hsize_t dims[1] = {static_cast<hsize_t>(values.size())};
+      H5::Attribute a =
+          object.createAttribute(name, H5::PredType::NATIVE_INT64, H5::DataSpace(1, dims));
+      a.write(H5::PredType::NATIVE_INT64, values.data());
+    });
+  });
+}
+
 void H5Writer::commit() {
   if (committed_) throw H5Error("H5Writer::commit called twice for '" + finalPath_.string() + "'");
   detail::guard(finalPath_, "/", [&] {

@@ -36,8 +36,9 @@ class GuidePath {
  public:
   /// The shortest path with the clearance, or nullopt when none exists on the grid. Start and
   /// goal may lie within the clearance (not inside an obstacle): the path then keeps at least
-  /// their own clearance (less one cell). Throws std::invalid_argument on mismatched
-  /// dimensions, a non-positive resolution or a grid above maxCells.
+  /// their own clearance. The path may undercut the clearance c by min(resolution, c / 2)
+  /// between grid cells, never more, and never touches an obstacle. Throws std::invalid_argument on
+  /// mismatched dimensions, a non-positive resolution or a grid above maxCells.
   static std::optional<GuidePath> plan(const Eigen::VectorXd& start, const Eigen::VectorXd& goal,
                                        const std::vector<ddp::BallObstacle>& obstacles,
                                        const GuidePathSettings& settings = {});

@@ -8,7 +8,7 @@
 //    to apply (mpc/plan_selection: the solve's plan if its predicted constraints hold, else a
 //    safe alternative) and apply its first control.
 //  * MPC CDDP: the same loop on the deterministic model with the mean parameters and the plain
-//    obstacle radii (no uncertainty).
+//    obstacle radii (no uncertainty), from the same (noisy) measurement.
 
 #include <functional>
 #include <memory>
@@ -108,7 +108,6 @@ class GpcMpcController final : public montecarlo::ControllerInstance {
   std::shared_ptr<ddp::GpcSystem> system_;
   GpcPlanner planner_;
   std::vector<CyclePrediction>* cycles_;
-  bool noisy_;
   std::uint64_t seed_;
   int realization_;
   RecedingHorizonCycle cycle_;
@@ -117,8 +116,10 @@ class GpcMpcController final : public montecarlo::ControllerInstance {
 
 class DeterministicMpcController final : public montecarlo::ControllerInstance {
  public:
-  explicit DeterministicMpcController(const ExperimentSpec& spec,
-                                      const MatrixXd* initialPlan = nullptr);
+  /// seed, realization: select the measurement-noise streams (the ones the gPC MPC controller
+  /// of the same realization uses); initialPlan as for GpcMpcController.
+  DeterministicMpcController(const ExperimentSpec& spec, std::uint64_t seed, int realization,
+                             const MatrixXd* initialPlan = nullptr);
   double control(int k, const VectorXd& x, VectorXd& u) override;
   int status() const override { return cycle_.status(); }
   int cycleOutcome() const override { return static_cast<int>(cycle_.outcome()); }
@@ -127,6 +128,8 @@ class DeterministicMpcController final : public montecarlo::ControllerInstance {
 
  private:
   const ExperimentSpec& spec_;
+  std::uint64_t seed_;
+  int realization_;
   std::shared_ptr<ddp::QuadraticTrackingCost> cost_;
   ddp::ConstrainedDdpSolver solver_;
   RecedingHorizonCycle cycle_;
@@ -155,18 +158,26 @@ class GpcMpcPolicy final : public montecarlo::Policy {
 
 class DeterministicMpcPolicy final : public montecarlo::Policy {
  public:
-  explicit DeterministicMpcPolicy(const ExperimentSpec& spec);
+  /// seed: the measurement-noise streams' (as GpcMpcPolicy's).
+  DeterministicMpcPolicy(const ExperimentSpec& spec, std::uint64_t seed);
   std::unique_ptr<montecarlo::ControllerInstance> start(int realization) const override;
   double planBeforeStartTime() const { return planTime_; }
 
  private:
   const ExperimentSpec& spec_;
+  std::uint64_t seed_;
   MatrixXd plan_;
   double planTime_ = 0.0;
 };
 
-/// The deterministic MPC CDDP problem (nominal model, plain radii) over the spec's H, with the
-/// given cost (default: tracking spec.goal).
+/// The state a controller measures at knot k of a realization: x plus
+/// spec.measurementNoiseStd .* N(0, I) drawn from the (seed, realization, k) noise stream; x
+/// itself without noise. Both MPC controllers measure through it.
+VectorXd measuredState(const ExperimentSpec& spec, std::uint64_t seed, int realization, int k,
+                       const VectorXd& x);
+
+/// The deterministic MPC CDDP problem (nominal model, radii grown by the MPC solver's
+/// constraint tolerance) over the spec's H, with the given cost (default: tracking spec.goal).
 ddp::OptimalControlProblem makeDeterministicProblem(
     const ExperimentSpec& spec, int horizon, std::shared_ptr<const ddp::Cost> cost = nullptr);
 /// The deterministic tracking cost of spec.goal.

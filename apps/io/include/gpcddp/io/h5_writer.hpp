@@ -75,6 +75,9 @@ class H5Writer {
   }
   void setAttribute(const std::string& objectPath, const std::string& name,
                     const Eigen::Ref<const Eigen::VectorXd>& values);
+  /// A 1-D int64 attribute (counts, indices).
+  void setAttribute(const std::string& objectPath, const std::string& name,
+                    const std::vector<std::int64_t>& values);
 
   /// Flushes, closes and renames the file to its final name. No writes after this.
   void commit();

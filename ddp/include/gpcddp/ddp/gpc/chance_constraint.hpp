@@ -47,6 +47,14 @@ struct BallObstacle {
   double radius = 0.0;
 };
 
+/// The obstacles with every radius grown by margin [m] (e.g. a solver's constraint tolerance,
+/// so that an accepted violation does not reach inside the true obstacle).
+inline std::vector<BallObstacle> inflatedObstacles(std::vector<BallObstacle> obstacles,
+                                                   double margin) {
+  for (auto& o : obstacles) o.radius += margin;
+  return obstacles;
+}
+
 class GpcChanceConstraints final : public Constraint {
  public:
   static constexpr int kMaxDimension = 3;

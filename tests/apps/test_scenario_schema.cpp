@@ -1,0 +1,136 @@
+// The scenario reader's strict schema: unknown keys (with the nearest valid one), duplicate
+// keys, object fields of the wrong type, conflicting ways to give one quantity, and the
+// controls and seeds that must lie in their documented ranges. Each is refused with a
+// UsageError naming the field; the data files themselves parse.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <functional>
+#include <iterator>
+#include <nlohmann/json.hpp>
+
+#include "gpcddp/apps/scenario.hpp"
+
+namespace {
+
+using gpcddp::apps::parseScenario;
+using gpcddp::apps::UsageError;
+using nlohmann::json;
+
+std::string dataFile(const std::string& name) {
+  std::ifstream in(std::string(GPCDDP_DATA_DIR) + "/" + name);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// The message of the UsageError that parsing `text` raises ("" if it parses).
+std::string refusal(const std::string& text) {
+  try {
+    parseScenario(text, "", "test");
+  } catch (const UsageError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string edited(const std::string& file, const std::function<void(json&)>& edit) {
+  json j = json::parse(dataFile(file));
+  edit(j);
+  return j.dump();
+}
+
+TEST(ScenarioSchema, DataFilesParse) {
+  EXPECT_EQ(refusal(dataFile("wheeled_robot.json")), "");
+  EXPECT_EQ(refusal(dataFile("quadrotor.json")), "");
+}
+
+TEST(ScenarioSchema, UnknownKeysAreNamedWithTheNearestValidOne) {
+  const struct {
+    std::function<void(json&)> edit;
+    std::string expected;
+  } cases[] = {
+      {[](json& j) { j["quadrature_point"] = 3; },
+       "'quadrature_point' is not a known field: did you mean 'quadrature_points'?"},
+      {[](json& j) { j["solver"]["penalty_int"] = 3; },
+       "'solver.penalty_int' is not a known field: did you mean 'penalty_init'?"},
+      {[](json& j) { j["obstacles"][1]["radus"] = 0.2; },
+       "'obstacles[1].radus' is not a known field: did you mean 'radius'?"},
+      {[](json& j) { j["cost"]["state_weigth"] = 1; },
+       "'cost.state_weigth' is not a known field: did you mean 'state_weight'?"},
+      {[](json& j) { j["scaling"]["sample"] = 1000; },
+       "'scaling.sample' is not a known field: did you mean 'samples'?"},
+      {[](json& j) { j["parameters"][0]["varience"] = 0.1; },
+       "'parameters[0].varience' is not a known field: did you mean 'variance'?"},
+      // Nothing near: the allowed list instead.
+      {[](json& j) { j["zzzzzzzzzz"] = 1; }, "'zzzzzzzzzz' is not a known field: allowed model, dt"},
+  };
+  for (const auto& c : cases) {
+    const std::string message = refusal(edited("wheeled_robot.json", c.edit));
+    EXPECT_NE(message.find(c.expected), std::string::npos) << message;
+  }
+  const std::string quad = refusal(edited("quadrotor.json", [](json& j) {
+    j["guide"]["clearence"] = 0.3;
+  }));
+  EXPECT_NE(quad.find("'guide.clearence' is not a known field: did you mean 'clearance'?"),
+            std::string::npos)
+      << quad;
+  const std::string bound = refusal(edited("quadrotor.json", [](json& j) {
+    j["state_bounds"][0]["uper"] = 1.0;
+  }));
+  EXPECT_NE(bound.find("'state_bounds[0].uper'"), std::string::npos) << bound;
+}
+
+TEST(ScenarioSchema, DuplicateKeysAreRefusedAtAnyDepth) {
+  const std::string robot = dataFile("wheeled_robot.json");
+  const auto replaced = [&](const std::string& from, const std::string& to) {
+    std::string s = robot;
+    const auto at = s.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return s.replace(at, from.size(), to);
+  };
+  EXPECT_NE(refusal(replaced("\"seed\": 1", "\"seed\": 1, \"seed\": 2"))
+                .find("field 'seed' is given twice"),
+            std::string::npos);
+  EXPECT_NE(refusal(replaced("\"penalty_init\": 100", "\"penalty_init\": 100, \"penalty_init\": 5"))
+                .find("field 'solver.penalty_init' is given twice"),
+            std::string::npos);
+  EXPECT_NE(refusal(replaced("\"radius\": ", "\"radius\": 0.1, \"radius\": "))
+                .find("field 'obstacles[].radius' is given twice"),
+            std::string::npos);
+  // The same key in two different objects is no duplicate.
+  EXPECT_EQ(refusal(robot), "");
+}
+
+TEST(ScenarioSchema, WrongTypesAndConflictingFieldsAreRefused) {
+  const struct {
+    std::function<void(json&)> edit;
+    std::string expected;
+  } cases[] = {
+      {[](json& j) { j["solver"] = 5; }, "'solver' must be an object"},
+      {[](json& j) { j["scaling"] = "gaussian"; }, "'scaling' must be an object"},
+      {[](json& j) { j["cost"] = json::array(); }, "'cost' must be an object"},
+      {[](json& j) { j["parameters"][0] = 1.0; }, "'parameters[0]' must be an object"},
+      {[](json& j) { j["parameters"][0]["std"] = 0.1; },
+       "'parameters[0]' gives both 'variance' and 'std'"},
+      {[](json& j) {
+         j["parameters"][1] = {{"name", "r_R"}, {"distribution", "uniform"}, {"low", 0.9},
+                               {"high", 1.1}, {"delta", 0.1}};
+       },
+       "'parameters[1]' mixes 'mean'/'delta' with 'low'/'high'"},
+      {[](json& j) { j["initial_control"] = {200.0, 0.0}; },
+       "'initial_control[0]' = 200 is outside the control bounds [-100, 100]"},
+      {[](json& j) { j["seed"] = 9223372036854775808ull; },
+       "'seed' = 9223372036854775808 is out of range: allowed [0, 9223372036854775807]"},
+      {[](json& j) { j["seed"] = -1; }, "'seed' = -1 is out of range"},
+  };
+  for (const auto& c : cases) {
+    const std::string message = refusal(edited("wheeled_robot.json", c.edit));
+    EXPECT_NE(message.find(c.expected), std::string::npos) << c.expected << " | " << message;
+  }
+  // The largest seed is accepted, and kept exactly.
+  const auto sc = parseScenario(
+      edited("wheeled_robot.json", [](json& j) { j["seed"] = 9223372036854775807ll; }), "",
+      "test");
+  EXPECT_EQ(sc.seed, 9223372036854775807ull);
+}
+
+}  // namespace
