@@ -10,7 +10,7 @@
 // the largest relative cost difference to the unperturbed start's cost.
 //
 //   solver_convergence --config data/quadrotor.json [--perturbations 20] [--sizes 1e-6,1e-2]
-//                      [--seed 1] [--trace] [--gauss-newton]
+//                      [--seed 1] [--start initial|hover] [--trace] [--gauss-newton]
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -61,11 +61,16 @@ int run(int argc, char** argv) {
   std::string sizes = "1e-6,1e-2";
   long long seed = 1;
   bool trace = false, gaussNewton = false;
+  std::string only;
   app.add_option("--config", config, "scenario file (JSON)")->required();
   app.add_option("--perturbations", perturbations, "perturbed starts per start and size (>= 0)")
       ->capture_default_str();
   app.add_option("--sizes", sizes, "comma-separated relative sizes eps > 0")->capture_default_str();
   app.add_option("--seed", seed, "seed of the perturbations (>= 0)")->capture_default_str();
+  app.add_option("--start", only,
+                 "run only this start (initial or hover); the perturbations stay those of the "
+                 "full study")
+      ->check(CLI::IsMember({"initial", "hover"}));
   app.add_flag("--trace", trace, "print every iteration of every solve");
   app.add_flag("--gauss-newton", gaussNewton,
                "expand the dynamics to first order only (iLQR), for comparison");
@@ -114,6 +119,10 @@ int run(int argc, char** argv) {
   int failures = 0;
   int index = 0;
   for (const Start& s : starts) {
+    if (!only.empty() && s.name != only) {
+      index += perturbations * static_cast<int>(eps.size());
+      continue;
+    }
     const ddp::SolverResult reference = planner.solve(X0, s.controls);
     line(s.name, "0", reference);
     for (double e : eps) {

@@ -18,6 +18,7 @@ QuadraticTrackingCost::QuadraticTrackingCost(MatrixXd a, MatrixXd aFinal, Matrix
     : a_(std::move(a)),
       aFinal_(std::move(aFinal)),
       r_(std::move(r)),
+      uRef_(VectorXd::Zero(r_.rows())),
       aWeight_(a_),
       aFinalWeight_(aFinal_),
       rWeight_(r_) {
@@ -33,6 +34,12 @@ void QuadraticTrackingCost::setDesired(MatrixXd desired) {
   if (desired.rows() != a_.rows() || desired.cols() < 1)
     throw std::invalid_argument("QuadraticTrackingCost: desired trajectory needs n rows");
   desired_ = std::move(desired);
+}
+
+void QuadraticTrackingCost::setControlReference(VectorXd reference) {
+  if (reference.size() != r_.rows() || !reference.allFinite())
+    throw std::invalid_argument("QuadraticTrackingCost: control reference needs m finite entries");
+  uRef_ = std::move(reference);
 }
 
 void QuadraticTrackingCost::setDesiredColumn(int k, const ConstVectorRef& x) {
@@ -65,13 +72,13 @@ void QuadraticTrackingCost::gradient(const MatrixXd& m, const Weight& w, const D
 double QuadraticTrackingCost::running(int k, const ConstVectorRef& x,
                                       const ConstVectorRef& u) const {
   const auto dx = x - desired_.col(desiredColumn(k));
-  return 0.5 * quadraticForm(a_, aWeight_, dx) + 0.5 * quadraticForm(r_, rWeight_, u);
+  return 0.5 * quadraticForm(a_, aWeight_, dx) + 0.5 * quadraticForm(r_, rWeight_, u - uRef_);
 }
 
 void QuadraticTrackingCost::runningDerivatives(int k, const ConstVectorRef& x,
                                                const ConstVectorRef& u, CostDerivatives& d) const {
   gradient(a_, aWeight_, x - desired_.col(desiredColumn(k)), d.lx);
-  gradient(r_, rWeight_, u, d.lu);
+  gradient(r_, rWeight_, u - uRef_, d.lu);
   d.lxx = a_;
   d.luu = r_;
   d.lux.setZero();

@@ -75,7 +75,9 @@ GpcPlanner::GpcPlanner(const ExperimentSpec& spec, std::shared_ptr<const ddp::Gp
                                   spec.controlWeight, spec.goal)),
       expandedTarget_(VectorXd::Zero(system_->expandedSize())),
       constraints_(makeConstraints(spec, system_, horizon, seed, options.constraintTolerance)),
-      solver_(makeProblem(spec, system_, horizon, constraints_, cost_), options) {}
+      solver_(makeProblem(spec, system_, horizon, constraints_, cost_), options) {
+  if (spec.controlReference.size() > 0) cost_->setControlReference(spec.controlReference);
+}
 
 void GpcPlanner::setTarget(const VectorXd& x) {
   for (int i = 0; i < system_->stateSize(); ++i) expandedTarget_[system_->index(i, 0)] = x[i];

@@ -140,8 +140,10 @@ double GpcMpcController::control(int k, const VectorXd& x, VectorXd& u) {
 }
 
 std::shared_ptr<ddp::QuadraticTrackingCost> makeDeterministicCost(const ExperimentSpec& spec) {
-  return std::make_shared<ddp::QuadraticTrackingCost>(spec.stateWeight, spec.terminalWeight,
-                                                      spec.controlWeight, spec.goal);
+  auto cost = std::make_shared<ddp::QuadraticTrackingCost>(spec.stateWeight, spec.terminalWeight,
+                                                           spec.controlWeight, spec.goal);
+  if (spec.controlReference.size() > 0) cost->setControlReference(spec.controlReference);
+  return cost;
 }
 
 ddp::OptimalControlProblem makeDeterministicProblem(const ExperimentSpec& spec, int horizon,

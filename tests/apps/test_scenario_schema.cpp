@@ -121,6 +121,8 @@ TEST(ScenarioSchema, WrongTypesAndConflictingFieldsAreRefused) {
       {[](json& j) { j["seed"] = 9223372036854775808ull; },
        "'seed' = 9223372036854775808 is out of range: allowed [0, 9223372036854775807]"},
       {[](json& j) { j["seed"] = -1; }, "'seed' = -1 is out of range"},
+      {[](json& j) { j["cost"]["control_reference"] = {1.0}; },
+       "field 'cost.control_reference' has 1 entries, expected 2"},
   };
   for (const auto& c : cases) {
     const std::string message = refusal(edited("wheeled_robot.json", c.edit));
@@ -131,6 +133,13 @@ TEST(ScenarioSchema, WrongTypesAndConflictingFieldsAreRefused) {
       edited("wheeled_robot.json", [](json& j) { j["seed"] = 9223372036854775807ll; }), "",
       "test");
   EXPECT_EQ(sc.seed, 9223372036854775807ull);
+  // The control reference is read into the spec (R then weighs u - u_r).
+  const auto ref = parseScenario(
+      edited("wheeled_robot.json", [](json& j) { j["cost"]["control_reference"] = {0.5, -2.0}; }),
+      "", "test");
+  ASSERT_EQ(ref.spec.controlReference.size(), 2);
+  EXPECT_EQ(ref.spec.controlReference[0], 0.5);
+  EXPECT_EQ(ref.spec.controlReference[1], -2.0);
 }
 
 }  // namespace

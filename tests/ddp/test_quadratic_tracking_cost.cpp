@@ -2,6 +2,7 @@
 // entries (the n x n product path) and a diagonal one (applied as its diagonal).
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 
 #include "gpcddp/ddp/quadratic_tracking_cost.hpp"
@@ -24,24 +25,28 @@ VectorXd formulaGradient(const MatrixXd& a, const VectorXd& dx) {
   return g;
 }
 
-void expectCostMatchesFormula(const MatrixXd& a, const MatrixXd& aFinal, const MatrixXd& r) {
+void expectCostMatchesFormula(const MatrixXd& a, const MatrixXd& aFinal, const MatrixXd& r,
+                              const VectorXd& uRef = VectorXd()) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> U(-2, 2);
   const int n = static_cast<int>(a.rows()), m = static_cast<int>(r.rows()), N = 4;
   MatrixXd desired(n, N + 1);
   for (int i = 0; i < desired.size(); ++i) desired.data()[i] = U(rng);
-  const QuadraticTrackingCost cost(a, aFinal, r, desired);
+  QuadraticTrackingCost cost(a, aFinal, r, desired);
+  const VectorXd reference = uRef.size() > 0 ? uRef : VectorXd(VectorXd::Zero(m));
+  if (uRef.size() > 0) cost.setControlReference(uRef);
   CostDerivatives d(n, m);
   for (int k = 0; k < N; ++k) {
     VectorXd x(n), u(m);
     for (int i = 0; i < n; ++i) x[i] = U(rng);
     for (int i = 0; i < m; ++i) u[i] = U(rng);
     const VectorXd dx = x - desired.col(k);
-    const double expected = formula(a, dx) + formula(r, u);
+    const VectorXd du = u - reference;
+    const double expected = formula(a, dx) + formula(r, du);
     EXPECT_NEAR(cost.running(k, x, u), expected, 1e-13 * (1.0 + std::abs(expected)));
     cost.runningDerivatives(k, x, u, d);
     EXPECT_LT((d.lx - formulaGradient(a, dx)).cwiseAbs().maxCoeff(), 1e-13);
-    EXPECT_LT((d.lu - formulaGradient(r, u)).cwiseAbs().maxCoeff(), 1e-13);
+    EXPECT_LT((d.lu - formulaGradient(r, du)).cwiseAbs().maxCoeff(), 1e-13);
     EXPECT_EQ(d.lxx, a);
     EXPECT_EQ(d.luu, r);
     EXPECT_EQ(d.lux, MatrixXd::Zero(m, n));
@@ -74,4 +79,28 @@ TEST(QuadraticTrackingCost, FullSymmetricWeightsMatchTheFormula) {
     return MatrixXd(b * b.transpose() + 0.1 * MatrixXd::Identity(n, n));
   };
   expectCostMatchesFormula(spd(5), spd(5), spd(2));
+}
+
+// The control reference u_r: R weighs u - u_r (the formula with the shifted control), for the
+// diagonal and the full weight paths; a wrong size or a non-finite entry is refused.
+TEST(QuadraticTrackingCost, ControlReferenceShiftsTheControlTerm) {
+  MatrixXd a = MatrixXd::Identity(3, 3), r = MatrixXd::Zero(2, 2);
+  r.diagonal() << 0.1, 0.3;
+  const VectorXd uRef = (VectorXd(2) << 1.14777, -0.5).finished();
+  expectCostMatchesFormula(a, 10.0 * a, r, uRef);
+  MatrixXd rFull(2, 2);
+  rFull << 0.4, 0.1, 0.1, 0.2;
+  expectCostMatchesFormula(a, 10.0 * a, rFull, uRef);
+
+  QuadraticTrackingCost cost(a, a, r, VectorXd::Zero(3));
+  // At u = u_r and x on the target the running cost and its control gradient vanish.
+  cost.setControlReference(uRef);
+  CostDerivatives d(3, 2);
+  EXPECT_EQ(cost.running(0, VectorXd::Zero(3), uRef), 0.0);
+  cost.runningDerivatives(0, VectorXd::Zero(3), uRef, d);
+  EXPECT_EQ(d.lu, VectorXd::Zero(2));
+  EXPECT_THROW(cost.setControlReference(VectorXd::Zero(3)), std::invalid_argument);
+  EXPECT_THROW(cost.setControlReference(
+                   (VectorXd(2) << 0.0, std::numeric_limits<double>::quiet_NaN()).finished()),
+               std::invalid_argument);
 }

@@ -219,6 +219,12 @@ void parseObstacles(const Reader& in, const json& root, mpc::ExperimentSpec& s) 
   }
 }
 
+std::string allowedList(const std::vector<std::string>& names) {
+  std::string allowed;
+  for (const auto& n : names) allowed += (allowed.empty() ? "" : ", ") + n;
+  return "allowed " + allowed;
+}
+
 void parseStateBounds(const Reader& in, const json& root, const ddp::ParametricModel& model,
                       mpc::ExperimentSpec& s) {
   if (in.has(root, "state_bounds")) {
@@ -230,11 +236,8 @@ void parseStateBounds(const Reader& in, const json& root, const ddp::ParametricM
       in.onlyKeys(bounds[b], path, {"state", "lower", "upper"});
       const std::string name = in.text(bounds[b], "state", path + ".state");
       const auto it = std::find(stateNames.begin(), stateNames.end(), name);
-      if (it == stateNames.end()) {
-        std::string allowed;
-        for (const auto& n : stateNames) allowed += (allowed.empty() ? "" : ", ") + n;
-        in.fail(path + ".state", "is '" + name + "': allowed " + allowed);
-      }
+      if (it == stateNames.end())
+        in.fail(path + ".state", "is '" + name + "': " + allowedList(stateNames));
       ddp::StateBound bound;
       bound.state = static_cast<int>(it - stateNames.begin());
       bound.lower = in.number(bounds[b], "lower", path + ".lower", -1e300, 1e300);
@@ -249,7 +252,8 @@ void parseStateBounds(const Reader& in, const json& root, const ddp::ParametricM
 void parseCostAndControls(const Reader& in, const json& root, mpc::ExperimentSpec& s) {
   const int n = s.model->stateSize(), m = s.model->controlSize();
   const json& cost = in.at(root, "cost", "cost");
-  in.onlyKeys(cost, "cost", {"state_weight", "terminal_weight", "control_weight"});
+  in.onlyKeys(cost, "cost",
+              {"state_weight", "terminal_weight", "control_weight", "control_reference"});
   s.stateWeight = in.vector(cost, "state_weight", "cost.state_weight", n, 0.0).asDiagonal();
   s.terminalWeight =
       in.vector(cost, "terminal_weight", "cost.terminal_weight", n, 0.0).asDiagonal();
@@ -257,6 +261,9 @@ void parseCostAndControls(const Reader& in, const json& root, mpc::ExperimentSpe
   if ((r.array() <= 0.0).any())
     in.fail("cost.control_weight", "entries must be > 0 (R positive definite)");
   s.controlWeight = r.asDiagonal();
+  if (in.has(cost, "control_reference"))
+    s.controlReference =
+        in.vector(cost, "control_reference", "cost.control_reference", m);
 
   const json& bounds = in.at(root, "control_bounds", "control_bounds");
   in.onlyKeys(bounds, "control_bounds", {"lower", "upper"});

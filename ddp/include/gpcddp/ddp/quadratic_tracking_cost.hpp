@@ -1,9 +1,10 @@
 #pragma once
 // The paper's tracking cost (Section II-B):
-//   l(x_k, u_k) = 1/2 (x_k - xd_k)^T A (x_k - xd_k) + 1/2 u_k^T R u_k,
+//   l(x_k, u_k) = 1/2 (x_k - xd_k)^T A (x_k - xd_k) + 1/2 (u_k - u_r)^T R (u_k - u_r),
 //   phi(x_N)    = 1/2 (x_N - xd_N)^T A_f (x_N - xd_N),
 // A >= 0, A_f >= 0, R > 0 symmetric. The desired trajectory is one column per knot (N+1 columns)
-// or a single column used at every knot.
+// or a single column used at every knot. The control reference u_r is 0 (the paper's form) unless
+// set: e.g. a quadrotor's hover thrust, so that resting at the goal costs nothing.
 
 #include "gpcddp/ddp/cost.hpp"
 
@@ -25,6 +26,9 @@ class QuadraticTrackingCost final : public Cost {
   /// Overwrites column k of the desired trajectory in place (no allocation).
   void setDesiredColumn(int k, const ConstVectorRef& x);
   const MatrixXd& desired() const { return desired_; }
+  /// Sets u_r (size m; throws std::invalid_argument otherwise, or on a non-finite entry).
+  void setControlReference(VectorXd reference);
+  const VectorXd& controlReference() const { return uRef_; }
   const MatrixXd& stateWeight() const { return a_; }
   const MatrixXd& terminalWeight() const { return aFinal_; }
   const MatrixXd& controlWeight() const { return r_; }
@@ -45,6 +49,7 @@ class QuadraticTrackingCost final : public Cost {
   static void gradient(const MatrixXd& m, const Weight& w, const Delta& dx, VectorRef out);
 
   MatrixXd a_, aFinal_, r_, desired_;
+  VectorXd uRef_;
   Weight aWeight_, aFinalWeight_, rWeight_;
 };
 

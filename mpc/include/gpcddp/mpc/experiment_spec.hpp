@@ -39,6 +39,7 @@ struct ExperimentSpec {
   /// deterministic MPC; empty: none.
   std::vector<ddp::StateBound> stateBounds;
   MatrixXd stateWeight, terminalWeight, controlWeight;  ///< A, A_f, R (deterministic units)
+  VectorXd controlReference;  ///< u_r of the control cost (R weighs u - u_r); empty: 0
   VectorXd controlLower, controlUpper;
   VectorXd initialControl;  ///< warm start of every solve from scratch
   /// The control a receding-horizon cycle falls back to, held over the horizon, when neither its
