@@ -3,7 +3,7 @@ add_subdirectory(io)
 add_library(gpcddp_app_common common/src/usage_error.cpp)
 add_library(gpcddp::app_common ALIAS gpcddp_app_common)
 target_include_directories(gpcddp_app_common PUBLIC common/include)
-target_link_libraries(gpcddp_app_common PRIVATE CLI11::CLI11 gpcddp_warnings)
+target_link_libraries(gpcddp_app_common PUBLIC gpcddp::h5io PRIVATE CLI11::CLI11 gpcddp_warnings)
 
 # The experiment layer shared by wheeled_robot and quadrotor (scenario files, runner, HDF5 output).
 add_library(gpcddp_experiment common/src/scenario.cpp common/src/experiment.cpp common/src/experiment_writer.cpp

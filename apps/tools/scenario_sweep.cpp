@@ -23,6 +23,7 @@
 #include "gpcddp/apps/layout_generator.hpp"
 #include "gpcddp/apps/stop_signals.hpp"
 #include "gpcddp/io/h5_writer.hpp"
+#include "gpcddp/io/publish_file.hpp"
 #include "gpcddp/montecarlo/clopper_pearson.hpp"
 
 namespace {
@@ -200,7 +201,7 @@ int run(int argc, char** argv) {
     w.writeIntegers(g + "/issues", issues);
     w.writeIntegerMatrix(g + "/cycle_outcome_counts", outcomes);
   }
-  w.commit();
+  w.commit(overwrite);
   // Only a finished sweep leaves layout files, each written whole under a temporary name.
   if (!saveLayouts.empty())
     for (int i = 0; i < layouts; ++i) {
@@ -211,7 +212,11 @@ int run(int argc, char** argv) {
         f << configs[static_cast<std::size_t>(i)] << "\n";
         if (!f.flush()) throw std::runtime_error("cannot write " + partial.string());
       }
-      fs::rename(partial, file);
+      if (!io::publishFile(partial, file, overwrite))
+        throw apps::UsageError("'" + file.string() +
+                               "' appeared while the sweep ran and is left as it is (no "
+                               "--overwrite): this layout is kept in '" +
+                               partial.string() + "'");
     }
   // The stress criteria of the gPC MPC.
   const double bound = 1.0 - base.spec.probability;

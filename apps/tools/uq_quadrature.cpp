@@ -78,7 +78,7 @@ int run(int argc, char** argv) {
   writer.setAttribute("/", "order", order);
   writer.setAttribute("/", "alpha", f.alpha());
   writer.setAttribute("/", "beta", f.beta());
-  writer.commit();
+  writer.commit(overwrite);
   std::cout << "wrote " << order << "-point " << f.name() << " rule to " << out << "\n";
   return 0;
 }

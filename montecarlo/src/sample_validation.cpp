@@ -32,13 +32,35 @@ std::unique_ptr<ControllerInstance> OpenLoopPolicy::start(int) const {
 }
 
 VectorXd sampleParameters(const std::vector<uq::RandomVariable>& parameters, std::uint64_t seed,
-                          int realization) {
+                          int realization, const std::vector<ddp::ParameterDomain>& domains,
+                          int* redraws) {
+  if (!domains.empty() && domains.size() != parameters.size())
+    throw std::invalid_argument("sampleParameters: one domain per parameter");
   RandomStream stream(seed, static_cast<std::uint64_t>(realization), StreamPurpose::Realizations);
   VectorXd zeta(static_cast<Eigen::Index>(parameters.size()));
-  for (std::size_t j = 0; j < parameters.size(); ++j)
-    zeta[static_cast<Eigen::Index>(j)] = parameters[j].sample(stream);
+  int count = 0;
+  for (std::size_t j = 0; j < parameters.size(); ++j) {
+    double v = parameters[j].sample(stream);
+    for (int tries = 0; !domains.empty() && !domains[j].contains(v); ++tries) {
+      if (tries == 10000)
+        throw std::runtime_error("sampleParameters: parameter " + std::to_string(j) +
+                                 " practically never falls inside its domain");
+      v = parameters[j].sample(stream);
+      ++count;
+    }
+    zeta[static_cast<Eigen::Index>(j)] = v;
+  }
+  if (redraws) *redraws = count;
   return zeta;
 }
+
+namespace {
+std::vector<ddp::ParameterDomain> domainsOf(const ddp::ParametricModel& model) {
+  std::vector<ddp::ParameterDomain> d;
+  for (int i = 0; i < model.parameterSize(); ++i) d.push_back(model.parameterDomain(i));
+  return d;
+}
+}  // namespace
 
 Realization simulateRealization(const SimulationSetup& setup, const Policy& policy, int realization,
                                 const VectorXd& parameters) {
@@ -88,9 +110,12 @@ std::vector<Realization> simulateRange(const SimulationSetup& setup, const Polic
   if (setup.x0.size() != setup.model->stateSize())
     throw std::invalid_argument("simulate: x0 has the wrong size");
   std::vector<Realization> out(static_cast<std::size_t>(count));
+  const std::vector<ddp::ParameterDomain> domains = domainsOf(*setup.model);
   auto run = [&](int i) {
-    out[static_cast<std::size_t>(i)] = simulateRealization(
-        setup, policy, first + i, sampleParameters(setup.parameters, seed, first + i));
+    int redraws = 0;
+    const VectorXd zeta = sampleParameters(setup.parameters, seed, first + i, domains, &redraws);
+    out[static_cast<std::size_t>(i)] = simulateRealization(setup, policy, first + i, zeta);
+    out[static_cast<std::size_t>(i)].parameterRedraws = redraws;
     if (onDone) onDone();
   };
   if (parallel)

@@ -123,6 +123,23 @@ TEST(ExperimentApps, BadInputExitsTwoNamingTheFieldAndWritesNothing) {
       {"zero control weight", "cost.control_weight",
        [](json& j) { j["cost"]["control_weight"][0] = 0.0; }},
       {"wrong model", "model", [](json& j) { j["model"] = "quadrotor"; }},
+      // Bad physics: beyond 10^6 a state is refused (its square nears the overflow of double).
+      {"x0 = 1e300", "x0[0]", [](json& j) { j["x0"][0] = 1e300; }},
+      {"noise std 1e300", "measurement_noise_std[2]",
+       [](json& j) { j["measurement_noise_std"] = {0.0, 0.0, 1e300}; }},
+      {"goal 1e7 m away", "x_goal[0]", [](json& j) { j["x_goal"][0] = 1e7; }},
+      // Parameter domains: the wheel base must stay > 0 at every quadrature node and in the bulk.
+      {"wheel base mean 0", "(d) reaches d = ",
+       [](json& j) { j["parameters"][0]["mean"] = 0.0; }},
+      {"wheel base mean < 0", "the model needs 0 < d",
+       [](json& j) { j["parameters"][0]["mean"] = -0.2; }},
+      {"uniform wheel base below 0", "(d) reaches d = -0.1",
+       [](json& j) {
+         j["parameters"][0] = {{"name", "d"}, {"distribution", "uniform"}, {"low", -0.1},
+                               {"high", 0.5}};
+       }},
+      {"quadrature points <= order", "at least order + 1",
+       [](json& j) { j["quadrature_points"] = 2; }},
   };
   // Every required field, missing.
   for (const char* field : {"model", "dt", "N", "H", "order", "p", "x0", "x_goal", "parameters",
@@ -176,6 +193,33 @@ TEST(ExperimentApps, BadInputExitsTwoNamingTheFieldAndWritesNothing) {
   // No temporary file of this test's output (other tests stream into the same directory).
   for (const auto& e : fs::directory_iterator(scratch()))
     EXPECT_NE(e.path().filename().string().rfind("bad.h5.partial-", 0), 0u) << e.path();
+}
+
+// Bad physics at the edge of what is accepted (states and noise of 10^6, a goal 10^6 m away, a
+// wheel base whose normal tail reaches below 0 and is redrawn): every float dataset and attribute
+// of the file is finite.
+TEST(ExperimentApps, BadPhysicsRunsWriteNoNonFiniteValue) {
+  const std::vector<std::pair<std::string, std::function<void(json&)>>> cases = {
+      {"x0 1e6", [](json& j) { j["x0"][0] = 1e6; }},
+      {"noise 1e6", [](json& j) { j["measurement_noise_std"] = {1e6, 1e6, 1e6}; }},
+      {"goal 1e6 m away", [](json& j) { j["x_goal"][0] = 1e6; }},
+      {"wide wheel base", [](json& j) { j["parameters"][0]["variance"] = 0.0016; }},
+  };
+  const fs::path out = scratch() / "bad_physics.h5";
+  for (const auto& [label, edit] : cases) {
+    json j = defaultScenario("wheeled_robot");
+    edit(j);
+    const fs::path cfg = writeScenario(j, "bad_physics.json");
+    const auto o = runApp(kRobot,
+                          "--config " + cfg.string() + " --realizations 8 --overwrite --out " +
+                              out.string(),
+                          scratch());
+    ASSERT_EQ(o.status, 0) << label << ": " << o.stderrText;
+    const H5Reader r(out);
+    const auto bad = r.nonFiniteValues();
+    EXPECT_TRUE(bad.empty()) << label << ": " << bad.front();
+  }
+  fs::remove(out);
 }
 
 TEST(ExperimentApps, RobotReproducesThePapersStoryAtThreeSeeds) {
@@ -371,6 +415,43 @@ TEST(ExperimentApps, QuadrotorMpcEndsCloserWithLessSpreadThanOpenLoopAtThreeSeed
     for (const char* m : {"gpc_cddp", "gpc_mpc_cddp", "mpc_cddp"})
       expectRealizationsReproducible(r, m, quad);
   }
+}
+
+// Two runs started together with one --out and no --overwrite: both pass the start-up check,
+// the one that finishes second must not replace the first one's file. It exits 2 and keeps its
+// finished result beside it (or, had it started after the first finished, is refused at start).
+TEST(ExperimentApps, TwoRunsWithOneOutputNeverClobberEachOther) {
+  const fs::path dir = scratch() / "two_writers";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path out = dir / "shared.h5";
+  const std::string run = kRobot + " --realizations 30 --threads 1 --out " + out.string();
+  const std::string script = "(" + run + " >/dev/null 2>" + (dir / "a.err").string() +
+                             "; echo $? >" + (dir / "a.code").string() + ") & (" + run +
+                             " >/dev/null 2>" + (dir / "b.err").string() + "; echo $? >" +
+                             (dir / "b.code").string() + ") & wait";
+  ASSERT_EQ(std::system(("bash -c '" + script + "'").c_str()), 0);
+  auto read = [&](const std::string& name) {
+    std::ifstream in(dir / name);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  const int a = std::stoi(read("a.code")), b = std::stoi(read("b.code"));
+  EXPECT_EQ(std::min(a, b), 0);
+  EXPECT_EQ(std::max(a, b), 2);
+  const std::string err = read(a == 2 ? "a.err" : "b.err");
+  ASSERT_TRUE(fs::exists(out));
+  const std::size_t at = err.find("the finished result is kept in '");
+  if (at != std::string::npos) {
+    const std::size_t from = at + std::string("the finished result is kept in '").size();
+    const fs::path kept = err.substr(from, err.find('\'', from) - from);
+    ASSERT_TRUE(fs::exists(kept)) << err;
+    // Same seed, same program: the kept file holds the same result as the published one.
+    EXPECT_EQ(H5Reader(kept).readFlat("/gpc_mpc_cddp/realizations/x"),
+              H5Reader(out).readFlat("/gpc_mpc_cddp/realizations/x"));
+  } else {
+    EXPECT_NE(err.find("exists: pass --overwrite"), std::string::npos) << err;
+  }
+  fs::remove_all(dir);
 }
 
 TEST(ExperimentApps, InterruptedRunsLeaveNoOutputUnderTheFinalName) {

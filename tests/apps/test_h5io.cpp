@@ -2,7 +2,10 @@
 // committed.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <limits>
 
 #include "gpcddp/io/h5_reader.hpp"
 #include "gpcddp/io/h5_writer.hpp"
@@ -41,7 +44,7 @@ TEST(H5Io, RoundTripsVectorsMatricesArraysStringsAndAttributes) {
     w.setAttribute("/a/m", "N", 60);
     w.setAttribute("/a", "rule", Eigen::Vector3d(3, 3, 3));
     EXPECT_FALSE(fs::exists(path)) << "final name must not appear before commit";
-    w.commit();
+    w.commit(false);
   }
   ASSERT_TRUE(fs::exists(path));
   const H5Reader r(path);
@@ -72,6 +75,64 @@ TEST(H5Io, UncommittedWriterLeavesNoFileAtAll) {
   }  // destroyed without commit, as when an exception unwinds a run
   EXPECT_FALSE(fs::exists(path));
   EXPECT_FALSE(fs::exists(temporary));
+}
+
+// A second writer's file that appeared under the final name while this one was writing is never
+// replaced without replaceExisting: the finished file is kept beside it and H5OutputExists names
+// it. With replaceExisting the last writer wins.
+TEST(H5Io, CommitNeverClobbersAFileThatAppearedMeanwhile) {
+  const fs::path path = scratch("race.h5");
+  {
+    H5Writer first(path);
+    first.writeVector("/v", Eigen::Vector2d(1, 2));
+    H5Writer second(path);
+    second.writeVector("/v", Eigen::Vector2d(3, 4));
+    second.commit(false);  // finishes first
+    try {
+      first.commit(false);
+      FAIL() << "expected H5OutputExists";
+    } catch (const H5OutputExists& e) {
+      EXPECT_NE(std::string(e.what()).find("kept in '" + e.keptPath().string() + "'"),
+                std::string::npos)
+          << e.what();
+      EXPECT_TRUE(fs::exists(e.keptPath()));
+      EXPECT_EQ(H5Reader(e.keptPath()).readVector("/v"), Eigen::Vector2d(1, 2));
+      fs::remove(e.keptPath());
+    }
+  }
+  EXPECT_EQ(H5Reader(path).readVector("/v"), Eigen::Vector2d(3, 4));  // untouched
+  {
+    H5Writer third(path);
+    third.writeVector("/v", Eigen::Vector2d(5, 6));
+    third.commit(true);
+  }
+  EXPECT_EQ(H5Reader(path).readVector("/v"), Eigen::Vector2d(5, 6));
+  for (const auto& entry : fs::directory_iterator(path.parent_path()))
+    EXPECT_EQ(entry.path().string().find("race.h5."), std::string::npos)
+        << "left behind: " << entry.path();
+}
+
+// The finiteness scan names every float dataset and attribute holding a NaN or an infinity,
+// at any depth, and nothing else (integer datasets and finite values pass).
+TEST(H5Io, NonFiniteValuesNamesEveryNaNAndInfinity) {
+  const fs::path path = scratch("nonfinite.h5");
+  {
+    H5Writer w(path);
+    w.writeVector("/fine", Eigen::Vector2d(1, 2));
+    w.writeVector("/a/b/nan", Eigen::Vector2d(1, std::numeric_limits<double>::quiet_NaN()));
+    w.writeMatrix("/a/inf", Eigen::Matrix2d::Constant(std::numeric_limits<double>::infinity()));
+    w.writeIntegers("/a/ints", {1, 2, 3});
+    w.setAttribute("/a", "bad", -std::numeric_limits<double>::infinity());
+    w.setAttribute("/a", "good", 3.0);
+    w.setAttribute("/fine", "vector", Eigen::Vector3d(1, std::nan(""), 3));
+    w.setAttribute("/", "root", std::numeric_limits<double>::quiet_NaN());
+    w.commit(false);
+  }
+  auto bad = H5Reader(path).nonFiniteValues();
+  std::sort(bad.begin(), bad.end());
+  EXPECT_EQ(bad, (std::vector<std::string>{"/@root", "/a/b/nan", "/a/inf", "/a@bad",
+                                           "/fine@vector"}));
+  fs::remove(path);
 }
 
 TEST(H5Io, UnwritableDirectoryIsAClearError) {
@@ -113,7 +174,7 @@ TEST(H5Io, RowStreamsAppendInChunksAndReadBackAsOneDataset) {
     }
     EXPECT_THROW(w.appendRows("/g/missing", 1, all.data()), H5Error);
     EXPECT_THROW(w.appendRows("/g/status", 1, all.data()), H5Error);  // wrong element type
-    w.commit();
+    w.commit(false);
   }
   const H5Reader r(path);
   EXPECT_EQ(r.shape("/g/x"), (std::vector<std::size_t>{17, 3, 2}));

@@ -121,6 +121,8 @@ TEST(ScenarioSchema, WrongTypesAndConflictingFieldsAreRefused) {
       {[](json& j) { j["seed"] = 9223372036854775808ull; },
        "'seed' = 9223372036854775808 is out of range: allowed [0, 9223372036854775807]"},
       {[](json& j) { j["seed"] = -1; }, "'seed' = -1 is out of range"},
+      {[](json& j) { j["quadrature_points"] = 2; },
+       "'quadrature_points' = 2 must be at least order + 1 = 3"},
       {[](json& j) { j["cost"]["control_reference"] = {1.0}; },
        "field 'cost.control_reference' has 1 entries, expected 2"},
   };

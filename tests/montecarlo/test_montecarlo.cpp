@@ -9,6 +9,7 @@
 #include <boost/math/distributions/chi_squared.hpp>
 #include <boost/random/uniform_01.hpp>
 #include <cmath>
+#include <limits>
 
 #include "gpcddp/ddp/gpc/chance_constraint.hpp"
 #include "gpcddp/ddp/gpc/gpc_dynamics.hpp"
@@ -337,4 +338,36 @@ TEST(MonteCarloScaling, PlugsIntoTheChanceConstraintsAndRefreshesOnEachNominal) 
     for (int j = 2; j < system->terms(); ++j) scaled(system->index(0, j), k) *= 3.0;
   constraints.onNominalTrajectory(scaled, controls);
   EXPECT_NE(constraints.scalingPerKnot()[20], s[20]);
+}
+
+// A draw outside the model's parameter domain is redrawn from the same stream: the samples are
+// the distribution truncated to the domain (all inside; their share of redraws is the mass
+// outside, P(N(0.1, 0.1^2) <= 0) = 0.1587, within its Clopper-Pearson interval), the same for
+// the same seed and realization, and counted.
+TEST(SampleParameters, DrawsOutsideTheDomainAreRedrawnAndCounted) {
+  const std::vector<RandomVariable> params = {RandomVariable::normal(0.1, 0.1),
+                                              RandomVariable::uniform(1.0, 2.0)};
+  const std::vector<gpcddp::ddp::ParameterDomain> domains = {
+      {0.0, std::numeric_limits<double>::infinity()}, {}};
+  long redraws = 0;
+  const int R = 4000;
+  for (int r = 0; r < R; ++r) {
+    int count = -1;
+    const Eigen::VectorXd z = sampleParameters(params, 7, r, domains, &count);
+    EXPECT_GT(z[0], 0.0);
+    EXPECT_GE(z[1], 1.0);
+    EXPECT_EQ(sampleParameters(params, 7, r, domains), z);
+    redraws += count;
+    if (count == 0) {
+      EXPECT_EQ(sampleParameters(params, 7, r), z);  // no redraw: as unbounded
+    }
+  }
+  // Each draw of parameter 0 falls outside independently with the tail probability.
+  const ProportionInterval ci = clopperPearson(redraws, redraws + R, 0.999);
+  EXPECT_LE(ci.lower, 0.158655);
+  EXPECT_GE(ci.upper, 0.158655);
+  EXPECT_THROW(sampleParameters(params, 7, 0, {domains[0]}), std::invalid_argument);
+  // A domain the distribution practically never reaches is an error, not an endless loop.
+  const std::vector<gpcddp::ddp::ParameterDomain> unreachable = {{10.0, 11.0}, {}};
+  EXPECT_THROW(sampleParameters(params, 7, 0, unreachable), std::runtime_error);
 }

@@ -85,7 +85,7 @@ int run(int argc, char** argv, const std::string& model, const std::string& defa
   ExperimentWriter writer(o.out, scenario, realizations, seed);
   const ExperimentResult result =
       runExperiment(scenario, methods, realizations, seed, true, &stop, &writer);
-  writer.finish(result);
+  writer.finish(result, o.overwrite);
   std::cout << summaryTable(result) << "wrote " << o.out << "\n";
   return 0;
 }

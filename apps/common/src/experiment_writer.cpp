@@ -83,6 +83,7 @@ void ExperimentWriter::append(const std::string& method, int,
                               const Eigen::MatrixXd& collisions) {
   const std::string g = "/" + method + "/realizations";
   const std::size_t rows = chunk.size();
+  for (const auto& r : chunk) parameterRedraws_[method] += r.parameterRedraws;
   std::vector<double> params, x, u, solve;
   std::vector<std::int64_t> status, collided, outcomes;
   for (std::size_t i = 0; i < rows; ++i) {
@@ -106,7 +107,7 @@ void ExperimentWriter::append(const std::string& method, int,
   if (method != "gpc_cddp") writer_->appendRows(g + "/cycle_outcome", rows, outcomes.data());
 }
 
-void ExperimentWriter::finish(const ExperimentResult& res) {
+void ExperimentWriter::finish(const ExperimentResult& res, bool replaceExisting) {
   if (res.realizations != realizations_)
     throw std::logic_error("ExperimentWriter::finish: a different experiment's result");
   const mpc::ExperimentSpec& spec = spec_;
@@ -129,6 +130,8 @@ void ExperimentWriter::finish(const ExperimentResult& res) {
 
   for (const MethodOutcome& mo : res.methods) {
     const std::string g = "/" + mo.name;
+    // Realizations whose sampled parameters left the model's domain and were redrawn.
+    w.setAttribute(g + "/realizations", "parameter_redraws", parameterRedraws_[mo.name]);
     w.setAttribute(
         g + "/realizations/status", "codes",
         mo.hasPlan
@@ -222,7 +225,7 @@ void ExperimentWriter::finish(const ExperimentResult& res) {
       w.setAttribute(g + "/cycles/outcome", "codes", kCycleOutcomeCodes);
     }
   }
-  w.commit();
+  w.commit(replaceExisting);
 }
 
 }  // namespace gpcddp::apps

@@ -13,9 +13,12 @@
 #include "gpcddp/ddp/models/quadrotor.hpp"
 #include "gpcddp/ddp/models/wheeled_robot.hpp"
 #include "gpcddp/mpc/gpc_planner.hpp"
+#include "gpcddp/uq/gauss_quadrature.hpp"
 
 namespace gpcddp::apps {
 namespace {
+
+constexpr double kMaxState = 1e6;  // largest |x0|, |x_goal|, obstacle centre, noise std
 
 using nlohmann::json;
 
@@ -138,6 +141,39 @@ class Reader {
 
 // The sections of a scenario file, each into the spec (fields named by their path in messages).
 
+// Every quadrature node of a parameter (where the gPC propagation evaluates the model) and its
+// bulk (a normal's mean +- 4.89 std: all but 1e-6 of its mass; a uniform's support) must lie in
+// the model's domain, else the model is evaluated where it means nothing (a wheel base <= 0
+// wrote NaN into the plan). Samples beyond the bulk are redrawn (montecarlo::sampleParameters).
+void checkParameterDomains(const Reader& in, const ddp::ParametricModel& model,
+                           const mpc::ExperimentSpec& s) {
+  constexpr double kBulkStd = 4.891638475699;  // two-sided normal tail 1e-6
+  const auto names = model.parameterNames();
+  for (int i = 0; i < model.parameterSize(); ++i) {
+    const uq::RandomVariable& v = s.parameters[static_cast<std::size_t>(i)];
+    const ddp::ParameterDomain domain = model.parameterDomain(i);
+    const uq::QuadratureRule rule =
+        uq::gaussQuadrature(v.family(), s.quadraturePoints[static_cast<std::size_t>(i)]);
+    double lo = v.toPhysical(rule.nodes.minCoeff()), hi = v.toPhysical(rule.nodes.maxCoeff());
+    if (lo > hi) std::swap(lo, hi);
+    const double sd = std::sqrt(v.variance());
+    const bool normal = v.distribution() == uq::Distribution::Normal;
+    const double bulkLo = normal ? v.mean() - kBulkStd * sd : v.mean() - std::sqrt(3.0) * sd;
+    const double bulkHi = normal ? v.mean() + kBulkStd * sd : v.mean() + std::sqrt(3.0) * sd;
+    lo = std::min(lo, bulkLo);
+    hi = std::max(hi, bulkHi);
+    if (!domain.contains(lo) || !domain.contains(hi)) {
+      const std::string name = names[static_cast<std::size_t>(i)];
+      in.fail("parameters[" + std::to_string(i) + "]",
+              "(" + name + ") reaches " + name + " = " + str(domain.contains(lo) ? hi : lo) +
+                  (normal ? " (its quadrature nodes or mean +- 4.89 std)"
+                          : " (its support or quadrature nodes)") +
+                  ": the model needs " + str(domain.lower) + " < " + name + " < " +
+                  str(domain.upper));
+    }
+  }
+}
+
 void parseParameters(const Reader& in, const json& root, const ddp::ParametricModel& model,
                      mpc::ExperimentSpec& s) {
   const int dp = model.parameterSize();
@@ -186,13 +222,20 @@ void parseParameters(const Reader& in, const json& root, const ddp::ParametricMo
     }
   }
   const int germs = dp;
+  // A rule of q points per germ is exact to degree 2q - 1: the Galerkin projection of degree r
+  // needs q >= r + 1 (fewer points make the basis singular on the rule: with 1 point and r = 2 a
+  // plan "converged" to a heading mean of 6e4 rad).
   if (in.has(root, "quadrature_points")) {
     const int q = in.integer(root, "quadrature_points", "quadrature_points", 1, 40);
+    if (q <= s.degree)
+      in.fail("quadrature_points", "= " + std::to_string(q) + " must be at least order + 1 = " +
+                                       std::to_string(s.degree + 1));
     s.quadraturePoints.assign(static_cast<std::size_t>(germs), q);
   } else {
     s.quadraturePoints.assign(static_cast<std::size_t>(germs),
-                              ddp::GpcSettings::kDefaultQuadraturePoints);
+                              std::max(ddp::GpcSettings::kDefaultQuadraturePoints, s.degree + 1));
   }
+  checkParameterDomains(in, model, s);
 }
 
 void parseObstacles(const Reader& in, const json& root, mpc::ExperimentSpec& s) {
@@ -204,7 +247,7 @@ void parseObstacles(const Reader& in, const json& root, mpc::ExperimentSpec& s) 
     const std::string path = "obstacles[" + std::to_string(o) + "]";
     in.onlyKeys(obstacles[o], path, {"center", "radius"});
     ddp::BallObstacle b;
-    b.center = in.vector(obstacles[o], "center", path + ".center", dim);
+    b.center = in.vector(obstacles[o], "center", path + ".center", dim, -kMaxState, kMaxState);
     b.radius = in.number(obstacles[o], "radius", path + ".radius", 0.0, 1e6, true);
     Eigen::VectorXd start(dim), goal(dim);
     for (int a = 0; a < dim; ++a) {
@@ -477,8 +520,10 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
   const int n = model->stateSize();
 
   parseParameters(in, root, *model, s);
-  s.x0 = in.vector(root, "x0", "x0", n);
-  s.goal = in.vector(root, "x_goal", "x_goal", n);
+  // States beyond 10^6 (metres, radians, m/s) are no experiment: their squares in the
+  // covariances would approach the overflow of double.
+  s.x0 = in.vector(root, "x0", "x0", n, -kMaxState, kMaxState);
+  s.goal = in.vector(root, "x_goal", "x_goal", n, -kMaxState, kMaxState);
 
   parseObstacles(in, root, s);
   parseStateBounds(in, root, *model, s);
@@ -499,7 +544,7 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
   }
   s.measurementNoiseStd =
       in.has(root, "measurement_noise_std")
-          ? in.vector(root, "measurement_noise_std", "measurement_noise_std", n, 0.0)
+          ? in.vector(root, "measurement_noise_std", "measurement_noise_std", n, 0.0, kMaxState)
           : Eigen::VectorXd::Zero(n);
   parseGuide(in, root, s);
   if (in.has(root, "goal_tolerance"))

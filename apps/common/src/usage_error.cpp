@@ -5,6 +5,8 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "gpcddp/io/h5_writer.hpp"
+
 namespace gpcddp::apps {
 
 void requireWritableOutput(const std::string& option, const std::filesystem::path& path) {
@@ -42,6 +44,10 @@ int runGuarded(const std::string& program, const std::function<int()>& body) {
   try {
     return body();
   } catch (const UsageError& e) {
+    std::cerr << program << ": error: " << e.what() << "\n";
+    return kUsageExitCode;
+  } catch (const io::H5OutputExists& e) {
+    // Another run wrote the output name meanwhile: as if it had existed at the start.
     std::cerr << program << ": error: " << e.what() << "\n";
     return kUsageExitCode;
   } catch (const std::exception& e) {

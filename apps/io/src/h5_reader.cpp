@@ -2,6 +2,9 @@
 
 #include <H5Cpp.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "h5_detail.hpp"
 
 namespace gpcddp::io {
@@ -126,6 +129,52 @@ std::string H5Reader::readStringAttribute(const std::string& objectPath,
     });
   });
   return value;
+}
+
+namespace {
+
+herr_t collectLink(hid_t, const char* name, const H5L_info_t*, void* data) {
+  static_cast<std::vector<std::string>*>(data)->push_back(std::string("/") + name);
+  return 0;
+}
+
+bool allFinite(const std::vector<double>& v) {
+  return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+}
+
+void scanAttributes(H5::H5Object& object, const std::string& path,
+                    std::vector<std::string>& out) {
+  for (int i = 0; i < object.getNumAttrs(); ++i) {
+    H5::Attribute a = object.openAttribute(static_cast<unsigned>(i));
+    if (a.getTypeClass() != H5T_FLOAT) continue;
+    std::vector<double> values(static_cast<std::size_t>(a.getSpace().getSimpleExtentNpoints()));
+    if (!values.empty()) a.read(H5::PredType::NATIVE_DOUBLE, values.data());
+    if (!allFinite(values)) out.push_back(path + "@" + a.getName());
+  }
+}
+
+}  // namespace
+
+std::vector<std::string> H5Reader::nonFiniteValues() const {
+  std::vector<std::string> out;
+  detail::guard(impl_->path, "/", [&] {
+    std::vector<std::string> links;
+    H5Lvisit(impl_->file.getId(), H5_INDEX_NAME, H5_ITER_INC, collectLink, &links);
+    H5::Group root = impl_->file.openGroup("/");
+    scanAttributes(root, "/", out);
+    for (const std::string& link : links) {
+      const H5O_type_t type = impl_->file.childObjType(link);
+      if (type == H5O_TYPE_GROUP) {
+        H5::Group g = impl_->file.openGroup(link);
+        scanAttributes(g, link, out);
+      } else if (type == H5O_TYPE_DATASET) {
+        H5::DataSet ds = impl_->file.openDataSet(link);
+        scanAttributes(ds, link, out);
+        if (ds.getTypeClass() == H5T_FLOAT && !allFinite(readFlat(link))) out.push_back(link);
+      }
+    }
+  });
+  return out;
 }
 
 }  // namespace gpcddp::io

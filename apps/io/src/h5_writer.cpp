@@ -3,9 +3,11 @@
 #include <H5Cpp.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <map>
 #include <system_error>
 
+#include "gpcddp/io/publish_file.hpp"
 #include "h5_detail.hpp"
 
 namespace gpcddp::io {
@@ -23,9 +25,19 @@ struct H5Writer::Impl {
 
 namespace {
 
+// "<final>.partial-<pid>", with "-<n>" from the second writer of the process on (two writers
+// of one process to the same name must not share their temporary file).
 std::filesystem::path temporaryNameFor(const std::filesystem::path& finalPath) {
+  static std::atomic<int> writers{0};
+  const int n = writers++;
+  std::string suffix = ".partial-";
+  suffix += std::to_string(::getpid());
+  if (n > 0) {
+    suffix += '-';
+    suffix += std::to_string(n);
+  }
   std::filesystem::path tmp = finalPath;
-  tmp += ".partial-" + std::to_string(::getpid());
+  tmp += suffix;
   return tmp;
 }
 
@@ -230,21 +242,34 @@ void H5Writer::setAttribute(const std::string& objectPath, const std::string& na
   });
 }
 
-void H5Writer::commit() {
+void H5Writer::commit(bool replaceExisting) {
   if (committed_) throw H5Error("H5Writer::commit called twice for '" + finalPath_.string() + "'");
   detail::guard(finalPath_, "/", [&] {
     impl_->streams.clear();  // close the streamed datasets before the file
     impl_->file.flush(H5F_SCOPE_GLOBAL);
     impl_->file.close();
   });
-  std::error_code error;
-  std::filesystem::rename(temporaryPath_, finalPath_, error);
-  if (error) {
-    std::filesystem::remove(temporaryPath_, error);
+  bool published = false;
+  try {
+    published = publishFile(temporaryPath_, finalPath_, replaceExisting);
+  } catch (const std::filesystem::filesystem_error&) {
+    std::error_code ignored;
+    std::filesystem::remove(temporaryPath_, ignored);
     throw H5Error("cannot rename '" + temporaryPath_.string() + "' to '" + finalPath_.string() +
                   "'");
   }
   committed_ = true;
+  if (!published) {
+    std::filesystem::path kept = finalPath_.string() + ".kept-" + std::to_string(::getpid());
+    std::error_code error;
+    std::filesystem::rename(temporaryPath_, kept, error);
+    if (error) kept = temporaryPath_;
+    throw H5OutputExists("'" + finalPath_.string() +
+                             "' appeared while this run was writing and is left as it is "
+                             "(no --overwrite): the finished result is kept in '" +
+                             kept.string() + "'",
+                         kept);
+  }
 }
 
 }  // namespace gpcddp::io

@@ -3,12 +3,22 @@
 // The same code gives the nominal model (mean parameters), every Monte Carlo realization, and
 // the integrand of the gPC Galerkin projection.
 
+#include <limits>
 #include <string>
 #include <vector>
 
 #include "gpcddp/ddp/dynamics_model.hpp"
 
 namespace gpcddp::ddp {
+
+/// The open interval (lower, upper) of a parameter's physically valid values (e.g. a wheel
+/// radius > 0). Distributions whose quadrature nodes or bulk leave it are refused by the
+/// scenario reader; a sampled realization outside it is redrawn (montecarlo::sampleParameters).
+struct ParameterDomain {
+  double lower = -std::numeric_limits<double>::infinity();
+  double upper = std::numeric_limits<double>::infinity();
+  bool contains(double v) const { return v > lower && v < upper; }
+};
 
 class ParametricModel {
  public:
@@ -21,6 +31,8 @@ class ParametricModel {
   virtual std::vector<std::string> parameterNames() const = 0;
   /// Names of the states, in the order of x.
   virtual std::vector<std::string> stateNames() const = 0;
+  /// The valid values of parameter i (default: all reals).
+  virtual ParameterDomain parameterDomain(int /*i*/) const { return {}; }
 
   /// xNext = f(x, u; zeta). Must not allocate.
   virtual void step(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& zeta,

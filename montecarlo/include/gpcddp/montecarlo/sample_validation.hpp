@@ -65,11 +65,17 @@ struct Realization {
   Eigen::VectorXi cycleOutcome;  ///< N, ControllerInstance::cycleOutcome() after each control
   RealizationStatus status = RealizationStatus::Ok;
   int controllerStatus = 0;
+  int parameterRedraws = 0;  ///< draws outside the model's parameter domains, redrawn
 };
 
-/// The parameters of realization r for a run with seed S (its own RandomStream).
+/// The parameters of realization r for a run with seed S (its own RandomStream). A draw outside
+/// its domain (domains: one per parameter, or empty for none) is redrawn from the same stream
+/// until inside: the distribution truncated to the domain. redraws (optional) counts them.
+/// Throws std::runtime_error after 10^4 redraws of one parameter (a domain the distribution
+/// practically never reaches; the scenario reader refuses those).
 VectorXd sampleParameters(const std::vector<uq::RandomVariable>& parameters, std::uint64_t seed,
-                          int realization);
+                          int realization, const std::vector<ddp::ParameterDomain>& domains = {},
+                          int* redraws = nullptr);
 
 /// Simulates one realization with the given true parameters.
 Realization simulateRealization(const SimulationSetup& setup, const Policy& policy, int realization,

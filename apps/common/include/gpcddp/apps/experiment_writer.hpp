@@ -4,6 +4,7 @@
 // chunked, compressed datasets (RealizationSink), and the summaries, plans and cycles at the
 // end. The file lives under a temporary name until finish() renames it; a writer destroyed
 // before finish() (error, SIGINT) removes it, so no partial file ever has the final name.
+#include <map>
 #include <memory>
 #include <string>
 
@@ -26,13 +27,15 @@ class ExperimentWriter final : public RealizationSink {
               const std::vector<montecarlo::Realization>& chunk,
               const Eigen::MatrixXd& collisions) override;
 
-  /// Writes /basis and every method's summary, plan and cycles, then commits the file.
-  void finish(const ExperimentResult& result);
+  /// Writes /basis and every method's summary, plan and cycles, then commits the file
+  /// (replacing an existing one only with replaceExisting; see io::H5Writer::commit).
+  void finish(const ExperimentResult& result, bool replaceExisting);
 
  private:
   std::unique_ptr<io::H5Writer> writer_;
   const mpc::ExperimentSpec& spec_;
   int realizations_;
+  std::map<std::string, std::int64_t> parameterRedraws_;  // per method
 };
 
 }  // namespace gpcddp::apps

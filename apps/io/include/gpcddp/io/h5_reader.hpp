@@ -33,6 +33,10 @@ class H5Reader {
   std::int64_t readIntegerAttribute(const std::string& objectPath, const std::string& name) const;
   std::string readStringAttribute(const std::string& objectPath, const std::string& name) const;
 
+  /// Every float dataset and float attribute of the file that holds a NaN or an infinity, as
+  /// "/path" or "/path@attribute" (empty: the file is finite throughout).
+  std::vector<std::string> nonFiniteValues() const;
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;

@@ -1,7 +1,7 @@
 #pragma once
 // The one HDF5 writing layer of the project.
 //
-// A writer creates "<final>.partial-<pid>" beside the final path, and only commit() renames it
+// A writer creates "<final>.partial-<pid>[-<n>]" beside the final path, and only commit() renames it
 // to the final name: a run that crashes or is killed never leaves a half-written file under the
 // final name, and the destructor of an uncommitted writer removes its temporary file.
 //
@@ -24,6 +24,18 @@ namespace gpcddp::io {
 class H5Error : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+};
+
+/// The final name appeared while the file was written (by another run) and was not to be
+/// replaced: the finished file is kept under keptPath().
+class H5OutputExists : public H5Error {
+ public:
+  H5OutputExists(const std::string& message, std::filesystem::path kept)
+      : H5Error(message), kept_(std::move(kept)) {}
+  const std::filesystem::path& keptPath() const { return kept_; }
+
+ private:
+  std::filesystem::path kept_;
 };
 
 class H5Writer {
@@ -80,7 +92,10 @@ class H5Writer {
                     const std::vector<std::int64_t>& values);
 
   /// Flushes, closes and renames the file to its final name. No writes after this.
-  void commit();
+  /// replaceExisting false: an existing final name (one that appeared since the start: the
+  /// programs check at start-up) is never replaced; the file is then kept as
+  /// "<final>.kept-<pid>" and H5OutputExists is thrown. With true, the last of two writers wins.
+  void commit(bool replaceExisting);
 
  private:
   struct Impl;

@@ -34,6 +34,10 @@ class Quadrotor final : public ParametricModel {
   int controlSize() const override { return kControls; }
   int parameterSize() const override { return kParameters; }
   std::vector<std::string> parameterNames() const override { return {"k_d", "k_l"}; }
+  /// Every parameter is a positive physical constant.
+  ParameterDomain parameterDomain(int) const override {
+    return {0.0, std::numeric_limits<double>::infinity()};
+  }
   std::vector<std::string> stateNames() const override;
   double dt() const { return dt_; }
   /// Rotor force of each rotor at hover with the nominal lift: m g / 4.

@@ -20,6 +20,10 @@ class WheeledRobot final : public ParametricModel {
   int controlSize() const override { return kControls; }
   int parameterSize() const override { return kParameters; }
   std::vector<std::string> parameterNames() const override { return {"d", "r_R", "r_L"}; }
+  /// Every parameter is a positive physical constant.
+  ParameterDomain parameterDomain(int) const override {
+    return {0.0, std::numeric_limits<double>::infinity()};
+  }
   std::vector<std::string> stateNames() const override { return {"x", "y", "theta"}; }
   double dt() const { return dt_; }
 
