@@ -49,7 +49,8 @@ int run(int argc, char** argv) {
   CLI::App app{"Quadrature convergence study of the robot's gPC propagation"};
   int degree = 2;
   double speed = 2.0;
-  app.add_option("--degree", degree, "total degree r (1..4)");
+  app.add_option("--degree", degree, "total degree r (1..4)")
+      ->check(gpcddp::apps::decimalIntegerCheck);
   app.add_option("--speed", speed, "forward speed [m/s] (0.1..6)");
   if (!gpcddp::apps::parseCommandLine(app, argc, argv)) return 0;
   if (degree < 1 || degree > 4) throw gpcddp::apps::UsageError("--degree must be in 1..4");

@@ -86,12 +86,17 @@ int run(int argc, char** argv) {
   long long layoutSeed = 1, seed = -1;
   bool overwrite = false;
   app.add_option("--config", config, "template scenario (JSON)")->capture_default_str();
-  app.add_option("--layouts", layouts, "number of layouts K >= 1")->capture_default_str();
-  app.add_option("--layout-seed", layoutSeed, "seed of the layouts (>= 0)")->capture_default_str();
+  app.add_option("--layouts", layouts, "number of layouts K >= 1")->capture_default_str()
+      ->check(gpcddp::apps::decimalIntegerCheck);
+  app.add_option("--layout-seed", layoutSeed, "seed of the layouts (>= 0)")->capture_default_str()
+      ->check(gpcddp::apps::decimalIntegerCheck);
   app.add_option("--realizations", realizations, "realizations R >= 1 per layout")
-      ->capture_default_str();
-  app.add_option("--seed", seed, "seed of the realizations (default: the template's)");
-  app.add_option("--threads", threads, "worker threads T >= 1 (default: all cores)");
+      ->capture_default_str()
+      ->check(gpcddp::apps::decimalIntegerCheck);
+  app.add_option("--seed", seed, "seed of the realizations (default: the template's)")
+      ->check(gpcddp::apps::decimalIntegerCheck);
+  app.add_option("--threads", threads, "worker threads T >= 1 (default: all cores)")
+      ->check(gpcddp::apps::decimalIntegerCheck);
   app.add_option("--out", out, "output HDF5 file")->capture_default_str();
   app.add_flag("--overwrite", overwrite, "replace an existing output file");
   app.add_option("--save-layouts", saveLayouts, "also write each layout's scenario file here");

@@ -64,9 +64,11 @@ int run(int argc, char** argv) {
   std::string only;
   app.add_option("--config", config, "scenario file (JSON)")->required();
   app.add_option("--perturbations", perturbations, "perturbed starts per start and size (>= 0)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(gpcddp::apps::decimalIntegerCheck);
   app.add_option("--sizes", sizes, "comma-separated relative sizes eps > 0")->capture_default_str();
-  app.add_option("--seed", seed, "seed of the perturbations (>= 0)")->capture_default_str();
+  app.add_option("--seed", seed, "seed of the perturbations (>= 0)")->capture_default_str()
+      ->check(gpcddp::apps::decimalIntegerCheck);
   app.add_option("--start", only,
                  "run only this start (initial or hover); the perturbations stay those of the "
                  "full study")

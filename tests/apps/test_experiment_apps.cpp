@@ -168,6 +168,13 @@ TEST(ExperimentApps, BadInputExitsTwoNamingTheFieldAndWritesNothing) {
       {"--config " + good.string() + " --threads 0", "--threads"},
       {"--config " + good.string() + " --seed -4", "--seed"},
       {"--config " + good.string() + " --bogus", "bogus"},
+      // Counts and seeds in decimal only (CLI11 alone would read 0x10 as 16 and '' as 0).
+      {"--config " + good.string() + " --realizations 0x10", "'0x10' is not a decimal integer"},
+      {"--config " + good.string() + " --realizations ''", "'' is not a decimal integer"},
+      {"--config " + good.string() + " --seed 0b1", "'0b1' is not a decimal integer"},
+      {"--config " + good.string() + " --threads ' 2'", "' 2' is not a decimal integer"},
+      // A directory as --config says so.
+      {"--config " + scratch().string(), "is a directory"},
   };
   std::ofstream(scratch() / "notjson.json") << "{ \"model\": ";
   for (const auto& [args, mentions] : options) {
@@ -181,6 +188,19 @@ TEST(ExperimentApps, BadInputExitsTwoNamingTheFieldAndWritesNothing) {
   auto o = runApp(kRobot, "--config " + good.string() + " --out /nonexistent-dir/x.h5", scratch());
   EXPECT_EQ(o.status, 2);
   EXPECT_NE(o.stderrText.find("--out"), std::string::npos);
+  // Under /proc no file can be created, even by root (whom access(W_OK) lets pass).
+  o = runApp(kRobot, "--config " + good.string() + " --out /proc/gpcddp.h5", scratch());
+  EXPECT_EQ(o.status, 2) << o.stderrText;
+  EXPECT_NE(o.stderrText.find("no file can be created in directory '/proc'"), std::string::npos)
+      << o.stderrText;
+  // Bytes of user input that are not UTF-8 (or are control characters) are never echoed raw.
+  o = runApp(kRobot,
+             "--config \"$(printf '/tmp/gpcddp-\\377\\033[31m.json')\" --out " + out.string(),
+             scratch());
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.stderrText.find("gpcddp-\\xff\\x1b[31m.json"), std::string::npos) << o.stderrText;
+  EXPECT_EQ(o.stderrText.find('\xff'), std::string::npos);
+  EXPECT_EQ(o.stderrText.find('\x1b'), std::string::npos);
   std::ofstream(out) << "precious";
   o = runApp(kRobot, "--config " + good.string() + " --realizations 1 --out " + out.string(),
              scratch());

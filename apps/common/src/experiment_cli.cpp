@@ -29,9 +29,12 @@ std::optional<ExperimentOptions> parseExperimentOptions(int argc, const char* co
                  "all, or a comma-separated list of gpc_cddp, gpc_mpc_cddp, mpc_cddp")
       ->capture_default_str();
   app.add_option("--realizations", o.realizations,
-                 "closed-loop realizations R >= 1 (default: the scenario's)");
-  app.add_option("--seed", o.seed, "random seed S >= 0 (default: the scenario's)");
-  app.add_option("--threads", o.threads, "worker threads T >= 1 (default: all cores)");
+                 "closed-loop realizations R >= 1 (default: the scenario's)")
+      ->check(gpcddp::apps::decimalIntegerCheck);
+  app.add_option("--seed", o.seed, "random seed S >= 0 (default: the scenario's)")
+      ->check(gpcddp::apps::decimalIntegerCheck);
+  app.add_option("--threads", o.threads, "worker threads T >= 1 (default: all cores)")
+      ->check(gpcddp::apps::decimalIntegerCheck);
   app.add_option("--out", o.out, "output HDF5 file")->capture_default_str();
   app.add_flag("--overwrite", o.overwrite, "replace an existing output file");
   if (!parseCommandLine(app, argc, argv)) return std::nullopt;

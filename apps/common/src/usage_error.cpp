@@ -1,6 +1,10 @@
 #include "gpcddp/apps/usage_error.hpp"
 
+#include <fcntl.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 
 #include <CLI/CLI.hpp>
 #include <iostream>
@@ -23,9 +27,65 @@ void requireWritableOutput(const std::string& option, const std::filesystem::pat
   // Existing non-regular outputs (a FIFO, a device) are never replaced, even with --overwrite.
   if (std::filesystem::exists(path, error) && !std::filesystem::is_regular_file(path, error))
     throw UsageError(option + " '" + path.string() + "' exists and is not a regular file");
-  if (::access(dir.c_str(), W_OK) != 0)
-    throw UsageError(option + " '" + path.string() + "': directory '" + dir.string() +
-                     "' is not writable");
+  // Creating a file is the only true test (root passes access(W_OK) on /proc and /sys, and a
+  // read-only mount says so only then).
+  const std::filesystem::path probe =
+      dir / (".gpcddp-probe-" + std::to_string(::getpid()));
+  const int fd = ::open(probe.c_str(), O_CREAT | O_EXCL | O_WRONLY, 0600);
+  if (fd < 0)
+    throw UsageError(option + " '" + path.string() + "': no file can be created in directory '" +
+                     dir.string() + "' (" + std::strerror(errno) + ")");
+  ::close(fd);
+  ::unlink(probe.c_str());
+}
+
+std::string printable(const std::string& text) {
+  // Valid UTF-8 passes; any other byte, and control characters but tab, become \xNN.
+  std::string out;
+  const auto* s = reinterpret_cast<const unsigned char*>(text.data());
+  const std::size_t n = text.size();
+  auto hex = [&](unsigned char c) {
+    static const char* digits = "0123456789abcdef";
+    out += "\\x";
+    out += digits[c >> 4];
+    out += digits[c & 15];
+  };
+  for (std::size_t i = 0; i < n;) {
+    const unsigned char c = s[i];
+    std::size_t len = 0;
+    if (c < 0x80) len = 1;
+    else if (c >= 0xc2 && c <= 0xdf) len = 2;
+    else if (c >= 0xe0 && c <= 0xef) len = 3;
+    else if (c >= 0xf0 && c <= 0xf4) len = 4;
+    bool valid = len > 0 && i + len <= n;
+    for (std::size_t k = 1; valid && k < len; ++k) valid = (s[i + k] & 0xc0) == 0x80;
+    if (valid && len == 3) {
+      const unsigned cp = ((c & 0x0fu) << 12) | ((s[i + 1] & 0x3fu) << 6) | (s[i + 2] & 0x3fu);
+      valid = cp >= 0x800 && (cp < 0xd800 || cp > 0xdfff);  // no overlong forms, no surrogates
+    }
+    if (valid && len == 4) {
+      const unsigned cp = ((c & 0x07u) << 18) | ((s[i + 1] & 0x3fu) << 12) |
+                          ((s[i + 2] & 0x3fu) << 6) | (s[i + 3] & 0x3fu);
+      valid = cp >= 0x10000 && cp <= 0x10ffff;
+    }
+    if (!valid || (len == 1 && ((c < 0x20 && c != '\t') || c == 0x7f))) {
+      hex(c);
+      ++i;
+      continue;
+    }
+    out.append(text, i, len);
+    i += len;
+  }
+  return out;
+}
+
+std::string decimalIntegerCheck(const std::string& text) {
+  // CLI11 would also read 0x10, 0b1 and 0o7; a count or a seed is written in decimal.
+  std::size_t i = text.size() > 0 && text[0] == '-' ? 1 : 0;
+  if (i == text.size()) return "'" + printable(text) + "' is not a decimal integer";
+  for (; i < text.size(); ++i)
+    if (text[i] < '0' || text[i] > '9') return "'" + printable(text) + "' is not a decimal integer";
+  return "";
 }
 
 bool parseCommandLine(CLI::App& app, int argc, const char* const* argv) {
@@ -44,14 +104,14 @@ int runGuarded(const std::string& program, const std::function<int()>& body) {
   try {
     return body();
   } catch (const UsageError& e) {
-    std::cerr << program << ": error: " << e.what() << "\n";
+    std::cerr << program << ": error: " << printable(e.what()) << "\n";
     return kUsageExitCode;
   } catch (const io::H5OutputExists& e) {
     // Another run wrote the output name meanwhile: as if it had existed at the start.
-    std::cerr << program << ": error: " << e.what() << "\n";
+    std::cerr << program << ": error: " << printable(e.what()) << "\n";
     return kUsageExitCode;
   } catch (const std::exception& e) {
-    std::cerr << program << ": failed: " << e.what() << "\n";
+    std::cerr << program << ": failed: " << printable(e.what()) << "\n";
     return 1;
   }
 }

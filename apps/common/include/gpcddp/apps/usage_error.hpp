@@ -24,6 +24,14 @@ class UsageError : public std::runtime_error {
 /// not itself a directory. `option` names the flag (e.g. "--out").
 void requireWritableOutput(const std::string& option, const std::filesystem::path& path);
 
+/// The text with every byte that is not valid UTF-8, and every control character but tab,
+/// written as \xNN: what the programs print of user input (file names, values).
+std::string printable(const std::string& text);
+
+/// A CLI11 check for integer options: "" when text is a plain decimal integer (optional '-'),
+/// else the reason (hexadecimal, binary, octal prefixes, spaces, empty text are refused).
+std::string decimalIntegerCheck(const std::string& text);
+
 /// Runs body(); a UsageError prints "<program>: error: <message>" to stderr and returns
 /// kUsageExitCode; any other exception prints the message and returns 1.
 int runGuarded(const std::string& program, const std::function<int()>& body);

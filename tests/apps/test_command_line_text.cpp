@@ -1,0 +1,30 @@
+// What the programs print of user input and how they read integer options: printable() keeps
+// valid UTF-8 and escapes every other byte and every control character but tab;
+// decimalIntegerCheck() accepts plain decimal integers only.
+#include <gtest/gtest.h>
+
+#include "gpcddp/apps/usage_error.hpp"
+
+using gpcddp::apps::decimalIntegerCheck;
+using gpcddp::apps::printable;
+
+TEST(Printable, KeepsValidUtf8AndEscapesEverythingElse) {
+  EXPECT_EQ(printable("plain/path-1.json\tx"), "plain/path-1.json\tx");
+  EXPECT_EQ(printable("caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\x9a\x81"),
+            "caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\x9a\x81");  // 2-, 3- and 4-byte forms
+  EXPECT_EQ(printable("a\xff" "b"), "a\\xffb");
+  EXPECT_EQ(printable("\x1b[31mred"), "\\x1b[31mred");
+  EXPECT_EQ(printable("nl\nend\x7f"), "nl\\x0aend\\x7f");
+  EXPECT_EQ(printable("\xc0\xaf"), "\\xc0\\xaf");          // overlong '/'
+  EXPECT_EQ(printable("\xe0\x80\xaf"), "\\xe0\\x80\\xaf");  // overlong, 3 bytes
+  EXPECT_EQ(printable("\xed\xa0\x80"), "\\xed\\xa0\\x80");  // a UTF-16 surrogate
+  EXPECT_EQ(printable("\xf4\x90\x80\x80"), "\\xf4\\x90\\x80\\x80");  // beyond U+10FFFF
+  EXPECT_EQ(printable("cut \xe2\x82"), "cut \\xe2\\x82");  // truncated sequence
+}
+
+TEST(DecimalIntegerCheck, AcceptsDecimalOnly) {
+  for (const char* ok : {"0", "7", "100000", "-4", "9223372036854775807"})
+    EXPECT_EQ(decimalIntegerCheck(ok), "") << ok;
+  for (const char* bad : {"", "-", "0x10", "0b1", "0o7", " 5", "5 ", "1e2", "5.0", "+3", "１"})
+    EXPECT_NE(decimalIntegerCheck(bad), "") << bad;
+}
