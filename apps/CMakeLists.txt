@@ -7,7 +7,7 @@ target_link_libraries(gpcddp_app_common PUBLIC gpcddp::h5io PRIVATE CLI11::CLI11
 
 # The experiment layer shared by wheeled_robot and quadrotor (scenario files, runner, HDF5 output).
 add_library(gpcddp_experiment common/src/scenario.cpp common/src/experiment.cpp common/src/experiment_writer.cpp
-            common/src/experiment_cli.cpp
+            common/src/experiment_cli.cpp common/src/resource_estimate.cpp
             common/src/progress_bar.cpp common/src/stop_signals.cpp common/src/layout_generator.cpp)
 add_library(gpcddp::experiment ALIAS gpcddp_experiment)
 target_link_libraries(gpcddp_experiment PUBLIC gpcddp::mpc gpcddp::h5io gpcddp::app_common

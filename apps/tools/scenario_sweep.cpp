@@ -9,6 +9,7 @@
 //                  [--seed S] [--threads T] [--out FILE.h5] [--overwrite] [--save-layouts DIR]
 
 #include <tbb/global_control.h>
+#include <tbb/task_arena.h>
 
 #include <unistd.h>
 #include <CLI/CLI.hpp>
@@ -21,6 +22,7 @@
 
 #include "gpcddp/apps/experiment.hpp"
 #include "gpcddp/apps/layout_generator.hpp"
+#include "gpcddp/apps/resource_estimate.hpp"
 #include "gpcddp/apps/stop_signals.hpp"
 #include "gpcddp/io/h5_writer.hpp"
 #include "gpcddp/io/publish_file.hpp"
@@ -84,7 +86,7 @@ int run(int argc, char** argv) {
               saveLayouts;
   int layouts = 20, realizations = 100, threads = 0;
   long long layoutSeed = 1, seed = -1;
-  bool overwrite = false;
+  bool overwrite = false, force = false;
   app.add_option("--config", config, "template scenario (JSON)")->capture_default_str();
   app.add_option("--layouts", layouts, "number of layouts K >= 1")->capture_default_str()
       ->check(gpcddp::apps::decimalIntegerCheck);
@@ -99,6 +101,9 @@ int run(int argc, char** argv) {
       ->check(gpcddp::apps::decimalIntegerCheck);
   app.add_option("--out", out, "output HDF5 file")->capture_default_str();
   app.add_flag("--overwrite", overwrite, "replace an existing output file");
+  app.add_flag("--force", force,
+               "run even where the memory or time estimate is above its limit "
+               "(docs/testing.md)");
   app.add_option("--save-layouts", saveLayouts, "also write each layout's scenario file here");
   if (!apps::parseCommandLine(app, argc, argv)) return 0;
   if (layouts < 1 || layouts > 10000)
@@ -121,6 +126,8 @@ int run(int argc, char** argv) {
                                "' exists: pass --overwrite to replace it");
   }
   const apps::Scenario base = apps::readScenario(config, "wheeled_robot");
+  apps::requireAffordable(base.spec,
+                          threads > 0 ? threads : tbb::this_task_arena::max_concurrency(), force);
   std::ifstream in(config);
   const nlohmann::json templateJson = nlohmann::json::parse(in);
   const std::uint64_t realizationSeed = seed >= 0 ? static_cast<std::uint64_t>(seed) : base.seed;

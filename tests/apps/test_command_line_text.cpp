@@ -3,6 +3,11 @@
 // decimalIntegerCheck() accepts plain decimal integers only.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <iterator>
+
+#include "gpcddp/apps/resource_estimate.hpp"
+#include "gpcddp/apps/scenario.hpp"
 #include "gpcddp/apps/usage_error.hpp"
 
 using gpcddp::apps::decimalIntegerCheck;
@@ -27,4 +32,33 @@ TEST(DecimalIntegerCheck, AcceptsDecimalOnly) {
     EXPECT_EQ(decimalIntegerCheck(ok), "") << ok;
   for (const char* bad : {"", "-", "0x10", "0b1", "0o7", " 5", "5 ", "1e2", "5.0", "+3", "１"})
     EXPECT_NE(decimalIntegerCheck(bad), "") << bad;
+}
+
+// The estimate's sizes against their closed forms: the robot (3 germs, order 2) has
+// C(5, 2) = 10 terms, a 30-dimensional expanded state and 3^3 nodes; a second noisy state adds
+// a germ (C(6, 2) = 21 terms) and its points; memory and work grow with N as the formula says.
+TEST(ResourceEstimate, SizesFollowTheirClosedForms) {
+  std::ifstream in(std::string(GPCDDP_DATA_DIR) + "/wheeled_robot.json");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  gpcddp::mpc::ExperimentSpec spec = gpcddp::apps::parseScenario(text, "", "test").spec;
+  auto e = gpcddp::apps::estimateResources(spec, 2);
+  EXPECT_EQ(e.germs, 3);
+  EXPECT_EQ(e.terms, 10);
+  EXPECT_EQ(e.expandedSize, 30);
+  EXPECT_EQ(e.nodes, 27.0);
+  const double perKnot = e.memoryBytes / (spec.horizon + 1 + 2 * (spec.predictionHorizon + 1));
+  spec.horizon *= 10;
+  const auto longer = gpcddp::apps::estimateResources(spec, 2);
+  EXPECT_NEAR(longer.openLoopSecondsPerIteration, 10 * e.openLoopSecondsPerIteration,
+              1e-12 * longer.openLoopSecondsPerIteration);
+  EXPECT_NEAR(longer.memoryBytes / (spec.horizon + 1 + 2 * (spec.predictionHorizon + 1)),
+              perKnot, 1e-9 * perKnot);
+  spec.measurementNoiseStd = Eigen::VectorXd::Zero(3);
+  spec.measurementNoiseStd[1] = 0.01;
+  e = gpcddp::apps::estimateResources(spec, 2);
+  EXPECT_EQ(e.germs, 4);
+  EXPECT_EQ(e.terms, 15);
+  EXPECT_EQ(e.nodes, 81.0);
+  // The default scenarios are far below every limit.
+  EXPECT_NO_THROW(gpcddp::apps::requireAffordable(spec, 2, false));
 }

@@ -215,6 +215,47 @@ TEST(ExperimentApps, BadInputExitsTwoNamingTheFieldAndWritesNothing) {
     EXPECT_NE(e.path().filename().string().rfind("bad.h5.partial-", 0), 0u) << e.path();
 }
 
+// Values in range that would exhaust the machine are refused before anything runs (exit 2, the
+// fields and the estimate named, no file), and run with --force.
+TEST(ExperimentApps, ScenariosAboveTheResourceLimitsNeedForce) {
+  const struct {
+    std::string label, mentions;
+    std::function<void(json&)> edit;
+  } cases[] = {
+      {"N = 100000", "GiB (N = 100000", [](json& j) { j["N"] = 100000; }},
+      {"order 6", "one MPC step about",
+       [](json& j) {
+         j["order"] = 6;
+         j["quadrature_points"] = 7;
+       }},
+  };
+  const fs::path out = scratch() / "expensive.h5";
+  for (const auto& c : cases) {
+    json j = defaultScenario("wheeled_robot");
+    c.edit(j);
+    const fs::path cfg = writeScenario(j, "expensive.json");
+    fs::remove(out);
+    auto o = runApp(kRobot, "--config " + cfg.string() + " --realizations 1 --out " + out.string(),
+                    scratch());
+    EXPECT_EQ(o.status, 2) << c.label << ": " << o.stderrText;
+    EXPECT_NE(o.stderrText.find(c.mentions), std::string::npos) << c.label << ": " << o.stderrText;
+    EXPECT_NE(o.stderrText.find("--force"), std::string::npos) << c.label;
+    EXPECT_FALSE(fs::exists(out)) << c.label;
+  }
+  // --force runs it (the deterministic MPC alone: quick whatever the gPC sizes).
+  json j = defaultScenario("wheeled_robot");
+  j["order"] = 6;
+  j["quadrature_points"] = 7;
+  const fs::path cfg = writeScenario(j, "expensive.json");
+  const auto o = runApp(kRobot,
+                        "--config " + cfg.string() + " --realizations 1 --method mpc_cddp --force "
+                        "--out " + out.string(),
+                        scratch());
+  EXPECT_EQ(o.status, 0) << o.stderrText;
+  EXPECT_TRUE(fs::exists(out));
+  fs::remove(out);
+}
+
 // Bad physics at the edge of what is accepted (states and noise of 10^6, a goal 10^6 m away, a
 // wheel base whose normal tail reaches below 0 and is redrawn): every float dataset and attribute
 // of the file is finite.

@@ -1,6 +1,7 @@
 #include "gpcddp/apps/experiment_cli.hpp"
 
 #include <tbb/global_control.h>
+#include <tbb/task_arena.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -11,6 +12,7 @@
 
 #include "gpcddp/apps/experiment.hpp"
 #include "gpcddp/apps/experiment_writer.hpp"
+#include "gpcddp/apps/resource_estimate.hpp"
 #include "gpcddp/apps/stop_signals.hpp"
 
 namespace gpcddp::apps {
@@ -37,6 +39,9 @@ std::optional<ExperimentOptions> parseExperimentOptions(int argc, const char* co
       ->check(gpcddp::apps::decimalIntegerCheck);
   app.add_option("--out", o.out, "output HDF5 file")->capture_default_str();
   app.add_flag("--overwrite", o.overwrite, "replace an existing output file");
+  app.add_flag("--force", o.force,
+               "run even where the memory or time estimate is above its limit "
+               "(docs/testing.md)");
   if (!parseCommandLine(app, argc, argv)) return std::nullopt;
   if (method == "all") {
     o.methods = allMethods();
@@ -78,6 +83,8 @@ int run(int argc, char** argv, const std::string& model, const std::string& defa
   const std::vector<std::string>& methods = o.methods;
   const Scenario scenario = readScenario(o.config, model);
   const int realizations = o.realizations > 0 ? o.realizations : scenario.realizations;
+  requireAffordable(scenario.spec,
+                    o.threads > 0 ? o.threads : tbb::this_task_arena::max_concurrency(), o.force);
   const std::uint64_t seed = o.seed >= 0 ? static_cast<std::uint64_t>(o.seed) : scenario.seed;
 
   std::unique_ptr<tbb::global_control> limit;

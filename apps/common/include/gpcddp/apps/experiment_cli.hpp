@@ -20,6 +20,7 @@ struct ExperimentOptions {
   long long seed = -1;               ///< -1: the scenario's
   int threads = 0;                   ///< 0: all cores
   bool overwrite = false;
+  bool force = false;  ///< run even where the resource estimate is above its limit
 };
 
 /// Parses and checks the command line (options, ranges, the output path: writable directory,
