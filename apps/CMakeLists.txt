@@ -5,12 +5,20 @@ add_library(gpcddp::app_common ALIAS gpcddp_app_common)
 target_include_directories(gpcddp_app_common PUBLIC common/include)
 target_link_libraries(gpcddp_app_common PUBLIC gpcddp::h5io PRIVATE CLI11::CLI11 gpcddp_warnings)
 
+# What built a program (versions of gpcddp, the compiler and the libraries), for output files.
+add_library(gpcddp_build_info common/src/build_info.cpp)
+target_include_directories(gpcddp_build_info PUBLIC common/include PRIVATE ${HDF5_INCLUDE_DIRS})
+target_link_libraries(gpcddp_build_info PUBLIC gpcddp::h5io PRIVATE Eigen3::Eigen TBB::tbb Boost::headers
+                      nlohmann_json::nlohmann_json CLI11::CLI11 gpcddp_warnings)
+target_compile_definitions(gpcddp_build_info PRIVATE GPCDDP_VERSION="${PROJECT_VERSION}")
+
 # The experiment layer shared by wheeled_robot and quadrotor (scenario files, runner, HDF5 output).
 add_library(gpcddp_experiment common/src/scenario.cpp common/src/experiment.cpp common/src/experiment_writer.cpp
             common/src/experiment_cli.cpp common/src/resource_estimate.cpp
             common/src/progress_bar.cpp common/src/stop_signals.cpp common/src/layout_generator.cpp)
 add_library(gpcddp::experiment ALIAS gpcddp_experiment)
 target_link_libraries(gpcddp_experiment PUBLIC gpcddp::mpc gpcddp::h5io gpcddp::app_common
+                      gpcddp_build_info
                       PUBLIC nlohmann_json::nlohmann_json
                       PRIVATE CLI11::CLI11 gpcddp_warnings)
 
@@ -27,7 +35,7 @@ foreach(app wheeled_robot quadrotor)
 endforeach()
 
 add_executable(uq_quadrature tools/uq_quadrature.cpp)
-target_link_libraries(uq_quadrature PRIVATE gpcddp::uq gpcddp::h5io gpcddp::app_common
+target_link_libraries(uq_quadrature PRIVATE gpcddp::uq gpcddp::h5io gpcddp::app_common gpcddp_build_info
                       CLI11::CLI11 gpcddp_warnings)
 install(TARGETS uq_quadrature RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 

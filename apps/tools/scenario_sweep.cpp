@@ -20,6 +20,7 @@
 #include <memory>
 #include <sstream>
 
+#include "gpcddp/apps/build_info.hpp"
 #include "gpcddp/apps/experiment.hpp"
 #include "gpcddp/apps/layout_generator.hpp"
 #include "gpcddp/apps/resource_estimate.hpp"
@@ -139,6 +140,7 @@ int run(int argc, char** argv) {
   const std::atomic<int>& stop = apps::installStopSignals();
   io::H5Writer w(out);
   w.createGroup("/sweep");
+  apps::writeBuildAttributes(w, "scenario_sweep");
   w.setAttribute("/sweep", "layouts", layouts);
   w.setAttribute("/sweep", "layout_seed", static_cast<std::int64_t>(layoutSeed));
   w.setAttribute("/sweep", "realizations", realizations);

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "gpcddp/apps/build_info.hpp"
 #include "gpcddp/apps/usage_error.hpp"
 #include "gpcddp/io/h5_writer.hpp"
 #include "gpcddp/uq/gauss_quadrature.hpp"
@@ -75,6 +76,7 @@ int run(int argc, char** argv) {
   gpcddp::io::H5Writer writer(out);
   writer.writeVector("/nodes", rule.nodes);
   writer.writeVector("/weights", rule.weights);
+  gpcddp::apps::writeBuildAttributes(writer, "uq_quadrature");
   writer.setAttribute("/", "family", f.name());
   writer.setAttribute("/", "order", order);
   writer.setAttribute("/", "alpha", f.alpha());

@@ -58,4 +58,26 @@ void FixedParameterDynamics::calcHessianProduct(DynamicsData&, const ConstVector
   model_->stepHessianProduct(x, u, parameters_, w, Hxx, Hux, Huu);
 }
 
+std::vector<std::string> ParametricModel::controlNames() const {
+  std::vector<std::string> names;
+  for (int i = 0; i < controlSize(); ++i) {
+    std::string name = std::to_string(i);
+    name.insert(name.begin(), 'u');  // GCC 12 warns falsely on "u" + std::string
+    names.push_back(name);
+  }
+  return names;
+}
+
+std::vector<std::string> ParametricModel::stateUnits() const {
+  return std::vector<std::string>(static_cast<std::size_t>(stateSize()));
+}
+
+std::vector<std::string> ParametricModel::controlUnits() const {
+  return std::vector<std::string>(static_cast<std::size_t>(controlSize()));
+}
+
+std::vector<std::string> ParametricModel::parameterUnits() const {
+  return std::vector<std::string>(static_cast<std::size_t>(parameterSize()));
+}
+
 }  // namespace gpcddp::ddp

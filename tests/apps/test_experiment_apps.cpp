@@ -215,6 +215,45 @@ TEST(ExperimentApps, BadInputExitsTwoNamingTheFieldAndWritesNothing) {
     EXPECT_NE(e.path().filename().string().rfind("bad.h5.partial-", 0), 0u) << e.path();
 }
 
+// A file describes itself: names and units of states, controls, parameters and obstacle columns,
+// units on the datasets, what built it, and the resolved scenario, which reruns the experiment
+// without the original JSON to the same datasets.
+TEST(ExperimentApps, FilesDescribeThemselvesAndRerunFromTheirResolvedScenario) {
+  const fs::path first = scratch() / "described.h5", second = scratch() / "rerun.h5";
+  auto o = runApp(kRobot, "--realizations 4 --overwrite --out " + first.string(), scratch());
+  ASSERT_EQ(o.status, 0) << o.stderrText;
+  const H5Reader r(first);
+  EXPECT_EQ(r.readStrings("/scenario/state_units"),
+            (std::vector<std::string>{"m", "m", "rad"}));
+  EXPECT_EQ(r.readStrings("/scenario/control_names"),
+            (std::vector<std::string>{"phidot_R", "phidot_L"}));
+  EXPECT_EQ(r.readStrings("/scenario/control_units"),
+            (std::vector<std::string>{"rad/s", "rad/s"}));
+  EXPECT_EQ(r.readStrings("/scenario/param_units"), (std::vector<std::string>{"m", "m", "m"}));
+  EXPECT_EQ(r.readStrings("/scenario/obstacle_columns"),
+            (std::vector<std::string>{"x", "y", "radius"}));
+  EXPECT_EQ(r.readStringAttribute("/gpc_mpc_cddp/realizations/x", "units"),
+            "per state: /scenario/state_units");
+  EXPECT_EQ(r.readStringAttribute("/gpc_mpc_cddp/realizations/solve_time", "units"), "s");
+  EXPECT_EQ(r.readStringAttribute("/", "program"), "wheeled_robot");
+  EXPECT_NE(r.readStringAttribute("/", "dependencies").find("Eigen 3.4"), std::string::npos);
+  EXPECT_FALSE(r.readStringAttribute("/", "compiler").empty());
+  const std::string resolved = r.readStringAttribute("/scenario", "resolved");
+  const fs::path cfg = scratch() / "resolved.json";
+  std::ofstream(cfg) << resolved;
+  o = runApp(kRobot,
+             "--config " + cfg.string() + " --realizations 4 --overwrite --out " + second.string(),
+             scratch());
+  ASSERT_EQ(o.status, 0) << o.stderrText;
+  const H5Reader again(second);
+  for (const char* d : {"/gpc_cddp/plan/u", "/gpc_mpc_cddp/realizations/x",
+                        "/mpc_cddp/realizations/u"})
+    EXPECT_EQ(again.readFlat(d), r.readFlat(d)) << d;
+  EXPECT_EQ(again.readStringAttribute("/scenario", "resolved"), resolved);
+  fs::remove(first);
+  fs::remove(second);
+}
+
 // Values in range that would exhaust the machine are refused before anything runs (exit 2, the
 // fields and the estimate named, no file), and run with --force.
 TEST(ExperimentApps, ScenariosAboveTheResourceLimitsNeedForce) {

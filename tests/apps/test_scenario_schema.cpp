@@ -145,3 +145,37 @@ TEST(ScenarioSchema, WrongTypesAndConflictingFieldsAreRefused) {
 }
 
 }  // namespace
+
+namespace {
+// The resolved scenario is a fixed point: written out, read back and written again it is the
+// same text, and it reads into the same experiment as the original file (every field compared
+// that the programs use).
+TEST(ScenarioSchema, ResolvedScenarioRereadsToTheSameExperiment) {
+  for (const char* file : {"wheeled_robot.json", "quadrotor.json"}) {
+    const auto original = parseScenario(dataFile(file), "", "test");
+    const std::string text = gpcddp::apps::resolvedScenarioJson(original);
+    const auto reread = parseScenario(text, "", "resolved");
+    EXPECT_EQ(gpcddp::apps::resolvedScenarioJson(reread), text) << file;
+    const auto& a = original.spec;
+    const auto& b = reread.spec;
+    EXPECT_EQ(a.x0, b.x0);
+    EXPECT_EQ(a.goal, b.goal);
+    EXPECT_EQ(a.horizon, b.horizon);
+    EXPECT_EQ(a.quadraturePoints, b.quadraturePoints);
+    EXPECT_EQ(a.stateWeight, b.stateWeight);
+    EXPECT_EQ(a.controlLower, b.controlLower);
+    EXPECT_EQ(a.mpcSolver.maxIterations, b.mpcSolver.maxIterations);
+    EXPECT_EQ(a.mpcSolver.stationarityTolerance, b.mpcSolver.stationarityTolerance);
+    EXPECT_EQ(a.openLoopSolver.constraintTolerance, b.openLoopSolver.constraintTolerance);
+    EXPECT_EQ(a.stateBounds.size(), b.stateBounds.size());
+    EXPECT_EQ(a.obstacles.size(), b.obstacles.size());
+    for (std::size_t i = 0; i < a.parameters.size(); ++i) {
+      EXPECT_EQ(a.parameters[i].mean(), b.parameters[i].mean());
+      EXPECT_EQ(a.parameters[i].variance(), b.parameters[i].variance());
+    }
+    EXPECT_EQ(a.guidePath != nullptr, b.guidePath != nullptr);
+    EXPECT_EQ(original.seed, reread.seed);
+    EXPECT_EQ(original.realizations, reread.realizations);
+  }
+}
+}  // namespace

@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "gpcddp/apps/build_info.hpp"
 #include "gpcddp/io/h5_writer.hpp"
 
 namespace gpcddp::apps {
@@ -34,8 +35,15 @@ ExperimentWriter::ExperimentWriter(const std::string& path, const Scenario& scen
   w.setAttribute("/scenario", "scaling_source",
                  spec.scaling == mpc::ScalingSource::MonteCarlo ? "monte_carlo" : "gaussian");
   w.setAttribute("/scenario", "config", scenario.source.string());
+  // Everything after defaults: the file can be checked and rerun without its JSON.
+  w.setAttribute("/scenario", "resolved", resolvedScenarioJson(scenario));
+  w.setAttribute("/scenario", "dt_units", "s");
+  writeBuildAttributes(w, spec.modelName);
+  const std::string perState = "per state: /scenario/state_units";
   w.writeVector("/scenario/x0", spec.x0);
+  w.setAttribute("/scenario/x0", "units", perState);
   w.writeVector("/scenario/x_goal", spec.goal);
+  w.setAttribute("/scenario/x_goal", "units", perState);
   Eigen::MatrixXd obstacles(static_cast<Eigen::Index>(spec.obstacles.size()),
                             static_cast<Eigen::Index>(spec.positions.size()) + 1);
   for (std::size_t o = 0; o < spec.obstacles.size(); ++o) {
@@ -45,8 +53,24 @@ ExperimentWriter::ExperimentWriter(const std::string& path, const Scenario& scen
     obstacles(row, obstacles.cols() - 1) = spec.obstacles[o].radius;
   }
   w.writeMatrix("/scenario/obstacles", obstacles);
+  const auto stateNames = spec.model->stateNames();
+  const auto stateUnits = spec.model->stateUnits();
+  std::vector<std::string> columns, columnUnits;
+  for (int p : spec.positions) {
+    columns.push_back(stateNames[static_cast<std::size_t>(p)]);
+    columnUnits.push_back(stateUnits[static_cast<std::size_t>(p)]);
+  }
+  columns.push_back("radius");
+  columnUnits.push_back(stateUnits[static_cast<std::size_t>(spec.positions.front())]);
+  w.writeStrings("/scenario/obstacle_columns", columns);
+  w.writeStrings("/scenario/obstacle_units", columnUnits);
+  w.setAttribute("/scenario/obstacles", "units", "per column: /scenario/obstacle_units");
   w.writeStrings("/scenario/param_names", spec.model->parameterNames());
-  w.writeStrings("/scenario/state_names", spec.model->stateNames());
+  w.writeStrings("/scenario/param_units", spec.model->parameterUnits());
+  w.writeStrings("/scenario/state_names", stateNames);
+  w.writeStrings("/scenario/state_units", stateUnits);
+  w.writeStrings("/scenario/control_names", spec.model->controlNames());
+  w.writeStrings("/scenario/control_units", spec.model->controlUnits());
   std::vector<std::string> dist;
   Eigen::VectorXd pa(static_cast<Eigen::Index>(spec.parameters.size())), pb(pa.size());
   for (std::size_t i = 0; i < spec.parameters.size(); ++i) {
@@ -69,9 +93,13 @@ void ExperimentWriter::beginMethod(const std::string& method) {
   const auto d = spec_.parameters.size();
   const auto chunk = static_cast<std::size_t>(kRealizationChunk);
   writer_->createRowStream(g + "/params", {d}, Element::Float64, chunk);
+  writer_->setAttribute(g + "/params", "units", "per parameter: /scenario/param_units");
   writer_->createRowStream(g + "/x", {N + 1, n}, Element::Float64, chunk);
+  writer_->setAttribute(g + "/x", "units", "per state: /scenario/state_units");
   writer_->createRowStream(g + "/u", {N, m}, Element::Float64, chunk);
+  writer_->setAttribute(g + "/u", "units", "per control: /scenario/control_units");
   writer_->createRowStream(g + "/solve_time", {N}, Element::Float64, chunk);
+  writer_->setAttribute(g + "/solve_time", "units", "s");
   writer_->createRowStream(g + "/status", {}, Element::Int64, chunk);
   writer_->createRowStream(g + "/collided", {}, Element::Int64, chunk);
   if (method != "gpc_cddp")
@@ -160,8 +188,15 @@ void ExperimentWriter::finish(const ExperimentResult& res, bool replaceExisting)
     w.setAttribute(g + "/summary", "solver_issue_realizations", mo.solverIssueRealizations);
     w.setAttribute(g + "/summary", "non_finite_realizations", mo.nonFiniteRealizations);
     w.setAttribute(g + "/summary", "median_solve_time_exact", mo.medianExact ? 1 : 0);
+    w.setAttribute(g + "/summary", "units",
+                   "median_solve_time, max_solve_time, total_time: s; rates, probabilities and "
+                   "interval bounds: 1 (fractions)");
     w.writeVector(g + "/summary/knot_collision_rate", st.knotCollisionRate);
-    if (st.coverage.size() > 0) w.writeVector(g + "/summary/coverage", st.coverage);
+    w.setAttribute(g + "/summary/knot_collision_rate", "units", "1 (fraction of realizations)");
+    if (st.coverage.size() > 0) {
+      w.writeVector(g + "/summary/coverage", st.coverage);
+      w.setAttribute(g + "/summary/coverage", "units", "1 (fraction of realizations)");
+    }
 
     if (mo.hasPlan) {
       const OpenLoopPlan& p = mo.plan;
@@ -186,6 +221,12 @@ void ExperimentWriter::finish(const ExperimentResult& res, bool replaceExisting)
                     static_cast<std::size_t>(K1)},
                    coeffs.data());
       w.writeVector(g + "/plan/s_p", p.scaling);
+      w.setAttribute(g + "/plan/u", "units", "per control: /scenario/control_units");
+      w.setAttribute(g + "/plan/mean", "units", "per state: /scenario/state_units");
+      w.setAttribute(g + "/plan/cov", "units", "(i, j): state_units[i] * state_units[j]");
+      w.setAttribute(g + "/plan/coeffs", "units", "per state: /scenario/state_units");
+      w.setAttribute(g + "/plan/s_p", "units", "1 (squared radius in standard deviations)");
+      w.setAttribute(g + "/plan", "solve_time_units", "s");
       w.setAttribute(g + "/plan", "solve_time", p.solveTime);
       w.setAttribute(g + "/plan", "iterations", p.iterations);
       w.setAttribute(g + "/plan", "outer_iterations", p.outerIterations);
@@ -218,6 +259,9 @@ void ExperimentWriter::finish(const ExperimentResult& res, bool replaceExisting)
                    {cycles, h1, static_cast<std::size_t>(n), static_cast<std::size_t>(n)},
                    cov.data());
       w.writeMatrix(g + "/cycles/s_p", scaling);
+      w.setAttribute(g + "/cycles/mean", "units", "per state: /scenario/state_units");
+      w.setAttribute(g + "/cycles/cov", "units", "(i, j): state_units[i] * state_units[j]");
+      w.setAttribute(g + "/cycles/s_p", "units", "1 (squared radius in standard deviations)");
       w.writeIntegers(g + "/cycles/solver_status", solverStatus);
       w.setAttribute(g + "/cycles/solver_status", "codes",
                      "0 converged, 1 stalled, 2 max_iterations, 3 infeasible, 4 numerical_failure");

@@ -570,4 +570,86 @@ Scenario readScenario(const std::filesystem::path& path, const std::string& expe
   return s;
 }
 
+namespace {
+json array(const Eigen::VectorXd& v) {
+  json a = json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(v[i]);
+  return a;
+}
+}  // namespace
+
+std::string resolvedScenarioJson(const Scenario& sc) {
+  const mpc::ExperimentSpec& s = sc.spec;
+  const auto paramNames = s.model->parameterNames();
+  const auto stateNames = s.model->stateNames();
+  json j;
+  j["model"] = s.modelName;
+  j["dt"] = s.dt;
+  j["N"] = s.horizon;
+  j["H"] = s.predictionHorizon;
+  j["order"] = s.degree;
+  j["quadrature_points"] = s.quadraturePoints.empty() ? ddp::GpcSettings::kDefaultQuadraturePoints
+                                                      : s.quadraturePoints.front();
+  j["p"] = s.probability;
+  j["x0"] = array(s.x0);
+  j["x_goal"] = array(s.goal);
+  json params = json::array();
+  for (std::size_t i = 0; i < s.parameters.size(); ++i) {
+    const uq::RandomVariable& v = s.parameters[i];
+    json p{{"name", paramNames[i]}, {"distribution", v.distributionName()}};
+    if (v.distribution() == uq::Distribution::Normal) {
+      p["mean"] = v.parameterA();
+      p["std"] = v.parameterB();
+    } else {
+      p["low"] = v.parameterA();
+      p["high"] = v.parameterB();
+    }
+    params.push_back(p);
+  }
+  j["parameters"] = params;
+  json obstacles = json::array();
+  for (const auto& o : s.obstacles) obstacles.push_back({{"center", array(o.center)}, {"radius", o.radius}});
+  j["obstacles"] = obstacles;
+  json bounds = json::array();
+  for (const auto& b : s.stateBounds)
+    bounds.push_back({{"state", stateNames[static_cast<std::size_t>(b.state)]},
+                      {"lower", b.lower},
+                      {"upper", b.upper}});
+  j["state_bounds"] = bounds;
+  j["cost"] = {{"state_weight", array(s.stateWeight.diagonal())},
+               {"terminal_weight", array(s.terminalWeight.diagonal())},
+               {"control_weight", array(s.controlWeight.diagonal())},
+               {"control_reference",
+                array(s.controlReference.size() > 0
+                          ? s.controlReference
+                          : Eigen::VectorXd(Eigen::VectorXd::Zero(s.model->controlSize())))}};
+  j["control_bounds"] = {{"lower", array(s.controlLower)}, {"upper", array(s.controlUpper)}};
+  j["initial_control"] = array(s.initialControl);
+  j["safe_control"] = array(s.safeControl);
+  j["guide"] = {{"enabled", s.guidePath != nullptr},
+                {"clearance", s.guideSettings.clearance},
+                {"resolution", s.guideSettings.resolution}};
+  j["solver"] = {{"open_loop_max_iterations", s.openLoopSolver.maxIterations},
+                 {"mpc_max_iterations", s.mpcSolver.maxIterations},
+                 {"mpc_first_max_iterations", s.mpcFirstMaxIterations},
+                 {"stationarity_tolerance", s.openLoopSolver.stationarityTolerance},
+                 {"mpc_stationarity_tolerance", s.mpcSolver.stationarityTolerance},
+                 {"mpc_warm_start_multipliers", s.mpcWarmStartMultipliers},
+                 {"mpc_warm_start_penalties", s.mpcWarmStartPenalties},
+                 {"mpc_keep_feasibility", s.mpcSolver.keepFeasibility},
+                 {"constraint_tolerance", s.openLoopSolver.constraintTolerance},
+                 {"mpc_constraint_tolerance", s.mpcSolver.constraintTolerance},
+                 {"mpc_plan_before_start", s.mpcPlanBeforeStart},
+                 {"penalty_init", s.openLoopSolver.penaltyInit}};
+  j["scaling"] = {{"source", s.scaling == mpc::ScalingSource::MonteCarlo ? "monte_carlo" : "gaussian"},
+                  {"samples", s.scalingSamples}};
+  j["measurement_noise_std"] = array(s.measurementNoiseStd.size() > 0
+                                         ? s.measurementNoiseStd
+                                         : Eigen::VectorXd(Eigen::VectorXd::Zero(s.model->stateSize())));
+  j["goal_tolerance"] = s.goalTolerance;
+  j["realizations"] = sc.realizations;
+  j["seed"] = sc.seed;
+  return j.dump(2);
+}
+
 }  // namespace gpcddp::apps

@@ -135,6 +135,10 @@ Quadrotor::Quadrotor(double dt) : dt_(dt) {
     throw std::invalid_argument("Quadrotor: dt must be finite and > 0");
 }
 
+std::vector<std::string> Quadrotor::stateUnits() const {
+  return {"m", "m", "m", "rad", "rad", "rad", "m/s", "m/s", "m/s", "rad/s", "rad/s", "rad/s"};
+}
+
 std::vector<std::string> Quadrotor::stateNames() const {
   return {"x", "y", "z", "phi", "theta", "psi", "xdot", "ydot", "zdot", "p", "q", "r"};
 }

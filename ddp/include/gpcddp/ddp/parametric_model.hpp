@@ -31,6 +31,13 @@ class ParametricModel {
   virtual std::vector<std::string> parameterNames() const = 0;
   /// Names of the states, in the order of x.
   virtual std::vector<std::string> stateNames() const = 0;
+  /// Names of the controls, in the order of u (default u0, u1, ...).
+  virtual std::vector<std::string> controlNames() const;
+  /// Units of the states, controls and parameters, as written into output files (e.g. "m",
+  /// "rad/s", "N s^2"; default "" each: not declared).
+  virtual std::vector<std::string> stateUnits() const;
+  virtual std::vector<std::string> controlUnits() const;
+  virtual std::vector<std::string> parameterUnits() const;
   /// The valid values of parameter i (default: all reals).
   virtual ParameterDomain parameterDomain(int /*i*/) const { return {}; }
 

@@ -39,6 +39,10 @@ class Quadrotor final : public ParametricModel {
     return {0.0, std::numeric_limits<double>::infinity()};
   }
   std::vector<std::string> stateNames() const override;
+  std::vector<std::string> controlNames() const override { return {"u1", "u2", "u3", "u4"}; }
+  std::vector<std::string> stateUnits() const override;
+  std::vector<std::string> controlUnits() const override { return {"N", "N", "N", "N"}; }
+  std::vector<std::string> parameterUnits() const override { return {"N m s^2", "N s^2"}; }
   double dt() const { return dt_; }
   /// Rotor force of each rotor at hover with the nominal lift: m g / 4.
   static double hoverForce() { return kMass * kGravity / 4.0; }

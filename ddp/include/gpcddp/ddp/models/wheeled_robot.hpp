@@ -25,6 +25,10 @@ class WheeledRobot final : public ParametricModel {
     return {0.0, std::numeric_limits<double>::infinity()};
   }
   std::vector<std::string> stateNames() const override { return {"x", "y", "theta"}; }
+  std::vector<std::string> controlNames() const override { return {"phidot_R", "phidot_L"}; }
+  std::vector<std::string> stateUnits() const override { return {"m", "m", "rad"}; }
+  std::vector<std::string> controlUnits() const override { return {"rad/s", "rad/s"}; }
+  std::vector<std::string> parameterUnits() const override { return {"m", "m", "m"}; }
   double dt() const { return dt_; }
 
   void step(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& zeta,
