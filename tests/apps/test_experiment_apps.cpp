@@ -557,7 +557,7 @@ TEST(ExperimentApps, TwoRunsWithOneOutputNeverClobberEachOther) {
 TEST(ExperimentApps, InterruptedRunsLeaveNoOutputUnderTheFinalName) {
   // Its own directory: the run streams into "<out>.partial-<pid>" while it runs.
   const fs::path dir = scratch() / "interrupted";
-  for (const std::string signal : {"INT", "KILL"}) {
+  for (const std::string signal : {"INT", "TERM", "HUP", "QUIT", "KILL"}) {
     fs::remove_all(dir);
     fs::create_directories(dir);
     const fs::path out = dir / ("interrupted_" + signal + ".h5");
@@ -576,8 +576,10 @@ TEST(ExperimentApps, InterruptedRunsLeaveNoOutputUnderTheFinalName) {
     int code = -1;
     in >> code;
     EXPECT_FALSE(fs::exists(out)) << signal;
-    if (signal == "INT") {
-      EXPECT_EQ(code, 130);
+    if (signal != "KILL") {
+      // A clean stop: 128 + the signal's number.
+      const int number = signal == "INT" ? 2 : signal == "TERM" ? 15 : signal == "HUP" ? 1 : 3;
+      EXPECT_EQ(code, 128 + number) << signal;
       std::ifstream err(scratch() / "int_err.txt");
       const std::string text((std::istreambuf_iterator<char>(err)),
                              std::istreambuf_iterator<char>());
