@@ -140,6 +140,13 @@ TEST(ExperimentApps, BadInputExitsTwoNamingTheFieldAndWritesNothing) {
        }},
       {"quadrature points <= order", "at least order + 1",
        [](json& j) { j["quadrature_points"] = 2; }},
+      // Values in range that would exhaust the machine: the fields, the estimate and --force.
+      {"N = 100000", "GiB (N = 100000", [](json& j) { j["N"] = 100000; }},
+      {"order 6", "one MPC step about",
+       [](json& j) {
+         j["order"] = 6;
+         j["quadrature_points"] = 7;
+       }},
   };
   // Every required field, missing.
   for (const char* field : {"model", "dt", "N", "H", "order", "p", "x0", "x_goal", "parameters",
@@ -254,33 +261,10 @@ TEST(ExperimentApps, FilesDescribeThemselvesAndRerunFromTheirResolvedScenario) {
   fs::remove(second);
 }
 
-// Values in range that would exhaust the machine are refused before anything runs (exit 2, the
-// fields and the estimate named, no file), and run with --force.
-TEST(ExperimentApps, ScenariosAboveTheResourceLimitsNeedForce) {
-  const struct {
-    std::string label, mentions;
-    std::function<void(json&)> edit;
-  } cases[] = {
-      {"N = 100000", "GiB (N = 100000", [](json& j) { j["N"] = 100000; }},
-      {"order 6", "one MPC step about",
-       [](json& j) {
-         j["order"] = 6;
-         j["quadrature_points"] = 7;
-       }},
-  };
+// Values in range that would exhaust the machine are refused before anything runs (cases in
+// BadInputExitsTwoNamingTheFieldAndWritesNothing); --force runs them.
+TEST(ExperimentApps, ScenariosAboveTheResourceLimitsRunWithForce) {
   const fs::path out = scratch() / "expensive.h5";
-  for (const auto& c : cases) {
-    json j = defaultScenario("wheeled_robot");
-    c.edit(j);
-    const fs::path cfg = writeScenario(j, "expensive.json");
-    fs::remove(out);
-    auto o = runApp(kRobot, "--config " + cfg.string() + " --realizations 1 --out " + out.string(),
-                    scratch());
-    EXPECT_EQ(o.status, 2) << c.label << ": " << o.stderrText;
-    EXPECT_NE(o.stderrText.find(c.mentions), std::string::npos) << c.label << ": " << o.stderrText;
-    EXPECT_NE(o.stderrText.find("--force"), std::string::npos) << c.label;
-    EXPECT_FALSE(fs::exists(out)) << c.label;
-  }
   // --force runs it (the deterministic MPC alone: quick whatever the gPC sizes).
   json j = defaultScenario("wheeled_robot");
   j["order"] = 6;
