@@ -90,16 +90,16 @@ int run(int argc, char** argv) {
   bool overwrite = false, force = false;
   app.add_option("--config", config, "template scenario (JSON)")->capture_default_str();
   app.add_option("--layouts", layouts, "number of layouts K >= 1")->capture_default_str()
-      ->check(gpcddp::apps::decimalIntegerCheck);
+      ->check(gpcddp::apps::integerInRange(1, 10000));
   app.add_option("--layout-seed", layoutSeed, "seed of the layouts (>= 0)")->capture_default_str()
-      ->check(gpcddp::apps::decimalIntegerCheck);
+      ->check(gpcddp::apps::integerInRange(0, 9223372036854775807LL));
   app.add_option("--realizations", realizations, "realizations R >= 1 per layout")
       ->capture_default_str()
-      ->check(gpcddp::apps::decimalIntegerCheck);
+      ->check(gpcddp::apps::integerInRange(1, 100000000));
   app.add_option("--seed", seed, "seed of the realizations (default: the template's)")
-      ->check(gpcddp::apps::decimalIntegerCheck);
+      ->check(gpcddp::apps::integerInRange(0, 9223372036854775807LL));
   app.add_option("--threads", threads, "worker threads T >= 1 (default: all cores)")
-      ->check(gpcddp::apps::decimalIntegerCheck);
+      ->check(gpcddp::apps::integerInRange(1, 1024));
   app.add_option("--out", out, "output HDF5 file")->capture_default_str();
   app.add_flag("--overwrite", overwrite, "replace an existing output file");
   app.add_flag("--force", force,
@@ -116,13 +116,15 @@ int run(int argc, char** argv) {
   if (app.count("--seed") && seed < 0) throw apps::UsageError("--seed must be >= 0");
   if (app.count("--threads") && threads < 1) throw apps::UsageError("--threads must be >= 1");
   apps::requireWritableOutput("--out", out);
-  if (!overwrite && fs::exists(out))
+  if (!overwrite && apps::pathExists(out))
     throw apps::UsageError("--out '" + out + "' exists: pass --overwrite to replace it");
   if (app.count("--save-layouts")) {
     if (saveLayouts.empty() || !fs::is_directory(saveLayouts))
       throw apps::UsageError("--save-layouts '" + saveLayouts + "' is not a directory");
+    // A directory where no file can be created is found now, not after the sweep.
+    apps::requireWritableOutput("--save-layouts", layoutFile(saveLayouts, 0));
     for (int i = 0; i < layouts; ++i)
-      if (!overwrite && fs::exists(layoutFile(saveLayouts, i)))
+      if (!overwrite && apps::pathExists(layoutFile(saveLayouts, i)))
         throw apps::UsageError("--save-layouts: '" + layoutFile(saveLayouts, i).string() +
                                "' exists: pass --overwrite to replace it");
   }
@@ -168,7 +170,10 @@ int run(int argc, char** argv) {
     w.createGroup(g);
     w.setAttribute(g, "config", text);
     if (scenario.spec.guidePath)
+    {
       w.writeMatrix(g + "/guide", scenario.spec.guidePath->waypoints().transpose());
+      w.setAttribute(g + "/guide", "units", "m");
+    }
     for (const auto& m : result.methods) {
       const Row row = summarize(m);
       rows[m.name].push_back(row);
@@ -176,6 +181,7 @@ int run(int argc, char** argv) {
       const std::size_t knots = static_cast<std::size_t>(scenario.spec.horizon) + 1, n = 3;
       w.writeArray(g + "/" + m.name + "/x", {static_cast<std::size_t>(realizations), knots, n},
                    x.data());
+      w.setAttribute(g + "/" + m.name + "/x", "units", "m, m, rad (x, y, theta)");
       char line[256];
       std::snprintf(line, sizeof line,
                     "%-6d %-13s %7.3f %7.3f [%5.3f, %5.3f] %8.3f [%5.3f, %5.3f] %7d\n", i,
@@ -189,21 +195,23 @@ int run(int argc, char** argv) {
     // Not a structured binding: C++17 lambdas cannot capture one (clang refuses).
     const std::vector<Row>& list = entry.second;
     const std::string g = "/sweep/" + entry.first;
-    auto column = [&](const char* name, auto field) {
+    auto column = [&](const char* name, const char* units, auto field) {
       Eigen::VectorXd v(static_cast<Eigen::Index>(list.size()));
       for (std::size_t i = 0; i < list.size(); ++i)
         v[static_cast<Eigen::Index>(i)] = field(list[i]);
       w.writeVector(g + "/" + name, v);
+      w.setAttribute(g + "/" + name, "units", units);
     };
-    column("reach", [](const Row& r) { return r.reach; });
-    column("max_knot_collision_rate", [](const Row& r) { return r.maxKnot; });
-    column("max_knot_ci_low", [](const Row& r) { return r.maxKnotLow; });
-    column("max_knot_ci_high", [](const Row& r) { return r.maxKnotHigh; });
-    column("collision_prob", [](const Row& r) { return r.collision; });
-    column("collision_ci_low", [](const Row& r) { return r.collisionLow; });
-    column("collision_ci_high", [](const Row& r) { return r.collisionHigh; });
-    column("median_solve_time", [](const Row& r) { return r.medianSolve; });
-    column("max_solve_time", [](const Row& r) { return r.maxSolve; });
+    const char* fraction = "1 (fraction of realizations)";
+    column("reach", fraction, [](const Row& r) { return r.reach; });
+    column("max_knot_collision_rate", fraction, [](const Row& r) { return r.maxKnot; });
+    column("max_knot_ci_low", fraction, [](const Row& r) { return r.maxKnotLow; });
+    column("max_knot_ci_high", fraction, [](const Row& r) { return r.maxKnotHigh; });
+    column("collision_prob", fraction, [](const Row& r) { return r.collision; });
+    column("collision_ci_low", fraction, [](const Row& r) { return r.collisionLow; });
+    column("collision_ci_high", fraction, [](const Row& r) { return r.collisionHigh; });
+    column("median_solve_time", "s", [](const Row& r) { return r.medianSolve; });
+    column("max_solve_time", "s", [](const Row& r) { return r.maxSolve; });
     std::vector<std::int64_t> issues;
     Eigen::Matrix<int, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> outcomes(
         static_cast<Eigen::Index>(list.size()), 5);
@@ -213,7 +221,9 @@ int run(int argc, char** argv) {
         outcomes(static_cast<Eigen::Index>(i), c) = static_cast<int>(list[i].outcomes[c]);
     }
     w.writeIntegers(g + "/issues", issues);
+    w.setAttribute(g + "/issues", "units", "realizations");
     w.writeIntegerMatrix(g + "/cycle_outcome_counts", outcomes);
+    w.setAttribute(g + "/cycle_outcome_counts", "units", "cycles");
   }
   w.commit(overwrite);
   // Only a finished sweep leaves layout files, each written whole under a temporary name.
@@ -242,7 +252,7 @@ int run(int argc, char** argv) {
   std::printf(
       "gpc_mpc_cddp: max knot collision rate <= %.2f in %d of %d layouts, reach >= 0.8 in %d\n"
       "wrote %s\n",
-      bound, withinBound, layouts, reached, out.c_str());
+      bound, withinBound, layouts, reached, apps::printable(out).c_str());
   return 0;
 }
 

@@ -65,10 +65,10 @@ int run(int argc, char** argv) {
   app.add_option("--config", config, "scenario file (JSON)")->required();
   app.add_option("--perturbations", perturbations, "perturbed starts per start and size (>= 0)")
       ->capture_default_str()
-      ->check(gpcddp::apps::decimalIntegerCheck);
+      ->check(gpcddp::apps::integerInRange(0, 1000000));
   app.add_option("--sizes", sizes, "comma-separated relative sizes eps > 0")->capture_default_str();
   app.add_option("--seed", seed, "seed of the perturbations (>= 0)")->capture_default_str()
-      ->check(gpcddp::apps::decimalIntegerCheck);
+      ->check(gpcddp::apps::integerInRange(0, 9223372036854775807LL));
   app.add_option("--start", only,
                  "run only this start (initial or hover); the perturbations stay those of the "
                  "full study")
@@ -103,6 +103,8 @@ int run(int argc, char** argv) {
   if (spec.modelName == "quadrotor")
     starts.push_back({"hover", MatrixXd::Constant(spec.model->controlSize(), spec.horizon,
                                                   ddp::Quadrotor::hoverForce())});
+  else if (only == "hover")
+    throw apps::UsageError("--start hover: only the quadrotor has a hover start");
   std::printf("%-8s %-9s %-18s %6s %5s %14s %10s %10s %8s\n", "start", "size", "status", "iter",
               "outer", "cost", "rel.stat", "violation", "time[s]");
   auto line = [](const std::string& start, const std::string& size, const ddp::SolverResult& r) {

@@ -64,7 +64,7 @@ int run(int argc, char** argv) {
   if (!std::isfinite(beta) || beta <= -1.0 || beta > kMaxShape)
     throw UsageError("--beta " + formatValue(beta) + " is out of range: allowed (-1, 1e6]");
   gpcddp::apps::requireWritableOutput("--out", out);
-  if (!overwrite && std::filesystem::exists(out))
+  if (!overwrite && gpcddp::apps::pathExists(out))
     throw UsageError("--out '" + out + "' exists: pass --overwrite to replace it");
 
   const PolynomialFamily f = family == "hermite"    ? PolynomialFamily::hermite()
@@ -72,6 +72,12 @@ int run(int argc, char** argv) {
                              : family == "laguerre" ? PolynomialFamily::laguerre(alpha)
                                                     : PolynomialFamily::jacobi(alpha, beta);
   const gpcddp::uq::QuadratureRule rule = gpcddp::uq::gaussQuadrature(f, order);
+  // Large Hermite (n >= 728) and Laguerre (n >= 364) rules underflow their weights in double
+  // with today's Golub-Welsch normalization: refused, never written.
+  if (!rule.nodes.allFinite() || !rule.weights.allFinite())
+    throw std::runtime_error("the " + std::to_string(order) + "-point " + f.name() +
+                             " rule is not finite in double precision (its weights underflow); "
+                             "nothing written");
 
   gpcddp::io::H5Writer writer(out);
   writer.writeVector("/nodes", rule.nodes);
@@ -82,7 +88,8 @@ int run(int argc, char** argv) {
   writer.setAttribute("/", "alpha", f.alpha());
   writer.setAttribute("/", "beta", f.beta());
   writer.commit(overwrite);
-  std::cout << "wrote " << order << "-point " << f.name() << " rule to " << out << "\n";
+  std::cout << "wrote " << order << "-point " << f.name() << " rule to "
+            << gpcddp::apps::printable(out) << "\n";
   return 0;
 }
 

@@ -14,7 +14,10 @@ using gpcddp::apps::decimalIntegerCheck;
 using gpcddp::apps::printable;
 
 TEST(Printable, KeepsValidUtf8AndEscapesEverythingElse) {
-  EXPECT_EQ(printable("plain/path-1.json\tx"), "plain/path-1.json\tx");
+  EXPECT_EQ(printable("plain/path-1.json"), "plain/path-1.json");
+  EXPECT_EQ(printable("tab\tnul"), "tab\\x09nul");
+  EXPECT_EQ(printable(std::string("a\0b", 3)), "a\\x00b");
+  EXPECT_EQ(printable("c1 \xc2\x9b end"), "c1 \\xc2\\x9b end");  // U+009B, a C1 control
   EXPECT_EQ(printable("caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\x9a\x81"),
             "caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\x9a\x81");  // 2-, 3- and 4-byte forms
   EXPECT_EQ(printable("a\xff" "b"), "a\\xffb");
@@ -30,8 +33,14 @@ TEST(Printable, KeepsValidUtf8AndEscapesEverythingElse) {
 TEST(DecimalIntegerCheck, AcceptsDecimalOnly) {
   for (const char* ok : {"0", "7", "100000", "-4", "9223372036854775807"})
     EXPECT_EQ(decimalIntegerCheck(ok), "") << ok;
-  for (const char* bad : {"", "-", "0x10", "0b1", "0o7", " 5", "5 ", "1e2", "5.0", "+3", "１"})
+  for (const char* bad : {"", "-", "0x10", "0b1", "0o7", " 5", "5 ", "1e2", "5.0", "+3", "１",
+                          "9223372036854775808", "18446744073709551616"})
     EXPECT_NE(decimalIntegerCheck(bad), "") << bad;
+  const auto realizations = gpcddp::apps::integerInRange(1, 100000000);
+  EXPECT_EQ(realizations("100000000"), "");
+  EXPECT_EQ(realizations("100000001"), "100000001 is out of range: allowed [1, 100000000]");
+  EXPECT_NE(realizations("0"), "");
+  EXPECT_NE(realizations("2147483648"), "");
 }
 
 // The estimate's sizes against their closed forms: the robot (3 germs, order 2) has

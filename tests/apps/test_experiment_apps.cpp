@@ -131,12 +131,29 @@ TEST(ExperimentApps, BadInputExitsTwoNamingTheFieldAndWritesNothing) {
       // Parameter domains: the wheel base must stay > 0 at every quadrature node and in the bulk.
       {"wheel base mean 0", "(d) reaches d = ",
        [](json& j) { j["parameters"][0]["mean"] = 0.0; }},
-      {"wheel base mean < 0", "the model needs 0 < d",
+      {"wheel base mean < 0", "the model needs 1e-09 < d < 1e+06",
        [](json& j) { j["parameters"][0]["mean"] = -0.2; }},
       {"uniform wheel base below 0", "(d) reaches d = -0.1",
        [](json& j) {
          j["parameters"][0] = {{"name", "d"}, {"distribution", "uniform"}, {"low", -0.1},
                                {"high", 0.5}};
+       }},
+      {"wheel base 1e-200 m", "the model needs 1e-09 < d",
+       [](json& j) { j["parameters"][0] = {{"name", "d"}, {"distribution", "normal"},
+                                           {"mean", 1e-200}, {"std", 1e-202}}; }},
+      {"uniform wheel base from 0", "(d) reaches d = 0",
+       [](json& j) {
+         j["parameters"][0] = {{"name", "d"}, {"distribution", "uniform"}, {"low", 0.0},
+                               {"high", 0.4}};
+       }},
+      {"control reference 1e200", "cost.control_reference[0]",
+       [](json& j) { j["cost"]["control_reference"] = {1e200, 0.0}; }},
+      {"control bound 1e300", "control_bounds.lower[0]",
+       [](json& j) { j["control_bounds"]["lower"][0] = -1e300; }},
+      {"1001 obstacles", "at most 1000",
+       [](json& j) {
+         for (int i = 0; i < 998; ++i)
+           j["obstacles"].push_back({{"center", {10.0 + i, 10.0}}, {"radius", 0.1}});
        }},
       {"quadrature points <= order", "at least order + 1",
        [](json& j) { j["quadrature_points"] = 2; }},
@@ -180,8 +197,13 @@ TEST(ExperimentApps, BadInputExitsTwoNamingTheFieldAndWritesNothing) {
       {"--config " + good.string() + " --realizations ''", "'' is not a decimal integer"},
       {"--config " + good.string() + " --seed 0b1", "'0b1' is not a decimal integer"},
       {"--config " + good.string() + " --threads ' 2'", "' 2' is not a decimal integer"},
-      // A directory as --config says so.
+      // A directory as --config says so; a device is not read.
       {"--config " + scratch().string(), "is a directory"},
+      {"--config /dev/zero", "is not a regular file"},
+      // Beyond the range, never clamped.
+      {"--config " + good.string() + " --seed 9223372036854775808", "beyond the 64-bit"},
+      {"--config " + good.string() + " --realizations 100000001", "out of range"},
+      {"--config " + good.string() + " --threads 100000", "out of range"},
   };
   std::ofstream(scratch() / "notjson.json") << "{ \"model\": ";
   for (const auto& [args, mentions] : options) {
@@ -191,6 +213,15 @@ TEST(ExperimentApps, BadInputExitsTwoNamingTheFieldAndWritesNothing) {
     EXPECT_NE(o.stderrText.find(mentions), std::string::npos) << args << ": " << o.stderrText;
     EXPECT_FALSE(fs::exists(out)) << args;
   }
+  // A dangling symbolic link as --out exists: refused at the start, not after the run.
+  const fs::path link = scratch() / "dangling.h5";
+  fs::remove(link);
+  fs::create_symlink(scratch() / "nowhere" / "target.h5", link);
+  auto linked = runApp(kRobot, "--config " + good.string() + " --out " + link.string(), scratch());
+  EXPECT_EQ(linked.status, 2) << linked.stderrText;
+  EXPECT_NE(linked.stderrText.find("exists: pass --overwrite"), std::string::npos)
+      << linked.stderrText;
+  fs::remove(link);
   // Unwritable output path, and an existing output without --overwrite (left untouched).
   auto o = runApp(kRobot, "--config " + good.string() + " --out /nonexistent-dir/x.h5", scratch());
   EXPECT_EQ(o.status, 2);
@@ -198,7 +229,8 @@ TEST(ExperimentApps, BadInputExitsTwoNamingTheFieldAndWritesNothing) {
   // Under /proc no file can be created, even by root (whom access(W_OK) lets pass).
   o = runApp(kRobot, "--config " + good.string() + " --out /proc/gpcddp.h5", scratch());
   EXPECT_EQ(o.status, 2) << o.stderrText;
-  EXPECT_NE(o.stderrText.find("no file can be created in directory '/proc'"), std::string::npos)
+  EXPECT_NE(o.stderrText.find("'/proc/gpcddp.h5': no file can be created there"),
+            std::string::npos)
       << o.stderrText;
   // Bytes of user input that are not UTF-8 (or are control characters) are never echoed raw.
   o = runApp(kRobot,
@@ -227,7 +259,8 @@ TEST(ExperimentApps, BadInputExitsTwoNamingTheFieldAndWritesNothing) {
 // without the original JSON to the same datasets.
 TEST(ExperimentApps, FilesDescribeThemselvesAndRerunFromTheirResolvedScenario) {
   const fs::path first = scratch() / "described.h5", second = scratch() / "rerun.h5";
-  auto o = runApp(kRobot, "--realizations 4 --overwrite --out " + first.string(), scratch());
+  auto o = runApp(kRobot, "--realizations 4 --seed 7 --overwrite --out " + first.string(),
+                  scratch());
   ASSERT_EQ(o.status, 0) << o.stderrText;
   const H5Reader r(first);
   EXPECT_EQ(r.readStrings("/scenario/state_units"),
@@ -248,8 +281,10 @@ TEST(ExperimentApps, FilesDescribeThemselvesAndRerunFromTheirResolvedScenario) {
   const std::string resolved = r.readStringAttribute("/scenario", "resolved");
   const fs::path cfg = scratch() / "resolved.json";
   std::ofstream(cfg) << resolved;
-  o = runApp(kRobot,
-             "--config " + cfg.string() + " --realizations 4 --overwrite --out " + second.string(),
+  // The resolved scenario holds the command line's seed and realizations.
+  EXPECT_NE(resolved.find("\"seed\": 7"), std::string::npos);
+  EXPECT_NE(resolved.find("\"realizations\": 4"), std::string::npos);
+  o = runApp(kRobot, "--config " + cfg.string() + " --overwrite --out " + second.string(),
              scratch());
   ASSERT_EQ(o.status, 0) << o.stderrText;
   const H5Reader again(second);
@@ -535,6 +570,23 @@ TEST(ExperimentApps, TwoRunsWithOneOutputNeverClobberEachOther) {
   } else {
     EXPECT_NE(err.find("exists: pass --overwrite"), std::string::npos) << err;
   }
+  fs::remove_all(dir);
+}
+
+// A disk that fills up mid-run (a 64 KiB file-size limit, SIGXFSZ ignored: writes fail as on a
+// full disk): the run fails with exit 1 and one message, never a crash, and leaves no file.
+TEST(ExperimentApps, AFullDiskFailsCleanlyWithoutAFile) {
+  const fs::path dir = scratch() / "full_disk";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path out = dir / "full.h5";
+  const std::string cmd = "trap '' XFSZ; ulimit -f 64; exec " + kRobot +
+                          " --realizations 50 --out " + out.string();
+  const auto o = runApp("sh -c", "\"" + cmd + "\"", scratch());
+  EXPECT_EQ(o.status, 1) << o.stderrText;
+  EXPECT_NE(o.stderrText.find("wheeled_robot: failed: HDF5 error"), std::string::npos)
+      << o.stderrText;
+  EXPECT_TRUE(fs::is_empty(dir)) << fs::directory_iterator(dir)->path();
   fs::remove_all(dir);
 }
 

@@ -32,11 +32,11 @@ std::optional<ExperimentOptions> parseExperimentOptions(int argc, const char* co
       ->capture_default_str();
   app.add_option("--realizations", o.realizations,
                  "closed-loop realizations R >= 1 (default: the scenario's)")
-      ->check(gpcddp::apps::decimalIntegerCheck);
+      ->check(gpcddp::apps::integerInRange(1, 100000000));
   app.add_option("--seed", o.seed, "random seed S >= 0 (default: the scenario's)")
-      ->check(gpcddp::apps::decimalIntegerCheck);
+      ->check(gpcddp::apps::integerInRange(0, 9223372036854775807LL));
   app.add_option("--threads", o.threads, "worker threads T >= 1 (default: all cores)")
-      ->check(gpcddp::apps::decimalIntegerCheck);
+      ->check(gpcddp::apps::integerInRange(1, 1024));
   app.add_option("--out", o.out, "output HDF5 file")->capture_default_str();
   app.add_flag("--overwrite", o.overwrite, "replace an existing output file");
   app.add_flag("--force", o.force,
@@ -68,7 +68,7 @@ std::optional<ExperimentOptions> parseExperimentOptions(int argc, const char* co
   if (app.count("--threads") && o.threads < 1)
     throw UsageError("--threads " + std::to_string(o.threads) + " is out of range: must be >= 1");
   requireWritableOutput("--out", o.out);
-  if (!o.overwrite && std::filesystem::exists(o.out))
+  if (!o.overwrite && pathExists(o.out))
     throw UsageError("--out '" + o.out + "' exists: pass --overwrite to replace it");
   return o;
 }
@@ -96,7 +96,7 @@ int run(int argc, char** argv, const std::string& model, const std::string& defa
   const ExperimentResult result =
       runExperiment(scenario, methods, realizations, seed, true, &stop, &writer);
   writer.finish(result, o.overwrite);
-  std::cout << summaryTable(result) << "wrote " << o.out << "\n";
+  std::cout << summaryTable(result) << "wrote " << printable(o.out) << "\n";
   return 0;
 }
 

@@ -36,7 +36,11 @@ ExperimentWriter::ExperimentWriter(const std::string& path, const Scenario& scen
                  spec.scaling == mpc::ScalingSource::MonteCarlo ? "monte_carlo" : "gaussian");
   w.setAttribute("/scenario", "config", scenario.source.string());
   // Everything after defaults: the file can be checked and rerun without its JSON.
-  w.setAttribute("/scenario", "resolved", resolvedScenarioJson(scenario));
+  // With the run's realizations and seed (the command line's, if given).
+  Scenario run = scenario;
+  run.realizations = realizations;
+  run.seed = seed;
+  w.setAttribute("/scenario", "resolved", resolvedScenarioJson(run));
   w.setAttribute("/scenario", "dt_units", "s");
   writeBuildAttributes(w, spec.modelName);
   const std::string perState = "per state: /scenario/state_units";
@@ -81,6 +85,8 @@ ExperimentWriter::ExperimentWriter(const std::string& path, const Scenario& scen
   w.writeStrings("/scenario/param_distribution", dist);
   w.writeVector("/scenario/param_a", pa);
   w.writeVector("/scenario/param_b", pb);
+  w.setAttribute("/scenario/param_a", "units", "per parameter: /scenario/param_units");
+  w.setAttribute("/scenario/param_b", "units", "per parameter: /scenario/param_units");
 }
 
 ExperimentWriter::~ExperimentWriter() = default;

@@ -1,6 +1,7 @@
 #include "gpcddp/apps/scenario.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -22,10 +23,11 @@ constexpr double kMaxState = 1e6;  // largest |x0|, |x_goal|, obstacle centre, n
 
 using nlohmann::json;
 
+// The shortest text that reads back as v (1000000.0000001 is not printed as 1e+06).
 std::string str(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
+  char buffer[32];
+  const auto [end, error] = std::to_chars(buffer, buffer + sizeof buffer, v);
+  return error == std::errc() ? std::string(buffer, end) : std::string("?");
 }
 
 // Field access with messages that name the field path and what is allowed.
@@ -152,16 +154,17 @@ void checkParameterDomains(const Reader& in, const ddp::ParametricModel& model,
   for (int i = 0; i < model.parameterSize(); ++i) {
     const uq::RandomVariable& v = s.parameters[static_cast<std::size_t>(i)];
     const ddp::ParameterDomain domain = model.parameterDomain(i);
-    const uq::QuadratureRule rule =
-        uq::gaussQuadrature(v.family(), s.quadraturePoints[static_cast<std::size_t>(i)]);
-    double lo = v.toPhysical(rule.nodes.minCoeff()), hi = v.toPhysical(rule.nodes.maxCoeff());
-    if (lo > hi) std::swap(lo, hi);
-    const double sd = std::sqrt(v.variance());
     const bool normal = v.distribution() == uq::Distribution::Normal;
-    const double bulkLo = normal ? v.mean() - kBulkStd * sd : v.mean() - std::sqrt(3.0) * sd;
-    const double bulkHi = normal ? v.mean() + kBulkStd * sd : v.mean() + std::sqrt(3.0) * sd;
-    lo = std::min(lo, bulkLo);
-    hi = std::max(hi, bulkHi);
+    // A uniform's nodes lie inside its support [low, high]; a normal's outermost node is at
+    // mean +- x_max std, beyond the bulk for more than about 12 points.
+    double lo = v.parameterA(), hi = v.parameterB();
+    if (normal) {
+      const uq::QuadratureRule rule =
+          uq::gaussQuadrature(v.family(), s.quadraturePoints[static_cast<std::size_t>(i)]);
+      const double reach = std::max(kBulkStd, rule.nodes.cwiseAbs().maxCoeff()) * v.parameterB();
+      lo = v.parameterA() - reach;
+      hi = v.parameterA() + reach;
+    }
     if (!domain.contains(lo) || !domain.contains(hi)) {
       const std::string name = names[static_cast<std::size_t>(i)];
       in.fail("parameters[" + std::to_string(i) + "]",
@@ -243,6 +246,9 @@ void parseObstacles(const Reader& in, const json& root, mpc::ExperimentSpec& s) 
   const json& obstacles = in.at(root, "obstacles", "obstacles");
   if (!obstacles.is_array() || obstacles.empty())
     in.fail("obstacles", "must be a non-empty array of obstacles");
+  // Every obstacle is a constraint row at every knot of every solve.
+  if (obstacles.size() > 1000)
+    in.fail("obstacles", "has " + std::to_string(obstacles.size()) + " entries: at most 1000");
   for (std::size_t o = 0; o < obstacles.size(); ++o) {
     const std::string path = "obstacles[" + std::to_string(o) + "]";
     in.onlyKeys(obstacles[o], path, {"center", "radius"});
@@ -306,12 +312,13 @@ void parseCostAndControls(const Reader& in, const json& root, mpc::ExperimentSpe
   s.controlWeight = r.asDiagonal();
   if (in.has(cost, "control_reference"))
     s.controlReference =
-        in.vector(cost, "control_reference", "cost.control_reference", m);
+        in.vector(cost, "control_reference", "cost.control_reference", m, -kMaxState, kMaxState);
 
   const json& bounds = in.at(root, "control_bounds", "control_bounds");
   in.onlyKeys(bounds, "control_bounds", {"lower", "upper"});
-  s.controlLower = in.vector(bounds, "lower", "control_bounds.lower", m);
-  s.controlUpper = in.vector(bounds, "upper", "control_bounds.upper", m);
+  // Controls beyond 10^6 are no experiment (their squares in the cost near the overflow).
+  s.controlLower = in.vector(bounds, "lower", "control_bounds.lower", m, -kMaxState, kMaxState);
+  s.controlUpper = in.vector(bounds, "upper", "control_bounds.upper", m, -kMaxState, kMaxState);
   for (int i = 0; i < m; ++i)
     if (s.controlLower[i] > s.controlUpper[i])
       in.fail("control_bounds.upper[" + std::to_string(i) + "]", "must be >= control_bounds.lower");
@@ -540,7 +547,7 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
     else
       in.fail("scaling.source", "is '" + source + "': allowed gaussian, monte_carlo");
     if (in.has(sp, "samples"))
-      s.scalingSamples = in.integer(sp, "samples", "scaling.samples", 100, 10000000);
+      s.scalingSamples = in.integer(sp, "samples", "scaling.samples", 100, 1000000);
   }
   s.measurementNoiseStd =
       in.has(root, "measurement_noise_std")
@@ -558,8 +565,17 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
 }
 
 Scenario readScenario(const std::filesystem::path& path, const std::string& expectedModel) {
-  if (std::filesystem::is_directory(path))
+  std::error_code error;
+  const auto status = std::filesystem::status(path, error);
+  if (std::filesystem::is_directory(status))
     throw UsageError("--config '" + path.string() + "' is a directory, not a scenario file");
+  if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
+    throw UsageError("--config '" + path.string() +
+                     "' is not a regular file (a device or a FIFO is not read)");
+  // Scenario files are a few kilobytes; a larger one is a wrong file.
+  constexpr std::uintmax_t kMaxBytes = 16u << 20;
+  if (std::filesystem::exists(status) && std::filesystem::file_size(path, error) > kMaxBytes)
+    throw UsageError("--config '" + path.string() + "' is larger than 16 MiB: not a scenario file");
   std::ifstream file(path);
   if (!file) throw UsageError("--config '" + path.string() + "' cannot be read");
   std::stringstream buffer;

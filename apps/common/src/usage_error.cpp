@@ -4,6 +4,8 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdlib>
+#include <charconv>
 #include <cstring>
 
 #include <CLI/CLI.hpp>
@@ -28,13 +30,14 @@ void requireWritableOutput(const std::string& option, const std::filesystem::pat
   if (std::filesystem::exists(path, error) && !std::filesystem::is_regular_file(path, error))
     throw UsageError(option + " '" + path.string() + "' exists and is not a regular file");
   // Creating a file is the only true test (root passes access(W_OK) on /proc and /sys, and a
-  // read-only mount says so only then).
-  const std::filesystem::path probe =
-      dir / (".gpcddp-probe-" + std::to_string(::getpid()));
+  // read-only mount says so only then); its name is as long as the writer's temporary one, so a
+  // name too long for the file system is found here too.
+  std::filesystem::path probe = path;
+  probe += ".partial-" + std::to_string(::getpid()) + "-probe";
   const int fd = ::open(probe.c_str(), O_CREAT | O_EXCL | O_WRONLY, 0600);
   if (fd < 0)
-    throw UsageError(option + " '" + path.string() + "': no file can be created in directory '" +
-                     dir.string() + "' (" + std::strerror(errno) + ")");
+    throw UsageError(option + " '" + path.string() + "': no file can be created there (" +
+                     std::strerror(errno) + ")");
   ::close(fd);
   ::unlink(probe.c_str());
 }
@@ -68,7 +71,8 @@ std::string printable(const std::string& text) {
                           ((s[i + 2] & 0x3fu) << 6) | (s[i + 3] & 0x3fu);
       valid = cp >= 0x10000 && cp <= 0x10ffff;
     }
-    if (!valid || (len == 1 && ((c < 0x20 && c != '\t') || c == 0x7f))) {
+    const bool c1 = valid && len == 2 && c == 0xc2 && s[i + 1] < 0xa0;  // U+0080..U+009F
+    if (!valid || c1 || (len == 1 && (c < 0x20 || c == 0x7f))) {
       hex(c);
       ++i;
       continue;
@@ -85,7 +89,29 @@ std::string decimalIntegerCheck(const std::string& text) {
   if (i == text.size()) return "'" + printable(text) + "' is not a decimal integer";
   for (; i < text.size(); ++i)
     if (text[i] < '0' || text[i] > '9') return "'" + printable(text) + "' is not a decimal integer";
+  long long value = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (error != std::errc() || end != text.data() + text.size())
+    return "'" + text + "' is beyond the 64-bit integer range";
   return "";
+}
+
+std::function<std::string(const std::string&)> integerInRange(long long lo, long long hi) {
+  return [lo, hi](const std::string& text) -> std::string {
+    const std::string reason = decimalIntegerCheck(text);
+    if (!reason.empty()) return reason;
+    long long value = 0;
+    std::from_chars(text.data(), text.data() + text.size(), value);
+    if (value < lo || value > hi)
+      return text + " is out of range: allowed [" + std::to_string(lo) + ", " +
+             std::to_string(hi) + "]";
+    return "";
+  };
+}
+
+bool pathExists(const std::filesystem::path& path) {
+  std::error_code error;
+  return std::filesystem::exists(std::filesystem::symlink_status(path, error));
 }
 
 bool parseCommandLine(CLI::App& app, int argc, const char* const* argv) {
@@ -100,9 +126,16 @@ bool parseCommandLine(CLI::App& app, int argc, const char* const* argv) {
   return true;
 }
 
-int runGuarded(const std::string& program, const std::function<int()>& body) {
+namespace {
+int guardedBody(const std::string& program, const std::function<int()>& body) {
   try {
-    return body();
+    const int status = body();
+    // A result that cannot be reported (stdout on a full disk) is a failure.
+    if (!std::cout.flush()) {
+      std::cerr << program << ": failed: cannot write to standard output\n";
+      return 1;
+    }
+    return status;
   } catch (const UsageError& e) {
     std::cerr << program << ": error: " << printable(e.what()) << "\n";
     return kUsageExitCode;
@@ -114,6 +147,18 @@ int runGuarded(const std::string& program, const std::function<int()>& body) {
     std::cerr << program << ": failed: " << printable(e.what()) << "\n";
     return 1;
   }
+}
+}  // namespace
+
+int runGuarded(const std::string& program, const std::function<int()>& body) {
+  const int status = guardedBody(program, body);
+  if (io::hdf5CloseFailed()) {
+    // HDF5 would crash closing the failed file at exit: end here, output flushed.
+    std::cout.flush();
+    std::cerr.flush();
+    std::_Exit(status);
+  }
+  return status;
 }
 
 }  // namespace gpcddp::apps

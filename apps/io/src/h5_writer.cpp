@@ -12,6 +12,13 @@
 
 namespace gpcddp::io {
 
+std::atomic<bool>& closeFailedInProcess() {
+  static std::atomic<bool> failed{false};
+  return failed;
+}
+
+bool hdf5CloseFailed() { return closeFailedInProcess().load(); }
+
 struct H5Writer::Impl {
   struct RowStream {
     H5::DataSet dataset;
@@ -21,6 +28,21 @@ struct H5Writer::Impl {
   explicit Impl(const std::string& path) : file(path, H5F_ACC_TRUNC) {}
   H5::H5File file;
   std::map<std::string, RowStream> streams;
+  bool closeFailed = false;  // HDF5 1.10 crashes closing a file a second time after a failure
+
+  // Closes the streams, then the file; false (and nothing closed twice later) on a failure.
+  bool closeAll() {
+    if (closeFailed) return false;
+    try {
+      for (auto& entry : streams) entry.second.dataset.close();
+      file.close();
+      return true;
+    } catch (const H5::Exception&) {
+      closeFailed = true;
+      closeFailedInProcess().store(true);
+      return false;
+    }
+  }
 };
 
 namespace {
@@ -56,10 +78,9 @@ H5Writer::H5Writer(std::filesystem::path finalPath)
 
 H5Writer::~H5Writer() {
   if (committed_) return;
-  try {
-    if (impl_) impl_->file.close();
-  } catch (...) {
-  }
+  // On a failed close (a full disk) the handles are left open: their destructors would close
+  // them again, which crashes HDF5 1.10. The process is failing anyway.
+  if (impl_ && !impl_->closeAll()) (void)impl_.release();
   std::error_code ignored;
   std::filesystem::remove(temporaryPath_, ignored);
 }
@@ -245,9 +266,8 @@ void H5Writer::setAttribute(const std::string& objectPath, const std::string& na
 void H5Writer::commit(bool replaceExisting) {
   if (committed_) throw H5Error("H5Writer::commit called twice for '" + finalPath_.string() + "'");
   detail::guard(finalPath_, "/", [&] {
-    impl_->streams.clear();  // close the streamed datasets before the file
     impl_->file.flush(H5F_SCOPE_GLOBAL);
-    impl_->file.close();
+    if (!impl_->closeAll()) throw H5Error("cannot close (is the disk full?)");
   });
   bool published = false;
   try {

@@ -3,7 +3,7 @@
 // range that would exhaust the machine (N = 100 000, 40 quadrature points per germ, order 6) is
 // refused up front instead of after minutes and gigabytes. The estimates are upper bounds of
 // the solver's work (every iteration of the budget) and of its memory, in "operations" of a
-// nominal 2e9 per second and thread (the order of this code's measured rate); see
+// nominal 1e9 per second and thread (half this code's measured rate: a loaded machine); see
 // docs/testing.md (Reliability) for the limits.
 
 #include <string>
@@ -26,7 +26,7 @@ struct ResourceEstimate {
 inline constexpr double kMemoryLimitBytes = 4.0 * 1024 * 1024 * 1024;
 inline constexpr double kOpenLoopIterationLimitSeconds = 1.0;
 inline constexpr double kMpcStepLimitSeconds = 0.5;
-inline constexpr double kNominalOperationsPerSecond = 2e9;
+inline constexpr double kNominalOperationsPerSecond = 1e9;
 
 ResourceEstimate estimateResources(const mpc::ExperimentSpec& spec, int threads);
 

@@ -15,22 +15,29 @@ namespace gpcddp::apps {
 
 inline constexpr int kUsageExitCode = 2;
 
+/// The text with every byte that is not valid UTF-8, and every control character (C0, DEL, C1,
+/// tab), written as \xNN: what the programs print of user input (file names, values).
+std::string printable(const std::string& text);
+
+/// Its message is printable() of the one it is given (a NUL in a JSON key cannot cut it short).
 class UsageError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit UsageError(const std::string& message) : std::runtime_error(printable(message)) {}
 };
 
 /// Throws UsageError unless the output path's directory exists and is writable, and the path is
 /// not itself a directory. `option` names the flag (e.g. "--out").
 void requireWritableOutput(const std::string& option, const std::filesystem::path& path);
 
-/// The text with every byte that is not valid UTF-8, and every control character but tab,
-/// written as \xNN: what the programs print of user input (file names, values).
-std::string printable(const std::string& text);
-
-/// A CLI11 check for integer options: "" when text is a plain decimal integer (optional '-'),
-/// else the reason (hexadecimal, binary, octal prefixes, spaces, empty text are refused).
+/// A CLI11 check for integer options: "" when text is a plain decimal integer (optional '-')
+/// within the 64-bit range, else the reason (hexadecimal, binary, octal prefixes, spaces, empty
+/// text, values beyond int64 are refused: CLI11 alone would clamp them).
 std::string decimalIntegerCheck(const std::string& text);
+/// The same, and within [lo, hi] (the reason names the range).
+std::function<std::string(const std::string&)> integerInRange(long long lo, long long hi);
+
+/// Whether anything, a dangling symbolic link included, is at the path.
+bool pathExists(const std::filesystem::path& path);
 
 /// Runs body(); a UsageError prints "<program>: error: <message>" to stderr and returns
 /// kUsageExitCode; any other exception prints the message and returns 1.

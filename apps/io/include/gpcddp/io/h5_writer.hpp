@@ -38,6 +38,11 @@ class H5OutputExists : public H5Error {
   std::filesystem::path kept_;
 };
 
+/// Whether a file failed to close in this process (e.g. on a full disk). HDF5 1.10 then crashes
+/// when it closes its files at exit, so a program that sees this ends with std::_Exit after
+/// flushing its output (apps::runGuarded does).
+bool hdf5CloseFailed();
+
 class H5Writer {
  public:
   /// Throws H5Error if the temporary file cannot be created (e.g. unwritable directory).

@@ -20,10 +20,9 @@ class WheeledRobot final : public ParametricModel {
   int controlSize() const override { return kControls; }
   int parameterSize() const override { return kParameters; }
   std::vector<std::string> parameterNames() const override { return {"d", "r_R", "r_L"}; }
-  /// Every parameter is a positive physical constant.
-  ParameterDomain parameterDomain(int) const override {
-    return {0.0, std::numeric_limits<double>::infinity()};
-  }
+  /// Lengths from a nanometre to a thousand kilometres: omega = r u / (2 d) stays finite in its
+  /// squares over any horizon (a wheel base of 1e-200 m overflowed the covariances).
+  ParameterDomain parameterDomain(int) const override { return {1e-9, 1e6}; }
   std::vector<std::string> stateNames() const override { return {"x", "y", "theta"}; }
   std::vector<std::string> controlNames() const override { return {"phidot_R", "phidot_L"}; }
   std::vector<std::string> stateUnits() const override { return {"m", "m", "rad"}; }
