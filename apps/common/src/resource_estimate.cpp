@@ -44,10 +44,11 @@ ResourceEstimate estimateResources(const mpc::ExperimentSpec& spec, int threads)
   const double knots = spec.horizon + 1.0 + threads * (spec.predictionHorizon + 1.0);
   e.memoryBytes = 8.0 * knotDoubles * knots;
   // Per knot and iteration: the dense backward pass (n_e^3) and the projections at every node.
-  // The Monte Carlo s(p) (if chosen) evaluates every germ sample's position at every knot.
+  // The Monte Carlo s(p) (if chosen) evaluates every germ sample's position at every knot
+  // (measured: 10^7 samples made the robot's MPC steps 0.4-1 s).
   const double positions = static_cast<double>(spec.positions.size());
   const double scaling = spec.scaling == mpc::ScalingSource::MonteCarlo
-                             ? static_cast<double>(spec.scalingSamples) * positions * e.terms
+                             ? static_cast<double>(spec.scalingSamples) * positions
                              : 0.0;
   const double knotOperations = ne * ne * ne +
                                 e.nodes * static_cast<double>(n * (n + m)) * e.terms +
