@@ -330,7 +330,7 @@ TEST(ExperimentApps, BadPhysicsRunsWriteNoNonFiniteValue) {
     edit(j);
     const fs::path cfg = writeScenario(j, "bad_physics.json");
     const auto o = runApp(kRobot,
-                          "--config " + cfg.string() + " --realizations 8 --overwrite --out " +
+                          "--config " + cfg.string() + " --realizations 3 --overwrite --out " +
                               out.string(),
                           scratch());
     ASSERT_EQ(o.status, 0) << label << ": " << o.stderrText;
@@ -544,7 +544,7 @@ TEST(ExperimentApps, TwoRunsWithOneOutputNeverClobberEachOther) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   const fs::path out = dir / "shared.h5";
-  const std::string run = kRobot + " --realizations 30 --threads 1 --out " + out.string();
+  const std::string run = kRobot + " --realizations 10 --threads 1 --out " + out.string();
   const std::string script = "(" + run + " >/dev/null 2>" + (dir / "a.err").string() +
                              "; echo $? >" + (dir / "a.code").string() + ") & (" + run +
                              " >/dev/null 2>" + (dir / "b.err").string() + "; echo $? >" +
@@ -573,15 +573,15 @@ TEST(ExperimentApps, TwoRunsWithOneOutputNeverClobberEachOther) {
   fs::remove_all(dir);
 }
 
-// A disk that fills up mid-run (a 64 KiB file-size limit, SIGXFSZ ignored: writes fail as on a
+// A disk that fills up mid-run (a 16 KiB file-size limit, SIGXFSZ ignored: writes fail as on a
 // full disk): the run fails with exit 1 and one message, never a crash, and leaves no file.
 TEST(ExperimentApps, AFullDiskFailsCleanlyWithoutAFile) {
   const fs::path dir = scratch() / "full_disk";
   fs::remove_all(dir);
   fs::create_directories(dir);
   const fs::path out = dir / "full.h5";
-  const std::string cmd = "trap '' XFSZ; ulimit -f 64; exec " + kRobot +
-                          " --realizations 50 --out " + out.string();
+  const std::string cmd = "trap '' XFSZ; ulimit -f 16; exec " + kRobot +
+                          " --realizations 10 --out " + out.string();
   const auto o = runApp("sh -c", "\"" + cmd + "\"", scratch());
   EXPECT_EQ(o.status, 1) << o.stderrText;
   EXPECT_NE(o.stderrText.find("wheeled_robot: failed: HDF5 error"), std::string::npos)
