@@ -32,8 +32,7 @@ ExperimentWriter::ExperimentWriter(const std::string& path, const Scenario& scen
   w.setAttribute("/scenario", "seed", static_cast<std::int64_t>(seed));
   w.setAttribute("/scenario", "model", spec.modelName);
   w.setAttribute("/scenario", "realizations", realizations);
-  w.setAttribute("/scenario", "scaling_source",
-                 spec.scaling == mpc::ScalingSource::MonteCarlo ? "monte_carlo" : "gaussian");
+  w.setAttribute("/scenario", "scaling_source", scalingSourceName(spec.scaling));
   w.setAttribute("/scenario", "config", scenario.source.string());
   // Everything after defaults: the file can be checked and rerun without its JSON.
   // With the run's realizations and seed (the command line's, if given).

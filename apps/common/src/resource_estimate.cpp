@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "gpcddp/apps/usage_error.hpp"
+#include "gpcddp/ddp/gpc/gpc_system.hpp"
 
 namespace gpcddp::apps {
 namespace {
@@ -33,7 +34,10 @@ ResourceEstimate estimateResources(const mpc::ExperimentSpec& spec, int threads)
   e.expandedSize = n * e.terms;
   e.nodes = 1.0;
   for (int q : spec.quadraturePoints) e.nodes *= q;
-  for (long i = 0; i < noisy; ++i) e.nodes *= spec.quadraturePoints.empty() ? 5 : spec.quadraturePoints.back();
+  // Each noisy state's germ gets the points of the last parameter, as in mpc::makeGpcSystem.
+  const int noisePoints = spec.quadraturePoints.empty() ? ddp::GpcSettings::kDefaultQuadraturePoints
+                                                        : spec.quadraturePoints.back();
+  for (long i = 0; i < noisy; ++i) e.nodes *= noisePoints;
   const double ne = static_cast<double>(e.expandedSize);
   const double rows = static_cast<double>(spec.obstacles.size() + 2 * spec.stateBounds.size());
   // Per knot: the Jacobians, value-function, cost and constraint Hessians and the solver's

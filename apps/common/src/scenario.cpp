@@ -594,6 +594,10 @@ json array(const Eigen::VectorXd& v) {
 }
 }  // namespace
 
+const char* scalingSourceName(mpc::ScalingSource source) {
+  return source == mpc::ScalingSource::MonteCarlo ? "monte_carlo" : "gaussian";
+}
+
 std::string resolvedScenarioJson(const Scenario& sc) {
   const mpc::ExperimentSpec& s = sc.spec;
   const auto paramNames = s.model->parameterNames();
@@ -657,8 +661,7 @@ std::string resolvedScenarioJson(const Scenario& sc) {
                  {"mpc_constraint_tolerance", s.mpcSolver.constraintTolerance},
                  {"mpc_plan_before_start", s.mpcPlanBeforeStart},
                  {"penalty_init", s.openLoopSolver.penaltyInit}};
-  j["scaling"] = {{"source", s.scaling == mpc::ScalingSource::MonteCarlo ? "monte_carlo" : "gaussian"},
-                  {"samples", s.scalingSamples}};
+  j["scaling"] = {{"source", scalingSourceName(s.scaling)}, {"samples", s.scalingSamples}};
   j["measurement_noise_std"] = array(s.measurementNoiseStd.size() > 0
                                          ? s.measurementNoiseStd
                                          : Eigen::VectorXd(Eigen::VectorXd::Zero(s.model->stateSize())));

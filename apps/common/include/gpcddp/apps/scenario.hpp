@@ -27,6 +27,9 @@ Scenario readScenario(const std::filesystem::path& path, const std::string& expe
 Scenario parseScenario(const std::string& text, const std::string& expectedModel,
                        const std::string& origin);
 
+/// The s(p) source as the scenario file spells it ("gaussian", "monte_carlo").
+const char* scalingSourceName(mpc::ScalingSource source);
+
 /// The scenario with every field written out, defaults included, as a scenario file (JSON
 /// text): parsing it gives the same experiment (the output files keep it, so that a file can
 /// be checked and rerun without its original JSON).
