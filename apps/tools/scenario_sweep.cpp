@@ -89,9 +89,11 @@ int run(int argc, char** argv) {
   long long layoutSeed = 1, seed = -1;
   bool overwrite = false, force = false;
   app.add_option("--config", config, "template scenario (JSON)")->capture_default_str();
-  app.add_option("--layouts", layouts, "number of layouts K >= 1")->capture_default_str()
+  app.add_option("--layouts", layouts, "number of layouts K >= 1")
+      ->capture_default_str()
       ->check(gpcddp::apps::integerInRange(1, 10000));
-  app.add_option("--layout-seed", layoutSeed, "seed of the layouts (>= 0)")->capture_default_str()
+  app.add_option("--layout-seed", layoutSeed, "seed of the layouts (>= 0)")
+      ->capture_default_str()
       ->check(gpcddp::apps::integerInRange(0, 9223372036854775807LL));
   app.add_option("--realizations", realizations, "realizations R >= 1 per layout")
       ->capture_default_str()
@@ -169,8 +171,7 @@ int run(int argc, char** argv) {
     const std::string g = "/layouts/" + std::to_string(i);
     w.createGroup(g);
     w.setAttribute(g, "config", text);
-    if (scenario.spec.guidePath)
-    {
+    if (scenario.spec.guidePath) {
       w.writeMatrix(g + "/guide", scenario.spec.guidePath->waypoints().transpose());
       w.setAttribute(g + "/guide", "units", "m");
     }

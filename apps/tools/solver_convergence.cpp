@@ -67,7 +67,8 @@ int run(int argc, char** argv) {
       ->capture_default_str()
       ->check(gpcddp::apps::integerInRange(0, 1000000));
   app.add_option("--sizes", sizes, "comma-separated relative sizes eps > 0")->capture_default_str();
-  app.add_option("--seed", seed, "seed of the perturbations (>= 0)")->capture_default_str()
+  app.add_option("--seed", seed, "seed of the perturbations (>= 0)")
+      ->capture_default_str()
       ->check(gpcddp::apps::integerInRange(0, 9223372036854775807LL));
   app.add_option("--start", only,
                  "run only this start (initial or hover); the perturbations stay those of the "

@@ -36,7 +36,8 @@ int run(int argc, char** argv) {
   double alpha = 0.0, beta = 0.0;
   std::string out;
   app.add_option("--family", family, "hermite | legendre | laguerre | jacobi")->required();
-  app.add_option("--order", order, "number of nodes N >= 1")->required()
+  app.add_option("--order", order, "number of nodes N >= 1")
+      ->required()
       ->check(gpcddp::apps::decimalIntegerCheck);
   auto* alphaOption = app.add_option("--alpha", alpha, "Laguerre alpha or Jacobi alpha (> -1)");
   auto* betaOption = app.add_option("--beta", beta, "Jacobi beta (> -1)");

@@ -20,14 +20,16 @@ TEST(Printable, KeepsValidUtf8AndEscapesEverythingElse) {
   EXPECT_EQ(printable("c1 \xc2\x9b end"), "c1 \\xc2\\x9b end");  // U+009B, a C1 control
   EXPECT_EQ(printable("caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\x9a\x81"),
             "caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\x9a\x81");  // 2-, 3- and 4-byte forms
-  EXPECT_EQ(printable("a\xff" "b"), "a\\xffb");
+  EXPECT_EQ(printable("a\xff"
+                      "b"),
+            "a\\xffb");
   EXPECT_EQ(printable("\x1b[31mred"), "\\x1b[31mred");
   EXPECT_EQ(printable("nl\nend\x7f"), "nl\\x0aend\\x7f");
-  EXPECT_EQ(printable("\xc0\xaf"), "\\xc0\\xaf");          // overlong '/'
-  EXPECT_EQ(printable("\xe0\x80\xaf"), "\\xe0\\x80\\xaf");  // overlong, 3 bytes
-  EXPECT_EQ(printable("\xed\xa0\x80"), "\\xed\\xa0\\x80");  // a UTF-16 surrogate
+  EXPECT_EQ(printable("\xc0\xaf"), "\\xc0\\xaf");                    // overlong '/'
+  EXPECT_EQ(printable("\xe0\x80\xaf"), "\\xe0\\x80\\xaf");           // overlong, 3 bytes
+  EXPECT_EQ(printable("\xed\xa0\x80"), "\\xed\\xa0\\x80");           // a UTF-16 surrogate
   EXPECT_EQ(printable("\xf4\x90\x80\x80"), "\\xf4\\x90\\x80\\x80");  // beyond U+10FFFF
-  EXPECT_EQ(printable("cut \xe2\x82"), "cut \\xe2\\x82");  // truncated sequence
+  EXPECT_EQ(printable("cut \xe2\x82"), "cut \\xe2\\x82");            // truncated sequence
 }
 
 TEST(DecimalIntegerCheck, AcceptsDecimalOnly) {
@@ -60,8 +62,8 @@ TEST(ResourceEstimate, SizesFollowTheirClosedForms) {
   const auto longer = gpcddp::apps::estimateResources(spec, 2);
   EXPECT_NEAR(longer.openLoopSecondsPerIteration, 10 * e.openLoopSecondsPerIteration,
               1e-12 * longer.openLoopSecondsPerIteration);
-  EXPECT_NEAR(longer.memoryBytes / (spec.horizon + 1 + 2 * (spec.predictionHorizon + 1)),
-              perKnot, 1e-9 * perKnot);
+  EXPECT_NEAR(longer.memoryBytes / (spec.horizon + 1 + 2 * (spec.predictionHorizon + 1)), perKnot,
+              1e-9 * perKnot);
   spec.measurementNoiseStd = Eigen::VectorXd::Zero(3);
   spec.measurementNoiseStd[1] = 0.01;
   e = gpcddp::apps::estimateResources(spec, 2);

@@ -126,28 +126,33 @@ TEST(ExperimentApps, BadInputExitsTwoNamingTheFieldAndWritesNothing) {
       // Bad physics: beyond 10^6 a state is refused (its square nears the overflow of double).
       {"x0 = 1e300", "x0[0]", [](json& j) { j["x0"][0] = 1e300; }},
       {"noise std 1e300", "measurement_noise_std[2]",
-       [](json& j) { j["measurement_noise_std"] = {0.0, 0.0, 1e300}; }},
+       [](json& j) {
+         j["measurement_noise_std"] = {0.0, 0.0, 1e300};
+       }},
       {"goal 1e7 m away", "x_goal[0]", [](json& j) { j["x_goal"][0] = 1e7; }},
       // Parameter domains: the wheel base must stay > 0 at every quadrature node and in the bulk.
-      {"wheel base mean 0", "(d) reaches d = ",
-       [](json& j) { j["parameters"][0]["mean"] = 0.0; }},
+      {"wheel base mean 0", "(d) reaches d = ", [](json& j) { j["parameters"][0]["mean"] = 0.0; }},
       {"wheel base mean < 0", "the model needs 1e-09 < d < 1e+06",
        [](json& j) { j["parameters"][0]["mean"] = -0.2; }},
       {"uniform wheel base below 0", "(d) reaches d = -0.1",
        [](json& j) {
-         j["parameters"][0] = {{"name", "d"}, {"distribution", "uniform"}, {"low", -0.1},
-                               {"high", 0.5}};
+         j["parameters"][0] = {
+             {"name", "d"}, {"distribution", "uniform"}, {"low", -0.1}, {"high", 0.5}};
        }},
       {"wheel base 1e-200 m", "the model needs 1e-09 < d",
-       [](json& j) { j["parameters"][0] = {{"name", "d"}, {"distribution", "normal"},
-                                           {"mean", 1e-200}, {"std", 1e-202}}; }},
+       [](json& j) {
+         j["parameters"][0] = {
+             {"name", "d"}, {"distribution", "normal"}, {"mean", 1e-200}, {"std", 1e-202}};
+       }},
       {"uniform wheel base from 0", "(d) reaches d = 0",
        [](json& j) {
-         j["parameters"][0] = {{"name", "d"}, {"distribution", "uniform"}, {"low", 0.0},
-                               {"high", 0.4}};
+         j["parameters"][0] = {
+             {"name", "d"}, {"distribution", "uniform"}, {"low", 0.0}, {"high", 0.4}};
        }},
       {"control reference 1e200", "cost.control_reference[0]",
-       [](json& j) { j["cost"]["control_reference"] = {1e200, 0.0}; }},
+       [](json& j) {
+         j["cost"]["control_reference"] = {1e200, 0.0};
+       }},
       {"control bound 1e300", "control_bounds.lower[0]",
        [](json& j) { j["control_bounds"]["lower"][0] = -1e300; }},
       {"1001 obstacles", "at most 1000",
@@ -229,8 +234,7 @@ TEST(ExperimentApps, BadInputExitsTwoNamingTheFieldAndWritesNothing) {
   // Under /proc no file can be created, even by root (whom access(W_OK) lets pass).
   o = runApp(kRobot, "--config " + good.string() + " --out /proc/gpcddp.h5", scratch());
   EXPECT_EQ(o.status, 2) << o.stderrText;
-  EXPECT_NE(o.stderrText.find("'/proc/gpcddp.h5': no file can be created there"),
-            std::string::npos)
+  EXPECT_NE(o.stderrText.find("'/proc/gpcddp.h5': no file can be created there"), std::string::npos)
       << o.stderrText;
   // Bytes of user input that are not UTF-8 (or are control characters) are never echoed raw.
   o = runApp(kRobot,
@@ -259,16 +263,14 @@ TEST(ExperimentApps, BadInputExitsTwoNamingTheFieldAndWritesNothing) {
 // without the original JSON to the same datasets.
 TEST(ExperimentApps, FilesDescribeThemselvesAndRerunFromTheirResolvedScenario) {
   const fs::path first = scratch() / "described.h5", second = scratch() / "rerun.h5";
-  auto o = runApp(kRobot, "--realizations 4 --seed 7 --overwrite --out " + first.string(),
-                  scratch());
+  auto o =
+      runApp(kRobot, "--realizations 4 --seed 7 --overwrite --out " + first.string(), scratch());
   ASSERT_EQ(o.status, 0) << o.stderrText;
   const H5Reader r(first);
-  EXPECT_EQ(r.readStrings("/scenario/state_units"),
-            (std::vector<std::string>{"m", "m", "rad"}));
+  EXPECT_EQ(r.readStrings("/scenario/state_units"), (std::vector<std::string>{"m", "m", "rad"}));
   EXPECT_EQ(r.readStrings("/scenario/control_names"),
             (std::vector<std::string>{"phidot_R", "phidot_L"}));
-  EXPECT_EQ(r.readStrings("/scenario/control_units"),
-            (std::vector<std::string>{"rad/s", "rad/s"}));
+  EXPECT_EQ(r.readStrings("/scenario/control_units"), (std::vector<std::string>{"rad/s", "rad/s"}));
   EXPECT_EQ(r.readStrings("/scenario/param_units"), (std::vector<std::string>{"m", "m", "m"}));
   EXPECT_EQ(r.readStrings("/scenario/obstacle_columns"),
             (std::vector<std::string>{"x", "y", "radius"}));
@@ -288,8 +290,8 @@ TEST(ExperimentApps, FilesDescribeThemselvesAndRerunFromTheirResolvedScenario) {
              scratch());
   ASSERT_EQ(o.status, 0) << o.stderrText;
   const H5Reader again(second);
-  for (const char* d : {"/gpc_cddp/plan/u", "/gpc_mpc_cddp/realizations/x",
-                        "/mpc_cddp/realizations/u"})
+  for (const char* d :
+       {"/gpc_cddp/plan/u", "/gpc_mpc_cddp/realizations/x", "/mpc_cddp/realizations/u"})
     EXPECT_EQ(again.readFlat(d), r.readFlat(d)) << d;
   EXPECT_EQ(again.readStringAttribute("/scenario", "resolved"), resolved);
   fs::remove(first);
@@ -306,8 +308,10 @@ TEST(ExperimentApps, ScenariosAboveTheResourceLimitsRunWithForce) {
   j["quadrature_points"] = 7;
   const fs::path cfg = writeScenario(j, "expensive.json");
   const auto o = runApp(kRobot,
-                        "--config " + cfg.string() + " --realizations 1 --method mpc_cddp --force "
-                        "--out " + out.string(),
+                        "--config " + cfg.string() +
+                            " --realizations 1 --method mpc_cddp --force "
+                            "--out " +
+                            out.string(),
                         scratch());
   EXPECT_EQ(o.status, 0) << o.stderrText;
   EXPECT_TRUE(fs::exists(out));
@@ -320,7 +324,10 @@ TEST(ExperimentApps, ScenariosAboveTheResourceLimitsRunWithForce) {
 TEST(ExperimentApps, BadPhysicsRunsWriteNoNonFiniteValue) {
   const std::vector<std::pair<std::string, std::function<void(json&)>>> cases = {
       {"x0 1e6", [](json& j) { j["x0"][0] = 1e6; }},
-      {"noise 1e6", [](json& j) { j["measurement_noise_std"] = {1e6, 1e6, 1e6}; }},
+      {"noise 1e6",
+       [](json& j) {
+         j["measurement_noise_std"] = {1e6, 1e6, 1e6};
+       }},
       {"goal 1e6 m away", [](json& j) { j["x_goal"][0] = 1e6; }},
       {"wide wheel base", [](json& j) { j["parameters"][0]["variance"] = 0.0016; }},
   };
@@ -329,10 +336,9 @@ TEST(ExperimentApps, BadPhysicsRunsWriteNoNonFiniteValue) {
     json j = defaultScenario("wheeled_robot");
     edit(j);
     const fs::path cfg = writeScenario(j, "bad_physics.json");
-    const auto o = runApp(kRobot,
-                          "--config " + cfg.string() + " --realizations 3 --overwrite --out " +
-                              out.string(),
-                          scratch());
+    const auto o = runApp(
+        kRobot, "--config " + cfg.string() + " --realizations 3 --overwrite --out " + out.string(),
+        scratch());
     ASSERT_EQ(o.status, 0) << label << ": " << o.stderrText;
     const H5Reader r(out);
     const auto bad = r.nonFiniteValues();
@@ -580,8 +586,8 @@ TEST(ExperimentApps, AFullDiskFailsCleanlyWithoutAFile) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   const fs::path out = dir / "full.h5";
-  const std::string cmd = "trap '' XFSZ; ulimit -f 16; exec " + kRobot +
-                          " --realizations 10 --out " + out.string();
+  const std::string cmd =
+      "trap '' XFSZ; ulimit -f 16; exec " + kRobot + " --realizations 10 --out " + out.string();
   const auto o = runApp("sh -c", "\"" + cmd + "\"", scratch());
   EXPECT_EQ(o.status, 1) << o.stderrText;
   EXPECT_NE(o.stderrText.find("wheeled_robot: failed: HDF5 error"), std::string::npos)

@@ -130,8 +130,8 @@ TEST(H5Io, NonFiniteValuesNamesEveryNaNAndInfinity) {
   }
   auto bad = H5Reader(path).nonFiniteValues();
   std::sort(bad.begin(), bad.end());
-  EXPECT_EQ(bad, (std::vector<std::string>{"/@root", "/a/b/nan", "/a/inf", "/a@bad",
-                                           "/fine@vector"}));
+  EXPECT_EQ(bad,
+            (std::vector<std::string>{"/@root", "/a/b/nan", "/a/inf", "/a@bad", "/fine@vector"}));
   fs::remove(path);
 }
 

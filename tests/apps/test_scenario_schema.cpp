@@ -61,21 +61,20 @@ TEST(ScenarioSchema, UnknownKeysAreNamedWithTheNearestValidOne) {
       {[](json& j) { j["parameters"][0]["varience"] = 0.1; },
        "'parameters[0].varience' is not a known field: did you mean 'variance'?"},
       // Nothing near: the allowed list instead.
-      {[](json& j) { j["zzzzzzzzzz"] = 1; }, "'zzzzzzzzzz' is not a known field: allowed model, dt"},
+      {[](json& j) { j["zzzzzzzzzz"] = 1; },
+       "'zzzzzzzzzz' is not a known field: allowed model, dt"},
   };
   for (const auto& c : cases) {
     const std::string message = refusal(edited("wheeled_robot.json", c.edit));
     EXPECT_NE(message.find(c.expected), std::string::npos) << message;
   }
-  const std::string quad = refusal(edited("quadrotor.json", [](json& j) {
-    j["guide"]["clearence"] = 0.3;
-  }));
+  const std::string quad =
+      refusal(edited("quadrotor.json", [](json& j) { j["guide"]["clearence"] = 0.3; }));
   EXPECT_NE(quad.find("'guide.clearence' is not a known field: did you mean 'clearance'?"),
             std::string::npos)
       << quad;
-  const std::string bound = refusal(edited("quadrotor.json", [](json& j) {
-    j["state_bounds"][0]["uper"] = 1.0;
-  }));
+  const std::string bound =
+      refusal(edited("quadrotor.json", [](json& j) { j["state_bounds"][0]["uper"] = 1.0; }));
   EXPECT_NE(bound.find("'state_bounds[0].uper'"), std::string::npos) << bound;
 }
 
@@ -112,11 +111,16 @@ TEST(ScenarioSchema, WrongTypesAndConflictingFieldsAreRefused) {
       {[](json& j) { j["parameters"][0]["std"] = 0.1; },
        "'parameters[0]' gives both 'variance' and 'std'"},
       {[](json& j) {
-         j["parameters"][1] = {{"name", "r_R"}, {"distribution", "uniform"}, {"low", 0.9},
-                               {"high", 1.1}, {"delta", 0.1}};
+         j["parameters"][1] = {{"name", "r_R"},
+                               {"distribution", "uniform"},
+                               {"low", 0.9},
+                               {"high", 1.1},
+                               {"delta", 0.1}};
        },
        "'parameters[1]' mixes 'mean'/'delta' with 'low'/'high'"},
-      {[](json& j) { j["initial_control"] = {200.0, 0.0}; },
+      {[](json& j) {
+         j["initial_control"] = {200.0, 0.0};
+       },
        "'initial_control[0]' = 200 is outside the control bounds [-100, 100]"},
       {[](json& j) { j["seed"] = 9223372036854775808ull; },
        "'seed' = 9223372036854775808 is out of range: allowed [0, 9223372036854775807]"},
@@ -132,13 +136,14 @@ TEST(ScenarioSchema, WrongTypesAndConflictingFieldsAreRefused) {
   }
   // The largest seed is accepted, and kept exactly.
   const auto sc = parseScenario(
-      edited("wheeled_robot.json", [](json& j) { j["seed"] = 9223372036854775807ll; }), "",
-      "test");
+      edited("wheeled_robot.json", [](json& j) { j["seed"] = 9223372036854775807ll; }), "", "test");
   EXPECT_EQ(sc.seed, 9223372036854775807ull);
   // The control reference is read into the spec (R then weighs u - u_r).
-  const auto ref = parseScenario(
-      edited("wheeled_robot.json", [](json& j) { j["cost"]["control_reference"] = {0.5, -2.0}; }),
-      "", "test");
+  const auto ref = parseScenario(edited("wheeled_robot.json",
+                                        [](json& j) {
+                                          j["cost"]["control_reference"] = {0.5, -2.0};
+                                        }),
+                                 "", "test");
   ASSERT_EQ(ref.spec.controlReference.size(), 2);
   EXPECT_EQ(ref.spec.controlReference[0], 0.5);
   EXPECT_EQ(ref.spec.controlReference[1], -2.0);

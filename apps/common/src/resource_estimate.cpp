@@ -43,8 +43,8 @@ ResourceEstimate estimateResources(const mpc::ExperimentSpec& spec, int threads)
   // Per knot: the Jacobians, value-function, cost and constraint Hessians and the solver's
   // copies (about 10 n_e^2, measured: 76 KB per knot for the robot's n_e = 30), the gains and the
   // constraint Jacobians, and the model's values and Jacobians at every node.
-  const double knotDoubles = 10.0 * ne * ne + 3.0 * ne * static_cast<double>(m) +
-                             4.0 * rows * ne + e.nodes * static_cast<double>(n * (n + m + 2));
+  const double knotDoubles = 10.0 * ne * ne + 3.0 * ne * static_cast<double>(m) + 4.0 * rows * ne +
+                             e.nodes * static_cast<double>(n * (n + m + 2));
   const double knots = spec.horizon + 1.0 + threads * (spec.predictionHorizon + 1.0);
   e.memoryBytes = 8.0 * knotDoubles * knots;
   // Per knot and iteration: the dense backward pass (n_e^3) and the projections at every node.
@@ -58,41 +58,40 @@ ResourceEstimate estimateResources(const mpc::ExperimentSpec& spec, int threads)
                                 e.nodes * static_cast<double>(n * (n + m)) * e.terms +
                                 rows * ne * ne + scaling;
   e.openLoopSecondsPerIteration = spec.horizon * knotOperations / kNominalOperationsPerSecond;
-  e.mpcSecondsPerStep = spec.predictionHorizon * knotOperations *
-                        spec.mpcSolver.maxIterations / kNominalOperationsPerSecond;
+  e.mpcSecondsPerStep = spec.predictionHorizon * knotOperations * spec.mpcSolver.maxIterations /
+                        kNominalOperationsPerSecond;
   return e;
 }
 
 void requireAffordable(const mpc::ExperimentSpec& spec, int threads, bool force) {
   if (force) return;
   const ResourceEstimate e = estimateResources(spec, threads);
-  const std::string sizes = " (N = " + std::to_string(spec.horizon) +
-                            ", H = " + std::to_string(spec.predictionHorizon) +
-                            ", order = " + std::to_string(spec.degree) + ", " +
-                            std::to_string(e.germs) + " germs, " +
-                            std::to_string(spec.obstacles.size()) + " obstacles, " +
-                            std::to_string(threads) + " threads: " +
-                            std::to_string(e.terms) + " terms, " + format("%.0f", e.nodes) +
-                            " quadrature nodes, expanded state " +
-                            std::to_string(e.expandedSize) + ")";
+  const std::string sizes =
+      " (N = " + std::to_string(spec.horizon) + ", H = " + std::to_string(spec.predictionHorizon) +
+      ", order = " + std::to_string(spec.degree) + ", " + std::to_string(e.germs) + " germs, " +
+      std::to_string(spec.obstacles.size()) + " obstacles, " + std::to_string(threads) +
+      " threads: " + std::to_string(e.terms) + " terms, " + format("%.0f", e.nodes) +
+      " quadrature nodes, expanded state " + std::to_string(e.expandedSize) + ")";
   const std::string hint = "; pass --force to run it anyway";
   if (e.memoryBytes > kMemoryLimitBytes)
-    throw UsageError("N, H, order, quadrature_points, the uncertain parameters and noisy states "
-                     "(measurement_noise_std), the obstacles and --threads need about " +
-                     format("%.2f", e.memoryBytes / (1024.0 * 1024 * 1024)) +
-                     " GiB" + sizes + ", above the limit of " +
-                     format("%.0f", kMemoryLimitBytes / (1024.0 * 1024 * 1024)) + " GiB" + hint);
+    throw UsageError(
+        "N, H, order, quadrature_points, the uncertain parameters and noisy states "
+        "(measurement_noise_std), the obstacles and --threads need about " +
+        format("%.2f", e.memoryBytes / (1024.0 * 1024 * 1024)) + " GiB" + sizes +
+        ", above the limit of " + format("%.0f", kMemoryLimitBytes / (1024.0 * 1024 * 1024)) +
+        " GiB" + hint);
   if (e.openLoopSecondsPerIteration > kOpenLoopIterationLimitSeconds)
-    throw UsageError("N, order, quadrature_points, the germs, the obstacles and scaling make "
-                     "one open-loop iteration about " +
-                     format("%.3g", e.openLoopSecondsPerIteration) + " s" + sizes +
-                     ", above the limit of " + format("%g", kOpenLoopIterationLimitSeconds) +
-                     " s" + hint);
+    throw UsageError(
+        "N, order, quadrature_points, the germs, the obstacles and scaling make "
+        "one open-loop iteration about " +
+        format("%.3g", e.openLoopSecondsPerIteration) + " s" + sizes + ", above the limit of " +
+        format("%g", kOpenLoopIterationLimitSeconds) + " s" + hint);
   if (e.mpcSecondsPerStep > kMpcStepLimitSeconds)
-    throw UsageError("H, order, quadrature_points, the germs, the obstacles, scaling and "
-                     "solver.mpc_max_iterations make one MPC step about " +
-                     format("%.3g", e.mpcSecondsPerStep) + " s" + sizes +
-                     ", above the limit of " + format("%g", kMpcStepLimitSeconds) + " s" + hint);
+    throw UsageError(
+        "H, order, quadrature_points, the germs, the obstacles, scaling and "
+        "solver.mpc_max_iterations make one MPC step about " +
+        format("%.3g", e.mpcSecondsPerStep) + " s" + sizes + ", above the limit of " +
+        format("%g", kMpcStepLimitSeconds) + " s" + hint);
 }
 
 }  // namespace gpcddp::apps

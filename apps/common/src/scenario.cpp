@@ -628,7 +628,8 @@ std::string resolvedScenarioJson(const Scenario& sc) {
   }
   j["parameters"] = params;
   json obstacles = json::array();
-  for (const auto& o : s.obstacles) obstacles.push_back({{"center", array(o.center)}, {"radius", o.radius}});
+  for (const auto& o : s.obstacles)
+    obstacles.push_back({{"center", array(o.center)}, {"radius", o.radius}});
   j["obstacles"] = obstacles;
   json bounds = json::array();
   for (const auto& b : s.stateBounds)
@@ -662,9 +663,10 @@ std::string resolvedScenarioJson(const Scenario& sc) {
                  {"mpc_plan_before_start", s.mpcPlanBeforeStart},
                  {"penalty_init", s.openLoopSolver.penaltyInit}};
   j["scaling"] = {{"source", scalingSourceName(s.scaling)}, {"samples", s.scalingSamples}};
-  j["measurement_noise_std"] = array(s.measurementNoiseStd.size() > 0
-                                         ? s.measurementNoiseStd
-                                         : Eigen::VectorXd(Eigen::VectorXd::Zero(s.model->stateSize())));
+  j["measurement_noise_std"] =
+      array(s.measurementNoiseStd.size() > 0
+                ? s.measurementNoiseStd
+                : Eigen::VectorXd(Eigen::VectorXd::Zero(s.model->stateSize())));
   j["goal_tolerance"] = s.goalTolerance;
   j["realizations"] = sc.realizations;
   j["seed"] = sc.seed;

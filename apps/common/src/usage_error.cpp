@@ -4,8 +4,8 @@
 #include <unistd.h>
 
 #include <cerrno>
-#include <cstdlib>
 #include <charconv>
+#include <cstdlib>
 #include <cstring>
 
 #include <CLI/CLI.hpp>
@@ -56,10 +56,14 @@ std::string printable(const std::string& text) {
   for (std::size_t i = 0; i < n;) {
     const unsigned char c = s[i];
     std::size_t len = 0;
-    if (c < 0x80) len = 1;
-    else if (c >= 0xc2 && c <= 0xdf) len = 2;
-    else if (c >= 0xe0 && c <= 0xef) len = 3;
-    else if (c >= 0xf0 && c <= 0xf4) len = 4;
+    if (c < 0x80)
+      len = 1;
+    else if (c >= 0xc2 && c <= 0xdf)
+      len = 2;
+    else if (c >= 0xe0 && c <= 0xef)
+      len = 3;
+    else if (c >= 0xf0 && c <= 0xf4)
+      len = 4;
     bool valid = len > 0 && i + len <= n;
     for (std::size_t k = 1; valid && k < len; ++k) valid = (s[i + k] & 0xc0) == 0x80;
     if (valid && len == 3) {
@@ -103,8 +107,8 @@ std::function<std::string(const std::string&)> integerInRange(long long lo, long
     long long value = 0;
     std::from_chars(text.data(), text.data() + text.size(), value);
     if (value < lo || value > hi)
-      return text + " is out of range: allowed [" + std::to_string(lo) + ", " +
-             std::to_string(hi) + "]";
+      return text + " is out of range: allowed [" + std::to_string(lo) + ", " + std::to_string(hi) +
+             "]";
     return "";
   };
 }

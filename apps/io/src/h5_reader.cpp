@@ -142,8 +142,7 @@ bool allFinite(const std::vector<double>& v) {
   return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
 }
 
-void scanAttributes(H5::H5Object& object, const std::string& path,
-                    std::vector<std::string>& out) {
+void scanAttributes(H5::H5Object& object, const std::string& path, std::vector<std::string>& out) {
   for (int i = 0; i < object.getNumAttrs(); ++i) {
     H5::Attribute a = object.openAttribute(static_cast<unsigned>(i));
     if (a.getTypeClass() != H5T_FLOAT) continue;

@@ -17,7 +17,9 @@ std::atomic<bool>& closeFailedInProcess() {
   return failed;
 }
 
-bool hdf5CloseFailed() { return closeFailedInProcess().load(); }
+bool hdf5CloseFailed() {
+  return closeFailedInProcess().load();
+}
 
 struct H5Writer::Impl {
   struct RowStream {

@@ -9,14 +9,12 @@
 
 namespace gpcddp::io {
 
-bool publishFile(const std::filesystem::path& from, const std::filesystem::path& to,
-                 bool replace) {
+bool publishFile(const std::filesystem::path& from, const std::filesystem::path& to, bool replace) {
   if (replace) {
     std::filesystem::rename(from, to);
     return true;
   }
-  if (::renameat2(AT_FDCWD, from.c_str(), AT_FDCWD, to.c_str(), RENAME_NOREPLACE) == 0)
-    return true;
+  if (::renameat2(AT_FDCWD, from.c_str(), AT_FDCWD, to.c_str(), RENAME_NOREPLACE) == 0) return true;
   if (errno == EEXIST) return false;
   if (errno != EINVAL && errno != ENOSYS)
     throw std::filesystem::filesystem_error("cannot rename", from, to,

@@ -58,10 +58,10 @@ struct SimulationSetup {
 enum class RealizationStatus : int { Ok = 0, SolverIssue = 1, NonFiniteState = 2 };
 
 struct Realization {
-  VectorXd parameters;  ///< true parameters, physical units
-  MatrixXd states;      ///< n x (N+1)
-  MatrixXd controls;    ///< m x N
-  VectorXd solveTime;   ///< N, seconds per applied control
+  VectorXd parameters;           ///< true parameters, physical units
+  MatrixXd states;               ///< n x (N+1)
+  MatrixXd controls;             ///< m x N
+  VectorXd solveTime;            ///< N, seconds per applied control
   Eigen::VectorXi cycleOutcome;  ///< N, ControllerInstance::cycleOutcome() after each control
   RealizationStatus status = RealizationStatus::Ok;
   int controllerStatus = 0;

@@ -13,11 +13,11 @@
 namespace gpcddp::apps {
 
 struct ResourceEstimate {
-  long germs = 0;           ///< d: uncertain parameters (+ measurement-noise germs)
-  long terms = 0;           ///< K + 1 = C(d + r, r)
-  long expandedSize = 0;    ///< n (K + 1)
-  double nodes = 0.0;       ///< quadrature nodes, prod of the points per germ
-  double memoryBytes = 0;   ///< solver workspaces of the open loop and of `threads` MPC loops
+  long germs = 0;          ///< d: uncertain parameters (+ measurement-noise germs)
+  long terms = 0;          ///< K + 1 = C(d + r, r)
+  long expandedSize = 0;   ///< n (K + 1)
+  double nodes = 0.0;      ///< quadrature nodes, prod of the points per germ
+  double memoryBytes = 0;  ///< solver workspaces of the open loop and of `threads` MPC loops
   double openLoopSecondsPerIteration = 0;  ///< gPC CDDP over N, one DDP iteration
   double mpcSecondsPerStep = 0;            ///< one receding-horizon cycle at its full budget
 };

@@ -1,8 +1,8 @@
 #pragma once
 // The one HDF5 writing layer of the project.
 //
-// A writer creates "<final>.partial-<pid>[-<n>]" beside the final path, and only commit() renames it
-// to the final name: a run that crashes or is killed never leaves a half-written file under the
+// A writer creates "<final>.partial-<pid>[-<n>]" beside the final path, and only commit() renames
+// it to the final name: a run that crashes or is killed never leaves a half-written file under the
 // final name, and the destructor of an uncommitted writer removes its temporary file.
 //
 // Conventions: dataset and attribute paths are absolute ("/group/sub/name"); missing groups are

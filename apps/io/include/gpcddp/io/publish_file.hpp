@@ -11,7 +11,6 @@ namespace gpcddp::io {
 /// Renames `from` to `to`. replace false: fails (returns false, `from` left in place) if `to`
 /// exists, also if it appeared an instant before. Throws std::filesystem::filesystem_error on
 /// any other failure.
-bool publishFile(const std::filesystem::path& from, const std::filesystem::path& to,
-                 bool replace);
+bool publishFile(const std::filesystem::path& from, const std::filesystem::path& to, bool replace);
 
 }  // namespace gpcddp::io
