@@ -22,5 +22,5 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 # solver, the guide, the app layer, realizations on two threads) are exercised here by the other
 # tests.
 ctest --test-dir "$build_dir" --output-on-failure -j "$(nproc)" \
-  -E 'ExperimentApps.(QuadrotorMpcEndsCloser.*|StressLayouts.*|SameSeedSameDatasetsForOneAndTwoThreads)'
+  -E 'ExperimentApps.(QuadrotorMpcReaches.*|StressLayouts.*|SameSeedSameDatasetsForOneAndTwoThreads)'
 scripts/run_fuzzers.sh "$build_dir" "${GPCDDP_FUZZ_SECONDS:-30}"

@@ -498,7 +498,14 @@ TEST(ExperimentApps, SameSeedSameDatasetsForOneAndTwoThreads) {
             files[1]->readFlat("/gpc_mpc_cddp/cycles/cov"));
 }
 
-TEST(ExperimentApps, QuadrotorMpcEndsCloserWithLessSpreadThanOpenLoopAtThreeSeeds) {
+// The paper's Figure 3, pooled over three seeds at R = 4 (12 realizations per method). At
+// R = 100 and seeds 1-3 gPC MPC CDDP reaches 0.3 m in 0.98-1.00 (docs/experiments.md): 10 or
+// more of 12 fails with probability below 1e-3 at a true rate of 0.98. Per seed: the receding
+// horizon ends closer and tighter than the open-loop plan, the plan converges, nothing rolls over
+// (tilt < 90 deg), nothing falls (at most 1 m below the goal: 0.76 m is the deepest dip measured
+// at R = 300; the 0.5 m is not met, docs/limitations.md), and gPC MPC collides nowhere.
+TEST(ExperimentApps, QuadrotorMpcReachesAndEndsTighterThanOpenLoopOverThreeSeeds) {
+  int reached = 0, realizations = 0;
   for (int seed : {2, 3, 4}) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     const fs::path out = scratch() / ("quad" + std::to_string(seed) + ".h5");
@@ -508,38 +515,48 @@ TEST(ExperimentApps, QuadrotorMpcEndsCloserWithLessSpreadThanOpenLoopAtThreeSeed
         scratch());
     ASSERT_EQ(o.status, 0) << o.stderrText;
     const H5Reader r(out);
+    struct FinalStats {
+      double meanDistance, spread, tilt, deepest;
+      int withinGoal;
+    };
     auto finalStats = [&](const std::string& m) {
       const auto shape = r.shape("/" + m + "/realizations/x");
       const auto x = r.readFlat("/" + m + "/realizations/x");
       const std::size_t R = shape[0], K = shape[1], n = shape[2];
       Eigen::MatrixXd last(3, static_cast<Eigen::Index>(R));
-      double tilt = 0.0;
+      FinalStats s{0.0, 0.0, 0.0, 0.0, 0};
       for (std::size_t i = 0; i < R; ++i) {
         for (int a = 0; a < 3; ++a)
           last(a, static_cast<Eigen::Index>(i)) = x[(i * K + K - 1) * n + a];
-        for (std::size_t k = 0; k < K; ++k)  // roll and pitch: the tilt stays below 90 deg
-          tilt =
-              std::max({tilt, std::abs(x[(i * K + k) * n + 3]), std::abs(x[(i * K + k) * n + 4])});
+        for (std::size_t k = 0; k < K; ++k) {
+          const double* xk = &x[(i * K + k) * n];
+          s.tilt = std::max(s.tilt, std::acos(std::cos(xk[3]) * std::cos(xk[4])));
+          s.deepest = std::max(s.deepest, -xk[2]);  // the goal is at z = 0
+        }
       }
       const Eigen::Vector3d mean = last.rowwise().mean();
-      const double spread =
-          std::sqrt((last.colwise() - mean).squaredNorm() / static_cast<double>(R));
-      return std::tuple{last.colwise().norm().mean(), spread, tilt};
+      s.spread = std::sqrt((last.colwise() - mean).squaredNorm() / static_cast<double>(R));
+      s.meanDistance = last.colwise().norm().mean();
+      s.withinGoal = static_cast<int>((last.colwise().norm().array() <= 0.3).count());
+      return s;
     };
-    const auto [olDist, olSpread, olTilt] = finalStats("gpc_cddp");
-    const auto [mpcDist, mpcSpread, mpcTilt] = finalStats("gpc_mpc_cddp");
-    EXPECT_LT(mpcDist, olDist);
-    EXPECT_LT(mpcSpread, olSpread);
-    EXPECT_LT(olTilt, std::numbers::pi / 2);
-    EXPECT_LT(mpcTilt, std::numbers::pi / 2);
+    const FinalStats ol = finalStats("gpc_cddp"), mpc = finalStats("gpc_mpc_cddp"),
+                     det = finalStats("mpc_cddp");
+    EXPECT_LT(mpc.meanDistance, ol.meanDistance);
+    EXPECT_LT(mpc.spread, ol.spread);
+    for (const FinalStats* s : {&ol, &mpc, &det}) EXPECT_LT(s->tilt, std::numbers::pi / 2);
+    EXPECT_LT(mpc.deepest, 1.0);
+    EXPECT_LT(det.deepest, 1.0);
     EXPECT_EQ(r.readStringAttribute("/gpc_cddp/plan", "status"), "converged");
-    EXPECT_LE(r.readDoubleAttribute("/gpc_mpc_cddp/summary", "collision_prob"),
-              r.readDoubleAttribute("/gpc_cddp/summary", "collision_prob"));
+    EXPECT_EQ(r.readDoubleAttribute("/gpc_mpc_cddp/summary", "collision_prob"), 0.0);
+    reached += mpc.withinGoal;
+    realizations += 4;
     if (seed != 2) continue;
     const gpcddp::ddp::Quadrotor quad(0.02);
     for (const char* m : {"gpc_cddp", "gpc_mpc_cddp", "mpc_cddp"})
       expectRealizationsReproducible(r, m, quad);
   }
+  EXPECT_GE(reached, realizations - 2) << reached << " of " << realizations << " within 0.3 m";
 }
 
 // Two runs started together with one --out and no --overwrite: both pass the start-up check,
