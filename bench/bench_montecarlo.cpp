@@ -1,4 +1,6 @@
-// s(p) estimation: M = 10^5 germs per knot over 60 knots (robot, K+1 = 10), on 1 and 2 threads.
+// s(p) estimation over the robot's 61 knots (K+1 = 10): plain Monte Carlo and scrambled Sobol'
+// germs at several M, one refresh per benchmark iteration, without reuse (every knot estimated),
+// serial; and the parallel refresh at M = 10^5 on 1 and 2 threads.
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 
@@ -7,31 +9,66 @@
 
 using namespace gpcddp;
 
-static void BM_ScalingRefresh(benchmark::State& state) {
-  const int threads = static_cast<int>(state.range(0));
-  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
-  const ddp::GpcSystem system(
+namespace {
+
+const ddp::GpcSystem& robotSystem() {
+  static const ddp::GpcSystem system(
       std::make_shared<ddp::WheeledRobot>(0.02),
       std::vector<uq::RandomVariable>(3, uq::RandomVariable::normalFromVariance(0.2, 1.5e-3)), {},
       ddp::GpcSettings{2, {}});
-  const long M = 100000;
-  montecarlo::MonteCarloScaling scaling(system, M, 1, threads > 1);
-  Eigen::MatrixXd states(system.expandedSize(), 60);
-  for (int k = 0; k < 60; ++k) {
+  return system;
+}
+
+Eigen::MatrixXd robotStates(const ddp::GpcSystem& system, int knots) {
+  Eigen::MatrixXd states(system.expandedSize(), knots);
+  for (int k = 0; k < knots; ++k) {
     states.col(k) = system.deterministicCoefficients(Eigen::Vector3d(0.05 * k, 0.05 * k, 0.7));
     for (int j = 1; j < system.terms(); ++j) {
-      states(system.index(0, j), k) = 0.001 * k * std::sin(j + 1.0);
-      states(system.index(1, j), k) = 0.001 * k * std::cos(2.0 * j);
+      states(system.index(0, j), k) = 0.001 * (k + 1) * std::sin(j + 1.0);
+      states(system.index(1, j), k) = 0.001 * (k + 1) * std::cos(2.0 * j);
     }
   }
-  Eigen::VectorXd s(60);
+  return states;
+}
+
+void refresh(benchmark::State& state, montecarlo::MonteCarloScaling& scaling, int knots) {
+  const ddp::GpcSystem& system = robotSystem();
+  const Eigen::MatrixXd states = robotStates(system, knots);
+  Eigen::VectorXd s(knots);
   for (auto _ : state) {
     scaling.compute(system, {0, 1}, states, 0.95, s);
     benchmark::DoNotOptimize(s.data());
   }
-  state.counters["samples_per_second"] = benchmark::Counter(
-      static_cast<double>(M) * 60 * state.iterations(), benchmark::Counter::kIsRate);
+  state.counters["knots_per_second"] =
+      benchmark::Counter(static_cast<double>(knots), benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_ScalingRefresh)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+
+static void BM_ScalingRefreshSerial(benchmark::State& state) {
+  montecarlo::MonteCarloScalingOptions o;
+  o.samples = state.range(0);
+  o.sampling = state.range(1) ? montecarlo::GermSampling::ScrambledSobol
+                              : montecarlo::GermSampling::Random;
+  o.randomizations = 16;
+  o.reuseTolerance = 0.0;
+  o.parallel = false;
+  montecarlo::MonteCarloScaling scaling(robotSystem(), o, 1);
+  refresh(state, scaling, 61);
+}
+BENCHMARK(BM_ScalingRefreshSerial)
+    ->ArgNames({"M", "sobol"})
+    ->Args({16384, 1})
+    ->Args({4096, 1})
+    ->Args({20000, 0})
+    ->Unit(benchmark::kMillisecond);
+
+static void BM_ScalingRefreshParallel(benchmark::State& state) {
+  const int threads = static_cast<int>(state.range(0));
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+  montecarlo::MonteCarloScaling scaling(robotSystem(), 100000, 1, threads > 1);
+  refresh(state, scaling, 61);
+}
+BENCHMARK(BM_ScalingRefreshParallel)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();

@@ -6,4 +6,5 @@ gpcddp_add_module(montecarlo
     src/sample_validation.cpp
     src/validation_accumulator.cpp
     src/running_median.cpp
+    src/scrambled_sobol.cpp
   PUBLIC_DEPS gpcddp::ddp gpcddp::uq Eigen3::Eigen TBB::tbb)

@@ -31,8 +31,7 @@ std::shared_ptr<ddp::ConfidenceScaling> makeScaling(const ExperimentSpec& spec,
                                                     const ddp::GpcSystem& system,
                                                     std::uint64_t seed) {
   if (spec.scaling == ScalingSource::MonteCarlo)
-    return std::make_shared<montecarlo::MonteCarloScaling>(system, spec.scalingSamples, seed,
-                                                           false);
+    return std::make_shared<montecarlo::MonteCarloScaling>(system, spec.scalingOptions, seed);
   return std::make_shared<ddp::GaussianScaling>();
 }
 
@@ -59,11 +58,11 @@ namespace {
 // true obstacle rather than up to a tolerance inside it.
 std::shared_ptr<ddp::GpcChanceConstraints> makeConstraints(
     const ExperimentSpec& spec, const std::shared_ptr<const ddp::GpcSystem>& system, int horizon,
-    std::uint64_t seed, double tolerance) {
+    const std::shared_ptr<ddp::ConfidenceScaling>& scaling, double tolerance) {
   if (spec.obstacles.empty()) return nullptr;
   return std::make_shared<ddp::GpcChanceConstraints>(
       system, spec.positions, ddp::inflatedObstacles(spec.obstacles, tolerance), spec.probability,
-      makeScaling(spec, *system, seed), horizon);
+      scaling, horizon);
 }
 }  // namespace
 
@@ -74,7 +73,8 @@ GpcPlanner::GpcPlanner(const ExperimentSpec& spec, std::shared_ptr<const ddp::Gp
       cost_(ddp::makeExpectedCost(*system_, spec.stateWeight, spec.terminalWeight,
                                   spec.controlWeight, spec.goal)),
       expandedTarget_(VectorXd::Zero(system_->expandedSize())),
-      constraints_(makeConstraints(spec, system_, horizon, seed, options.constraintTolerance)),
+      scaling_(spec.obstacles.empty() ? nullptr : makeScaling(spec, *system_, seed)),
+      constraints_(makeConstraints(spec, system_, horizon, scaling_, options.constraintTolerance)),
       solver_(makeProblem(spec, system_, horizon, constraints_, cost_), options) {
   if (spec.controlReference.size() > 0) cost_->setControlReference(spec.controlReference);
 }

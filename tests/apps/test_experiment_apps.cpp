@@ -17,6 +17,7 @@
 #include "gpcddp/ddp/models/wheeled_robot.hpp"
 #include "gpcddp/io/h5_reader.hpp"
 #include "gpcddp/montecarlo/clopper_pearson.hpp"
+#include "gpcddp/montecarlo/monte_carlo_scaling.hpp"
 
 namespace fs = std::filesystem;
 using gpcddp::io::H5Reader;
@@ -345,6 +346,63 @@ TEST(ExperimentApps, BadPhysicsRunsWriteNoNonFiniteValue) {
     EXPECT_TRUE(bad.empty()) << label << ": " << bad.front();
   }
   fs::remove(out);
+}
+
+// The robot's Monte Carlo s(p) with the default file's options (scrambled Sobol', M = 16384,
+// reuse within 1e-3):
+// every knot of the robot's open-loop plan within 2 % of an independent plain Monte Carlo
+// estimate from 2 10^5 germs (its own error is about 0.3 %), at two seeds; the recorded interval
+// holds the plan's value and has the size of the allowed error, the Gaussian reference is
+// chi2inv(p, rank).
+TEST(ExperimentApps, RobotPlanScalingIsWithinTwoPercentOfAnIndependentEstimate) {
+  json sc = defaultScenario("wheeled_robot");
+  sc["scaling"]["source"] = "monte_carlo";  // the default file's sampling options
+  const fs::path config = writeScenario(sc, "robot_monte_carlo.json");
+  std::vector<gpcddp::uq::RandomVariable> params;
+  for (const auto& p : sc["parameters"])
+    params.push_back(gpcddp::uq::RandomVariable::normalFromVariance(p["mean"], p["variance"]));
+  const int order = sc["order"], points = sc["quadrature_points"];
+  const auto system = std::make_shared<gpcddp::ddp::GpcSystem>(
+      std::make_shared<gpcddp::ddp::WheeledRobot>(sc["dt"].get<double>()), params,
+      std::vector<gpcddp::ddp::UncertainInitialState>{},
+      gpcddp::ddp::GpcSettings{order, std::vector<int>(params.size(), points)});
+  gpcddp::montecarlo::MonteCarloScaling reference(*system, 200000, 20261216, true);
+  for (int seed : {1, 2}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const fs::path out = scratch() / ("scaling" + std::to_string(seed) + ".h5");
+    fs::remove(out);
+    const auto o = runApp(kRobot,
+                          "--config " + config.string() + " --method gpc_cddp --realizations 4" +
+                              " --seed " + std::to_string(seed) + " --out " + out.string(),
+                          scratch());
+    ASSERT_EQ(o.status, 0) << o.stderrText;
+    const H5Reader r(out);
+    const auto shape = r.shape("/gpc_cddp/plan/coeffs");
+    const auto coeffs = r.readFlat("/gpc_cddp/plan/coeffs");
+    const auto s = r.readFlat("/gpc_cddp/plan/s_p");
+    const Eigen::MatrixXd ci = r.readMatrix("/gpc_cddp/plan/s_p_ci");
+    const auto gaussian = r.readFlat("/gpc_cddp/plan/s_p_gaussian");
+    const std::size_t knots = shape[0], n = shape[1], K1 = shape[2];
+    ASSERT_EQ(ci.rows(), static_cast<Eigen::Index>(knots));
+    EXPECT_EQ(r.readIntegerAttribute("/scenario", "scaling_samples"), 16384);
+    for (std::size_t k = 1; k < knots; ++k) {
+      Eigen::VectorXd X(static_cast<Eigen::Index>(n * K1));
+      for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t j = 0; j < K1; ++j)
+          X[system->index(static_cast<int>(i), static_cast<int>(j))] = coeffs[(k * n + i) * K1 + j];
+      const auto e = reference.estimate(*system, {0, 1}, X, 0.95);
+      ASSERT_GT(e.quantile.value, 0.0) << k;
+      EXPECT_NEAR(s[k] / e.quantile.value, 1.0, 0.02) << "knot " << k;
+      EXPECT_DOUBLE_EQ(gaussian[k], e.gaussian) << k;
+      EXPECT_LE(ci(static_cast<Eigen::Index>(k), 0), s[k] * (1 + 2e-3)) << k;
+      EXPECT_GE(ci(static_cast<Eigen::Index>(k), 1), s[k] * (1 - 2e-3)) << k;
+      // The interval from 16 randomizations is informative: of the size of the error allowed.
+      const double halfWidth = 0.5 * (ci(static_cast<Eigen::Index>(k), 1) -
+                                      ci(static_cast<Eigen::Index>(k), 0));
+      EXPECT_GT(halfWidth, 1e-3 * s[k]) << k;
+      EXPECT_LT(halfWidth, 0.03 * s[k]) << k;
+    }
+  }
 }
 
 TEST(ExperimentApps, RobotReproducesThePapersStoryAtThreeSeeds) {

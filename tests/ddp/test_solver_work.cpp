@@ -43,8 +43,10 @@ class CountingConstraint final : public Constraint {
     inner_->derivatives(k, x, u, d);
   }
   void onNominalTrajectory(const ConstMatrixRef& states, const ConstMatrixRef& controls) override {
+    ++refreshes;
     inner_->onNominalTrajectory(states, controls);
   }
+  long refreshes = 0;
   mutable std::vector<long> calls;
   mutable std::vector<Eigen::VectorXd> lastState;
   mutable long repeats = 0;
@@ -90,4 +92,28 @@ TEST(SolverWork, ConstraintDerivativesOncePerNominalTrajectory) {
   for (long c : counting->calls) total += c;
   EXPECT_GT(total, 0);
   EXPECT_EQ(counting->repeats, 0);
+}
+
+// SolverOptions::refreshConstants: the constraints' trajectory constants are refreshed on the
+// initial nominal and then at every accepted step, after every subproblem, or never again.
+TEST(SolverWork, TheRefreshPolicyDecidesWhenConstraintConstantsAreRefreshed) {
+  using Refresh = SolverOptions::ConstantsRefresh;
+  for (Refresh policy : {Refresh::EveryStep, Refresh::EverySubproblem, Refresh::OncePerSolve}) {
+    SCOPED_TRACE(static_cast<int>(policy));
+    OptimalControlProblem p = gpcddp::testing::robotProblem({{1.5, 1.5, 0.5}}, {3, 3, 0});
+    auto counting = std::make_shared<CountingConstraint>(p.constraints[0], p.horizon);
+    p.constraints[0] = counting;
+    SolverOptions o;
+    o.refreshConstants = policy;
+    ConstrainedDdpSolver solver(p, o);
+    const SolverResult& r = solver.solve(Eigen::Vector3d::Zero(), MatrixXd::Zero(2, p.horizon));
+    ASSERT_EQ(r.status, SolverStatus::Converged);
+    ASSERT_GT(r.outerIterations, 1);
+    const long nominals = static_cast<long>(r.costHistory.size());  // initial + accepted steps
+    switch (policy) {
+      case Refresh::EveryStep: EXPECT_EQ(counting->refreshes, nominals); break;
+      case Refresh::EverySubproblem: EXPECT_EQ(counting->refreshes, 1 + r.outerIterations); break;
+      case Refresh::OncePerSolve: EXPECT_EQ(counting->refreshes, 1); break;
+    }
+  }
 }

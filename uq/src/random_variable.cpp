@@ -1,5 +1,8 @@
 #include "gpcddp/uq/random_variable.hpp"
 
+#include <boost/math/distributions/beta.hpp>
+#include <boost/math/distributions/gamma.hpp>
+#include <boost/math/distributions/normal.hpp>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -83,6 +86,20 @@ double RandomVariable::mean() const { return coefficient0(); }
 double RandomVariable::variance() const {
   const double c1 = coefficient1();
   return c1 * c1 * family_.norm(1);
+}
+
+double RandomVariable::germQuantile(double u) const {
+  if (!(u > 0.0 && u < 1.0))
+    throw std::invalid_argument("germQuantile: u must be in (0, 1)");
+  switch (distribution_) {
+    case Distribution::Normal: return boost::math::quantile(boost::math::normal_distribution<>(), u);
+    case Distribution::Uniform: return 2.0 * u - 1.0;
+    case Distribution::Beta:
+      return 2.0 * boost::math::quantile(boost::math::beta_distribution<>(shapeA_, shapeB_), u) - 1.0;
+    case Distribution::Gamma:
+      return boost::math::quantile(boost::math::gamma_distribution<>(shapeA_, 1.0), u);
+  }
+  return 0.0;
 }
 
 }  // namespace gpcddp::uq

@@ -8,12 +8,37 @@
 #include <sstream>
 
 #include "gpcddp/apps/progress_bar.hpp"
+#include "gpcddp/montecarlo/clopper_pearson.hpp"
+#include "gpcddp/montecarlo/monte_carlo_scaling.hpp"
 #include "gpcddp/montecarlo/running_median.hpp"
 #include "gpcddp/montecarlo/validation_accumulator.hpp"
 #include "gpcddp/mpc/gpc_planner.hpp"
 
 namespace gpcddp::apps {
 namespace {
+
+// The plan's s(p) estimator, re-run at the plan's states with its interval, and the Gaussian
+// reference chi2inv(p, rank) beside it.
+void recordScalingReference(OpenLoopPlan& plan, const mpc::GpcPlanner& planner,
+                            const mpc::ExperimentSpec& spec, const ddp::GpcSystem& system) {
+  const Eigen::Index knots = plan.states.cols();
+  plan.scalingInterval.resize(knots, 2);
+  plan.scalingGaussian.resize(knots);
+  auto* monteCarlo = dynamic_cast<montecarlo::MonteCarloScaling*>(planner.scaling().get());
+  const int dim = static_cast<int>(spec.positions.size());
+  for (Eigen::Index k = 0; k < knots; ++k) {
+    if (monteCarlo) {
+      const montecarlo::ScalingEstimate e =
+          monteCarlo->estimate(system, spec.positions, plan.states.col(k), spec.probability);
+      plan.scalingInterval.row(k) << e.quantile.lower, e.quantile.upper;
+      plan.scalingGaussian[k] = e.gaussian;
+    } else {
+      plan.scalingInterval.row(k).setConstant(plan.scaling[k]);
+      plan.scalingGaussian[k] = ddp::GaussianScaling::chiSquareQuantile(spec.probability, dim);
+    }
+  }
+}
+
 
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) {
@@ -136,6 +161,7 @@ ExperimentResult runExperiment(const Scenario& scenario, const std::vector<std::
       m.plan.maxViolation = r.maxViolation;
       m.plan.scaling = spec.obstacles.empty() ? Eigen::VectorXd::Zero(spec.horizon + 1)
                                               : planner.constraints().scalingPerKnot();
+      recordScalingReference(m.plan, planner, spec, *out.system);
       const bool planOk = r.status == ddp::SolverStatus::Converged;
       montecarlo::Prediction prediction;
       for (Eigen::Index k = 0; k < r.states.cols(); ++k) {
@@ -165,6 +191,73 @@ ExperimentResult runExperiment(const Scenario& scenario, const std::vector<std::
     out.methods.push_back(std::move(m));
   }
   out.totalTime = since(start);
+  return out;
+}
+
+namespace {
+// Where the open-loop plan's gPC prediction is not to be trusted: its p-region covers fewer
+// than p of the realizations, with 95 % confidence. (The truncation indicator is recorded, not
+// warned on: a coordinate whose linear terms vanish, such as the robot's lateral position early
+// on, has a large degree-r share while the expansion is accurate.)
+std::string validityWarnings(const ExperimentResult& res) {
+  std::ostringstream s;
+  const mpc::ExperimentSpec& spec = res.scenario.spec;
+  for (const auto& m : res.methods) {
+    if (!m.hasPlan) continue;
+    const int from = coverageTooNarrowFrom(m, spec.probability);
+    if (from >= 0) {
+      const Eigen::MatrixXd ci = coverageInterval(m);
+      char line[256];
+      std::snprintf(line, sizeof line,
+                    "warning: %s: gPC prediction too narrow from knot %d: its p-region holds %.3f "
+                    "[%.3f, %.3f] of the realizations there, p = %.3g\n",
+                    m.name.c_str(), from, m.statistics.coverage[from], ci(from, 0), ci(from, 1),
+                    spec.probability);
+      s << line;
+    }
+  }
+  return s.str();
+}
+}  // namespace
+
+Eigen::MatrixXd coverageInterval(const MethodOutcome& method) {
+  const Eigen::VectorXd& c = method.statistics.coverage;
+  const long n = method.statistics.finiteRealizations;
+  Eigen::MatrixXd ci(c.size(), 2);
+  for (Eigen::Index k = 0; k < c.size(); ++k) {
+    const auto inside = static_cast<long>(std::llround(c[k] * static_cast<double>(n)));
+    const montecarlo::ProportionInterval i = montecarlo::clopperPearson(inside, n);
+    ci(k, 0) = i.lower;
+    ci(k, 1) = i.upper;
+  }
+  return ci;
+}
+
+int coverageTooNarrowFrom(const MethodOutcome& method, double probability) {
+  if (method.statistics.finiteRealizations == 0) return -1;
+  const Eigen::MatrixXd ci = coverageInterval(method);
+  int from = -1;
+  for (Eigen::Index k = ci.rows() - 1; k >= 0 && ci(k, 1) < probability; --k)
+    from = static_cast<int>(k);
+  return from;
+}
+
+Eigen::MatrixXd truncationIndicator(const ddp::GpcSystem& system, const Eigen::MatrixXd& states) {
+  const int n = system.stateSize(), K1 = system.terms();
+  const uq::MultiIndexSet& indices = system.basis().multiIndices();
+  const int r = system.basis().degree();
+  const Eigen::VectorXd& gamma = system.basis().norms();
+  Eigen::MatrixXd out = Eigen::MatrixXd::Zero(states.cols(), n);
+  for (Eigen::Index k = 0; k < states.cols(); ++k)
+    for (int i = 0; i < n; ++i) {
+      double all = 0.0, top = 0.0;
+      for (int j = 1; j < K1; ++j) {
+        const double c = states(system.index(i, j), k), v = c * c * gamma[j];
+        all += v;
+        if (indices.indices().row(j).sum() == r) top += v;
+      }
+      out(k, i) = all > 0.0 ? top / all : 0.0;
+    }
   return out;
 }
 
@@ -206,6 +299,7 @@ std::string summaryTable(const ExperimentResult& res) {
   std::snprintf(line, sizeof line, "realizations %d, seed %llu, total %.2f s\n", res.realizations,
                 static_cast<unsigned long long>(res.seed), res.totalTime);
   s << line;
+  s << validityWarnings(res);
   return s.str();
 }
 

@@ -33,6 +33,16 @@ ExperimentWriter::ExperimentWriter(const std::string& path, const Scenario& scen
   w.setAttribute("/scenario", "model", spec.modelName);
   w.setAttribute("/scenario", "realizations", realizations);
   w.setAttribute("/scenario", "scaling_source", scalingSourceName(spec.scaling));
+  if (spec.scaling == mpc::ScalingSource::MonteCarlo) {
+    const montecarlo::MonteCarloScalingOptions& o = spec.scalingOptions;
+    w.setAttribute("/scenario", "scaling_samples", static_cast<std::int64_t>(o.samples));
+    w.setAttribute("/scenario", "scaling_sampling",
+                   std::string(o.sampling == montecarlo::GermSampling::ScrambledSobol ? "sobol"
+                                                                                      : "random"));
+    w.setAttribute("/scenario", "scaling_randomizations",
+                   static_cast<std::int64_t>(o.randomizations));
+    w.setAttribute("/scenario", "scaling_reuse_tolerance", o.reuseTolerance);
+  }
   w.setAttribute("/scenario", "config", scenario.source.string());
   // Everything after defaults: the file can be checked and rerun without its JSON.
   // With the run's realizations and seed (the command line's, if given).
@@ -201,6 +211,11 @@ void ExperimentWriter::finish(const ExperimentResult& res, bool replaceExisting)
     if (st.coverage.size() > 0) {
       w.writeVector(g + "/summary/coverage", st.coverage);
       w.setAttribute(g + "/summary/coverage", "units", "1 (fraction of realizations)");
+      w.writeMatrix(g + "/summary/coverage_ci", coverageInterval(mo));
+      w.setAttribute(g + "/summary/coverage_ci", "units",
+                     "1 (Clopper-Pearson 95 % interval of the coverage: lower, upper)");
+      w.setAttribute(g + "/summary", "coverage_too_narrow_from_knot",
+                     static_cast<std::int64_t>(coverageTooNarrowFrom(mo, spec_.probability)));
     }
 
     if (mo.hasPlan) {
@@ -226,6 +241,15 @@ void ExperimentWriter::finish(const ExperimentResult& res, bool replaceExisting)
                     static_cast<std::size_t>(K1)},
                    coeffs.data());
       w.writeVector(g + "/plan/s_p", p.scaling);
+      w.writeMatrix(g + "/plan/s_p_ci", p.scalingInterval);
+      w.setAttribute(g + "/plan/s_p_ci", "units",
+                     "1 (the s(p) estimator's 95 % interval at the plan's states: lower, upper)");
+      w.writeVector(g + "/plan/s_p_gaussian", p.scalingGaussian);
+      w.setAttribute(g + "/plan/s_p_gaussian", "units",
+                     "1 (chi2inv(p, rank of the position covariance), the Gaussian reference)");
+      w.writeMatrix(g + "/plan/truncation_indicator", truncationIndicator(sys, p.states));
+      w.setAttribute(g + "/plan/truncation_indicator", "units",
+                     "1 (per knot and state: share of the variance in the degree-r terms)");
       w.setAttribute(g + "/plan/u", "units", "per control: /scenario/control_units");
       w.setAttribute(g + "/plan/mean", "units", "per state: /scenario/state_units");
       w.setAttribute(g + "/plan/cov", "units", "(i, j): state_units[i] * state_units[j]");

@@ -52,7 +52,7 @@ ResourceEstimate estimateResources(const mpc::ExperimentSpec& spec, int threads)
   // (measured: 10^7 samples made the robot's MPC steps 0.4-1 s).
   const double positions = static_cast<double>(spec.positions.size());
   const double scaling = spec.scaling == mpc::ScalingSource::MonteCarlo
-                             ? static_cast<double>(spec.scalingSamples) * positions
+                             ? static_cast<double>(spec.scalingOptions.samples) * positions
                              : 0.0;
   const double knotOperations = ne * ne * ne +
                                 e.nodes * static_cast<double>(n * (n + m)) * e.terms +

@@ -340,6 +340,12 @@ void parseCostAndControls(const Reader& in, const json& root, mpc::ExperimentSpe
 }
 
 void parseSolver(const Reader& in, const json& root, mpc::ExperimentSpec& s) {
+  // The paper evaluates s(p) once per time step: each receding-horizon solve refreshes it on
+  // its initial nominal only; the open-loop plan at every accepted step (after each subproblem
+  // only, on request: it converged at fewer seeds).
+  using Refresh = ddp::SolverOptions::ConstantsRefresh;
+  s.openLoopSolver.refreshConstants = Refresh::EveryStep;
+  s.mpcSolver.refreshConstants = Refresh::OncePerSolve;
   if (in.has(root, "solver")) {
     const json& sv = root["solver"];
     in.onlyKeys(
@@ -347,7 +353,8 @@ void parseSolver(const Reader& in, const json& root, mpc::ExperimentSpec& s) {
         {"open_loop_max_iterations", "mpc_max_iterations", "mpc_first_max_iterations",
          "stationarity_tolerance", "mpc_stationarity_tolerance", "mpc_warm_start_multipliers",
          "mpc_warm_start_penalties", "mpc_keep_feasibility", "constraint_tolerance",
-         "mpc_plan_before_start", "mpc_constraint_tolerance", "penalty_init"});
+         "mpc_plan_before_start", "mpc_constraint_tolerance", "penalty_init",
+         "mpc_refresh_s_every_step", "open_loop_refresh_s"});
     if (in.has(sv, "open_loop_max_iterations"))
       s.openLoopSolver.maxIterations =
           in.integer(sv, "open_loop_max_iterations", "solver.open_loop_max_iterations", 1, 100000);
@@ -372,6 +379,19 @@ void parseSolver(const Reader& in, const json& root, mpc::ExperimentSpec& s) {
     flag("mpc_warm_start_multipliers", s.mpcWarmStartMultipliers);
     flag("mpc_warm_start_penalties", s.mpcWarmStartPenalties);
     flag("mpc_keep_feasibility", s.mpcSolver.keepFeasibility);
+    if (in.has(sv, "open_loop_refresh_s")) {
+      const std::string when = in.text(sv, "open_loop_refresh_s", "solver.open_loop_refresh_s");
+      if (when == "every_step")
+        s.openLoopSolver.refreshConstants = Refresh::EveryStep;
+      else if (when == "every_subproblem")
+        s.openLoopSolver.refreshConstants = Refresh::EverySubproblem;
+      else
+        in.fail("solver.open_loop_refresh_s",
+                "is '" + when + "': allowed every_step, every_subproblem");
+    }
+    bool everyStep = false;
+    flag("mpc_refresh_s_every_step", everyStep);
+    if (everyStep) s.mpcSolver.refreshConstants = Refresh::EveryStep;
     if (in.has(sv, "constraint_tolerance")) {
       const double tol =
           in.number(sv, "constraint_tolerance", "solver.constraint_tolerance", 0.0, 1.0, true);
@@ -538,7 +558,7 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
   parseSolver(in, root, s);
   if (in.has(root, "scaling")) {
     const json& sp = root["scaling"];
-    in.onlyKeys(sp, "scaling", {"source", "samples"});
+    in.onlyKeys(sp, "scaling", {"source", "samples", "sampling", "randomizations", "reuse_tolerance"});
     const std::string source = in.text(sp, "source", "scaling.source");
     if (source == "gaussian")
       s.scaling = mpc::ScalingSource::Gaussian;
@@ -546,8 +566,30 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
       s.scaling = mpc::ScalingSource::MonteCarlo;
     else
       in.fail("scaling.source", "is '" + source + "': allowed gaussian, monte_carlo");
+    montecarlo::MonteCarloScalingOptions& o = s.scalingOptions;
+    if (in.has(sp, "sampling")) {
+      const std::string sampling = in.text(sp, "sampling", "scaling.sampling");
+      if (sampling == "sobol")
+        o.sampling = montecarlo::GermSampling::ScrambledSobol;
+      else if (sampling == "random")
+        o.sampling = montecarlo::GermSampling::Random;
+      else
+        in.fail("scaling.sampling", "is '" + sampling + "': allowed sobol, random");
+    }
     if (in.has(sp, "samples"))
-      s.scalingSamples = in.integer(sp, "samples", "scaling.samples", 100, 1000000);
+      o.samples = in.integer(sp, "samples", "scaling.samples", 100, 1000000);
+    if (in.has(sp, "randomizations"))
+      o.randomizations =
+          static_cast<int>(in.integer(sp, "randomizations", "scaling.randomizations", 2, 1024));
+    if (in.has(sp, "reuse_tolerance"))
+      o.reuseTolerance = in.number(sp, "reuse_tolerance", "scaling.reuse_tolerance", 0.0, 0.1);
+    if (o.sampling == montecarlo::GermSampling::ScrambledSobol) {
+      // Each randomization is a whole Sobol' net: samples / randomizations rounds up to a power
+      // of two (at least 16); the file records the count used.
+      long m = 16;
+      while (m * o.randomizations < o.samples) m *= 2;
+      o.samples = m * o.randomizations;
+    }
   }
   s.measurementNoiseStd =
       in.has(root, "measurement_noise_std")
@@ -658,11 +700,22 @@ std::string resolvedScenarioJson(const Scenario& sc) {
                  {"mpc_warm_start_multipliers", s.mpcWarmStartMultipliers},
                  {"mpc_warm_start_penalties", s.mpcWarmStartPenalties},
                  {"mpc_keep_feasibility", s.mpcSolver.keepFeasibility},
+                 {"open_loop_refresh_s", s.openLoopSolver.refreshConstants == ddp::SolverOptions::ConstantsRefresh::EveryStep
+                                             ? "every_step"
+                                             : "every_subproblem"},
+                 {"mpc_refresh_s_every_step",
+                  s.mpcSolver.refreshConstants == ddp::SolverOptions::ConstantsRefresh::EveryStep},
                  {"constraint_tolerance", s.openLoopSolver.constraintTolerance},
                  {"mpc_constraint_tolerance", s.mpcSolver.constraintTolerance},
                  {"mpc_plan_before_start", s.mpcPlanBeforeStart},
                  {"penalty_init", s.openLoopSolver.penaltyInit}};
-  j["scaling"] = {{"source", scalingSourceName(s.scaling)}, {"samples", s.scalingSamples}};
+  const montecarlo::MonteCarloScalingOptions& so = s.scalingOptions;
+  j["scaling"] = {
+      {"source", scalingSourceName(s.scaling)},
+      {"sampling", so.sampling == montecarlo::GermSampling::ScrambledSobol ? "sobol" : "random"},
+      {"samples", so.samples},
+      {"randomizations", so.randomizations},
+      {"reuse_tolerance", so.reuseTolerance}};
   j["measurement_noise_std"] =
       array(s.measurementNoiseStd.size() > 0
                 ? s.measurementNoiseStd

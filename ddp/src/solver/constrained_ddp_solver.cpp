@@ -168,7 +168,7 @@ ConstrainedDdpSolver::InnerOutcome ConstrainedDdpSolver::solveSubproblem(const C
     info.expectedReduction = -(alpha * w.expected1 + alpha * alpha * w.expected2);
     if (alpha > 0.0) {
       const double reduction = w.merit.total() - trial.total();
-      acceptTrial();
+      acceptTrial(o.refreshConstants == SolverOptions::ConstantsRefresh::EveryStep);
       w.merit = evaluateMerit(false);  // the constraints' constants may have changed
       if (!std::isfinite(w.merit.total()) || !linearize(true))
         return InnerOutcome::NumericalFailure;
@@ -221,7 +221,7 @@ const SolverResult& ConstrainedDdpSolver::solve(const ConstVectorRef& x0,
   w.Utrial = initialControls.cwiseMax(problem_.controlLower.replicate(1, N))
                  .cwiseMin(problem_.controlUpper.replicate(1, N));
   const bool finiteStart = w.Utrial.allFinite() && rollout(x0, 0.0, false);
-  acceptTrial();
+  acceptTrial(true);
   w.merit = Merit{NAN, 0.0};
   if (!finiteStart) return finish(SolverStatus::NumericalFailure);
   w.merit = evaluateMerit(false);
@@ -240,6 +240,17 @@ const SolverResult& ConstrainedDdpSolver::solve(const ConstVectorRef& x0,
     r.outerIterations = outer + 1;
     const InnerOutcome outcome = solveSubproblem(x0, outer, tolerance);
     if (outcome == InnerOutcome::NumericalFailure) return finish(SolverStatus::NumericalFailure);
+    // The violation under the constants the subproblem was solved with (the infeasibility test
+    // compares like with like); the refresh below may move it.
+    const double solvedViolation = maxViolation(false);
+    if (o.refreshConstants == SolverOptions::ConstantsRefresh::EverySubproblem && w.rows > 0) {
+      // The subproblem's nominal gets its own constants: merit, violation and derivatives anew.
+      for (const auto& c : w.constraints) c->onNominalTrajectory(w.X, w.U);
+      w.merit = evaluateMerit(false);
+      if (!std::isfinite(w.merit.total()) || !linearize(true))
+        return finish(SolverStatus::NumericalFailure);
+      r.stationarity = stationarity();
+    }
     const double violation = maxViolation(false);
     const bool feasible = violation <= o.constraintTolerance;
     const bool stationary =
@@ -258,7 +269,7 @@ const SolverResult& ConstrainedDdpSolver::solve(const ConstVectorRef& x0,
     }
     tolerance = std::max(o.stationarityTolerance, tolerance * o.innerToleranceDecrease);
     const bool canRaise = updateMultipliers(outer);
-    if (!feasible && !canRaise && violation >= previousViolation) {
+    if (!feasible && !canRaise && solvedViolation >= previousViolation) {
       status = SolverStatus::Infeasible;
       break;
     }

@@ -66,7 +66,8 @@ class ConstrainedDdpSolver {
   bool rollout(const ConstVectorRef& x0, double alpha, bool closedLoop);
   Merit evaluateMerit(bool trial);
   double maxViolation(bool trial) const;
-  void acceptTrial();
+  /// refresh: call the constraints' onNominalTrajectory on the accepted trajectory.
+  void acceptTrial(bool refresh);
   // The steps of an iteration.
   bool linearize(bool withDynamics);
   double stationarity();

@@ -42,6 +42,14 @@ struct SolverOptions {
   /// steps that keep it so: every later iterate is then a feasible plan, whatever the budget
   /// (for receding-horizon solves warm-started from a feasible plan).
   bool keepFeasibility = false;
+  /// When the constraints' trajectory constants (Constraint::onNominalTrajectory, e.g. the
+  /// chance constraints' s(p)) are refreshed on the nominal: at every accepted step; after each
+  /// augmented-Lagrangian subproblem (constant within it, so that it can converge; the outer
+  /// loop then converges to a plan consistent with its own constants); or once per solve, on its
+  /// initial nominal (the paper evaluates s(p) once per time step of the receding horizon).
+  /// Always also on the initial nominal.
+  enum class ConstantsRefresh { EveryStep, EverySubproblem, OncePerSolve };
+  ConstantsRefresh refreshConstants = ConstantsRefresh::EveryStep;
   /// Accepted steps whose merit reduction stays below this fraction of 1 + |merit| for
   /// stallIterations iterations in a row end the inner loop as stalled (rounding floor).
   double stallReduction = 1e-13;

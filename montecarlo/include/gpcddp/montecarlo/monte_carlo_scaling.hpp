@@ -3,17 +3,26 @@
 // is not Gaussian, so s(p) is the p-quantile of the Mahalanobis distance
 //   D(xi) = (z(xi) - zbar)^T Sigma^+ (z(xi) - zbar)
 // of the gPC expansion z(xi) of the constrained coordinates, zbar and Sigma its gPC mean and
-// covariance, xi ~ rho. Per knot, M germs; the estimate is the exact order statistic with a
-// distribution-free confidence interval.
+// covariance, xi ~ rho. Per knot, M germs; the estimate is the order statistic X_(ceil(pM)).
 //
-// Germs: M germs are drawn once per estimator (seeded, one RandomStream per sample) and reused at
-// every knot and every refresh (common random numbers): each knot's estimate is still the
-// quantile of M independent draws, s(p) varies smoothly along the trajectory, and a refresh costs
-// only N M small dot products. Basis values Phi(xi_i) are tabulated once.
+// Germs (drawn once per estimator, reused at every knot and refresh: common random numbers, so
+// s(p) varies smoothly along the trajectory and between refreshes):
+//  * ScrambledSobol (default): R independent randomizations of an m = M/R point scrambled Sobol'
+//    net, mapped through the germs' inverse distribution functions. The interval is
+//    value +- t_{R-1} sd(q_r) / sqrt(R) over the R per-randomization quantiles q_r. At the same
+//    accuracy it needs about a fifth of the samples of plain Monte Carlo (docs/algorithms.md).
+//  * Random: M independent draws (one RandomStream per sample); the interval is the exact
+//    distribution-free order-statistic interval.
+//
+// Reuse: D depends on the knot's coefficients only through the form F = Z_h^T Sigma^+ Z_h
+// (Z_h the position's higher coefficients). Per knot slot, a refresh keeps the last estimate
+// while ||F - F_last|| <= reuseTolerance ||F_last|| (Frobenius): in a receding horizon the
+// uncertainty's shape at knot j changes little from one cycle to the next. Each slot sees only its
+// own knot, so results do not depend on the thread count.
 //
 // Singular Sigma: the pseudo-inverse over eigenvalues above relativeRankTolerance * lambda_max
 // (directions without spread carry no distance); Sigma = 0 (every sample equals the mean) gives
-// s(p) = 0, with the interval [0, 0]. gaussianReference() reports chi2inv(p, rank) beside it.
+// s(p) = 0, with the interval [0, 0]. gaussian reports chi2inv(p, rank) beside it.
 
 #include <memory>
 #include <vector>
@@ -27,37 +36,72 @@ struct ScalingEstimate {
   QuantileEstimate quantile;  ///< s(p) and its confidence interval
   int rank = 0;               ///< rank of Sigma used
   double gaussian = 0.0;      ///< chi2inv(p, rank) (0 when rank = 0)
+  bool reused = false;        ///< kept from an earlier refresh of this knot (compute() only)
+};
+
+enum class GermSampling { Random, ScrambledSobol };
+
+struct MonteCarloScalingOptions {
+  long samples = 16384;  ///< M in total, >= 10 (ScrambledSobol: M / R a power of two >= 16)
+  GermSampling sampling = GermSampling::ScrambledSobol;
+  int randomizations = 16;      ///< R >= 2 (ScrambledSobol only)
+  double reuseTolerance = 0.0;  ///< relative change of F below which compute() keeps a knot's s
+  double confidence = 0.95;     ///< of the intervals
+  bool parallel = true;         ///< TBB over samples (estimate) or knots (compute)
 };
 
 class MonteCarloScaling final : public ddp::ConfidenceScaling {
  public:
-  /// samples M >= 10; draws the germs from the system's random variables with `seed`.
+  /// Throws std::invalid_argument for options out of range; draws the germs with `seed`.
+  MonteCarloScaling(const ddp::GpcSystem& system, const MonteCarloScalingOptions& options,
+                    std::uint64_t seed);
+  /// Plain Monte Carlo with M = samples independent germs, no reuse.
   MonteCarloScaling(const ddp::GpcSystem& system, long samples, std::uint64_t seed,
                     bool parallel = true);
 
+  /// s per knot; with intervals in lastEstimates() only where computeIntervals is set.
   void compute(const ddp::GpcSystem& system, const std::vector<int>& positions,
                const ddp::ConstMatrixRef& states, double probability, ddp::VectorRef s) override;
   std::string name() const override { return "monte_carlo"; }
 
-  /// One knot: the estimate for expanded state X.
+  /// One knot, with its interval (never reused).
   ScalingEstimate estimate(const ddp::GpcSystem& system, const std::vector<int>& positions,
-                           const Eigen::Ref<const Eigen::VectorXd>& X, double probability,
-                           double confidence = 0.95);
+                           const Eigen::Ref<const Eigen::VectorXd>& X, double probability);
   /// The per-knot estimates of the last compute().
   const std::vector<ScalingEstimate>& lastEstimates() const { return last_; }
-  long samples() const { return samples_; }
+  long samples() const { return options_.samples; }
+  const MonteCarloScalingOptions& options() const { return options_; }
+  /// Knots estimated and knots reused by compute() since construction.
+  long estimatedKnots() const { return estimated_; }
+  long reusedKnots() const { return reused_; }
+  /// Intervals in compute() too (they cost a second selection per knot); off by default.
+  bool computeIntervals = false;
   double relativeRankTolerance = 1e-10;
 
  private:
-  ScalingEstimate estimateInto(const ddp::GpcSystem& system, const std::vector<int>& positions,
-                               const Eigen::Ref<const Eigen::VectorXd>& X, double probability,
-                               double confidence, std::vector<double>& distances,
-                               bool parallelSamples) const;
-  long samples_;
-  bool parallel_;
-  Eigen::MatrixXd phi_;  // (K+1) x M: Phi(xi_i), column per sample
-  std::vector<double> distances_;
+  struct Form;  // the whitened map of one knot
+  struct Scratch {
+    std::vector<double> distances, inside;  // D of every sample; those near a guess
+  };
+  Form formOf(const ddp::GpcSystem& system, const std::vector<int>& positions,
+              const Eigen::Ref<const Eigen::VectorXd>& X) const;
+  /// guess > 0: a previous estimate of this knot, which narrows the selection.
+  ScalingEstimate estimateForm(const Form& form, double probability, bool withInterval,
+                               Scratch& scratch, bool parallelSamples,
+                               double guess = 0.0) const;
+  void drawGerms(const ddp::GpcSystem& system, std::uint64_t seed);
+
+  MonteCarloScalingOptions options_;
+  // M x K: Phi_1..Phi_K at the germs (the constant Phi_0 dropped), one column per basis
+  // function so that the distances vectorize across samples; rows randomization-major.
+  Eigen::MatrixXd phi_;
+  Scratch scratch_;
   std::vector<ScalingEstimate> last_;
+  std::vector<Eigen::MatrixXd> cachedForms_;  // per knot: F of the kept estimate
+  std::vector<ScalingEstimate> previous_;     // the refresh before, the reference for reuse
+  std::vector<Eigen::MatrixXd> previousForms_;
+  std::vector<char> reusedFlags_;
+  long estimated_ = 0, reused_ = 0;
 };
 
 }  // namespace gpcddp::montecarlo

@@ -27,7 +27,8 @@ enum class StreamPurpose : std::uint64_t {
   Realizations = 2,
   Noise = 3,
   Perturbations = 4,  ///< of initial controls (apps/tools/solver_convergence)
-  Layouts = 5         ///< of generated scenario layouts (apps layout generator)
+  Layouts = 5,        ///< of generated scenario layouts (apps layout generator)
+  Scrambles = 6       ///< of randomized quasi-Monte Carlo point sets (ScrambledSobol)
 };
 inline constexpr std::uint64_t kStreamPurposes = 8;
 

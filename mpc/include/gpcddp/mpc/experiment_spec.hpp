@@ -12,6 +12,7 @@
 #include "gpcddp/ddp/parametric_model.hpp"
 #include "gpcddp/ddp/solver_options.hpp"
 #include "gpcddp/ddp/state_bound_constraint.hpp"
+#include "gpcddp/montecarlo/monte_carlo_scaling.hpp"
 #include "gpcddp/mpc/guide_path.hpp"
 
 namespace gpcddp::mpc {
@@ -20,6 +21,17 @@ using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
 enum class ScalingSource { Gaussian, MonteCarlo };
+
+/// Scrambled Sobol', M = 16384 in 16 randomizations, reuse within 1e-3, serial.
+inline montecarlo::MonteCarloScalingOptions defaultScalingOptions() {
+  montecarlo::MonteCarloScalingOptions o;
+  o.samples = 16384;
+  o.sampling = montecarlo::GermSampling::ScrambledSobol;
+  o.randomizations = 16;
+  o.reuseTolerance = 1e-3;
+  o.parallel = false;
+  return o;
+}
 
 struct ExperimentSpec {
   std::string modelName;  ///< "wheeled_robot" or "quadrotor"
@@ -58,8 +70,12 @@ struct ExperimentSpec {
   bool mpcWarmStartMultipliers = true;
   /// With mpcWarmStartMultipliers: carry the penalties too (else they restart at penaltyInit).
   bool mpcWarmStartPenalties = false;
+  /// s(p): chi2inv(p, dim) (the default: see docs/limitations.md), or Monte Carlo as in the
+  /// paper.
   ScalingSource scaling = ScalingSource::Gaussian;
-  long scalingSamples = 20000;   ///< M for the Monte Carlo s(p)
+  /// The Monte Carlo s(p): samples, germ sampling, randomizations, reuse between refreshes.
+  /// Each planner's estimator runs serially (realizations are what runs in parallel).
+  montecarlo::MonteCarloScalingOptions scalingOptions = defaultScalingOptions();
   VectorXd measurementNoiseStd;  ///< per state; empty or zeros: exact state
   /// The receding-horizon methods' cost-to-go: track a guide path (mpc/guide_path.hpp) instead
   /// of the goal. Computed once from the scenario (makeGuidePath); null: track the goal.

@@ -37,6 +37,8 @@ class GpcPlanner {
 
   const ddp::GpcSystem& system() const { return *system_; }
   const ddp::GpcChanceConstraints& constraints() const { return *constraints_; }
+  /// The s(p) source of the chance constraints (null without obstacles).
+  const std::shared_ptr<ddp::ConfidenceScaling>& scaling() const { return scaling_; }
   ddp::ConstrainedDdpSolver& solver() { return solver_; }
   const ddp::SolverResult& result() const { return solver_.result(); }
   int horizon() const { return horizon_; }
@@ -50,6 +52,7 @@ class GpcPlanner {
   int horizon_;
   std::shared_ptr<ddp::QuadraticTrackingCost> cost_;
   VectorXd expandedTarget_;
+  std::shared_ptr<ddp::ConfidenceScaling> scaling_;
   std::shared_ptr<ddp::GpcChanceConstraints> constraints_;
   ddp::ConstrainedDdpSolver solver_;
 };

@@ -78,6 +78,10 @@ class RandomVariable {
     return 0.0;
   }
 
+  /// The germ's inverse distribution function: xi with P(germ <= xi) = u, u in (0, 1) (Boost.Math
+  /// quantiles); maps uniform quasi-random points to germs. Throws std::invalid_argument otherwise.
+  double germQuantile(double u) const;
+
   template <class Engine>
   double sample(Engine& engine) const {
     return toPhysical(sampleGerm(engine));

@@ -30,7 +30,11 @@ const std::vector<std::string>& allMethods();
 struct OpenLoopPlan {
   Eigen::MatrixXd controls;  ///< m x N
   Eigen::MatrixXd states;    ///< n(K+1) x (N+1) gPC coefficients
-  Eigen::VectorXd scaling;   ///< s(p) per knot
+  Eigen::VectorXd scaling;   ///< s(p) per knot, as the plan used it
+  /// (N+1) x 2: the s(p) estimator's 95 % interval at the plan's states (Monte Carlo; [s, s]
+  /// for chi2inv), and chi2inv(p, rank) per knot, the Gaussian reference beside it.
+  Eigen::MatrixXd scalingInterval;
+  Eigen::VectorXd scalingGaussian;
   double solveTime = 0.0;
   int iterations = 0, outerIterations = 0;
   std::string status;
@@ -95,7 +99,19 @@ ExperimentResult runExperiment(const Scenario& scenario, const std::vector<std::
                                const std::atomic<int>* stop = nullptr,
                                RealizationSink* sink = nullptr);
 
-/// The per-method summary table.
+/// Per knot: the Clopper-Pearson 95 % interval of the plan's p-region coverage by the
+/// realizations ((N+1) x 2; empty without coverage).
+Eigen::MatrixXd coverageInterval(const MethodOutcome& method);
+/// The first knot from which the coverage's upper bound stays below p (the gPC prediction is too
+/// narrow from there on), or -1.
+int coverageTooNarrowFrom(const MethodOutcome& method, double probability);
+/// Per knot and state ((N+1) x n): the share of a state's gPC variance in the terms of the
+/// highest degree r, sum_{|a| = r} c_a^2 gamma_a / sum_{|a| >= 1} c_a^2 gamma_a (0 without
+/// variance). Near 0 the expansion has converged in r; a large share says that the terms of
+/// degree r + 1 that it drops are likely not small.
+Eigen::MatrixXd truncationIndicator(const ddp::GpcSystem& system, const Eigen::MatrixXd& states);
+
+/// The per-method summary table, with warnings on the gPC prediction's validity.
 std::string summaryTable(const ExperimentResult& result);
 
 }  // namespace gpcddp::apps
