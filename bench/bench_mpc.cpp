@@ -30,6 +30,13 @@ const apps::Scenario& scenario(const std::string& model) {
       apps::readScenario(std::string(GPCDDP_DATA_DIR) + "/wheeled_robot.json", "wheeled_robot");
   static const apps::Scenario quadrotor =
       apps::readScenario(std::string(GPCDDP_DATA_DIR) + "/quadrotor.json", "quadrotor");
+  // The robot with the paper's Monte Carlo s(p) (the file's sampling options).
+  static const apps::Scenario robotMonteCarlo = [] {
+    apps::Scenario s = robot;
+    s.spec.scaling = mpc::ScalingSource::MonteCarlo;
+    return s;
+  }();
+  if (model == "wheeled_robot_monte_carlo") return robotMonteCarlo;
   return model == "quadrotor" ? quadrotor : robot;
 }
 
@@ -160,6 +167,11 @@ void BM_GpcMpcClosedLoop(benchmark::State& state, const std::string& model) {
   setTimingCounters(state, log.timing, spec.predictionHorizon);
 }
 BENCHMARK_CAPTURE(BM_GpcMpcClosedLoop, robot, std::string("wheeled_robot"))
+    ->UseManualTime()
+    ->Iterations(20)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_GpcMpcClosedLoop, robot_monte_carlo_s,
+                  std::string("wheeled_robot_monte_carlo"))
     ->UseManualTime()
     ->Iterations(20)
     ->Unit(benchmark::kMillisecond);

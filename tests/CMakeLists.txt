@@ -53,7 +53,7 @@ if(GPCDDP_BUILD_APPS)
 
   gpcddp_add_test(test_app_layer SOURCES apps/test_fuzz_regressions.cpp apps/test_progress_bar.cpp
                   apps/test_layout_generator.cpp apps/test_scenario_schema.cpp
-                  apps/test_command_line_text.cpp
+                  apps/test_command_line_text.cpp apps/test_gpc_validity.cpp
                   LIBS gpcddp::experiment nlohmann_json::nlohmann_json)
   target_compile_definitions(test_app_layer PRIVATE
     GPCDDP_FUZZ_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz"
@@ -71,6 +71,7 @@ endif()
 
 gpcddp_add_test(test_montecarlo
   SOURCES montecarlo/test_montecarlo.cpp montecarlo/test_streaming_statistics.cpp
+          montecarlo/test_scrambled_sobol.cpp
   LIBS gpcddp::montecarlo)
 
 gpcddp_add_test(test_mpc SOURCES mpc/test_mpc.cpp mpc/test_guide_path.cpp LIBS gpcddp::mpc)

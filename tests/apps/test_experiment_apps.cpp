@@ -397,8 +397,8 @@ TEST(ExperimentApps, RobotPlanScalingIsWithinTwoPercentOfAnIndependentEstimate) 
       EXPECT_LE(ci(static_cast<Eigen::Index>(k), 0), s[k] * (1 + 2e-3)) << k;
       EXPECT_GE(ci(static_cast<Eigen::Index>(k), 1), s[k] * (1 - 2e-3)) << k;
       // The interval from 16 randomizations is informative: of the size of the error allowed.
-      const double halfWidth = 0.5 * (ci(static_cast<Eigen::Index>(k), 1) -
-                                      ci(static_cast<Eigen::Index>(k), 0));
+      const double halfWidth =
+          0.5 * (ci(static_cast<Eigen::Index>(k), 1) - ci(static_cast<Eigen::Index>(k), 0));
       EXPECT_GT(halfWidth, 1e-3 * s[k]) << k;
       EXPECT_LT(halfWidth, 0.03 * s[k]) << k;
     }
@@ -449,6 +449,20 @@ TEST(ExperimentApps, RobotReproducesThePapersStoryAtThreeSeeds) {
     EXPECT_EQ(r.shape("/gpc_mpc_cddp/cycles/outcome"), (std::vector<std::size_t>{60}));
     EXPECT_EQ(r.shape("/gpc_cddp/plan/coeffs"), (std::vector<std::size_t>{61, 3, 10}));
     EXPECT_EQ(r.shape("/basis/multi_indices"), (std::vector<std::size_t>{10, 3}));
+    // The gPC validity report (chi2inv here: the interval is the value, the reference equal).
+    EXPECT_EQ(r.shape("/gpc_cddp/plan/truncation_indicator"), (std::vector<std::size_t>{61, 3}));
+    EXPECT_EQ(r.shape("/gpc_cddp/summary/coverage_ci"), (std::vector<std::size_t>{61, 2}));
+    const Eigen::MatrixXd sci = r.readMatrix("/gpc_cddp/plan/s_p_ci");
+    const Eigen::VectorXd sp = r.readVector("/gpc_cddp/plan/s_p");
+    EXPECT_EQ(sci.col(0), sp);
+    EXPECT_EQ(sci.col(1), sp);
+    EXPECT_EQ(r.readVector("/gpc_cddp/plan/s_p_gaussian"), sp);
+    const Eigen::MatrixXd cov = r.readMatrix("/gpc_cddp/summary/coverage_ci");
+    const Eigen::VectorXd c = r.readVector("/gpc_cddp/summary/coverage");
+    EXPECT_TRUE((cov.col(0).array() <= c.array()).all() && (c.array() <= cov.col(1).array()).all());
+    const std::int64_t narrow =
+        r.readIntegerAttribute("/gpc_cddp/summary", "coverage_too_narrow_from_knot");
+    EXPECT_TRUE(narrow == -1 || cov(narrow, 1) < 0.95);
     EXPECT_FALSE(r.exists("/gpc_cddp/realizations/cycle_outcome")) << "open loop: no cycles";
     EXPECT_EQ(r.readStrings("/scenario/param_names"),
               (std::vector<std::string>{"d", "r_R", "r_L"}));

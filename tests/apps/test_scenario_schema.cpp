@@ -129,6 +129,14 @@ TEST(ScenarioSchema, WrongTypesAndConflictingFieldsAreRefused) {
        "'quadrature_points' = 2 must be at least order + 1 = 3"},
       {[](json& j) { j["cost"]["control_reference"] = {1.0}; },
        "field 'cost.control_reference' has 1 entries, expected 2"},
+      {[](json& j) { j["scaling"]["sampling"] = "halton"; },
+       "'scaling.sampling' is 'halton': allowed sobol, random"},
+      {[](json& j) { j["scaling"]["randomizations"] = 1; },
+       "'scaling.randomizations' = 1 is out of range: allowed [2, 1024]"},
+      {[](json& j) { j["scaling"]["reuse_tolerance"] = 0.5; },
+       "'scaling.reuse_tolerance' = 0.5 is out of range: allowed [0, 0.1]"},
+      {[](json& j) { j["solver"]["open_loop_refresh_s"] = "sometimes"; },
+       "'solver.open_loop_refresh_s' is 'sometimes': allowed every_step, every_subproblem"},
   };
   for (const auto& c : cases) {
     const std::string message = refusal(edited("wheeled_robot.json", c.edit));
@@ -144,6 +152,14 @@ TEST(ScenarioSchema, WrongTypesAndConflictingFieldsAreRefused) {
                                           j["cost"]["control_reference"] = {0.5, -2.0};
                                         }),
                                  "", "test");
+  // Scrambled Sobol' nets are whole: samples / randomizations rounds up to a power of two.
+  const auto rounded = parseScenario(edited("wheeled_robot.json",
+                                            [](json& j) {
+                                              j["scaling"]["samples"] = 20000;
+                                              j["scaling"]["randomizations"] = 16;
+                                            }),
+                                     "", "test");
+  EXPECT_EQ(rounded.spec.scalingOptions.samples, 16 * 2048);
   ASSERT_EQ(ref.spec.controlReference.size(), 2);
   EXPECT_EQ(ref.spec.controlReference[0], 0.5);
   EXPECT_EQ(ref.spec.controlReference[1], -2.0);

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <tbb/global_control.h>
-#include "../support/scalar_model.hpp"
+#include "../support/carrier_model.hpp"
 
 #include <algorithm>
 #include <boost/math/distributions/chi_squared.hpp>
@@ -31,22 +31,7 @@ double chi2inv(double p, int dim) {
   return boost::math::quantile(boost::math::chi_squared_distribution<double>(dim), p);
 }
 
-// One-state model whose only role is to carry a germ of a chosen family.
-class Carrier final : public gpcddp::testing::ScalarModel {
- public:
-  Carrier() : ScalarModel("p", "z") {}
-  void step(const gpcddp::ddp::ConstVectorRef& x, const gpcddp::ddp::ConstVectorRef&,
-            const gpcddp::ddp::ConstVectorRef&, gpcddp::ddp::VectorRef n) const override {
-    n = x;
-  }
-  void stepJacobians(const gpcddp::ddp::ConstVectorRef&, const gpcddp::ddp::ConstVectorRef&,
-                     const gpcddp::ddp::ConstVectorRef&, gpcddp::ddp::MatrixRef fx,
-                     gpcddp::ddp::MatrixRef fu, gpcddp::ddp::MatrixRef fz) const override {
-    fx.setIdentity();
-    fu.setZero();
-    fz.setZero();
-  }
-};
+using Carrier = gpcddp::testing::CarrierModel;
 
 std::shared_ptr<GpcSystem> robotSystem() {
   return std::make_shared<GpcSystem>(

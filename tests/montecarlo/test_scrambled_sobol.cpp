@@ -1,0 +1,204 @@
+// Randomized quasi-Monte Carlo germs and the s(p) estimator built on them: the net property of
+// the scrambled points, their reproducibility and independence, inverse distribution functions
+// against Boost.Math, and the scrambled-Sobol' s(p) against closed forms; per-knot reuse.
+#include <gtest/gtest.h>
+
+#include <boost/math/distributions/beta.hpp>
+#include <boost/math/distributions/chi_squared.hpp>
+#include <boost/math/distributions/gamma.hpp>
+#include <boost/math/distributions/normal.hpp>
+#include <cmath>
+#include <set>
+
+#include "../support/carrier_model.hpp"
+#include "gpcddp/ddp/models/wheeled_robot.hpp"
+#include "gpcddp/montecarlo/monte_carlo_scaling.hpp"
+#include "gpcddp/montecarlo/scrambled_sobol.hpp"
+
+using namespace gpcddp::montecarlo;
+using gpcddp::ddp::GpcSettings;
+using gpcddp::ddp::GpcSystem;
+using gpcddp::ddp::UncertainInitialState;
+using gpcddp::uq::RandomVariable;
+
+namespace {
+
+using Carrier = gpcddp::testing::CarrierModel;
+
+std::shared_ptr<GpcSystem> carrier(const RandomVariable& v, int order) {
+  return std::make_shared<GpcSystem>(std::make_shared<Carrier>(), std::vector<RandomVariable>{v},
+                                     std::vector<UncertainInitialState>{},
+                                     GpcSettings{order, {order + 1}});
+}
+
+MonteCarloScalingOptions sobol(long samples, int randomizations) {
+  MonteCarloScalingOptions o;
+  o.samples = samples;
+  o.sampling = GermSampling::ScrambledSobol;
+  o.randomizations = randomizations;
+  return o;
+}
+
+}  // namespace
+
+// Sobol's first two coordinates form a (0, k, 2)-net, which Owen scrambling preserves: every
+// elementary box [a 2^-i, (a+1) 2^-i) x [b 2^-j, (b+1) 2^-j) with i + j = k holds exactly one of
+// the 2^k points; every coordinate alone is stratified in 2^k cells.
+TEST(ScrambledSobol, EveryRandomizationIsANet) {
+  const int k = 10;
+  const long m = 1L << k;
+  for (std::uint64_t r : {0u, 1u, 7u}) {
+    const ScrambledSobol net(3, m, 42, r);
+    const Eigen::MatrixXd& u = net.uniforms();
+    ASSERT_EQ(u.cols(), m);
+    EXPECT_GT(u.minCoeff(), 0.0);
+    EXPECT_LT(u.maxCoeff(), 1.0);
+    for (int dim = 0; dim < 3; ++dim) {
+      std::set<long> cells;
+      for (long i = 0; i < m; ++i) cells.insert(static_cast<long>(std::floor(u(dim, i) * m)));
+      EXPECT_EQ(static_cast<long>(cells.size()), m) << "coordinate " << dim;
+    }
+    for (int i = 0; i <= k; ++i) {
+      std::set<std::pair<long, long>> boxes;
+      for (long p = 0; p < m; ++p)
+        boxes.insert({static_cast<long>(std::floor(u(0, p) * (1L << i))),
+                      static_cast<long>(std::floor(u(1, p) * (1L << (k - i))))});
+      EXPECT_EQ(static_cast<long>(boxes.size()), m) << "boxes 2^-" << i << " x 2^-" << k - i;
+    }
+  }
+}
+
+TEST(ScrambledSobol, RandomizationsAreReproducibleAndUnbiased) {
+  const long m = 256;
+  EXPECT_EQ(ScrambledSobol(2, m, 5, 3).uniforms(), ScrambledSobol(2, m, 5, 3).uniforms());
+  EXPECT_NE(ScrambledSobol(2, m, 5, 3).uniforms(), ScrambledSobol(2, m, 5, 4).uniforms());
+  EXPECT_NE(ScrambledSobol(2, m, 5, 3).uniforms(), ScrambledSobol(2, m, 6, 3).uniforms());
+  // The mean of u1 u2 (exactly 1/4) over independent randomizations: unbiased, and each
+  // randomization's error far below plain Monte Carlo's 1/sqrt(12 m) ~ 0.018.
+  const int R = 64;
+  double sum = 0.0, sum2 = 0.0;
+  for (int r = 0; r < R; ++r) {
+    const ScrambledSobol net(2, m, 11, static_cast<std::uint64_t>(r));
+    const Eigen::MatrixXd& u = net.uniforms();
+    const double estimate = (u.row(0).array() * u.row(1).array()).mean();
+    sum += estimate;
+    sum2 += estimate * estimate;
+  }
+  const double mean = sum / R, sd = std::sqrt((sum2 - R * mean * mean) / (R - 1));
+  EXPECT_NEAR(mean, 0.25, 4.0 * sd / std::sqrt(R));
+  EXPECT_LT(sd, 0.003);
+}
+
+TEST(ScrambledSobol, BadArgumentsAreRefused) {
+  EXPECT_THROW(ScrambledSobol(0, 16, 1, 0), std::invalid_argument);
+  EXPECT_THROW(ScrambledSobol(2, 24, 1, 0), std::invalid_argument);
+  EXPECT_TRUE(isPowerOfTwo(1) && isPowerOfTwo(1024) && !isPowerOfTwo(0) && !isPowerOfTwo(96));
+}
+
+// germQuantile inverts each germ's distribution function (Boost.Math's cdf).
+TEST(RandomVariable, GermQuantileInvertsTheGermsDistributionFunction) {
+  const RandomVariable normal = RandomVariable::normal(3, 2),
+                       uniform = RandomVariable::uniform(1, 5),
+                       beta = RandomVariable::beta(2.0, 5.0, 0.0, 1.0),
+                       gamma = RandomVariable::gamma(3.0, 0.5);
+  for (double u : {1e-9, 0.025, 0.3, 0.5, 0.9, 1 - 1e-9}) {
+    EXPECT_NEAR(boost::math::cdf(boost::math::normal_distribution<>(), normal.germQuantile(u)), u,
+                1e-14 + 1e-12 * u);
+    EXPECT_DOUBLE_EQ(uniform.germQuantile(u), 2 * u - 1);
+    EXPECT_NEAR(boost::math::cdf(boost::math::beta_distribution<>(2.0, 5.0),
+                                 0.5 * (1 + beta.germQuantile(u))),
+                u, 1e-14 + 1e-12 * u);
+    EXPECT_NEAR(
+        boost::math::cdf(boost::math::gamma_distribution<>(3.0, 1.0), gamma.germQuantile(u)), u,
+        1e-14 + 1e-12 * u);
+  }
+  EXPECT_THROW(normal.germQuantile(0.0), std::invalid_argument);
+  EXPECT_THROW(normal.germQuantile(1.0), std::invalid_argument);
+}
+
+// Closed forms with scrambled Sobol' germs: z = xi ~ U[-1, 1] gives D = 3 xi^2 and
+// s(p) = 3 p^2; z = xi^2, xi ~ N(0, 1) gives s(p) = (chi2inv(p, 1) - 1)^2 / 2. The estimate is
+// within 1 % and the interval from the randomizations holds the exact value at most seeds.
+TEST(MonteCarloScaling, ScrambledSobolMatchesClosedForms) {
+  const auto uniform = carrier(RandomVariable::uniform(-1, 1), 1);
+  const auto normal = carrier(RandomVariable::normal(0, 1), 2);
+  const double chi1 = boost::math::quantile(boost::math::chi_squared_distribution<double>(1), 0.95);
+  const struct {
+    std::shared_ptr<GpcSystem> system;
+    Eigen::VectorXd X;
+    double p, exact;
+  } cases[] = {{uniform, Eigen::Vector2d(0.5, 1.0), 0.9, 3 * 0.81},
+               {normal, Eigen::Vector3d(1.0, 0.0, 1.0), 0.95, (chi1 - 1) * (chi1 - 1) / 2}};
+  for (const auto& c : cases) {
+    int covered = 0;
+    for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+      MonteCarloScaling scaling(*c.system, sobol(16384, 16), seed);
+      const ScalingEstimate e = scaling.estimate(*c.system, {0}, c.X, c.p);
+      EXPECT_NEAR(e.quantile.value / c.exact, 1.0, 1e-2) << seed;
+      covered += e.quantile.lower <= c.exact && c.exact <= e.quantile.upper;
+    }
+    EXPECT_GE(covered, 15) << c.exact;
+  }
+}
+
+TEST(MonteCarloScaling, OptionsOutOfRangeAreRefused) {
+  const auto system = carrier(RandomVariable::uniform(-1, 1), 1);
+  EXPECT_THROW(MonteCarloScaling(*system, sobol(1000, 16), 1), std::invalid_argument);
+  EXPECT_THROW(MonteCarloScaling(*system, sobol(16384, 1), 1), std::invalid_argument);
+  MonteCarloScalingOptions o = sobol(16384, 16);
+  o.reuseTolerance = 1.0;
+  EXPECT_THROW(MonteCarloScaling(*system, o, 1), std::invalid_argument);
+}
+
+// Reuse: a refresh whose knots moved less than the tolerance keeps their estimates (also from
+// a neighbouring knot), a larger change is estimated anew; with tolerance 0 nothing is reused.
+// Serial and parallel refreshes agree exactly.
+TEST(MonteCarloScaling, KnotsThatMovedLessThanTheToleranceAreReused) {
+  const auto system = std::make_shared<GpcSystem>(
+      std::make_shared<gpcddp::ddp::WheeledRobot>(0.02),
+      std::vector<RandomVariable>(3, RandomVariable::normalFromVariance(0.2, 1.5e-3)),
+      std::vector<UncertainInitialState>{}, GpcSettings{2, {3, 3, 3}});
+  Eigen::MatrixXd states(system->expandedSize(), 6);
+  for (int k = 0; k < 6; ++k) {
+    states.col(k) = system->deterministicCoefficients(Eigen::Vector3d(k, 1, 0));
+    for (int j = 1; j < system->terms(); ++j) {
+      states(system->index(0, j), k) = 0.01 * (k + 1) * std::sin(j + k);
+      states(system->index(1, j), k) = 0.02 * std::cos(j * (k + 1));
+    }
+  }
+  MonteCarloScalingOptions o = sobol(4096, 16);
+  o.reuseTolerance = 1e-3;
+  MonteCarloScaling serial(*system, o, 3);
+  o.parallel = false;
+  MonteCarloScaling parallel(*system, o, 3);
+  Eigen::VectorXd s(6), again(6), sp(6);
+  serial.compute(*system, {0, 1}, states, 0.95, s);
+  EXPECT_EQ(serial.reusedKnots(), 0);
+  serial.compute(*system, {0, 1}, states, 0.95, again);  // the same trajectory: all kept
+  EXPECT_EQ(again, s);
+  EXPECT_EQ(serial.reusedKnots(), 6);
+  // Scaling a knot's spread leaves its whitened form, hence s(p), unchanged: kept.
+  Eigen::MatrixXd scaled = states;
+  for (int j = 1; j < system->terms(); ++j) scaled.row(system->index(0, j)) *= 1.5;
+  for (int j = 1; j < system->terms(); ++j) scaled.row(system->index(1, j)) *= 1.5;
+  serial.compute(*system, {0, 1}, scaled, 0.95, again);
+  EXPECT_EQ(again, s);
+  EXPECT_EQ(serial.reusedKnots(), 12);
+  // A change of shape beyond the tolerance: estimated anew, and equal to a fresh estimate.
+  Eigen::MatrixXd moved = states;
+  moved(system->index(0, 4), 3) += 0.05;
+  serial.compute(*system, {0, 1}, moved, 0.95, again);
+  EXPECT_EQ(serial.estimatedKnots(), 6 + 1);
+  MonteCarloScaling fresh(*system, sobol(4096, 16), 3);
+  EXPECT_DOUBLE_EQ(again[3], fresh.estimate(*system, {0, 1}, moved.col(3), 0.95).quantile.value);
+  // Serial and parallel: the same numbers through the same sequence of refreshes.
+  for (const Eigen::MatrixXd* m : {&states, &states, &scaled, &moved}) {
+    parallel.compute(*system, {0, 1}, *m, 0.95, sp);
+  }
+  EXPECT_EQ(sp, again);
+  // Tolerance 0: always estimated.
+  MonteCarloScaling never(*system, sobol(4096, 16), 3);
+  never.compute(*system, {0, 1}, states, 0.95, s);
+  never.compute(*system, {0, 1}, states, 0.95, s);
+  EXPECT_EQ(never.reusedKnots(), 0);
+}
