@@ -1,4 +1,4 @@
-// uq benchmarks: Golub–Welsch rule generation and multivariate basis evaluation.
+// uq benchmarks: Gauss rule generation (small and large n) and multivariate basis evaluation.
 #include <benchmark/benchmark.h>
 
 #include "gpcddp/uq/gauss_quadrature.hpp"
@@ -20,6 +20,26 @@ BENCHMARK_CAPTURE(BM_GaussRule, jacobi, PolynomialFamily::jacobi(1.5, -0.5))
     ->Arg(5)
     ->Arg(20)
     ->Arg(40);
+
+// Large rules, side by side with SciPy's roots_hermitenorm / roots_legendre / roots_genlaguerre /
+// roots_jacobi on the same n (bench/scipy_gauss_rules.py): O(n^2), one sweep of the recurrence per
+// node.
+BENCHMARK_CAPTURE(BM_GaussRule, hermite_large, PolynomialFamily::hermite())
+    ->Arg(1000)
+    ->Arg(10000)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_GaussRule, legendre_large, PolynomialFamily::legendre())
+    ->Arg(1000)
+    ->Arg(10000)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_GaussRule, laguerre_large, PolynomialFamily::laguerre(0.5))
+    ->Arg(1000)
+    ->Arg(10000)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_GaussRule, jacobi_large, PolynomialFamily::jacobi(1.5, -0.5))
+    ->Arg(1000)
+    ->Arg(10000)
+    ->Unit(benchmark::kMillisecond);
 
 static void BM_BasisEvaluate(benchmark::State& state) {
   const int r = static_cast<int>(state.range(0)), d = static_cast<int>(state.range(1));

@@ -3,13 +3,19 @@
 //   uq_quadrature --family hermite|legendre|laguerre|jacobi --order N [--alpha A] [--beta B]
 //                 --out FILE.h5 [--overwrite]
 //
-// Output: /nodes, /weights (float64, length N, nodes ascending, weights summing to 1) and root
-// attributes family, order, alpha, beta. Bad arguments: one-line error, exit status 2, no file.
+// Output: /nodes, /weights (float64, length N, nodes ascending, weights summing to 1; a weight
+// below the smallest normal double, 2.2e-308, in the far tails of large Hermite and Laguerre
+// rules is stored as 0) and root attributes family, order, alpha, beta. N in [1, 10000].
+// Bad arguments: one-line error, exit status 2, no file. A rule that cannot be computed: exit
+// status 1, no file. The file is written under a temporary name and renamed when complete.
 
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
 
 #include "gpcddp/apps/build_info.hpp"
 #include "gpcddp/apps/usage_error.hpp"
@@ -22,6 +28,8 @@ using gpcddp::apps::UsageError;
 using gpcddp::uq::PolynomialFamily;
 
 constexpr double kMaxShape = 1e6;  // alpha, beta upper bound
+// The rules cost O(N^2) (under 0.1 s at N = 10000); their accuracy is tested up to this N.
+constexpr int kMaxOrder = 10000;
 
 std::string formatValue(double v) {
   std::ostringstream s;
@@ -36,7 +44,7 @@ int run(int argc, char** argv) {
   double alpha = 0.0, beta = 0.0;
   std::string out;
   app.add_option("--family", family, "hermite | legendre | laguerre | jacobi")->required();
-  app.add_option("--order", order, "number of nodes N >= 1")
+  app.add_option("--order", order, "number of nodes N, 1 <= N <= 10000")
       ->required()
       ->check(gpcddp::apps::decimalIntegerCheck);
   auto* alphaOption = app.add_option("--alpha", alpha, "Laguerre alpha or Jacobi alpha (> -1)");
@@ -49,10 +57,9 @@ int run(int argc, char** argv) {
   if (family != "hermite" && family != "legendre" && family != "laguerre" && family != "jacobi")
     throw UsageError("--family '" + family +
                      "' is unknown: allowed hermite, legendre, laguerre, jacobi");
-  if (order < 1)
-    throw UsageError("--order " + std::to_string(order) + " is out of range: must be >= 1");
-  if (order > 2000)
-    throw UsageError("--order " + std::to_string(order) + " is out of range: must be <= 2000");
+  if (order < 1 || order > kMaxOrder)
+    throw UsageError("--order " + std::to_string(order) + " is out of range: allowed [1, " +
+                     std::to_string(kMaxOrder) + "]");
   const bool takesAlpha = family == "laguerre" || family == "jacobi";
   if (alphaOption->count() && !takesAlpha)
     throw UsageError("--alpha applies only to laguerre and jacobi, not " + family);
@@ -72,13 +79,14 @@ int run(int argc, char** argv) {
                              : family == "legendre" ? PolynomialFamily::legendre()
                              : family == "laguerre" ? PolynomialFamily::laguerre(alpha)
                                                     : PolynomialFamily::jacobi(alpha, beta);
+  // Computed before the output is created: a rule that cannot be computed in double precision
+  // (gaussQuadrature throws, naming the family and N) leaves no file behind (exit status 1).
   const gpcddp::uq::QuadratureRule rule = gpcddp::uq::gaussQuadrature(f, order);
-  // Large Hermite (n >= 728) and Laguerre (n >= 364) rules underflow their weights in double
-  // with today's Golub-Welsch normalization: refused, never written.
+  // gaussQuadrature never returns a non-finite rule; a second look costs nothing next to the
+  // O(N^2) rule and keeps a non-finite number out of the file whatever happens upstream.
   if (!rule.nodes.allFinite() || !rule.weights.allFinite())
     throw std::runtime_error("the " + std::to_string(order) + "-point " + f.name() +
-                             " rule is not finite in double precision (its weights underflow); "
-                             "nothing written");
+                             " rule is not finite in double precision; nothing written");
 
   gpcddp::io::H5Writer writer(out);
   writer.writeVector("/nodes", rule.nodes);

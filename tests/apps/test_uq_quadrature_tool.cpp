@@ -53,6 +53,42 @@ TEST(UqQuadratureTool, WritesTheRuleAndAttributes) {
   EXPECT_NEAR(nodes[1], 1 / std::sqrt(3.0), 2.3e-16);
 }
 
+// Every family up to N = 10000 (refused before: Hermite from N = 728 and Laguerre from N = 364
+// came back with NaN weights): finite, the far tails' weights below the smallest normal double
+// written as 0, the file equal to the library's rule.
+TEST(UqQuadratureTool, WritesLargeRulesOfEveryFamily) {
+  const struct {
+    std::string args;
+    gpcddp::uq::PolynomialFamily family;
+    int order;
+  } cases[] = {
+      {"--family hermite --order 10000", gpcddp::uq::PolynomialFamily::hermite(), 10000},
+      {"--family laguerre --order 10000 --alpha 0.5", gpcddp::uq::PolynomialFamily::laguerre(0.5),
+       10000},
+      {"--family legendre --order 2001", gpcddp::uq::PolynomialFamily::legendre(), 2001},
+      {"--family jacobi --order 3000 --alpha 1.5 --beta -0.5",
+       gpcddp::uq::PolynomialFamily::jacobi(1.5, -0.5), 3000},
+  };
+  for (const auto& c : cases) {
+    const fs::path out = scratchDir() / "large.h5";
+    fs::remove(out);
+    const Outcome o = runTool(c.args + " --out " + out.string());
+    ASSERT_EQ(o.status, 0) << c.args << ": " << o.stderrText;
+    const gpcddp::io::H5Reader r(out);
+    const Eigen::VectorXd nodes = r.readVector("/nodes"), weights = r.readVector("/weights");
+    ASSERT_EQ(nodes.size(), c.order) << c.args;
+    EXPECT_TRUE(nodes.allFinite() && weights.allFinite()) << c.args;
+    EXPECT_NEAR(weights.sum(), 1.0, 1e-14) << c.args;
+    const auto rule = gpcddp::uq::gaussQuadrature(c.family, c.order);
+    EXPECT_EQ(nodes, rule.nodes) << c.args;
+    EXPECT_EQ(weights, rule.weights) << c.args;
+    const bool tails = c.family.kind() == gpcddp::uq::FamilyKind::Hermite ||
+                       c.family.kind() == gpcddp::uq::FamilyKind::Laguerre;
+    EXPECT_EQ((weights.array() == 0.0).any(), tails) << c.args;
+    EXPECT_EQ(r.readIntegerAttribute("/", "order"), c.order);
+  }
+}
+
 TEST(UqQuadratureTool, BadArgumentsExitTwoNamingTheArgumentAndWriteNothing) {
   const fs::path out = scratchDir() / "bad.h5";
   const struct {
@@ -70,6 +106,8 @@ TEST(UqQuadratureTool, BadArgumentsExitTwoNamingTheArgumentAndWriteNothing) {
       {"--order 4", "--family"},
       {"--family jacobi --order 4 --alpha 1e308", "--alpha"},
       {"--family laguerre --order 4 --alpha 2e6", "--alpha"},
+      {"--family legendre --order 10001", "allowed [1, 10000]"},
+      {"--family hermite --order 0", "allowed [1, 10000]"},
   };
   for (const auto& c : cases) {
     fs::remove(out);

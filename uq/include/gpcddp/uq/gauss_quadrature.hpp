@@ -1,5 +1,5 @@
 #pragma once
-// Gauss quadrature for the probability density of a polynomial family (Golub & Welsch, 1969).
+// Gauss quadrature for the probability density of a polynomial family, at any n.
 
 #include <Eigen/Core>
 
@@ -8,7 +8,12 @@
 namespace gpcddp::uq {
 
 /// An n-point rule: sum_i weights[i] g(nodes[i]) ~ E[g(xi)], exact for polynomials of degree
-/// <= 2n-1. Nodes ascending; weights positive and summing to 1 (probability density).
+/// <= 2n-1. Nodes ascending, in the family's own variable (Hermite: the standard normal's x;
+/// Legendre and Jacobi: [-1, 1]; Laguerre: the gamma variable, x >= 0); weights positive and
+/// summing to 1 (probability density), except that a weight whose value is below the smallest
+/// normal double (std::numeric_limits<double>::min(), 2.2e-308: the far tails of Hermite rules
+/// from n = 370 and Laguerre rules from n = 186) is returned as exactly 0 rather than as an
+/// inaccurate subnormal.
 struct QuadratureRule {
   Eigen::VectorXd nodes;
   Eigen::VectorXd weights;
@@ -16,13 +21,20 @@ struct QuadratureRule {
   Eigen::Index size() const { return nodes.size(); }
 };
 
-/// Golub–Welsch: the nodes are the eigenvalues of the symmetric tridiagonal Jacobi matrix J of
-/// the family's monic recurrence, the weights the squared first components of J's normalized
-/// eigenvectors. The eigenvector of eigenvalue x_i is known in closed form,
-/// (phihat_0(x_i), ..., phihat_{n-1}(x_i)) / sqrt(sum_k phihat_k(x_i)^2) with phihat_k the
-/// orthonormal polynomials, so w_i = 1 / sum_k phihat_k(x_i)^2: only eigenvalues are computed
-/// (O(n^2) instead of O(n^3)), each is polished by Newton steps on phihat_n, and the tiny tail
-/// weights keep full relative accuracy. Throws std::invalid_argument unless n >= 1.
+/// The Gauss rule of the family's probability density for any n >= 1. The nodes are the
+/// eigenvalues of the symmetric tridiagonal Jacobi matrix J and w_i = 1 / sum_{k<n}
+/// phihat_k(x_i)^2 (phihat_k the orthonormal polynomials), which is the squared first component
+/// of J's normalized eigenvector (Golub & Welsch, 1969) without computing eigenvectors. Each node
+/// is computed as its distance to the nearer end of the support (Jacobi: 1 - |x|; Laguerre: x)
+/// by Newton on a factored form of J shifted to that end, and each weight in log scale, so that
+/// nodes near the ends and tiny weights keep their relative accuracy: tested against 50-digit
+/// references up to n = 10000 at ~1e-13 relative in the weights and 1e-15 in the nodes
+/// (absolute below 1e-3). Initial guesses come from marching the roots with the polynomials'
+/// differential equation (eigenvalues of J for n < 65). O(n^2) time, O(n) memory: 18-60 ms at
+/// n = 10000. See docs/algorithms.md ("Gauss rules at any n").
+/// Throws std::invalid_argument unless n >= 1, and std::runtime_error, naming the family and n,
+/// where a rule cannot be computed in double precision (parameters near the double range, e.g.
+/// alpha = 1e300); the result is never non-finite.
 QuadratureRule gaussQuadrature(const PolynomialFamily& family, int n);
 
 }  // namespace gpcddp::uq
