@@ -48,8 +48,8 @@ void refresh(benchmark::State& state, montecarlo::MonteCarloScaling& scaling, in
 static void BM_ScalingRefreshSerial(benchmark::State& state) {
   montecarlo::MonteCarloScalingOptions o;
   o.samples = state.range(0);
-  o.sampling = state.range(1) ? montecarlo::GermSampling::ScrambledSobol
-                              : montecarlo::GermSampling::Random;
+  o.sampling =
+      state.range(1) ? montecarlo::GermSampling::ScrambledSobol : montecarlo::GermSampling::Random;
   o.randomizations = 16;
   o.reuseTolerance = 0.0;
   o.parallel = false;

@@ -110,9 +110,9 @@ void MonteCarloScaling::drawGerms(const ddp::GpcSystem& system, std::uint64_t se
     fill(0, samples);
 }
 
-MonteCarloScaling::Form MonteCarloScaling::formOf(const ddp::GpcSystem& system,
-                                                  const std::vector<int>& positions,
-                                                  const Eigen::Ref<const Eigen::VectorXd>& X) const {
+MonteCarloScaling::Form MonteCarloScaling::formOf(
+    const ddp::GpcSystem& system, const std::vector<int>& positions,
+    const Eigen::Ref<const Eigen::VectorXd>& X) const {
   const int dim = static_cast<int>(positions.size()), k1 = system.terms();
   if (dim < 1 || dim > 3) throw std::invalid_argument("MonteCarloScaling: need 1 to 3 positions");
   if (phi_.cols() != k1 - 1)
@@ -260,8 +260,7 @@ ScalingEstimate MonteCarloScaling::estimate(const ddp::GpcSystem& system,
                                             const std::vector<int>& positions,
                                             const Eigen::Ref<const Eigen::VectorXd>& X,
                                             double probability) {
-  return estimateForm(formOf(system, positions, X), probability, true, scratch_,
-                      options_.parallel);
+  return estimateForm(formOf(system, positions, X), probability, true, scratch_, options_.parallel);
 }
 
 void MonteCarloScaling::compute(const ddp::GpcSystem& system, const std::vector<int>& positions,

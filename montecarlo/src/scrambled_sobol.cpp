@@ -8,7 +8,9 @@
 
 namespace gpcddp::montecarlo {
 
-bool isPowerOfTwo(long m) { return m >= 1 && (m & (m - 1)) == 0; }
+bool isPowerOfTwo(long m) {
+  return m >= 1 && (m & (m - 1)) == 0;
+}
 
 namespace {
 

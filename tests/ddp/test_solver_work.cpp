@@ -111,9 +111,15 @@ TEST(SolverWork, TheRefreshPolicyDecidesWhenConstraintConstantsAreRefreshed) {
     ASSERT_GT(r.outerIterations, 1);
     const long nominals = static_cast<long>(r.costHistory.size());  // initial + accepted steps
     switch (policy) {
-      case Refresh::EveryStep: EXPECT_EQ(counting->refreshes, nominals); break;
-      case Refresh::EverySubproblem: EXPECT_EQ(counting->refreshes, 1 + r.outerIterations); break;
-      case Refresh::OncePerSolve: EXPECT_EQ(counting->refreshes, 1); break;
+      case Refresh::EveryStep:
+        EXPECT_EQ(counting->refreshes, nominals);
+        break;
+      case Refresh::EverySubproblem:
+        EXPECT_EQ(counting->refreshes, 1 + r.outerIterations);
+        break;
+      case Refresh::OncePerSolve:
+        EXPECT_EQ(counting->refreshes, 1);
+        break;
     }
   }
 }

@@ -89,13 +89,15 @@ double RandomVariable::variance() const {
 }
 
 double RandomVariable::germQuantile(double u) const {
-  if (!(u > 0.0 && u < 1.0))
-    throw std::invalid_argument("germQuantile: u must be in (0, 1)");
+  if (!(u > 0.0 && u < 1.0)) throw std::invalid_argument("germQuantile: u must be in (0, 1)");
   switch (distribution_) {
-    case Distribution::Normal: return boost::math::quantile(boost::math::normal_distribution<>(), u);
-    case Distribution::Uniform: return 2.0 * u - 1.0;
+    case Distribution::Normal:
+      return boost::math::quantile(boost::math::normal_distribution<>(), u);
+    case Distribution::Uniform:
+      return 2.0 * u - 1.0;
     case Distribution::Beta:
-      return 2.0 * boost::math::quantile(boost::math::beta_distribution<>(shapeA_, shapeB_), u) - 1.0;
+      return 2.0 * boost::math::quantile(boost::math::beta_distribution<>(shapeA_, shapeB_), u) -
+             1.0;
     case Distribution::Gamma:
       return boost::math::quantile(boost::math::gamma_distribution<>(shapeA_, 1.0), u);
   }

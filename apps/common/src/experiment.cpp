@@ -39,7 +39,6 @@ void recordScalingReference(OpenLoopPlan& plan, const mpc::GpcPlanner& planner,
   }
 }
 
-
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();

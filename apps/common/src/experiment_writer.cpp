@@ -36,9 +36,9 @@ ExperimentWriter::ExperimentWriter(const std::string& path, const Scenario& scen
   if (spec.scaling == mpc::ScalingSource::MonteCarlo) {
     const montecarlo::MonteCarloScalingOptions& o = spec.scalingOptions;
     w.setAttribute("/scenario", "scaling_samples", static_cast<std::int64_t>(o.samples));
-    w.setAttribute("/scenario", "scaling_sampling",
-                   std::string(o.sampling == montecarlo::GermSampling::ScrambledSobol ? "sobol"
-                                                                                      : "random"));
+    w.setAttribute(
+        "/scenario", "scaling_sampling",
+        std::string(o.sampling == montecarlo::GermSampling::ScrambledSobol ? "sobol" : "random"));
     w.setAttribute("/scenario", "scaling_randomizations",
                    static_cast<std::int64_t>(o.randomizations));
     w.setAttribute("/scenario", "scaling_reuse_tolerance", o.reuseTolerance);

@@ -118,6 +118,16 @@ class Reader {
     if (!v.is_string()) fail(path, "must be a string");
     return v.get<std::string>();
   }
+  /// The index of the text among the allowed choices (refused naming them otherwise).
+  std::size_t choice(const json& obj, const std::string& key, const std::string& path,
+                     const std::vector<std::string>& allowed) const {
+    const std::string t = text(obj, key, path);
+    for (std::size_t i = 0; i < allowed.size(); ++i)
+      if (allowed[i] == t) return i;
+    std::string list;
+    for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+    fail(path, "is '" + t + "': allowed " + list);
+  }
   Eigen::VectorXd vector(const json& obj, const std::string& key, const std::string& path,
                          long size, double lo = -1e300, double hi = 1e300) const {
     const json& v = at(obj, key, path);
@@ -348,13 +358,12 @@ void parseSolver(const Reader& in, const json& root, mpc::ExperimentSpec& s) {
   s.mpcSolver.refreshConstants = Refresh::OncePerSolve;
   if (in.has(root, "solver")) {
     const json& sv = root["solver"];
-    in.onlyKeys(
-        sv, "solver",
-        {"open_loop_max_iterations", "mpc_max_iterations", "mpc_first_max_iterations",
-         "stationarity_tolerance", "mpc_stationarity_tolerance", "mpc_warm_start_multipliers",
-         "mpc_warm_start_penalties", "mpc_keep_feasibility", "constraint_tolerance",
-         "mpc_plan_before_start", "mpc_constraint_tolerance", "penalty_init",
-         "mpc_refresh_s_every_step", "open_loop_refresh_s"});
+    in.onlyKeys(sv, "solver",
+                {"open_loop_max_iterations", "mpc_max_iterations", "mpc_first_max_iterations",
+                 "stationarity_tolerance", "mpc_stationarity_tolerance",
+                 "mpc_warm_start_multipliers", "mpc_warm_start_penalties", "mpc_keep_feasibility",
+                 "constraint_tolerance", "mpc_plan_before_start", "mpc_constraint_tolerance",
+                 "penalty_init", "mpc_refresh_s_every_step", "open_loop_refresh_s"});
     if (in.has(sv, "open_loop_max_iterations"))
       s.openLoopSolver.maxIterations =
           in.integer(sv, "open_loop_max_iterations", "solver.open_loop_max_iterations", 1, 100000);
@@ -379,16 +388,12 @@ void parseSolver(const Reader& in, const json& root, mpc::ExperimentSpec& s) {
     flag("mpc_warm_start_multipliers", s.mpcWarmStartMultipliers);
     flag("mpc_warm_start_penalties", s.mpcWarmStartPenalties);
     flag("mpc_keep_feasibility", s.mpcSolver.keepFeasibility);
-    if (in.has(sv, "open_loop_refresh_s")) {
-      const std::string when = in.text(sv, "open_loop_refresh_s", "solver.open_loop_refresh_s");
-      if (when == "every_step")
-        s.openLoopSolver.refreshConstants = Refresh::EveryStep;
-      else if (when == "every_subproblem")
-        s.openLoopSolver.refreshConstants = Refresh::EverySubproblem;
-      else
-        in.fail("solver.open_loop_refresh_s",
-                "is '" + when + "': allowed every_step, every_subproblem");
-    }
+    if (in.has(sv, "open_loop_refresh_s"))
+      s.openLoopSolver.refreshConstants =
+          in.choice(sv, "open_loop_refresh_s", "solver.open_loop_refresh_s",
+                    {"every_step", "every_subproblem"}) == 0
+              ? Refresh::EveryStep
+              : Refresh::EverySubproblem;
     bool everyStep = false;
     flag("mpc_refresh_s_every_step", everyStep);
     if (everyStep) s.mpcSolver.refreshConstants = Refresh::EveryStep;
@@ -558,24 +563,16 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
   parseSolver(in, root, s);
   if (in.has(root, "scaling")) {
     const json& sp = root["scaling"];
-    in.onlyKeys(sp, "scaling", {"source", "samples", "sampling", "randomizations", "reuse_tolerance"});
-    const std::string source = in.text(sp, "source", "scaling.source");
-    if (source == "gaussian")
-      s.scaling = mpc::ScalingSource::Gaussian;
-    else if (source == "monte_carlo")
-      s.scaling = mpc::ScalingSource::MonteCarlo;
-    else
-      in.fail("scaling.source", "is '" + source + "': allowed gaussian, monte_carlo");
+    in.onlyKeys(sp, "scaling",
+                {"source", "samples", "sampling", "randomizations", "reuse_tolerance"});
+    s.scaling = in.choice(sp, "source", "scaling.source", {"gaussian", "monte_carlo"}) == 0
+                    ? mpc::ScalingSource::Gaussian
+                    : mpc::ScalingSource::MonteCarlo;
     montecarlo::MonteCarloScalingOptions& o = s.scalingOptions;
-    if (in.has(sp, "sampling")) {
-      const std::string sampling = in.text(sp, "sampling", "scaling.sampling");
-      if (sampling == "sobol")
-        o.sampling = montecarlo::GermSampling::ScrambledSobol;
-      else if (sampling == "random")
-        o.sampling = montecarlo::GermSampling::Random;
-      else
-        in.fail("scaling.sampling", "is '" + sampling + "': allowed sobol, random");
-    }
+    if (in.has(sp, "sampling"))
+      o.sampling = in.choice(sp, "sampling", "scaling.sampling", {"sobol", "random"}) == 0
+                       ? montecarlo::GermSampling::ScrambledSobol
+                       : montecarlo::GermSampling::Random;
     if (in.has(sp, "samples"))
       o.samples = in.integer(sp, "samples", "scaling.samples", 100, 1000000);
     if (in.has(sp, "randomizations"))
@@ -700,7 +697,8 @@ std::string resolvedScenarioJson(const Scenario& sc) {
                  {"mpc_warm_start_multipliers", s.mpcWarmStartMultipliers},
                  {"mpc_warm_start_penalties", s.mpcWarmStartPenalties},
                  {"mpc_keep_feasibility", s.mpcSolver.keepFeasibility},
-                 {"open_loop_refresh_s", s.openLoopSolver.refreshConstants == ddp::SolverOptions::ConstantsRefresh::EveryStep
+                 {"open_loop_refresh_s", s.openLoopSolver.refreshConstants ==
+                                                 ddp::SolverOptions::ConstantsRefresh::EveryStep
                                              ? "every_step"
                                              : "every_subproblem"},
                  {"mpc_refresh_s_every_step",

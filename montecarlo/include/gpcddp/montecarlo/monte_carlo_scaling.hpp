@@ -87,8 +87,7 @@ class MonteCarloScaling final : public ddp::ConfidenceScaling {
               const Eigen::Ref<const Eigen::VectorXd>& X) const;
   /// guess > 0: a previous estimate of this knot, which narrows the selection.
   ScalingEstimate estimateForm(const Form& form, double probability, bool withInterval,
-                               Scratch& scratch, bool parallelSamples,
-                               double guess = 0.0) const;
+                               Scratch& scratch, bool parallelSamples, double guess = 0.0) const;
   void drawGerms(const ddp::GpcSystem& system, std::uint64_t seed);
 
   MonteCarloScalingOptions options_;
