@@ -192,9 +192,8 @@ double select(std::vector<double>& values, long k, double guess, std::vector<dou
       return inside[static_cast<std::size_t>(rank - 1)];
     }
   }
-  inside.assign(values.begin(), values.end());  // values keep their sample order
-  std::nth_element(inside.begin(), inside.begin() + (k - 1), inside.end());
-  return inside[static_cast<std::size_t>(k - 1)];
+  std::nth_element(values.begin(), values.begin() + (k - 1), values.end());
+  return values[static_cast<std::size_t>(k - 1)];
 }
 
 }  // namespace
@@ -277,8 +276,6 @@ void MonteCarloScaling::compute(const ddp::GpcSystem& system, const std::vector<
   last_.resize(knots);
   cachedForms_.resize(knots);
   const double tol = options_.reuseTolerance;
-  std::vector<char>& reused = reusedFlags_;
-  reused.assign(knots, 0);
   auto atKnot = [&](std::size_t k, Scratch& buffer) {
     const Form form = formOf(system, positions, states.col(static_cast<Eigen::Index>(k)));
     // Candidates: this knot's last estimate, and its neighbours' (a receding horizon shifts the
@@ -293,8 +290,6 @@ void MonteCarloScaling::compute(const ddp::GpcSystem& system, const std::vector<
           last_[k] = previous_[c];
           last_[k].reused = true;
           cachedForms_[k] = cached;  // the reference stays the estimated form: no drift
-          reused[k] = 1;
-
           return;
         }
       }
@@ -316,7 +311,7 @@ void MonteCarloScaling::compute(const ddp::GpcSystem& system, const std::vector<
   }
   for (std::size_t k = 0; k < knots; ++k) {
     s[static_cast<Eigen::Index>(k)] = last_[k].quantile.value;
-    if (reused[k])
+    if (last_[k].reused)
       ++reused_;
     else
       ++estimated_;

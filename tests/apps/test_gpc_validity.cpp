@@ -2,6 +2,8 @@
 // coverage's Clopper-Pearson interval, and the knot from which the prediction is too narrow.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "../support/carrier_model.hpp"
 #include "gpcddp/apps/experiment.hpp"
 #include "gpcddp/montecarlo/clopper_pearson.hpp"
@@ -41,6 +43,11 @@ TEST(GpcValidity, CoverageIntervalAndTheKnotFromWhichItIsTooNarrow) {
   // too narrow from knot 4 on (knot 2 alone is not "from").
   EXPECT_LT(ci(2, 1), 0.95);
   EXPECT_GT(ci(3, 1), 0.95);
-  EXPECT_EQ(apps::coverageTooNarrowFrom(m, 0.95), 4);
-  EXPECT_EQ(apps::coverageTooNarrowFrom(m, 0.5), -1);
+  EXPECT_EQ(apps::coverageTooNarrowFrom(ci, 0.95), 4);
+  EXPECT_EQ(apps::coverageTooNarrowFrom(ci, 0.5), -1);
+  // No finite realization: no interval (the coverage there is 0 / 0), nothing too narrow.
+  m.statistics.finiteRealizations = 0;
+  m.statistics.coverage.setConstant(std::numeric_limits<double>::quiet_NaN());
+  EXPECT_EQ(apps::coverageInterval(m).rows(), 0);
+  EXPECT_EQ(apps::coverageTooNarrowFrom(apps::coverageInterval(m), 0.95), -1);
 }

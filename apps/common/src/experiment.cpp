@@ -203,9 +203,9 @@ std::string validityWarnings(const ExperimentResult& res) {
   const mpc::ExperimentSpec& spec = res.scenario.spec;
   for (const auto& m : res.methods) {
     if (!m.hasPlan) continue;
-    const int from = coverageTooNarrowFrom(m, spec.probability);
+    const Eigen::MatrixXd ci = coverageInterval(m);
+    const int from = coverageTooNarrowFrom(ci, spec.probability);
     if (from >= 0) {
-      const Eigen::MatrixXd ci = coverageInterval(m);
       char line[256];
       std::snprintf(line, sizeof line,
                     "warning: %s: gPC prediction too narrow from knot %d: its p-region holds %.3f "
@@ -222,6 +222,7 @@ std::string validityWarnings(const ExperimentResult& res) {
 Eigen::MatrixXd coverageInterval(const MethodOutcome& method) {
   const Eigen::VectorXd& c = method.statistics.coverage;
   const long n = method.statistics.finiteRealizations;
+  if (n == 0) return Eigen::MatrixXd(0, 2);  // no coverage to bound (c is 0 / 0 there)
   Eigen::MatrixXd ci(c.size(), 2);
   for (Eigen::Index k = 0; k < c.size(); ++k) {
     const auto inside = static_cast<long>(std::llround(c[k] * static_cast<double>(n)));
@@ -232,9 +233,7 @@ Eigen::MatrixXd coverageInterval(const MethodOutcome& method) {
   return ci;
 }
 
-int coverageTooNarrowFrom(const MethodOutcome& method, double probability) {
-  if (method.statistics.finiteRealizations == 0) return -1;
-  const Eigen::MatrixXd ci = coverageInterval(method);
+int coverageTooNarrowFrom(const Eigen::MatrixXd& ci, double probability) {
   int from = -1;
   for (Eigen::Index k = ci.rows() - 1; k >= 0 && ci(k, 1) < probability; --k)
     from = static_cast<int>(k);

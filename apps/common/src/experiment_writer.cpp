@@ -36,9 +36,7 @@ ExperimentWriter::ExperimentWriter(const std::string& path, const Scenario& scen
   if (spec.scaling == mpc::ScalingSource::MonteCarlo) {
     const montecarlo::MonteCarloScalingOptions& o = spec.scalingOptions;
     w.setAttribute("/scenario", "scaling_samples", static_cast<std::int64_t>(o.samples));
-    w.setAttribute(
-        "/scenario", "scaling_sampling",
-        std::string(o.sampling == montecarlo::GermSampling::ScrambledSobol ? "sobol" : "random"));
+    w.setAttribute("/scenario", "scaling_sampling", std::string(germSamplingName(o.sampling)));
     w.setAttribute("/scenario", "scaling_randomizations",
                    static_cast<std::int64_t>(o.randomizations));
     w.setAttribute("/scenario", "scaling_reuse_tolerance", o.reuseTolerance);
@@ -211,11 +209,14 @@ void ExperimentWriter::finish(const ExperimentResult& res, bool replaceExisting)
     if (st.coverage.size() > 0) {
       w.writeVector(g + "/summary/coverage", st.coverage);
       w.setAttribute(g + "/summary/coverage", "units", "1 (fraction of realizations)");
-      w.writeMatrix(g + "/summary/coverage_ci", coverageInterval(mo));
-      w.setAttribute(g + "/summary/coverage_ci", "units",
-                     "1 (Clopper-Pearson 95 % interval of the coverage: lower, upper)");
+      const Eigen::MatrixXd ci = coverageInterval(mo);
+      if (ci.rows() > 0) {  // none without a finite realization
+        w.writeMatrix(g + "/summary/coverage_ci", ci);
+        w.setAttribute(g + "/summary/coverage_ci", "units",
+                       "1 (Clopper-Pearson 95 % interval of the coverage: lower, upper)");
+      }
       w.setAttribute(g + "/summary", "coverage_too_narrow_from_knot",
-                     static_cast<std::int64_t>(coverageTooNarrowFrom(mo, spec_.probability)));
+                     static_cast<std::int64_t>(coverageTooNarrowFrom(ci, spec_.probability)));
     }
 
     if (mo.hasPlan) {

@@ -31,6 +31,12 @@ std::string str(double v) {
 }
 
 // Field access with messages that name the field path and what is allowed.
+std::string allowedList(const std::vector<std::string>& names) {
+  std::string allowed;
+  for (const auto& n : names) allowed += (allowed.empty() ? "" : ", ") + n;
+  return "allowed " + allowed;
+}
+
 class Reader {
  public:
   explicit Reader(std::string origin) : origin_(std::move(origin)) {}
@@ -124,9 +130,7 @@ class Reader {
     const std::string t = text(obj, key, path);
     for (std::size_t i = 0; i < allowed.size(); ++i)
       if (allowed[i] == t) return i;
-    std::string list;
-    for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-    fail(path, "is '" + t + "': allowed " + list);
+    fail(path, "is '" + t + "': " + allowedList(allowed));
   }
   Eigen::VectorXd vector(const json& obj, const std::string& key, const std::string& path,
                          long size, double lo = -1e300, double hi = 1e300) const {
@@ -278,12 +282,6 @@ void parseObstacles(const Reader& in, const json& root, mpc::ExperimentSpec& s) 
   }
 }
 
-std::string allowedList(const std::vector<std::string>& names) {
-  std::string allowed;
-  for (const auto& n : names) allowed += (allowed.empty() ? "" : ", ") + n;
-  return "allowed " + allowed;
-}
-
 void parseStateBounds(const Reader& in, const json& root, const ddp::ParametricModel& model,
                       mpc::ExperimentSpec& s) {
   if (in.has(root, "state_bounds")) {
@@ -293,12 +291,9 @@ void parseStateBounds(const Reader& in, const json& root, const ddp::ParametricM
     for (std::size_t b = 0; b < bounds.size(); ++b) {
       const std::string path = "state_bounds[" + std::to_string(b) + "]";
       in.onlyKeys(bounds[b], path, {"state", "lower", "upper"});
-      const std::string name = in.text(bounds[b], "state", path + ".state");
-      const auto it = std::find(stateNames.begin(), stateNames.end(), name);
-      if (it == stateNames.end())
-        in.fail(path + ".state", "is '" + name + "': " + allowedList(stateNames));
       ddp::StateBound bound;
-      bound.state = static_cast<int>(it - stateNames.begin());
+      bound.state = static_cast<int>(in.choice(bounds[b], "state", path + ".state", stateNames));
+      const std::string& name = stateNames[static_cast<std::size_t>(bound.state)];
       bound.lower = in.number(bounds[b], "lower", path + ".lower", -1e300, 1e300);
       bound.upper = in.number(bounds[b], "upper", path + ".upper", bound.lower, 1e300, true);
       if (s.x0[bound.state] < bound.lower || s.x0[bound.state] > bound.upper)
@@ -350,12 +345,9 @@ void parseCostAndControls(const Reader& in, const json& root, mpc::ExperimentSpe
 }
 
 void parseSolver(const Reader& in, const json& root, mpc::ExperimentSpec& s) {
-  // The paper evaluates s(p) once per time step: each receding-horizon solve refreshes it on
-  // its initial nominal only; the open-loop plan at every accepted step (after each subproblem
-  // only, on request: it converged at fewer seeds).
+  // s(p) refreshes: the spec's defaults (the open-loop plan at every accepted step, each
+  // receding-horizon solve once); every_subproblem converged at fewer seeds.
   using Refresh = ddp::SolverOptions::ConstantsRefresh;
-  s.openLoopSolver.refreshConstants = Refresh::EveryStep;
-  s.mpcSolver.refreshConstants = Refresh::OncePerSolve;
   if (in.has(root, "solver")) {
     const json& sv = root["solver"];
     in.onlyKeys(sv, "solver",
@@ -565,12 +557,16 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
     const json& sp = root["scaling"];
     in.onlyKeys(sp, "scaling",
                 {"source", "samples", "sampling", "randomizations", "reuse_tolerance"});
-    s.scaling = in.choice(sp, "source", "scaling.source", {"gaussian", "monte_carlo"}) == 0
+    s.scaling = in.choice(sp, "source", "scaling.source",
+                          {scalingSourceName(mpc::ScalingSource::Gaussian),
+                           scalingSourceName(mpc::ScalingSource::MonteCarlo)}) == 0
                     ? mpc::ScalingSource::Gaussian
                     : mpc::ScalingSource::MonteCarlo;
     montecarlo::MonteCarloScalingOptions& o = s.scalingOptions;
     if (in.has(sp, "sampling"))
-      o.sampling = in.choice(sp, "sampling", "scaling.sampling", {"sobol", "random"}) == 0
+      o.sampling = in.choice(sp, "sampling", "scaling.sampling",
+                             {germSamplingName(montecarlo::GermSampling::ScrambledSobol),
+                              germSamplingName(montecarlo::GermSampling::Random)}) == 0
                        ? montecarlo::GermSampling::ScrambledSobol
                        : montecarlo::GermSampling::Random;
     if (in.has(sp, "samples"))
@@ -632,6 +628,10 @@ json array(const Eigen::VectorXd& v) {
   return a;
 }
 }  // namespace
+
+const char* germSamplingName(montecarlo::GermSampling sampling) {
+  return sampling == montecarlo::GermSampling::ScrambledSobol ? "sobol" : "random";
+}
 
 const char* scalingSourceName(mpc::ScalingSource source) {
   return source == mpc::ScalingSource::MonteCarlo ? "monte_carlo" : "gaussian";
@@ -710,7 +710,7 @@ std::string resolvedScenarioJson(const Scenario& sc) {
   const montecarlo::MonteCarloScalingOptions& so = s.scalingOptions;
   j["scaling"] = {
       {"source", scalingSourceName(s.scaling)},
-      {"sampling", so.sampling == montecarlo::GermSampling::ScrambledSobol ? "sobol" : "random"},
+      {"sampling", germSamplingName(so.sampling)},
       {"samples", so.samples},
       {"randomizations", so.randomizations},
       {"reuse_tolerance", so.reuseTolerance}};

@@ -9,16 +9,17 @@
 // s(p) varies smoothly along the trajectory and between refreshes):
 //  * ScrambledSobol (default): R independent randomizations of an m = M/R point scrambled Sobol'
 //    net, mapped through the germs' inverse distribution functions. The interval is
-//    value +- t_{R-1} sd(q_r) / sqrt(R) over the R per-randomization quantiles q_r. At the same
-//    accuracy it needs about a fifth of the samples of plain Monte Carlo (docs/algorithms.md).
+//    value +- t_{R-1} sd(q_r) / sqrt(R) over the R per-randomization quantiles q_r. At the same M
+//    its error is about a third of plain Monte Carlo's (docs/algorithms.md).
 //  * Random: M independent draws (one RandomStream per sample); the interval is the exact
 //    distribution-free order-statistic interval.
 //
 // Reuse: D depends on the knot's coefficients only through the form F = Z_h^T Sigma^+ Z_h
-// (Z_h the position's higher coefficients). Per knot slot, a refresh keeps the last estimate
-// while ||F - F_last|| <= reuseTolerance ||F_last|| (Frobenius): in a receding horizon the
-// uncertainty's shape at knot j changes little from one cycle to the next. Each slot sees only its
-// own knot, so results do not depend on the thread count.
+// (Z_h the position's higher coefficients). A refresh keeps a knot's estimate from the refresh
+// before, at that knot or a neighbour, while ||F - F_kept|| <= reuseTolerance ||F_kept||
+// (Frobenius): in a receding horizon the uncertainty's shape changes little from one cycle to the
+// next, and shifts by one knot. Each knot reads only the refresh before and writes its own slot,
+// so results do not depend on the thread count.
 //
 // Singular Sigma: the pseudo-inverse over eigenvalues above relativeRankTolerance * lambda_max
 // (directions without spread carry no distance); Sigma = 0 (every sample equals the mean) gives
@@ -99,7 +100,6 @@ class MonteCarloScaling final : public ddp::ConfidenceScaling {
   std::vector<Eigen::MatrixXd> cachedForms_;  // per knot: F of the kept estimate
   std::vector<ScalingEstimate> previous_;     // the refresh before, the reference for reuse
   std::vector<Eigen::MatrixXd> previousForms_;
-  std::vector<char> reusedFlags_;
   long estimated_ = 0, reused_ = 0;
 };
 

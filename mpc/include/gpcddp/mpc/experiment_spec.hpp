@@ -33,6 +33,14 @@ inline montecarlo::MonteCarloScalingOptions defaultScalingOptions() {
   return o;
 }
 
+/// A receding-horizon solve's options: the solver's defaults, with the trajectory constants
+/// (s(p)) refreshed once per solve, as the paper evaluates s(p) once per time step.
+inline ddp::SolverOptions recedingHorizonSolverOptions() {
+  ddp::SolverOptions o;
+  o.refreshConstants = ddp::SolverOptions::ConstantsRefresh::OncePerSolve;
+  return o;
+}
+
 struct ExperimentSpec {
   std::string modelName;  ///< "wheeled_robot" or "quadrotor"
   std::shared_ptr<const ddp::ParametricModel> model;
@@ -59,7 +67,7 @@ struct ExperimentSpec {
   /// the robot's standstill (0), the quadrotor's hover forces.
   VectorXd safeControl;
   ddp::SolverOptions openLoopSolver;  ///< gPC CDDP over N
-  ddp::SolverOptions mpcSolver;       ///< each receding-horizon solve
+  ddp::SolverOptions mpcSolver = recedingHorizonSolverOptions();  ///< each receding-horizon solve
   int mpcFirstMaxIterations = 200;    ///< the first (cold-started) MPC solve
   /// Solve the first cycle from x0 once, before the loop starts (as a controller is switched on
   /// with a plan), with mpcFirstMaxIterations; every realization's first online solve is then

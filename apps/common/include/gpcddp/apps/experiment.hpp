@@ -100,11 +100,11 @@ ExperimentResult runExperiment(const Scenario& scenario, const std::vector<std::
                                RealizationSink* sink = nullptr);
 
 /// Per knot: the Clopper-Pearson 95 % interval of the plan's p-region coverage by the
-/// realizations ((N+1) x 2; empty without coverage).
+/// realizations ((N+1) x 2; 0 x 2 without coverage or without a finite realization).
 Eigen::MatrixXd coverageInterval(const MethodOutcome& method);
-/// The first knot from which the coverage's upper bound stays below p (the gPC prediction is too
-/// narrow from there on), or -1.
-int coverageTooNarrowFrom(const MethodOutcome& method, double probability);
+/// The first knot from which the upper bounds of a coverageInterval() stay below p (the gPC
+/// prediction is too narrow from there on), or -1.
+int coverageTooNarrowFrom(const Eigen::MatrixXd& coverageInterval, double probability);
 /// Per knot and state ((N+1) x n): the share of a state's gPC variance in the terms of the
 /// highest degree r, sum_{|a| = r} c_a^2 gamma_a / sum_{|a| >= 1} c_a^2 gamma_a (0 without
 /// variance). Near 0 the expansion has converged in r; a large share says that the terms of

@@ -29,6 +29,8 @@ Scenario parseScenario(const std::string& text, const std::string& expectedModel
 
 /// The s(p) source as the scenario file spells it ("gaussian", "monte_carlo").
 const char* scalingSourceName(mpc::ScalingSource source);
+/// "sobol" or "random": the spelling of scaling.sampling in scenario files and HDF5 attributes.
+const char* germSamplingName(montecarlo::GermSampling sampling);
 
 /// The scenario with every field written out, defaults included, as a scenario file (JSON
 /// text): parsing it gives the same experiment (the output files keep it, so that a file can
