@@ -30,13 +30,13 @@ const apps::Scenario& scenario(const std::string& model) {
       apps::readScenario(std::string(GPCDDP_DATA_DIR) + "/wheeled_robot.json", "wheeled_robot");
   static const apps::Scenario quadrotor =
       apps::readScenario(std::string(GPCDDP_DATA_DIR) + "/quadrotor.json", "quadrotor");
-  // The robot with the paper's Monte Carlo s(p) (the file's sampling options).
-  static const apps::Scenario robotMonteCarlo = [] {
+  // The robot with chi2inv for s(p) (the Gaussian reference) instead of the file's Monte Carlo.
+  static const apps::Scenario robotGaussian = [] {
     apps::Scenario s = robot;
-    s.spec.scaling = mpc::ScalingSource::MonteCarlo;
+    s.spec.scaling = mpc::ScalingSource::Gaussian;
     return s;
   }();
-  if (model == "wheeled_robot_monte_carlo") return robotMonteCarlo;
+  if (model == "wheeled_robot_gaussian") return robotGaussian;
   return model == "quadrotor" ? quadrotor : robot;
 }
 
@@ -170,8 +170,7 @@ BENCHMARK_CAPTURE(BM_GpcMpcClosedLoop, robot, std::string("wheeled_robot"))
     ->UseManualTime()
     ->Iterations(20)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_GpcMpcClosedLoop, robot_monte_carlo_s,
-                  std::string("wheeled_robot_monte_carlo"))
+BENCHMARK_CAPTURE(BM_GpcMpcClosedLoop, robot_gaussian_s, std::string("wheeled_robot_gaussian"))
     ->UseManualTime()
     ->Iterations(20)
     ->Unit(benchmark::kMillisecond);

@@ -39,6 +39,7 @@ void checkOptions(const MonteCarloScalingOptions& o) {
   }
   if (!(o.reuseTolerance >= 0.0 && o.reuseTolerance < 1.0))
     fail("reuse tolerance must be in [0, 1)");
+  if (!(o.varianceFloor >= 0.0 && o.varianceFloor <= 1.0)) fail("variance floor must be in [0, 1]");
   if (!(o.confidence > 0.0 && o.confidence < 1.0)) fail("confidence must be in (0, 1)");
 }
 
@@ -136,9 +137,13 @@ MonteCarloScaling::Form MonteCarloScaling::formOf(
     form.F = Eigen::MatrixXd::Zero(k1 - 1, k1 - 1);
     return form;
   }
+  // Floored whitening (header: variance floor): direction a weighs
+  // (1 + f) / (lambda_a + f lambda_max).
+  const double floor = options_.varianceFloor;
   Eigen::MatrixXd w(form.rank, dim);
   for (int r = 0; r < form.rank; ++r)
-    w.row(r) = eig.eigenvectors().col(kept[r]).transpose() / std::sqrt(eig.eigenvalues()[kept[r]]);
+    w.row(r) = eig.eigenvectors().col(kept[r]).transpose() *
+               std::sqrt((1.0 + floor) / (eig.eigenvalues()[kept[r]] + floor * lambdaMax));
   form.mapT = (w * higher).transpose();  // contiguous columns
   form.F = form.mapT * form.mapT.transpose();
   return form;
@@ -284,6 +289,7 @@ void MonteCarloScaling::compute(const ddp::GpcSystem& system, const std::vector<
     if (tol > 0.0)
       for (const std::size_t c : {k, k + 1, k - 1}) {
         if (c >= knots) continue;  // k - 1 wraps for k = 0
+        if (c != k && !options_.reuseNeighbours) continue;
         const Eigen::MatrixXd& cached = previousForms_[c];
         if (cached.size() == form.F.size() && previous_[c].rank == form.rank &&
             (form.F - cached).norm() <= tol * cached.norm()) {

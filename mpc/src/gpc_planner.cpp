@@ -29,9 +29,16 @@ std::shared_ptr<ddp::GpcSystem> makeGpcSystem(const ExperimentSpec& spec,
 
 std::shared_ptr<ddp::ConfidenceScaling> makeScaling(const ExperimentSpec& spec,
                                                     const ddp::GpcSystem& system,
+                                                    const ddp::SolverOptions& options,
                                                     std::uint64_t seed) {
-  if (spec.scaling == ScalingSource::MonteCarlo)
-    return std::make_shared<montecarlo::MonteCarloScaling>(system, spec.scalingOptions, seed);
+  if (spec.scaling == ScalingSource::MonteCarlo) {
+    // A neighbour knot's estimate serves a receding horizon's shift; within a solve that
+    // refreshes repeatedly it would make s depend on the path of the iterates.
+    montecarlo::MonteCarloScalingOptions o = spec.scalingOptions;
+    o.reuseNeighbours =
+        options.refreshConstants == ddp::SolverOptions::ConstantsRefresh::OncePerSolve;
+    return std::make_shared<montecarlo::MonteCarloScaling>(system, o, seed);
+  }
   return std::make_shared<ddp::GaussianScaling>();
 }
 
@@ -73,7 +80,7 @@ GpcPlanner::GpcPlanner(const ExperimentSpec& spec, std::shared_ptr<const ddp::Gp
       cost_(ddp::makeExpectedCost(*system_, spec.stateWeight, spec.terminalWeight,
                                   spec.controlWeight, spec.goal)),
       expandedTarget_(VectorXd::Zero(system_->expandedSize())),
-      scaling_(spec.obstacles.empty() ? nullptr : makeScaling(spec, *system_, seed)),
+      scaling_(spec.obstacles.empty() ? nullptr : makeScaling(spec, *system_, options, seed)),
       constraints_(makeConstraints(spec, system_, horizon, scaling_, options.constraintTolerance)),
       solver_(makeProblem(spec, system_, horizon, constraints_, cost_), options) {
   if (spec.controlReference.size() > 0) cost_->setControlReference(spec.controlReference);

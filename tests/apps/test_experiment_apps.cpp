@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <boost/math/distributions/chi_squared.hpp>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -30,6 +31,10 @@ const std::string kRobot = GPCDDP_WHEELED_ROBOT_PATH;
 const std::string kQuadrotor = GPCDDP_QUADROTOR_PATH;
 const std::string kSweep = GPCDDP_SCENARIO_SWEEP_PATH;
 const fs::path kData = GPCDDP_DATA_DIR;
+
+double chi2inv(double p, int dim) {
+  return boost::math::quantile(boost::math::chi_squared_distribution<double>(dim), p);
+}
 
 fs::path scratch() {
   return gpcddp::testing::scratchDirectory("gpcddp_test_experiment_apps");
@@ -449,14 +454,19 @@ TEST(ExperimentApps, RobotReproducesThePapersStoryAtThreeSeeds) {
     EXPECT_EQ(r.shape("/gpc_mpc_cddp/cycles/outcome"), (std::vector<std::size_t>{60}));
     EXPECT_EQ(r.shape("/gpc_cddp/plan/coeffs"), (std::vector<std::size_t>{61, 3, 10}));
     EXPECT_EQ(r.shape("/basis/multi_indices"), (std::vector<std::size_t>{10, 3}));
-    // The gPC validity report (chi2inv here: the interval is the value, the reference equal).
+    // The gPC validity report, and s(p) by Monte Carlo (the default) with its interval and the
+    // chi2inv reference beside it (rank 1 at knot 1, where only the heading has spread yet).
     EXPECT_EQ(r.shape("/gpc_cddp/plan/truncation_indicator"), (std::vector<std::size_t>{61, 3}));
     EXPECT_EQ(r.shape("/gpc_cddp/summary/coverage_ci"), (std::vector<std::size_t>{61, 2}));
     const Eigen::MatrixXd sci = r.readMatrix("/gpc_cddp/plan/s_p_ci");
     const Eigen::VectorXd sp = r.readVector("/gpc_cddp/plan/s_p");
-    EXPECT_EQ(sci.col(0), sp);
-    EXPECT_EQ(sci.col(1), sp);
-    EXPECT_EQ(r.readVector("/gpc_cddp/plan/s_p_gaussian"), sp);
+    const Eigen::VectorXd gaussian = r.readVector("/gpc_cddp/plan/s_p_gaussian");
+    for (Eigen::Index k = 1; k < sp.size(); ++k) {
+      EXPECT_DOUBLE_EQ(gaussian[k], k == 1 ? chi2inv(0.95, 1) : chi2inv(0.95, 2)) << k;
+      EXPECT_LT(sci(k, 0), sci(k, 1)) << k;
+      // The plan's s(p), reused within 1e-2 of its shape, is within 1 % of a fresh estimate.
+      EXPECT_NEAR(sp[k] / (0.5 * (sci(k, 0) + sci(k, 1))), 1.0, 1e-2) << k;
+    }
     const Eigen::MatrixXd cov = r.readMatrix("/gpc_cddp/summary/coverage_ci");
     const Eigen::VectorXd c = r.readVector("/gpc_cddp/summary/coverage");
     EXPECT_TRUE((cov.col(0).array() <= c.array()).all() && (c.array() <= cov.col(1).array()).all());

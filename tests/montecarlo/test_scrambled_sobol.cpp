@@ -1,12 +1,15 @@
 // Randomized quasi-Monte Carlo germs and the s(p) estimator built on them: the net property of
 // the scrambled points, their reproducibility and independence, inverse distribution functions
-// against Boost.Math, and the scrambled-Sobol' s(p) against closed forms; per-knot reuse.
+// against Boost.Math, and the scrambled-Sobol' s(p) against closed forms; per-knot reuse; the
+// variance floor against closed forms.
 #include <gtest/gtest.h>
 
 #include <boost/math/distributions/beta.hpp>
 #include <boost/math/distributions/chi_squared.hpp>
 #include <boost/math/distributions/gamma.hpp>
 #include <boost/math/distributions/normal.hpp>
+#include <boost/math/quadrature/gauss_kronrod.hpp>
+#include <boost/math/tools/roots.hpp>
 #include <cmath>
 #include <set>
 
@@ -148,6 +151,11 @@ TEST(MonteCarloScaling, OptionsOutOfRangeAreRefused) {
   MonteCarloScalingOptions o = sobol(16384, 16);
   o.reuseTolerance = 1.0;
   EXPECT_THROW(MonteCarloScaling(*system, o, 1), std::invalid_argument);
+  o = sobol(16384, 16);
+  for (double floor : {-1e-3, 1.5, std::nan("")}) {
+    o.varianceFloor = floor;
+    EXPECT_THROW(MonteCarloScaling(*system, o, 1), std::invalid_argument) << floor;
+  }
 }
 
 // Reuse: a refresh whose knots moved less than the tolerance keeps their estimates (also from
@@ -201,4 +209,122 @@ TEST(MonteCarloScaling, KnotsThatMovedLessThanTheToleranceAreReused) {
   never.compute(*system, {0, 1}, states, 0.95, s);
   never.compute(*system, {0, 1}, states, 0.95, s);
   EXPECT_EQ(never.reusedKnots(), 0);
+}
+
+namespace {
+
+std::shared_ptr<GpcSystem> robotGerms() {
+  return std::make_shared<GpcSystem>(
+      std::make_shared<gpcddp::ddp::WheeledRobot>(0.02),
+      std::vector<RandomVariable>(3, RandomVariable::normal(0.2, 0.04)),
+      std::vector<UncertainInitialState>{}, GpcSettings{2, {3, 3, 3}});
+}
+
+// A Gaussian position with independent x, y of variances lx >= ly: x = sqrt(lx) xi_1,
+// y = sqrt(ly) xi_2 (degree-1 terms, normalized by their norms).
+Eigen::VectorXd gaussianPosition(const GpcSystem& system, double lx, double ly) {
+  Eigen::VectorXd X = system.deterministicCoefficients(Eigen::Vector3d(1, 2, 0));
+  const auto& gamma = system.basis().norms();
+  X[system.index(0, 1)] = std::sqrt(lx / gamma[1]);
+  X[system.index(1, 2)] = std::sqrt(ly / gamma[2]);
+  return X;
+}
+
+// P(U + c V <= s), U, V independent chi2(1): by quadrature over U.
+double weightedChiSquareCdf(double c, double s) {
+  const boost::math::chi_squared_distribution<double> chi1(1);
+  if (c <= 0.0) return boost::math::cdf(chi1, s);
+  // u = s t^2 removes the 1 / sqrt(u) singularity of the chi2(1) density at 0.
+  auto f = [&](double t) {
+    const double u = s * t * t;
+    return 2.0 * s * t * boost::math::pdf(chi1, u) * boost::math::cdf(chi1, (s - u) / c);
+  };
+  return boost::math::quadrature::gauss_kronrod<double, 61>::integrate(f, 0.0, 1.0, 15, 1e-13);
+}
+
+double weightedChiSquareQuantile(double c, double p) {
+  std::uintmax_t iterations = 200;
+  const auto r = boost::math::tools::toms748_solve(
+      [&](double s) { return weightedChiSquareCdf(c, s) - p; }, 1e-6, 100.0,
+      boost::math::tools::eps_tolerance<double>(45), iterations);
+  return 0.5 * (r.first + r.second);
+}
+
+}  // namespace
+
+// Variance floor f: for x, y Gaussian with variances lx >= ly the floored distance is
+// U + c V with c = (1 + f) ly / (ly + f lx), so s(p) is the p-quantile of that weighted
+// chi-square sum (computed here by quadrature). Checked: the estimate against it; the ball of
+// radius sqrt(s lx) still holds probability >= p; an isotropic spread gives the same s for any f;
+// and s moves continuously as a tiny second spread appears, where f = 0 jumps from
+// chi2inv(p, 1) to chi2inv(p, 2).
+TEST(MonteCarloScaling, VarianceFloorMatchesItsClosedFormAndKeepsTheGuarantee) {
+  const auto system = robotGerms();
+  const double p = 0.95;
+  // The quadrature against the closed form of c = 1: U + V ~ chi2(2), cdf 1 - exp(-s / 2).
+  for (const double s : {0.5, 3.0, 9.0})
+    ASSERT_NEAR(weightedChiSquareCdf(1.0, s), 1.0 - std::exp(-0.5 * s), 1e-12) << s;
+  MonteCarloScalingOptions floored = sobol(16384, 16);
+  floored.varianceFloor = 0.1;
+  for (const double ratio : {0.05, 0.3}) {
+    const double lx = 0.04, ly = ratio * lx, f = floored.varianceFloor;
+    const double c = (1 + f) * ly / (ly + f * lx), exact = weightedChiSquareQuantile(c, p);
+    const Eigen::VectorXd X = gaussianPosition(*system, lx, ly);
+    int covered = 0;
+    for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+      MonteCarloScaling scaling(*system, floored, seed);
+      const ScalingEstimate e = scaling.estimate(*system, {0, 1}, X, p);
+      EXPECT_NEAR(e.quantile.value / exact, 1.0, 1e-2) << ratio << " seed " << seed;
+      covered += e.quantile.lower <= exact && exact <= e.quantile.upper;
+    }
+    EXPECT_GE(covered, 15) << ratio;
+    // The ball: P(lx U + ly V <= s lx) = P(U + (ly / lx) V <= s) >= p, and below the unfloored s.
+    EXPECT_GE(weightedChiSquareCdf(ratio, exact), p);
+    EXPECT_LT(exact, weightedChiSquareQuantile(1.0, p));
+  }
+  // Isotropic: the floor changes nothing.
+  MonteCarloScaling plain(*system, sobol(16384, 16), 5), withFloor(*system, floored, 5);
+  const Eigen::VectorXd round = gaussianPosition(*system, 0.04, 0.04);
+  EXPECT_NEAR(withFloor.estimate(*system, {0, 1}, round, p).quantile.value,
+              plain.estimate(*system, {0, 1}, round, p).quantile.value, 1e-12);
+  // A second spread 1e-11 .. 1e-8 of the first: with f = 0.01 s stays at chi2inv(p, 1) (up to
+  // c < 1e-6); with f = 0 it is chi2inv(p, 1) below the rank cut and chi2inv(p, 2) above.
+  floored.varianceFloor = 0.01;
+  MonteCarloScaling smooth(*system, floored, 5);
+  const double chi1 = boost::math::quantile(boost::math::chi_squared_distribution<double>(1), p);
+  const double chi2 = boost::math::quantile(boost::math::chi_squared_distribution<double>(2), p);
+  for (const double ratio : {1e-11, 1e-9, 1e-8}) {
+    const Eigen::VectorXd X = gaussianPosition(*system, 0.04, ratio * 0.04);
+    const double s = smooth.estimate(*system, {0, 1}, X, p).quantile.value;
+    EXPECT_NEAR(s / chi1, 1.0, 1e-2) << ratio;
+    const double raw = plain.estimate(*system, {0, 1}, X, p).quantile.value;
+    EXPECT_NEAR(raw / (ratio < 1e-10 ? chi1 : chi2), 1.0, 1e-2) << ratio;
+  }
+}
+
+// A neighbour knot's estimate is reused only where reuseNeighbours is set: a trajectory shifted
+// by one knot then keeps every estimate but the last; without it, the shifted knots are new.
+TEST(MonteCarloScaling, NeighbourReuseOnlyWhenAsked) {
+  const auto system = robotGerms();
+  Eigen::MatrixXd states(system->expandedSize(), 6);
+  for (int k = 0; k < 6; ++k) {
+    states.col(k) = system->deterministicCoefficients(Eigen::Vector3d(k, 1, 0));
+    for (int j = 1; j < system->terms(); ++j) {
+      states(system->index(0, j), k) = 0.01 * (k + 1) * std::sin(j + 2 * k);
+      states(system->index(1, j), k) = 0.02 * std::cos(j * (k + 1));
+    }
+  }
+  Eigen::MatrixXd shifted = states;
+  shifted.leftCols(5) = states.rightCols(5);
+  for (const bool neighbours : {true, false}) {
+    MonteCarloScalingOptions o = sobol(4096, 16);
+    o.reuseTolerance = 1e-3;
+    o.reuseNeighbours = neighbours;
+    MonteCarloScaling scaling(*system, o, 3);
+    Eigen::VectorXd s(6), t(6);
+    scaling.compute(*system, {0, 1}, states, 0.95, s);
+    scaling.compute(*system, {0, 1}, shifted, 0.95, t);
+    EXPECT_EQ(scaling.reusedKnots(), neighbours ? 6 : 1) << neighbours;  // knot 5 is unchanged
+    EXPECT_EQ(t.head(5), s.tail(5)) << neighbours;  // kept, or estimated anew: the same germs
+  }
 }

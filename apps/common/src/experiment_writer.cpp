@@ -40,6 +40,7 @@ ExperimentWriter::ExperimentWriter(const std::string& path, const Scenario& scen
     w.setAttribute("/scenario", "scaling_randomizations",
                    static_cast<std::int64_t>(o.randomizations));
     w.setAttribute("/scenario", "scaling_reuse_tolerance", o.reuseTolerance);
+    w.setAttribute("/scenario", "scaling_variance_floor", o.varianceFloor);
   }
   w.setAttribute("/scenario", "config", scenario.source.string());
   // Everything after defaults: the file can be checked and rerun without its JSON.

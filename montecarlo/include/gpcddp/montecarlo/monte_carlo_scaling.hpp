@@ -16,10 +16,21 @@
 //
 // Reuse: D depends on the knot's coefficients only through the form F = Z_h^T Sigma^+ Z_h
 // (Z_h the position's higher coefficients). A refresh keeps a knot's estimate from the refresh
-// before, at that knot or a neighbour, while ||F - F_kept|| <= reuseTolerance ||F_kept||
-// (Frobenius): in a receding horizon the uncertainty's shape changes little from one cycle to the
-// next, and shifts by one knot. Each knot reads only the refresh before and writes its own slot,
-// so results do not depend on the thread count.
+// before, at that knot or (reuseNeighbours) a neighbour, while
+// ||F - F_kept|| <= reuseTolerance ||F_kept|| (Frobenius): in a receding horizon the
+// uncertainty's shape changes little from one cycle to the next, and shifts by one knot. Each
+// knot reads only the refresh before and writes its own slot, so results do not depend on the
+// thread count.
+//
+// Variance floor f (options): the distance weighs the eigen-direction a of Sigma by
+// (1 + f) / (lambda_a + f lambda_max) instead of 1 / lambda_a. With f = 0 it is the paper's
+// Mahalanobis distance, and a direction whose spread is 1e-9 of the largest counts as a whole
+// dimension: s jumps (e.g. from chi2inv(p, 1) to chi2inv(p, 2)) as such a direction appears,
+// and the quadrotor's early knots, whose three spreads differ by 1e6, made its plans wander.
+// With f > 0, s moves continuously with the spreads' ratios, is never larger than with f = 0,
+// and the ball of radius sqrt(s lambda_max) still holds the p-region of the floored distance
+// (each (lambda_a + f lambda_max) / (1 + f) <= lambda_max): the chance constraint's guarantee
+// is kept. An isotropic Sigma gives the same s for every f.
 //
 // Singular Sigma: the pseudo-inverse over eigenvalues above relativeRankTolerance * lambda_max
 // (directions without spread carry no distance); Sigma = 0 (every sample equals the mean) gives
@@ -47,8 +58,16 @@ struct MonteCarloScalingOptions {
   GermSampling sampling = GermSampling::ScrambledSobol;
   int randomizations = 16;      ///< R >= 2 (ScrambledSobol only)
   double reuseTolerance = 0.0;  ///< relative change of F below which compute() keeps a knot's s
-  double confidence = 0.95;     ///< of the intervals
-  bool parallel = true;         ///< TBB over samples (estimate) or knots (compute)
+  /// Reuse a neighbour knot's estimate too: for receding-horizon solves, whose trajectory shifts
+  /// by one knot between refreshes. Off where one solve refreshes repeatedly: there a
+  /// neighbour's value makes s depend on the path of the iterates, and the open-loop plans
+  /// stopped converging at some seeds (docs/algorithms.md).
+  bool reuseNeighbours = true;
+  /// f >= 0: the distance's whitening is floored at f lambda_max (see formOf); 0 is the
+  /// paper's Mahalanobis distance.
+  double varianceFloor = 0.0;
+  double confidence = 0.95;  ///< of the intervals
+  bool parallel = true;      ///< TBB over samples (estimate) or knots (compute)
 };
 
 class MonteCarloScaling final : public ddp::ConfidenceScaling {

@@ -17,9 +17,11 @@ namespace gpcddp::mpc {
 std::shared_ptr<ddp::GpcSystem> makeGpcSystem(const ExperimentSpec& spec,
                                               bool withMeasurementNoise);
 
-/// The s(p) source named by the spec (one per planner: it carries the germ samples).
+/// The s(p) source named by the spec (one per planner: it carries the germ samples); a Monte
+/// Carlo one reuses neighbour knots only for solves that refresh once (receding horizon).
 std::shared_ptr<ddp::ConfidenceScaling> makeScaling(const ExperimentSpec& spec,
                                                     const ddp::GpcSystem& system,
+                                                    const ddp::SolverOptions& options,
                                                     std::uint64_t seed);
 
 class GpcPlanner {
