@@ -47,9 +47,9 @@ bool ValidationAccumulator::insideConfidenceRegion(int k, const Realization& r) 
     for (int b = 0; b < dim; ++b)
       proj += eig.eigenvectors()(b, a) *
               (r.states(obstacles_.positions[b], k) - prediction_.mean[k][obstacles_.positions[b]]);
-    const double l = eig.eigenvalues()[a];
+    const double l = eig.eigenvalues()[a], f = prediction_.varianceFloor;
     if (l > 1e-10 * lmax && lmax > 0)
-      d2 += proj * proj / l;
+      d2 += proj * proj * (1.0 + f) / (l + f * lmax);  // f = 0: the Mahalanobis distance
     else if (std::abs(proj) > 1e-9)
       return false;  // a deviation along a direction the model says has no spread
   }

@@ -214,3 +214,33 @@ TEST(SampleValidation, DivergenceAndSolverFailuresAreStatusesNeverNaNInTheStatis
     EXPECT_TRUE(st.covariance[k].allFinite());
   }
 }
+
+// Coverage tests the region s(p) describes: with a variance floor f, the floored distance
+// sum_a proj_a^2 (1 + f) / (l_a + f l_max). Sigma = diag(1, 0.01), s = 1: the point (0, 0.2) is
+// outside the plain ellipsoid (D = 4) and inside the floored one at f = 0.1 (D = 0.4); (0.9, 0)
+// is inside both (the largest direction keeps its weight), (0, 0.35) outside both (D = 1.225).
+TEST(ValidationAccumulator, CoverageUsesTheVarianceFloorOfItsScaling) {
+  Prediction prediction;
+  Eigen::MatrixXd sigma = Eigen::MatrixXd::Zero(2, 2);
+  sigma(0, 0) = 1.0;
+  sigma(1, 1) = 0.01;
+  prediction.mean.assign(2, Eigen::VectorXd::Zero(2));
+  prediction.covariance.assign(2, sigma);
+  prediction.scaling = Eigen::VectorXd::Ones(2);
+  const ObstacleSet obstacles{{0, 1}, {Eigen::VectorXd::Constant(2, 10.0)}, {0.1}};
+  for (const double floor : {0.0, 0.1}) {
+    prediction.varianceFloor = floor;
+    ValidationAccumulator acc(2, 2, obstacles, &prediction);
+    Eigen::VectorXd collisions(2);
+    Eigen::Matrix<double, 2, 3> points;
+    points << 0.0, 0.9, 0.0, 0.2, 0.0, 0.35;
+    for (int i = 0; i < 3; ++i) {
+      Realization r;
+      r.states = Eigen::MatrixXd::Zero(2, 2);
+      r.states.col(1) = points.col(i);
+      acc.add(r, collisions);
+    }
+    const ValidationStatistics st = acc.statistics();
+    EXPECT_DOUBLE_EQ(st.coverage[1], floor > 0 ? 2.0 / 3.0 : 1.0 / 3.0) << floor;
+  }
+}

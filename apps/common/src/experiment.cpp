@@ -168,6 +168,8 @@ ExperimentResult runExperiment(const Scenario& scenario, const std::vector<std::
         prediction.covariance.push_back(out.system->covariance(r.states.col(k)));
       }
       prediction.scaling = m.plan.scaling;
+      if (spec.scaling == mpc::ScalingSource::MonteCarlo)
+        prediction.varianceFloor = spec.scalingOptions.varianceFloor;
       const double planTime = m.plan.solveTime;
       runMethod(m, montecarlo::OpenLoopPolicy(r.controls), &prediction,
                 [&](montecarlo::Realization& real) {

@@ -105,6 +105,9 @@ struct Prediction {
   std::vector<VectorXd> mean;        ///< n each
   std::vector<MatrixXd> covariance;  ///< n x n each
   VectorXd scaling;                  ///< s(p) per knot (for coverage); empty: no coverage
+  /// The variance floor f s(p) was estimated with (MonteCarloScalingOptions): the coverage
+  /// tests the same floored distance, each eigen-direction weighed (1 + f) / (l_a + f l_max).
+  double varianceFloor = 0.0;
 };
 
 struct ValidationStatistics {
