@@ -35,8 +35,11 @@ std::shared_ptr<ddp::ConfidenceScaling> makeScaling(const ExperimentSpec& spec,
     // A neighbour knot's estimate serves a receding horizon's shift; within a solve that
     // refreshes repeatedly it would make s depend on the path of the iterates.
     montecarlo::MonteCarloScalingOptions o = spec.scalingOptions;
-    o.reuseNeighbours =
+    const bool recedingHorizon =
         options.refreshConstants == ddp::SolverOptions::ConstantsRefresh::OncePerSolve;
+    o.reuseNeighbours = recedingHorizon;
+    if (!recedingHorizon && spec.openLoopScalingSamples > 0)
+      o.samples = spec.openLoopScalingSamples;
     return std::make_shared<montecarlo::MonteCarloScaling>(system, o, seed);
   }
   return std::make_shared<ddp::GaussianScaling>();
@@ -67,9 +70,11 @@ std::shared_ptr<ddp::GpcChanceConstraints> makeConstraints(
     const ExperimentSpec& spec, const std::shared_ptr<const ddp::GpcSystem>& system, int horizon,
     const std::shared_ptr<ddp::ConfidenceScaling>& scaling, double tolerance) {
   if (spec.obstacles.empty()) return nullptr;
-  return std::make_shared<ddp::GpcChanceConstraints>(
+  auto c = std::make_shared<ddp::GpcChanceConstraints>(
       system, spec.positions, ddp::inflatedObstacles(spec.obstacles, tolerance), spec.probability,
       scaling, horizon);
+  c->setScalingRelaxation(spec.scalingRelaxation);
+  return c;
 }
 }  // namespace
 

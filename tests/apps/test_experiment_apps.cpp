@@ -371,7 +371,13 @@ TEST(ExperimentApps, RobotPlanScalingIsWithinTwoPercentOfAnIndependentEstimate) 
       std::make_shared<gpcddp::ddp::WheeledRobot>(sc["dt"].get<double>()), params,
       std::vector<gpcddp::ddp::UncertainInitialState>{},
       gpcddp::ddp::GpcSettings{order, std::vector<int>(params.size(), points)});
-  gpcddp::montecarlo::MonteCarloScaling reference(*system, 200000, 20261216, true);
+  // The independent estimate of the same quantity: plain draws, the scenario's variance floor.
+  gpcddp::montecarlo::MonteCarloScalingOptions plain;
+  plain.samples = 200000;
+  plain.sampling = gpcddp::montecarlo::GermSampling::Random;
+  plain.varianceFloor = sc["scaling"]["variance_floor"].get<double>();
+  ASSERT_GT(plain.varianceFloor, 0.0);
+  gpcddp::montecarlo::MonteCarloScaling reference(*system, plain, 20261216);
   for (int seed : {1, 2}) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     const fs::path out = scratch() / ("scaling" + std::to_string(seed) + ".h5");
@@ -390,6 +396,7 @@ TEST(ExperimentApps, RobotPlanScalingIsWithinTwoPercentOfAnIndependentEstimate) 
     const std::size_t knots = shape[0], n = shape[1], K1 = shape[2];
     ASSERT_EQ(ci.rows(), static_cast<Eigen::Index>(knots));
     EXPECT_EQ(r.readIntegerAttribute("/scenario", "scaling_samples"), 16384);
+    EXPECT_EQ(r.readIntegerAttribute("/scenario", "scaling_open_loop_samples"), 65536);
     for (std::size_t k = 1; k < knots; ++k) {
       Eigen::VectorXd X(static_cast<Eigen::Index>(n * K1));
       for (std::size_t i = 0; i < n; ++i)

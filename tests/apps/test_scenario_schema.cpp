@@ -137,6 +137,8 @@ TEST(ScenarioSchema, WrongTypesAndConflictingFieldsAreRefused) {
        "'scaling.reuse_tolerance' = 0.5 is out of range: allowed [0, 0.1]"},
       {[](json& j) { j["scaling"]["variance_floor"] = -0.1; },
        "'scaling.variance_floor' = -0.1 is out of range: allowed [0, 1]"},
+      {[](json& j) { j["scaling"]["relaxation"] = 0; },
+       "'scaling.relaxation' = 0 is out of range: allowed (0, 1]"},
       {[](json& j) { j["solver"]["open_loop_refresh_s"] = "sometimes"; },
        "'solver.open_loop_refresh_s' is 'sometimes': allowed every_step, every_subproblem"},
   };

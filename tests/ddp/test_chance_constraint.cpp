@@ -207,4 +207,46 @@ TEST(ChanceConstraint, RejectsBadConfiguration) {
   GpcChanceConstraints c(system, {0, 1}, {{Eigen::Vector2d(1, 1), 0.3}}, 0.9, scaling, 10);
   EXPECT_THROW(c.setBoundOrder(1), std::invalid_argument);
   EXPECT_THROW(c.setBoundOrder(33), std::invalid_argument);
+  for (const double beta : {0.0, -0.1, 1.5, std::nan("")})
+    EXPECT_THROW(c.setScalingRelaxation(beta), std::invalid_argument) << beta;
+}
+
+namespace {
+// A scaling source that returns the value it was set to at every knot.
+class SetScaling final : public ConfidenceScaling {
+ public:
+  void compute(const GpcSystem&, const std::vector<int>&, const ConstMatrixRef&, double,
+               VectorRef s) override {
+    s.setConstant(value);
+  }
+  std::string name() const override { return "set"; }
+  double value = 0.0;
+};
+}  // namespace
+
+// Relaxation beta: each accepted step (onNominalStep) moves s the fraction beta of the way to
+// the source's value, from chi2inv(p, 2) at construction; a nominal (onNominalTrajectory) takes
+// the source's value; beta = 1 is the plain refresh either way. Repeated steps converge
+// geometrically to the source's value: s_k - v = (1 - beta)^k (s_0 - v).
+TEST(ChanceConstraint, RelaxedRefreshMovesPartOfTheWay) {
+  const auto system = paperRobotGpcSystem();
+  auto source = std::make_shared<SetScaling>();
+  GpcChanceConstraints c(system, {0, 1}, {{Eigen::Vector2d(1, 1), 0.3}}, 0.95, source, 4);
+  const double chi2 = 5.991464547107979;  // chi2inv(0.95, 2)
+  ASSERT_NEAR(c.scalingPerKnot()[2], chi2, 1e-12);
+  const MatrixXd states = MatrixXd::Zero(system->expandedSize(), 5);
+  const MatrixXd controls = MatrixXd::Zero(2, 4);
+  c.setScalingRelaxation(0.25);
+  source->value = 8.0;
+  for (int k = 1; k <= 3; ++k) {
+    c.onNominalStep(states, controls);
+    EXPECT_NEAR(c.scalingPerKnot()[1], 8.0 + std::pow(0.75, k) * (chi2 - 8.0), 1e-12) << k;
+  }
+  source->value = 7.0;
+  c.onNominalTrajectory(states, controls);
+  EXPECT_EQ(c.scalingPerKnot(), VectorXd::Constant(5, 7.0));
+  c.setScalingRelaxation(1.0);
+  source->value = 6.5;
+  c.onNominalStep(states, controls);
+  EXPECT_EQ(c.scalingPerKnot(), VectorXd::Constant(5, 6.5));
 }

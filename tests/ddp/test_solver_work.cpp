@@ -46,7 +46,11 @@ class CountingConstraint final : public Constraint {
     ++refreshes;
     inner_->onNominalTrajectory(states, controls);
   }
-  long refreshes = 0;
+  void onNominalStep(const ConstMatrixRef& states, const ConstMatrixRef& controls) override {
+    ++steps;
+    inner_->onNominalStep(states, controls);
+  }
+  long refreshes = 0, steps = 0;
   mutable std::vector<long> calls;
   mutable std::vector<Eigen::VectorXd> lastState;
   mutable long repeats = 0;
@@ -95,7 +99,9 @@ TEST(SolverWork, ConstraintDerivativesOncePerNominalTrajectory) {
 }
 
 // SolverOptions::refreshConstants: the constraints' trajectory constants are refreshed on the
-// initial nominal and then at every accepted step, after every subproblem, or never again.
+// initial nominal and then at every accepted step, after every subproblem, or never again; at
+// every step, the initial nominal is a step too (onNominalStep: a relaxed refresh continues from
+// the constraint's current constants).
 TEST(SolverWork, TheRefreshPolicyDecidesWhenConstraintConstantsAreRefreshed) {
   using Refresh = SolverOptions::ConstantsRefresh;
   for (Refresh policy : {Refresh::EveryStep, Refresh::EverySubproblem, Refresh::OncePerSolve}) {
@@ -112,13 +118,16 @@ TEST(SolverWork, TheRefreshPolicyDecidesWhenConstraintConstantsAreRefreshed) {
     const long nominals = static_cast<long>(r.costHistory.size());  // initial + accepted steps
     switch (policy) {
       case Refresh::EveryStep:
-        EXPECT_EQ(counting->refreshes, nominals);
+        EXPECT_EQ(counting->steps, nominals);
+        EXPECT_EQ(counting->refreshes, 0);
         break;
       case Refresh::EverySubproblem:
         EXPECT_EQ(counting->refreshes, 1 + r.outerIterations);
+        EXPECT_EQ(counting->steps, 0);
         break;
       case Refresh::OncePerSolve:
         EXPECT_EQ(counting->refreshes, 1);
+        EXPECT_EQ(counting->steps, 0);
         break;
     }
   }

@@ -36,11 +36,15 @@ ExperimentWriter::ExperimentWriter(const std::string& path, const Scenario& scen
   if (spec.scaling == mpc::ScalingSource::MonteCarlo) {
     const montecarlo::MonteCarloScalingOptions& o = spec.scalingOptions;
     w.setAttribute("/scenario", "scaling_samples", static_cast<std::int64_t>(o.samples));
+    w.setAttribute("/scenario", "scaling_open_loop_samples",
+                   static_cast<std::int64_t>(
+                       spec.openLoopScalingSamples > 0 ? spec.openLoopScalingSamples : o.samples));
     w.setAttribute("/scenario", "scaling_sampling", std::string(germSamplingName(o.sampling)));
     w.setAttribute("/scenario", "scaling_randomizations",
                    static_cast<std::int64_t>(o.randomizations));
     w.setAttribute("/scenario", "scaling_reuse_tolerance", o.reuseTolerance);
     w.setAttribute("/scenario", "scaling_variance_floor", o.varianceFloor);
+    w.setAttribute("/scenario", "scaling_relaxation", spec.scalingRelaxation);
   }
   w.setAttribute("/scenario", "config", scenario.source.string());
   // Everything after defaults: the file can be checked and rerun without its JSON.

@@ -555,9 +555,9 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
   parseSolver(in, root, s);
   if (in.has(root, "scaling")) {
     const json& sp = root["scaling"];
-    in.onlyKeys(
-        sp, "scaling",
-        {"source", "samples", "sampling", "randomizations", "reuse_tolerance", "variance_floor"});
+    in.onlyKeys(sp, "scaling",
+                {"source", "samples", "sampling", "randomizations", "reuse_tolerance",
+                 "variance_floor", "relaxation", "open_loop_samples"});
     s.scaling = in.choice(sp, "source", "scaling.source",
                           {scalingSourceName(mpc::ScalingSource::Gaussian),
                            scalingSourceName(mpc::ScalingSource::MonteCarlo)}) == 0
@@ -577,14 +577,23 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
           static_cast<int>(in.integer(sp, "randomizations", "scaling.randomizations", 2, 1024));
     if (in.has(sp, "reuse_tolerance"))
       o.reuseTolerance = in.number(sp, "reuse_tolerance", "scaling.reuse_tolerance", 0.0, 0.1);
+    if (in.has(sp, "relaxation"))
+      s.scalingRelaxation = in.number(sp, "relaxation", "scaling.relaxation", 0.0, 1.0, true);
     if (in.has(sp, "variance_floor"))
       o.varianceFloor = in.number(sp, "variance_floor", "scaling.variance_floor", 0.0, 1.0);
+    if (in.has(sp, "open_loop_samples"))
+      s.openLoopScalingSamples =
+          in.integer(sp, "open_loop_samples", "scaling.open_loop_samples", 100, 1000000);
     if (o.sampling == montecarlo::GermSampling::ScrambledSobol) {
       // Each randomization is a whole Sobol' net: samples / randomizations rounds up to a power
       // of two (at least 16); the file records the count used.
-      long m = 16;
-      while (m * o.randomizations < o.samples) m *= 2;
-      o.samples = m * o.randomizations;
+      auto whole = [&](long samples) {
+        long m = 16;
+        while (m * o.randomizations < samples) m *= 2;
+        return m * o.randomizations;
+      };
+      o.samples = whole(o.samples);
+      if (s.openLoopScalingSamples > 0) s.openLoopScalingSamples = whole(s.openLoopScalingSamples);
     }
   }
   s.measurementNoiseStd =
@@ -711,12 +720,15 @@ std::string resolvedScenarioJson(const Scenario& sc) {
                  {"mpc_plan_before_start", s.mpcPlanBeforeStart},
                  {"penalty_init", s.openLoopSolver.penaltyInit}};
   const montecarlo::MonteCarloScalingOptions& so = s.scalingOptions;
-  j["scaling"] = {{"source", scalingSourceName(s.scaling)},
-                  {"sampling", germSamplingName(so.sampling)},
-                  {"samples", so.samples},
-                  {"randomizations", so.randomizations},
-                  {"reuse_tolerance", so.reuseTolerance},
-                  {"variance_floor", so.varianceFloor}};
+  j["scaling"] = {
+      {"source", scalingSourceName(s.scaling)},
+      {"sampling", germSamplingName(so.sampling)},
+      {"samples", so.samples},
+      {"randomizations", so.randomizations},
+      {"reuse_tolerance", so.reuseTolerance},
+      {"variance_floor", so.varianceFloor},
+      {"relaxation", s.scalingRelaxation},
+      {"open_loop_samples", s.openLoopScalingSamples > 0 ? s.openLoopScalingSamples : so.samples}};
   j["measurement_noise_std"] =
       array(s.measurementNoiseStd.size() > 0
                 ? s.measurementNoiseStd

@@ -115,6 +115,7 @@ GpcChanceConstraints::GpcChanceConstraints(std::shared_ptr<const GpcSystem> syst
   if (horizon < 1) throw std::invalid_argument("GpcChanceConstraints: horizon must be >= 1");
   s_ =
       Eigen::VectorXd::Constant(horizon + 1, GaussianScaling::chiSquareQuantile(probability_, dim));
+  fresh_ = s_;
 }
 
 void GpcChanceConstraints::setForm(ObstacleForm form) {
@@ -137,6 +138,23 @@ void GpcChanceConstraints::setScaling(const Eigen::VectorXd& s) {
 void GpcChanceConstraints::onNominalTrajectory(const ConstMatrixRef& states,
                                                const ConstMatrixRef&) {
   scaling_->compute(*system_, positions_, states, probability_, s_);
+}
+
+void GpcChanceConstraints::onNominalStep(const ConstMatrixRef& states,
+                                         const ConstMatrixRef& controls) {
+  if (relaxation_ == 1.0) {
+    onNominalTrajectory(states, controls);
+    return;
+  }
+  scaling_->compute(*system_, positions_, states, probability_, fresh_);
+  s_ += relaxation_ * (fresh_ - s_);
+}
+
+void GpcChanceConstraints::setScalingRelaxation(double beta) {
+  if (!(beta > 0.0 && beta <= 1.0))
+    throw std::invalid_argument("GpcChanceConstraints: scaling relaxation " + std::to_string(beta) +
+                                " is out of range: (0, 1]");
+  relaxation_ = beta;
 }
 
 double GpcChanceConstraints::confidenceRadius(int k, const ConstVectorRef& X) const {

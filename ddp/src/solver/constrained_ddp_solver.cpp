@@ -111,7 +111,9 @@ double ConstrainedDdpSolver::violationOf(const ConstVectorRef& x0, const ConstMa
   return maxViolation(true);
 }
 
-const MatrixXd& ConstrainedDdpSolver::candidateStates() const { return ws_->Xtrial; }
+const MatrixXd& ConstrainedDdpSolver::candidateStates() const {
+  return ws_->Xtrial;
+}
 
 const SolverResult& ConstrainedDdpSolver::finish(SolverStatus status) {
   const Workspace& w = *ws_;
@@ -168,7 +170,8 @@ ConstrainedDdpSolver::InnerOutcome ConstrainedDdpSolver::solveSubproblem(const C
     info.expectedReduction = -(alpha * w.expected1 + alpha * alpha * w.expected2);
     if (alpha > 0.0) {
       const double reduction = w.merit.total() - trial.total();
-      acceptTrial(o.refreshConstants == SolverOptions::ConstantsRefresh::EveryStep);
+      acceptTrial(o.refreshConstants == SolverOptions::ConstantsRefresh::EveryStep ? Refresh::Step
+                                                                                   : Refresh::None);
       w.merit = evaluateMerit(false);  // the constraints' constants may have changed
       if (!std::isfinite(w.merit.total()) || !linearize(true))
         return InnerOutcome::NumericalFailure;
@@ -221,7 +224,11 @@ const SolverResult& ConstrainedDdpSolver::solve(const ConstVectorRef& x0,
   w.Utrial = initialControls.cwiseMax(problem_.controlLower.replicate(1, N))
                  .cwiseMin(problem_.controlUpper.replicate(1, N));
   const bool finiteStart = w.Utrial.allFinite() && rollout(x0, 0.0, false);
-  acceptTrial(true);
+  // Refreshed at every step: the initial nominal is a step too (a constraint that relaxes its
+  // constants moves them from where they are, e.g. from a Gaussian s(p) towards a Monte Carlo
+  // one: a continuation); otherwise the solve starts from the initial nominal's own constants.
+  acceptTrial(o.refreshConstants == SolverOptions::ConstantsRefresh::EveryStep ? Refresh::Step
+                                                                               : Refresh::Initial);
   w.merit = Merit{NAN, 0.0};
   if (!finiteStart) return finish(SolverStatus::NumericalFailure);
   w.merit = evaluateMerit(false);

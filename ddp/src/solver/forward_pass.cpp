@@ -66,15 +66,17 @@ double ConstrainedDdpSolver::maxViolation(bool trial) const {
   return v;
 }
 
-void ConstrainedDdpSolver::acceptTrial(bool refresh) {
+void ConstrainedDdpSolver::acceptTrial(Refresh refresh) {
   Workspace& w = *ws_;
   w.X.swap(w.Xtrial);
   w.U.swap(w.Utrial);
   w.G.swap(w.Gtrial);
   // Constants that depend on the trajectory (e.g. the chance constraints' s(p)) are refreshed
   // here and then held fixed through the derivatives and the next line search.
-  if (refresh)
+  if (refresh == Refresh::Initial)
     for (const auto& c : w.constraints) c->onNominalTrajectory(w.X, w.U);
+  else if (refresh == Refresh::Step)
+    for (const auto& c : w.constraints) c->onNominalStep(w.X, w.U);
 }
 
 double ConstrainedDdpSolver::lineSearch(const ConstVectorRef& x0, Merit& trialMerit) {

@@ -66,8 +66,10 @@ class ConstrainedDdpSolver {
   bool rollout(const ConstVectorRef& x0, double alpha, bool closedLoop);
   Merit evaluateMerit(bool trial);
   double maxViolation(bool trial) const;
-  /// refresh: call the constraints' onNominalTrajectory on the accepted trajectory.
-  void acceptTrial(bool refresh);
+  /// refresh: the constraints' onNominalTrajectory (Initial: a solve's first nominal) or
+  /// onNominalStep (Step: an accepted step) on the accepted trajectory, or none.
+  enum class Refresh { None, Initial, Step };
+  void acceptTrial(Refresh refresh);
   // The steps of an iteration.
   bool linearize(bool withDynamics);
   double stationarity();

@@ -46,6 +46,14 @@ class Constraint {
     (void)states;
     (void)controls;
   }
+  /// Called instead of onNominalTrajectory for the accepted steps of one solve
+  /// (SolverOptions::ConstantsRefresh::EveryStep), i.e. not for a solve's initial nominal nor
+  /// for a candidate's check: a constraint may move its constants part of the way towards the
+  /// new trajectory's (a relaxed fixed-point iteration, see GpcChanceConstraints). By default
+  /// the same as onNominalTrajectory.
+  virtual void onNominalStep(const ConstMatrixRef& states, const ConstMatrixRef& controls) {
+    onNominalTrajectory(states, controls);
+  }
 };
 
 }  // namespace gpcddp::ddp

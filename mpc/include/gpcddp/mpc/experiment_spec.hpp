@@ -66,9 +66,9 @@ struct ExperimentSpec {
   /// solve's plan nor the previous plan is feasible for the new prediction (mpc/plan_selection):
   /// the robot's standstill (0), the quadrotor's hover forces.
   VectorXd safeControl;
-  ddp::SolverOptions openLoopSolver;  ///< gPC CDDP over N
+  ddp::SolverOptions openLoopSolver;                              ///< gPC CDDP over N
   ddp::SolverOptions mpcSolver = recedingHorizonSolverOptions();  ///< each receding-horizon solve
-  int mpcFirstMaxIterations = 200;    ///< the first (cold-started) MPC solve
+  int mpcFirstMaxIterations = 200;  ///< the first (cold-started) MPC solve
   /// Solve the first cycle from x0 once, before the loop starts (as a controller is switched on
   /// with a plan), with mpcFirstMaxIterations; every realization's first online solve is then
   /// warm-started from it and runs on the mpcSolver budget like the others.
@@ -78,12 +78,20 @@ struct ExperimentSpec {
   bool mpcWarmStartMultipliers = true;
   /// With mpcWarmStartMultipliers: carry the penalties too (else they restart at penaltyInit).
   bool mpcWarmStartPenalties = false;
-  /// s(p): chi2inv(p, dim) (the default: see docs/limitations.md), or Monte Carlo as in the
-  /// paper.
+  /// s(p): chi2inv(p, dim) (the default when a scenario names none), or Monte Carlo as in the
+  /// paper (both scenarios).
   ScalingSource scaling = ScalingSource::Gaussian;
+  /// The fraction of the way s(p) moves towards the new plan's at each accepted step of a solve
+  /// that refreshes it every step (GpcChanceConstraints::setScalingRelaxation): 1 jumps, which
+  /// with a Monte Carlo s(p) cycled or stalled on some layouts and seeds (docs/algorithms.md).
+  double scalingRelaxation = 0.3;
   /// The Monte Carlo s(p): samples, germ sampling, randomizations, reuse between refreshes.
   /// Each planner's estimator runs serially (realizations are what runs in parallel).
   montecarlo::MonteCarloScalingOptions scalingOptions = defaultScalingOptions();
+  /// Samples M of the open-loop plan's Monte Carlo s(p) (solves that refresh more than once);
+  /// 0: scalingOptions.samples. The plan is solved once and its s(p) is the one reported, so it
+  /// can afford the smaller error; the receding horizon's step needs the speed.
+  long openLoopScalingSamples = 0;
   VectorXd measurementNoiseStd;  ///< per state; empty or zeros: exact state
   /// The receding-horizon methods' cost-to-go: track a guide path (mpc/guide_path.hpp) instead
   /// of the goal. Computed once from the scenario (makeGuidePath); null: track the goal.

@@ -25,7 +25,13 @@
 //    (a valid subgradient) and each gap lambda_max - lambda_k is floored at
 //    gapFloor * max(lambda_max, eps^2 / s), which bounds the Hessian.
 // s(p) per knot is a constant during each derivative evaluation and line search: it is refreshed
-// from the ConfidenceScaling source each time the solver accepts a new nominal trajectory.
+// from the ConfidenceScaling source each time the solver accepts a new nominal trajectory. The
+// derivatives leave out ds/dX, so refreshing at every step is a fixed-point iteration on s; with
+// a Monte Carlo s(p) it cycled or stalled on some layouts and seeds. A relaxation beta < 1 moves
+// s at each accepted step (onNominalStep) only the fraction beta of the way to the new
+// trajectory's value; the fixed points are the same (s = s(p) of the plan), reached without the
+// jumps. A solve's initial nominal and a candidate's check (onNominalTrajectory) take the fresh
+// values.
 
 #include <memory>
 #include <vector>
@@ -76,6 +82,12 @@ class GpcChanceConstraints final : public Constraint {
   void derivatives(int k, const ConstVectorRef& X, const ConstVectorRef& u,
                    ConstraintDerivatives& d) const override;
   void onNominalTrajectory(const ConstMatrixRef& states, const ConstMatrixRef& controls) override;
+  /// s += beta (s(p) of states - s): see the header comment.
+  void onNominalStep(const ConstMatrixRef& states, const ConstMatrixRef& controls) override;
+  /// beta in (0, 1]; 1 (default): every step takes the fresh s(p). Throws std::invalid_argument
+  /// outside that range.
+  void setScalingRelaxation(double beta);
+  double scalingRelaxation() const { return relaxation_; }
 
   /// s(p) per knot from the last refresh.
   const Eigen::VectorXd& scalingPerKnot() const { return s_; }
@@ -104,7 +116,8 @@ class GpcChanceConstraints final : public Constraint {
   double epsilon_;
   int boundOrder_ = kDefaultBoundOrder;
   ObstacleForm form_ = ObstacleForm::Distance;
-  Eigen::VectorXd s_;
+  double relaxation_ = 1.0;
+  Eigen::VectorXd s_, fresh_;  // fresh_: the relaxed step's new values (no allocation per step)
 };
 
 }  // namespace gpcddp::ddp
