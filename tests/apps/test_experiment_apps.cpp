@@ -396,7 +396,7 @@ TEST(ExperimentApps, RobotPlanScalingIsWithinTwoPercentOfAnIndependentEstimate) 
     const std::size_t knots = shape[0], n = shape[1], K1 = shape[2];
     ASSERT_EQ(ci.rows(), static_cast<Eigen::Index>(knots));
     EXPECT_EQ(r.readIntegerAttribute("/scenario", "scaling_samples"), 16384);
-    EXPECT_EQ(r.readIntegerAttribute("/scenario", "scaling_open_loop_samples"), 65536);
+    EXPECT_EQ(r.readIntegerAttribute("/scenario", "scaling_open_loop_samples"), 32768);
     for (std::size_t k = 1; k < knots; ++k) {
       Eigen::VectorXd X(static_cast<Eigen::Index>(n * K1));
       for (std::size_t i = 0; i < n; ++i)
