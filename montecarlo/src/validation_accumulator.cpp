@@ -48,8 +48,10 @@ bool ValidationAccumulator::insideConfidenceRegion(int k, const Realization& r) 
       proj += eig.eigenvectors()(b, a) *
               (r.states(obstacles_.positions[b], k) - prediction_.mean[k][obstacles_.positions[b]]);
     const double l = eig.eigenvalues()[a], f = prediction_.varianceFloor;
-    if (l > 1e-10 * lmax && lmax > 0)
-      d2 += proj * proj * (1.0 + f) / (l + f * lmax);  // f = 0: the Mahalanobis distance
+    if (lmax > 0 && (f > 0 || l > 1e-10 * lmax))
+      // f = 0: the Mahalanobis distance; f > 0: every direction has a finite weight, at most
+      // (1 + f) / (f l_max), as in the estimator of s(p).
+      d2 += proj * proj * (1.0 + f) / (std::max(l, 0.0) + f * lmax);
     else if (std::abs(proj) > 1e-9)
       return false;  // a deviation along a direction the model says has no spread
   }

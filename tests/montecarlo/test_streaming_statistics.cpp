@@ -243,4 +243,22 @@ TEST(ValidationAccumulator, CoverageUsesTheVarianceFloorOfItsScaling) {
     const ValidationStatistics st = acc.statistics();
     EXPECT_DOUBLE_EQ(st.coverage[1], floor > 0 ? 2.0 / 3.0 : 1.0 / 3.0) << floor;
   }
+  // A direction without spread: f = 0 counts any deviation along it as outside; f = 0.1 gives it
+  // the finite weight (1 + f) / (f l_max): (0, 0.05) has D = 0.0025 * 11 = 0.0275, inside.
+  prediction.covariance.assign(2, sigma);
+  for (auto& c : prediction.covariance) c(1, 1) = 0.0;
+  for (const double floor : {0.0, 0.1}) {
+    prediction.varianceFloor = floor;
+    ValidationAccumulator acc(2, 2, obstacles, &prediction);
+    Eigen::VectorXd collisions(2);
+    Realization r;
+    r.states = Eigen::MatrixXd::Zero(2, 2);
+    for (const double y : {0.05, -0.05}) {  // two: the statistics need F > 1
+      r.states(1, 1) = y;
+      acc.add(r, collisions);
+    }
+    const ValidationStatistics st = acc.statistics();
+    ASSERT_EQ(st.coverage.size(), 2);
+    EXPECT_DOUBLE_EQ(st.coverage[1], floor > 0 ? 1.0 : 0.0) << floor;
+  }
 }

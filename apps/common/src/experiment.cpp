@@ -205,6 +205,16 @@ std::string validityWarnings(const ExperimentResult& res) {
   const mpc::ExperimentSpec& spec = res.scenario.spec;
   for (const auto& m : res.methods) {
     if (!m.hasPlan) continue;
+    // Its realizations count as issues (status 1); say why once, with the solver's numbers.
+    if (m.plan.status != ddp::toString(ddp::SolverStatus::Converged)) {
+      char line[256];
+      std::snprintf(line, sizeof line,
+                    "warning: %s: the open-loop plan did not converge (%s after %d iterations, "
+                    "max violation %.2e, relative stationarity %.2e)\n",
+                    m.name.c_str(), m.plan.status.c_str(), m.plan.iterations, m.plan.maxViolation,
+                    m.plan.relativeStationarity);
+      s << line;
+    }
     const Eigen::MatrixXd ci = coverageInterval(m);
     const int from = coverageTooNarrowFrom(ci, spec.probability);
     if (from >= 0) {
