@@ -139,6 +139,10 @@ TEST(ScenarioSchema, WrongTypesAndConflictingFieldsAreRefused) {
        "'scaling.variance_floor' = -0.1 is out of range: allowed [0, 1]"},
       {[](json& j) { j["scaling"]["relaxation"] = 0; },
        "'scaling.relaxation' = 0 is out of range: allowed (0, 1]"},
+      {[](json& j) { j["scaling"]["relaxation"] = "x"; },
+       "'scaling.relaxation' must be a number in (0, 1]"},
+      {[](json& j) { j["scaling"]["samples"] = 1000.5; },
+       "'scaling.samples' must be an integer in [100, 1000000]"},
       {[](json& j) { j["solver"]["open_loop_refresh_s"] = "sometimes"; },
        "'solver.open_loop_refresh_s' is 'sometimes': allowed every_step, every_subproblem"},
   };

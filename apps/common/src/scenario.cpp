@@ -93,13 +93,16 @@ class Reader {
   double number(const json& obj, const std::string& key, const std::string& path, double lo,
                 double hi, bool loOpen = false, bool hiOpen = false) const {
     const json& v = at(obj, key, path);
-    if (!v.is_number()) fail(path, "must be a number");
+    std::string range = loOpen ? "(" : "[";
+    range += str(lo);
+    range += ", ";
+    range += str(hi);
+    range += hiOpen ? ")" : "]";
+    if (!v.is_number()) fail(path, "must be a number in " + range);
     const double x = v.get<double>();
     if (!std::isfinite(x)) fail(path, "must be finite");
     const bool okLo = loOpen ? x > lo : x >= lo, okHi = hiOpen ? x < hi : x <= hi;
-    if (!okLo || !okHi)
-      fail(path, "= " + str(x) + " is out of range: allowed " + (loOpen ? "(" : "[") + str(lo) +
-                     ", " + str(hi) + (hiOpen ? ")" : "]"));
+    if (!okLo || !okHi) fail(path, "= " + str(x) + " is out of range: allowed " + range);
     return x;
   }
   int integer(const json& obj, const std::string& key, const std::string& path, long lo,
@@ -109,9 +112,9 @@ class Reader {
   long long integer64(const json& obj, const std::string& key, const std::string& path,
                       long long lo, long long hi) const {
     const json& v = at(obj, key, path);
-    if (!v.is_number_integer()) fail(path, "must be an integer");
-    const auto range =
-        "is out of range: allowed [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+    const std::string interval = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+    if (!v.is_number_integer()) fail(path, "must be an integer in " + interval);
+    const auto range = "is out of range: allowed " + interval;
     // Above the signed 64-bit range nlohmann stores an unsigned: compare it as one.
     if (v.is_number_unsigned() && v.get<unsigned long long>() > static_cast<unsigned long long>(hi))
       fail(path, "= " + std::to_string(v.get<unsigned long long>()) + " " + range);
