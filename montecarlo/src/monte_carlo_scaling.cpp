@@ -137,13 +137,12 @@ MonteCarloScaling::Form MonteCarloScaling::formOf(
     form.F = Eigen::MatrixXd::Zero(k1 - 1, k1 - 1);
     return form;
   }
-  // Floored whitening (header: variance floor): direction a weighs
-  // (1 + f) / (lambda_a + f lambda_max).
+  // Floored whitening (header: variance floor).
   const double floor = options_.varianceFloor;
   Eigen::MatrixXd w(form.rank, dim);
   for (int r = 0; r < form.rank; ++r)
     w.row(r) = eig.eigenvectors().col(kept[r]).transpose() *
-               std::sqrt((1.0 + floor) / (eig.eigenvalues()[kept[r]] + floor * lambdaMax));
+               std::sqrt(flooredWeight(eig.eigenvalues()[kept[r]], lambdaMax, floor));
   form.mapT = (w * higher).transpose();  // contiguous columns
   form.F = form.mapT * form.mapT.transpose();
   return form;
@@ -214,8 +213,8 @@ ScalingEstimate MonteCarloScaling::estimateForm(const Form& form, double probabi
   const long samples = options_.samples;
   if (distances.size() != static_cast<std::size_t>(samples))
     distances.resize(static_cast<std::size_t>(samples));
-  // The whitened map has unit gamma-weighted row norms, so with finite germs every D is finite
-  // when the map is.
+  // The whitened map's gamma-weighted row norms are at most 1, so with finite germs every D is
+  // finite when the map is.
   if (!form.mapT.allFinite())
     throw std::invalid_argument("MonteCarloScaling: non-finite coefficients");
   auto fill = [&](long begin, long end) {

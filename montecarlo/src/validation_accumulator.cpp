@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "gpcddp/montecarlo/monte_carlo_scaling.hpp"
+
 namespace gpcddp::montecarlo {
 
 ValidationAccumulator::ValidationAccumulator(int stateSize, int knots, ObstacleSet obstacles,
@@ -51,7 +53,7 @@ bool ValidationAccumulator::insideConfidenceRegion(int k, const Realization& r) 
     if (lmax > 0 && (f > 0 || l > 1e-10 * lmax))
       // f = 0: the Mahalanobis distance; f > 0: every direction has a finite weight, at most
       // (1 + f) / (f l_max), as in the estimator of s(p).
-      d2 += proj * proj * (1.0 + f) / (std::max(l, 0.0) + f * lmax);
+      d2 += proj * proj * flooredWeight(l, lmax, f);
     else if (std::abs(proj) > 1e-9)
       return false;  // a deviation along a direction the model says has no spread
   }

@@ -38,8 +38,7 @@ std::shared_ptr<ddp::ConfidenceScaling> makeScaling(const ExperimentSpec& spec,
     const bool recedingHorizon =
         options.refreshConstants == ddp::SolverOptions::ConstantsRefresh::OncePerSolve;
     o.reuseNeighbours = recedingHorizon;
-    if (!recedingHorizon && spec.openLoopScalingSamples > 0)
-      o.samples = spec.openLoopScalingSamples;
+    if (!recedingHorizon) o.samples = spec.openLoopSamples();
     return std::make_shared<montecarlo::MonteCarloScaling>(system, o, seed);
   }
   return std::make_shared<ddp::GaussianScaling>();

@@ -14,7 +14,7 @@
 #include <set>
 
 #include "../support/carrier_model.hpp"
-#include "gpcddp/ddp/models/wheeled_robot.hpp"
+#include "../support/reference_problems.hpp"
 #include "gpcddp/montecarlo/monte_carlo_scaling.hpp"
 #include "gpcddp/montecarlo/scrambled_sobol.hpp"
 
@@ -162,10 +162,7 @@ TEST(MonteCarloScaling, OptionsOutOfRangeAreRefused) {
 // a neighbouring knot), a larger change is estimated anew; with tolerance 0 nothing is reused.
 // Serial and parallel refreshes agree exactly.
 TEST(MonteCarloScaling, KnotsThatMovedLessThanTheToleranceAreReused) {
-  const auto system = std::make_shared<GpcSystem>(
-      std::make_shared<gpcddp::ddp::WheeledRobot>(0.02),
-      std::vector<RandomVariable>(3, RandomVariable::normalFromVariance(0.2, 1.5e-3)),
-      std::vector<UncertainInitialState>{}, GpcSettings{2, {3, 3, 3}});
+  const auto system = gpcddp::testing::paperRobotGpcSystem();
   Eigen::MatrixXd states(system->expandedSize(), 6);
   for (int k = 0; k < 6; ++k) {
     states.col(k) = system->deterministicCoefficients(Eigen::Vector3d(k, 1, 0));
@@ -213,13 +210,6 @@ TEST(MonteCarloScaling, KnotsThatMovedLessThanTheToleranceAreReused) {
 
 namespace {
 
-std::shared_ptr<GpcSystem> robotGerms() {
-  return std::make_shared<GpcSystem>(
-      std::make_shared<gpcddp::ddp::WheeledRobot>(0.02),
-      std::vector<RandomVariable>(3, RandomVariable::normal(0.2, 0.04)),
-      std::vector<UncertainInitialState>{}, GpcSettings{2, {3, 3, 3}});
-}
-
 // A Gaussian position with independent x, y of variances lx >= ly: x = sqrt(lx) xi_1,
 // y = sqrt(ly) xi_2 (degree-1 terms, normalized by their norms).
 Eigen::VectorXd gaussianPosition(const GpcSystem& system, double lx, double ly) {
@@ -259,7 +249,7 @@ double weightedChiSquareQuantile(double c, double p) {
 // and s moves continuously as a tiny second spread appears, where f = 0 jumps from
 // chi2inv(p, 1) to chi2inv(p, 2).
 TEST(MonteCarloScaling, VarianceFloorMatchesItsClosedFormAndKeepsTheGuarantee) {
-  const auto system = robotGerms();
+  const auto system = gpcddp::testing::paperRobotGpcSystem();
   const double p = 0.95;
   // The quadrature against the closed form of c = 1: U + V ~ chi2(2), cdf 1 - exp(-s / 2).
   for (const double s : {0.5, 3.0, 9.0})
@@ -305,7 +295,7 @@ TEST(MonteCarloScaling, VarianceFloorMatchesItsClosedFormAndKeepsTheGuarantee) {
 // A neighbour knot's estimate is reused only where reuseNeighbours is set: a trajectory shifted
 // by one knot then keeps every estimate but the last; without it, the shifted knots are new.
 TEST(MonteCarloScaling, NeighbourReuseOnlyWhenAsked) {
-  const auto system = robotGerms();
+  const auto system = gpcddp::testing::paperRobotGpcSystem();
   Eigen::MatrixXd states(system->expandedSize(), 6);
   for (int k = 0; k < 6; ++k) {
     states.col(k) = system->deterministicCoefficients(Eigen::Vector3d(k, 1, 0));

@@ -37,8 +37,7 @@ ExperimentWriter::ExperimentWriter(const std::string& path, const Scenario& scen
     const montecarlo::MonteCarloScalingOptions& o = spec.scalingOptions;
     w.setAttribute("/scenario", "scaling_samples", static_cast<std::int64_t>(o.samples));
     w.setAttribute("/scenario", "scaling_open_loop_samples",
-                   static_cast<std::int64_t>(
-                       spec.openLoopScalingSamples > 0 ? spec.openLoopScalingSamples : o.samples));
+                   static_cast<std::int64_t>(spec.openLoopSamples()));
     w.setAttribute("/scenario", "scaling_sampling", std::string(germSamplingName(o.sampling)));
     w.setAttribute("/scenario", "scaling_randomizations",
                    static_cast<std::int64_t>(o.randomizations));

@@ -723,15 +723,14 @@ std::string resolvedScenarioJson(const Scenario& sc) {
                  {"mpc_plan_before_start", s.mpcPlanBeforeStart},
                  {"penalty_init", s.openLoopSolver.penaltyInit}};
   const montecarlo::MonteCarloScalingOptions& so = s.scalingOptions;
-  j["scaling"] = {
-      {"source", scalingSourceName(s.scaling)},
-      {"sampling", germSamplingName(so.sampling)},
-      {"samples", so.samples},
-      {"randomizations", so.randomizations},
-      {"reuse_tolerance", so.reuseTolerance},
-      {"variance_floor", so.varianceFloor},
-      {"relaxation", s.scalingRelaxation},
-      {"open_loop_samples", s.openLoopScalingSamples > 0 ? s.openLoopScalingSamples : so.samples}};
+  j["scaling"] = {{"source", scalingSourceName(s.scaling)},
+                  {"sampling", germSamplingName(so.sampling)},
+                  {"samples", so.samples},
+                  {"randomizations", so.randomizations},
+                  {"reuse_tolerance", so.reuseTolerance},
+                  {"variance_floor", so.varianceFloor},
+                  {"relaxation", s.scalingRelaxation},
+                  {"open_loop_samples", s.openLoopSamples()}};
   j["measurement_noise_std"] =
       array(s.measurementNoiseStd.size() > 0
                 ? s.measurementNoiseStd

@@ -36,6 +36,7 @@
 // (directions without spread carry no distance); Sigma = 0 (every sample equals the mean) gives
 // s(p) = 0, with the interval [0, 0]. gaussian reports chi2inv(p, rank) beside it.
 
+#include <algorithm>
 #include <memory>
 #include <vector>
 
@@ -50,6 +51,12 @@ struct ScalingEstimate {
   double gaussian = 0.0;      ///< chi2inv(p, rank) (0 when rank = 0)
   bool reused = false;        ///< kept from an earlier refresh of this knot (compute() only)
 };
+
+/// The weight of an eigen-direction of Sigma (eigenvalue lambda, largest lambdaMax) in the
+/// floored distance: (1 + f) / (lambda + f lambdaMax), 1 / lambda for f = 0 (header comment).
+inline double flooredWeight(double lambda, double lambdaMax, double floor) {
+  return (1.0 + floor) / (std::max(lambda, 0.0) + floor * lambdaMax);
+}
 
 enum class GermSampling { Random, ScrambledSobol };
 

@@ -92,6 +92,10 @@ struct ExperimentSpec {
   /// 0: scalingOptions.samples. The plan is solved once and its s(p) is the one reported, so it
   /// can afford the smaller error; the receding horizon's step needs the speed.
   long openLoopScalingSamples = 0;
+  /// The open-loop plan's M: openLoopScalingSamples, or scalingOptions.samples for 0.
+  long openLoopSamples() const {
+    return openLoopScalingSamples > 0 ? openLoopScalingSamples : scalingOptions.samples;
+  }
   VectorXd measurementNoiseStd;  ///< per state; empty or zeros: exact state
   /// The receding-horizon methods' cost-to-go: track a guide path (mpc/guide_path.hpp) instead
   /// of the goal. Computed once from the scenario (makeGuidePath); null: track the goal.
