@@ -31,12 +31,19 @@ Eigen::MatrixXd robotStates(const ddp::GpcSystem& system, int knots) {
   return states;
 }
 
-void refresh(benchmark::State& state, montecarlo::MonteCarloScaling& scaling, int knots) {
+// alternate: refreshes alternate between the trajectory and one whose y spread is a third as
+// large (another s(p) at every knot), so the previous refresh's value is no guess of the quantile.
+void refresh(benchmark::State& state, montecarlo::MonteCarloScaling& scaling, int knots,
+             bool alternate = false) {
   const ddp::GpcSystem& system = robotSystem();
   const Eigen::MatrixXd states = robotStates(system, knots);
+  Eigen::MatrixXd narrow = states;
+  for (int j = 1; j < system.terms(); ++j) narrow.row(system.index(1, j)) /= 3.0;
   Eigen::VectorXd s(knots);
+  bool flip = false;
   for (auto _ : state) {
-    scaling.compute(system, {0, 1}, states, 0.95, s);
+    scaling.compute(system, {0, 1}, alternate && flip ? narrow : states, 0.95, s);
+    flip = !flip;
     benchmark::DoNotOptimize(s.data());
   }
   state.counters["knots_per_second"] =
@@ -54,13 +61,14 @@ static void BM_ScalingRefreshSerial(benchmark::State& state) {
   o.reuseTolerance = 0.0;
   o.parallel = false;
   montecarlo::MonteCarloScaling scaling(robotSystem(), o, 1);
-  refresh(state, scaling, 61);
+  refresh(state, scaling, 61, state.range(2) != 0);
 }
 BENCHMARK(BM_ScalingRefreshSerial)
-    ->ArgNames({"M", "sobol"})
-    ->Args({16384, 1})
-    ->Args({4096, 1})
-    ->Args({20000, 0})
+    ->ArgNames({"M", "sobol", "alternate"})
+    ->Args({16384, 1, 0})
+    ->Args({16384, 1, 1})
+    ->Args({4096, 1, 0})
+    ->Args({20000, 0, 0})
     ->Unit(benchmark::kMillisecond);
 
 static void BM_ScalingRefreshParallel(benchmark::State& state) {

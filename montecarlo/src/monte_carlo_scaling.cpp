@@ -39,6 +39,8 @@ void checkOptions(const MonteCarloScalingOptions& o) {
   }
   if (!(o.reuseTolerance >= 0.0 && o.reuseTolerance < 1.0))
     fail("reuse tolerance must be in [0, 1)");
+  if (o.reuseGenerations < 1 || o.reuseGenerations > 16)
+    fail("reuse generations " + std::to_string(o.reuseGenerations) + " must be in [1, 16]");
   if (!(o.varianceFloor >= 0.0 && o.varianceFloor <= 1.0)) fail("variance floor must be in [0, 1]");
   if (!(o.confidence > 0.0 && o.confidence < 1.0)) fail("confidence must be in (0, 1)");
 }
@@ -53,6 +55,7 @@ MonteCarloScaling::MonteCarloScaling(const ddp::GpcSystem& system,
                                      const MonteCarloScalingOptions& options, std::uint64_t seed)
     : options_(options) {
   checkOptions(options_);
+  generations_.resize(static_cast<std::size_t>(options_.reuseGenerations) + 1);
   drawGerms(system, seed);
 }
 
@@ -62,6 +65,7 @@ MonteCarloScaling::MonteCarloScaling(const ddp::GpcSystem& system, long samples,
   options_.sampling = GermSampling::Random;
   options_.parallel = parallel;
   checkOptions(options_);
+  generations_.resize(static_cast<std::size_t>(options_.reuseGenerations) + 1);
   drawGerms(system, seed);
 }
 
@@ -126,7 +130,12 @@ MonteCarloScaling::Form MonteCarloScaling::formOf(
   const Eigen::MatrixXd sigma =
       higher * system.basis().norms().tail(k1 - 1).asDiagonal() * higher.transpose();
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(sigma);
-  const double lambdaMax = std::max(0.0, eig.eigenvalues()[dim - 1]);
+  double lambdaMax = std::max(0.0, eig.eigenvalues()[dim - 1]);
+  double magnitude = 0.0;
+  for (int a = 0; a < dim; ++a)
+    magnitude = std::max(magnitude, std::abs(X[system.index(positions[a], 0)]));
+  // A spread at the rounding level of the mean is no uncertainty (header: singular Sigma).
+  if (std::sqrt(lambdaMax) <= kRoundingSpread * magnitude) lambdaMax = 0.0;
   std::vector<int> kept;
   for (int a = 0; a < dim; ++a)
     if (lambdaMax > 0.0 && eig.eigenvalues()[a] > relativeRankTolerance * lambdaMax)
@@ -270,41 +279,44 @@ void MonteCarloScaling::compute(const ddp::GpcSystem& system, const std::vector<
                                 const ddp::ConstMatrixRef& states, double probability,
                                 ddp::VectorRef s) {
   const auto knots = static_cast<std::size_t>(states.cols());
-  // The last refresh becomes the reference; this one is written beside it.
-  std::swap(last_, previous_);
-  std::swap(cachedForms_, previousForms_);
-  if (previous_.size() != knots) {
-    previous_.assign(knots, ScalingEstimate{});
-    previousForms_.assign(knots, Eigen::MatrixXd());
+  // This refresh overwrites the oldest slot; the others, newest first, are the references.
+  const std::size_t slots = generations_.size(), write = (newest_ + 1) % slots;
+  std::vector<const Generation*> references;
+  for (std::size_t g = 0; g + 1 < slots; ++g) {
+    const Generation& ref = generations_[(newest_ + slots - g) % slots];
+    if (ref.estimates.size() == knots) references.push_back(&ref);
   }
-  last_.resize(knots);
-  cachedForms_.resize(knots);
+  Generation& out = generations_[write];
+  out.estimates.resize(knots);
+  out.forms.resize(knots);
   const double tol = options_.reuseTolerance;
   auto atKnot = [&](std::size_t k, Scratch& buffer) {
     const Form form = formOf(system, positions, states.col(static_cast<Eigen::Index>(k)));
-    // Candidates: this knot's last estimate, and its neighbours' (a receding horizon shifts the
-    // trajectory by one knot per cycle; F, being whitened, depends on the shape of the spread,
-    // not on its size).
+    // Candidates: this knot's earlier estimates, and its neighbours' (a receding horizon shifts
+    // the trajectory by one knot per cycle; F, being whitened, depends on the shape of the
+    // spread, not on its size).
     if (tol > 0.0)
-      for (const std::size_t c : {k, k + 1, k - 1}) {
-        if (c >= knots) continue;  // k - 1 wraps for k = 0
-        if (c != k && !options_.reuseNeighbours) continue;
-        const Eigen::MatrixXd& cached = previousForms_[c];
-        if (cached.size() == form.F.size() && previous_[c].rank == form.rank &&
-            (form.F - cached).norm() <= tol * cached.norm()) {
-          last_[k] = previous_[c];
-          last_[k].reused = true;
-          cachedForms_[k] = cached;  // the reference stays the estimated form: no drift
-          return;
+      for (const Generation* ref : references)
+        for (const std::size_t c : {k, k + 1, k - 1}) {
+          if (c >= knots) continue;  // k - 1 wraps for k = 0
+          if (c != k && !options_.reuseNeighbours) continue;
+          const Eigen::MatrixXd& cached = ref->forms[c];
+          if (cached.size() == form.F.size() && ref->estimates[c].rank == form.rank &&
+              (form.F - cached).norm() <= tol * cached.norm()) {
+            out.estimates[k] = ref->estimates[c];
+            out.estimates[k].reused = true;
+            out.forms[k] = cached;  // the reference stays the estimated form: no drift
+            return;
+          }
         }
-      }
-    const double guess = previous_[k].rank == form.rank ? previous_[k].quantile.value : 0.0;
-    last_[k] = estimateForm(form, probability, computeIntervals, buffer, false, guess);
-    cachedForms_[k] = form.F;
+    const ScalingEstimate* last = references.empty() ? nullptr : &references.front()->estimates[k];
+    const double guess = last && last->rank == form.rank ? last->quantile.value : 0.0;
+    out.estimates[k] = estimateForm(form, probability, computeIntervals, buffer, false, guess);
+    out.forms[k] = form.F;
   };
   if (options_.parallel) {
-    // Knots in parallel, each with a thread's own distance buffer: every knot reads the previous
-    // refresh only and writes its own slot, so the outcome is the same for any thread count.
+    // Knots in parallel, each with a thread's own distance buffer: every knot reads earlier
+    // refreshes only and writes its own slot, so the outcome is the same for any thread count.
     tbb::enumerable_thread_specific<Scratch> buffers;
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, knots),
                       [&](const tbb::blocked_range<std::size_t>& r) {
@@ -314,9 +326,10 @@ void MonteCarloScaling::compute(const ddp::GpcSystem& system, const std::vector<
   } else {
     for (std::size_t k = 0; k < knots; ++k) atKnot(k, scratch_);
   }
+  newest_ = write;
   for (std::size_t k = 0; k < knots; ++k) {
-    s[static_cast<Eigen::Index>(k)] = last_[k].quantile.value;
-    if (last_[k].reused)
+    s[static_cast<Eigen::Index>(k)] = out.estimates[k].quantile.value;
+    if (out.estimates[k].reused)
       ++reused_;
     else
       ++estimated_;

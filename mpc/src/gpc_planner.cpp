@@ -38,6 +38,9 @@ std::shared_ptr<ddp::ConfidenceScaling> makeScaling(const ExperimentSpec& spec,
     const bool recedingHorizon =
         options.refreshConstants == ddp::SolverOptions::ConstantsRefresh::OncePerSolve;
     o.reuseNeighbours = recedingHorizon;
+    // A cycle refreshes once for its solve and, when the plan is infeasible, once per fallback
+    // candidate and once more to return to the chosen one: four generations cover a cycle.
+    if (recedingHorizon) o.reuseGenerations = 4;
     if (!recedingHorizon) o.samples = spec.openLoopSamples();
     return std::make_shared<montecarlo::MonteCarloScaling>(system, o, seed);
   }

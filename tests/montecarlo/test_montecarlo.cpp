@@ -189,6 +189,31 @@ TEST(MonteCarloScaling, SingularAndZeroCovariance) {
       chi2inv(0.95, 1));
 }
 
+// A spread at the rounding level of the mean (a standstill's Galerkin projection of a constant
+// leaves higher coefficients of order 1e-17) is no uncertainty: s = 0, as for Sigma = 0. A small
+// but real spread (1e-9 of the mean) is still an uncertainty, with s = chi2inv(p, 2) for a
+// Gaussian position.
+TEST(MonteCarloScaling, SpreadAtTheRoundingLevelOfTheMeanCountsAsNone) {
+  const auto system = robotSystem();
+  MonteCarloScaling scaling(*system, 50000, 3);
+  Eigen::VectorXd X = system->deterministicCoefficients(Eigen::Vector3d(2.5, -1.5, 0.3));
+  X[system->index(0, 1)] = 3e-17;
+  X[system->index(1, 2)] = -2e-17;
+  X[system->index(0, 5)] = 1e-17;
+  const ScalingEstimate rounding = scaling.estimate(*system, {0, 1}, X, 0.95);
+  EXPECT_EQ(rounding.rank, 0);
+  EXPECT_EQ(rounding.quantile.value, 0.0);
+  Eigen::VectorXd s(1);
+  scaling.compute(*system, {0, 1}, X, 0.95, s);
+  EXPECT_EQ(s[0], 0.0);
+  Eigen::VectorXd small = system->deterministicCoefficients(Eigen::Vector3d(2.5, -1.5, 0.3));
+  small[system->index(0, 1)] = 2.5e-9;  // x and y independent, equal spreads: chi2(2)
+  small[system->index(1, 2)] = 2.5e-9;
+  const ScalingEstimate real = scaling.estimate(*system, {0, 1}, small, 0.95);
+  EXPECT_EQ(real.rank, 2);
+  EXPECT_NEAR(real.quantile.value / chi2inv(0.95, 2), 1.0, 0.03);
+}
+
 TEST(MonteCarlo, BitwiseIdenticalForOneTwoAndEightThreads) {
   const auto system = robotSystem();
   Eigen::MatrixXd states(system->expandedSize(), 5);

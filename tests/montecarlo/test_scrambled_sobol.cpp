@@ -156,6 +156,11 @@ TEST(MonteCarloScaling, OptionsOutOfRangeAreRefused) {
     o.varianceFloor = floor;
     EXPECT_THROW(MonteCarloScaling(*system, o, 1), std::invalid_argument) << floor;
   }
+  o = sobol(16384, 16);
+  for (int generations : {0, 17}) {
+    o.reuseGenerations = generations;
+    EXPECT_THROW(MonteCarloScaling(*system, o, 1), std::invalid_argument) << generations;
+  }
 }
 
 // Reuse: a refresh whose knots moved less than the tolerance keeps their estimates (also from
@@ -289,6 +294,40 @@ TEST(MonteCarloScaling, VarianceFloorMatchesItsClosedFormAndKeepsTheGuarantee) {
     EXPECT_NEAR(s / chi1, 1.0, 1e-2) << ratio;
     const double raw = plain.estimate(*system, {0, 1}, X, p).quantile.value;
     EXPECT_NEAR(raw / (ratio < 1e-10 ? chi1 : chi2), 1.0, 1e-2) << ratio;
+  }
+}
+
+// Older refreshes as references (reuseGenerations): after trajectories A, B, A the third refresh
+// keeps every estimate of the first with two generations, and estimates anew with one (its only
+// reference is B, whose shapes differ); the values are the same either way (the same germs).
+TEST(MonteCarloScaling, OlderGenerationsServeATrajectoryThatReturns) {
+  const auto system = gpcddp::testing::paperRobotGpcSystem();
+  Eigen::MatrixXd a(system->expandedSize(), 5);
+  for (int k = 0; k < 5; ++k) {
+    a.col(k) = system->deterministicCoefficients(Eigen::Vector3d(k, 1, 0));
+    for (int j = 1; j < system->terms(); ++j) {
+      a(system->index(0, j), k) = 0.01 * (k + 1) * std::sin(j + 2 * k);
+      a(system->index(1, j), k) = 0.02 * std::cos(j * (k + 1));
+    }
+  }
+  Eigen::MatrixXd b = a;  // another shape (a linear map of the position would leave F as it is)
+  for (int k = 0; k < 5; ++k)
+    for (int j = 1; j < system->terms(); ++j)
+      b(system->index(0, j), k) = 0.01 * (k + 1) * std::sin(3 * j + k);
+  Eigen::VectorXd first(5), again(5), s(5);
+  for (const int generations : {1, 2, 4}) {
+    MonteCarloScalingOptions o = sobol(4096, 16);
+    o.reuseTolerance = 1e-3;
+    o.reuseNeighbours = false;
+    o.reuseGenerations = generations;
+    MonteCarloScaling scaling(*system, o, 3);
+    scaling.compute(*system, {0, 1}, a, 0.95, first);
+    scaling.compute(*system, {0, 1}, b, 0.95, s);
+    ASSERT_EQ(scaling.reusedKnots(), 0);
+    scaling.compute(*system, {0, 1}, a, 0.95, again);
+    EXPECT_EQ(scaling.reusedKnots(), generations >= 2 ? 5 : 0) << generations;
+    EXPECT_EQ(again, first) << generations;
+    EXPECT_EQ(scaling.estimatedKnots(), generations >= 2 ? 10 : 15) << generations;
   }
 }
 

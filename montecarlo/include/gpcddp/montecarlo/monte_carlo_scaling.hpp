@@ -15,12 +15,13 @@
 //    distribution-free order-statistic interval.
 //
 // Reuse: D depends on the knot's coefficients only through the form F = Z_h^T Sigma^+ Z_h
-// (Z_h the position's higher coefficients). A refresh keeps a knot's estimate from the refresh
-// before, at that knot or (reuseNeighbours) a neighbour, while
+// (Z_h the position's higher coefficients). A refresh keeps a knot's estimate from one of the
+// last reuseGenerations refreshes, at that knot or (reuseNeighbours) a neighbour, while
 // ||F - F_kept|| <= reuseTolerance ||F_kept|| (Frobenius): in a receding horizon the
-// uncertainty's shape changes little from one cycle to the next, and shifts by one knot. Each
-// knot reads only the refresh before and writes its own slot, so results do not depend on the
-// thread count.
+// uncertainty's shape changes little from one cycle to the next, and shifts by one knot; a
+// cycle whose plan is infeasible evaluates its fallback candidates (each a refresh) and returns
+// to one of them, which older generations serve without a new estimate. Each knot reads only
+// earlier refreshes and writes its own slot, so results do not depend on the thread count.
 //
 // Variance floor f (options): the distance weighs the eigen-direction a of Sigma by
 // (1 + f) / (lambda_a + f lambda_max) instead of 1 / lambda_a. With f = 0 it is the paper's
@@ -34,7 +35,11 @@
 //
 // Singular Sigma: the pseudo-inverse over eigenvalues above relativeRankTolerance * lambda_max
 // (directions without spread carry no distance); Sigma = 0 (every sample equals the mean) gives
-// s(p) = 0, with the interval [0, 0]. gaussian reports chi2inv(p, rank) beside it.
+// s(p) = 0, with the interval [0, 0]. A spread at the rounding level of the mean (largest
+// standard deviation <= kRoundingSpread times the largest |zbar_a|) counts as Sigma = 0: a
+// standstill's Galerkin projection of a constant leaves higher coefficients of order 1e-17, and
+// the quantile of their random shape is noise (it cost a full estimate per knot of the robot's
+// standstill fallback). gaussian reports chi2inv(p, rank) beside it.
 
 #include <algorithm>
 #include <memory>
@@ -70,6 +75,8 @@ struct MonteCarloScalingOptions {
   /// neighbour's value makes s depend on the path of the iterates, and the open-loop plans
   /// stopped converging at some seeds (docs/algorithms.md).
   bool reuseNeighbours = true;
+  /// How many earlier refreshes (>= 1) serve as references for reuse, newest first.
+  int reuseGenerations = 1;
   /// f >= 0: the distance's whitening is floored at f lambda_max (see formOf); 0 is the
   /// paper's Mahalanobis distance.
   double varianceFloor = 0.0;
@@ -95,7 +102,9 @@ class MonteCarloScaling final : public ddp::ConfidenceScaling {
   ScalingEstimate estimate(const ddp::GpcSystem& system, const std::vector<int>& positions,
                            const Eigen::Ref<const Eigen::VectorXd>& X, double probability);
   /// The per-knot estimates of the last compute().
-  const std::vector<ScalingEstimate>& lastEstimates() const { return last_; }
+  const std::vector<ScalingEstimate>& lastEstimates() const {
+    return generations_[newest_].estimates;
+  }
   long samples() const { return options_.samples; }
   const MonteCarloScalingOptions& options() const { return options_; }
   /// Knots estimated and knots reused by compute() since construction.
@@ -104,6 +113,8 @@ class MonteCarloScaling final : public ddp::ConfidenceScaling {
   /// Intervals in compute() too (they cost a second selection per knot); off by default.
   bool computeIntervals = false;
   double relativeRankTolerance = 1e-10;
+  /// Relative to the mean's magnitude: spreads at or below it are rounding (header).
+  static constexpr double kRoundingSpread = 1e-12;
 
  private:
   struct Form;  // the whitened map of one knot
@@ -122,10 +133,13 @@ class MonteCarloScaling final : public ddp::ConfidenceScaling {
   // function so that the distances vectorize across samples; rows randomization-major.
   Eigen::MatrixXd phi_;
   Scratch scratch_;
-  std::vector<ScalingEstimate> last_;
-  std::vector<Eigen::MatrixXd> cachedForms_;  // per knot: F of the kept estimate
-  std::vector<ScalingEstimate> previous_;     // the refresh before, the reference for reuse
-  std::vector<Eigen::MatrixXd> previousForms_;
+  // One refresh's per-knot estimates and the forms F they were estimated for.
+  struct Generation {
+    std::vector<ScalingEstimate> estimates;
+    std::vector<Eigen::MatrixXd> forms;
+  };
+  std::vector<Generation> generations_;  // a ring: reuseGenerations + 1 slots
+  std::size_t newest_ = 0;               // the last refresh's slot
   long estimated_ = 0, reused_ = 0;
 };
 
