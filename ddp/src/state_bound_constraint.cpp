@@ -18,6 +18,17 @@ void validateStateBounds(const std::vector<StateBound>& bounds, int stateSize) {
   }
 }
 
+std::vector<StateBound> tightenedStateBounds(std::vector<StateBound> bounds, double margin) {
+  for (auto& b : bounds) {
+    if (!(b.upper - b.lower > 2.0 * margin))
+      throw std::invalid_argument("state bounds: state " + std::to_string(b.state) +
+                                  " is narrower than twice the margin " + std::to_string(margin));
+    b.lower += margin;
+    b.upper -= margin;
+  }
+  return bounds;
+}
+
 StateBoundConstraint::StateBoundConstraint(std::vector<StateBound> bounds)
     : bounds_(std::move(bounds)) {
   validateStateBounds(bounds_, -1);

@@ -135,7 +135,7 @@ MonteCarloScaling::Form MonteCarloScaling::formOf(
   for (int a = 0; a < dim; ++a)
     magnitude = std::max(magnitude, std::abs(X[system.index(positions[a], 0)]));
   // A spread at the rounding level of the mean is no uncertainty (header: singular Sigma).
-  if (std::sqrt(lambdaMax) <= kRoundingSpread * magnitude) lambdaMax = 0.0;
+  if (std::sqrt(lambdaMax) <= ddp::GpcSystem::kRoundingSpread * magnitude) lambdaMax = 0.0;
   std::vector<int> kept;
   for (int a = 0; a < dim; ++a)
     if (lambdaMax > 0.0 && eig.eigenvalues()[a] > relativeRankTolerance * lambdaMax)

@@ -42,7 +42,11 @@ ValidationAccumulator::ValidationAccumulator(int stateSize, int knots, ObstacleS
 bool ValidationAccumulator::insideConfidenceRegion(int k, const Realization& r) const {
   const int dim = static_cast<int>(obstacles_.positions.size());
   const auto& eig = predictedPosition_[static_cast<std::size_t>(k)];
-  const double lmax = std::max(0.0, eig.eigenvalues()[dim - 1]);
+  double lmax = std::max(0.0, eig.eigenvalues()[dim - 1]), magnitude = 0.0;
+  for (int b = 0; b < dim; ++b)
+    magnitude = std::max(magnitude, std::abs(prediction_.mean[k][obstacles_.positions[b]]));
+  // A spread at the rounding level of the mean is none, as for the estimator of s(p).
+  if (std::sqrt(lmax) <= ddp::GpcSystem::kRoundingSpread * magnitude) lmax = 0.0;
   double d2 = 0.0;
   for (int a = 0; a < dim; ++a) {
     double proj = 0.0;  // eigenvector a . (z - zbar)

@@ -50,14 +50,14 @@ std::shared_ptr<ddp::ConfidenceScaling> makeScaling(const ExperimentSpec& spec,
 ddp::OptimalControlProblem GpcPlanner::makeProblem(
     const ExperimentSpec& spec, const std::shared_ptr<const ddp::GpcSystem>& system, int horizon,
     const std::shared_ptr<ddp::GpcChanceConstraints>& constraints,
-    const std::shared_ptr<ddp::QuadraticTrackingCost>& cost) {
+    const std::shared_ptr<ddp::QuadraticTrackingCost>& cost, double tolerance) {
   ddp::OptimalControlProblem p;
   p.dynamics = std::make_shared<ddp::GpcDynamics>(system);
   p.cost = cost;
   if (constraints) p.constraints.push_back(constraints);
   if (!spec.stateBounds.empty())
     p.constraints.push_back(std::make_shared<ddp::GpcStateBoundConstraints>(
-        system, spec.stateBounds, spec.probability));
+        system, ddp::tightenedStateBounds(spec.stateBounds, tolerance), spec.probability));
   p.controlLower = spec.controlLower;
   p.controlUpper = spec.controlUpper;
   p.horizon = horizon;
@@ -67,7 +67,8 @@ ddp::OptimalControlProblem GpcPlanner::makeProblem(
 namespace {
 // The solver accepts a constraint violation up to its tolerance; in the distance form that is a
 // length, so the radii grow by it and a converged plan keeps the confidence region outside the
-// true obstacle rather than up to a tolerance inside it.
+// true obstacle rather than up to a tolerance inside it (the state bounds narrow by it likewise,
+// in makeProblem).
 std::shared_ptr<ddp::GpcChanceConstraints> makeConstraints(
     const ExperimentSpec& spec, const std::shared_ptr<const ddp::GpcSystem>& system, int horizon,
     const std::shared_ptr<ddp::ConfidenceScaling>& scaling, double tolerance) {
@@ -89,7 +90,8 @@ GpcPlanner::GpcPlanner(const ExperimentSpec& spec, std::shared_ptr<const ddp::Gp
       expandedTarget_(VectorXd::Zero(system_->expandedSize())),
       scaling_(spec.obstacles.empty() ? nullptr : makeScaling(spec, *system_, options, seed)),
       constraints_(makeConstraints(spec, system_, horizon, scaling_, options.constraintTolerance)),
-      solver_(makeProblem(spec, system_, horizon, constraints_, cost_), options) {
+      solver_(makeProblem(spec, system_, horizon, constraints_, cost_, options.constraintTolerance),
+              options) {
   if (spec.controlReference.size() > 0) cost_->setControlReference(spec.controlReference);
 }
 
@@ -124,9 +126,9 @@ VectorXd guideTarget(const ExperimentSpec& spec, const VectorXd& state, double& 
   VectorXd z(dim);
   for (Eigen::Index a = 0; a < dim; ++a) z[a] = state[spec.positions[static_cast<std::size_t>(a)]];
   progress = guide.project(z, progress);
-  const VectorXd carrot = guide.pointAt(guide.visibleAhead(z, progress, spec.obstacles,
-                                                           0.5 * spec.guideSettings.clearance,
-                                                           spec.guideSettings.resolution));
+  const VectorXd carrot = guide.pointAt(
+      guide.visibleAhead(z, progress, spec.obstacles, 0.5 * spec.guideSettings.clearance,
+                         spec.guideSettings.resolution, spec.guideSettings.lookahead));
   VectorXd target = spec.goal;
   for (Eigen::Index a = 0; a < dim; ++a)
     target[spec.positions[static_cast<std::size_t>(a)]] = carrot[a];

@@ -83,10 +83,11 @@ double GuidePath::project(const Eigen::Ref<const VectorXd>& z, double from) cons
 
 double GuidePath::visibleAhead(const Eigen::Ref<const VectorXd>& z, double from,
                                const std::vector<ddp::BallObstacle>& obstacles, double clearance,
-                               double step) const {
+                               double step, double lookahead) const {
   const VectorXd origin = z;
   const double required = std::min(clearance, pointClearance(origin, obstacles)) - 1e-9;
-  for (double s = length(); s > from; s -= step)
+  const double end = lookahead > 0.0 ? std::min(length(), from + lookahead) : length();
+  for (double s = end; s > from; s -= step)
     if (segmentClearance(origin, pointAt(s), obstacles) >= required) return s;
   return from;
 }

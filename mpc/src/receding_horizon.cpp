@@ -159,7 +159,8 @@ ddp::OptimalControlProblem makeDeterministicProblem(const ExperimentSpec& spec, 
     p.constraints.push_back(
         std::make_shared<ddp::BallObstacleConstraint>(spec.positions, o.center, o.radius));
   if (!spec.stateBounds.empty())
-    p.constraints.push_back(std::make_shared<ddp::StateBoundConstraint>(spec.stateBounds));
+    p.constraints.push_back(std::make_shared<ddp::StateBoundConstraint>(
+        ddp::tightenedStateBounds(spec.stateBounds, spec.mpcSolver.constraintTolerance)));
   p.controlLower = spec.controlLower;
   p.controlUpper = spec.controlUpper;
   p.horizon = horizon;

@@ -595,6 +595,7 @@ TEST(ExperimentApps, SameSeedSameDatasetsForOneAndTwoThreads) {
 // at R = 300; the 0.5 m is not met, docs/limitations.md), and gPC MPC collides nowhere.
 TEST(ExperimentApps, QuadrotorMpcReachesAndEndsTighterThanOpenLoopOverThreeSeeds) {
   int reached = 0, realizations = 0;
+  long leastViolation = 0, cycles = 0;
   for (int seed : {2, 3, 4}) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     const fs::path out = scratch() / ("quad" + std::to_string(seed) + ".h5");
@@ -634,18 +635,25 @@ TEST(ExperimentApps, QuadrotorMpcReachesAndEndsTighterThanOpenLoopOverThreeSeeds
     EXPECT_LT(mpc.meanDistance, ol.meanDistance);
     EXPECT_LT(mpc.spread, ol.spread);
     for (const FinalStats* s : {&ol, &mpc, &det}) EXPECT_LT(s->tilt, std::numbers::pi / 2);
-    EXPECT_LT(mpc.deepest, 1.0);
-    EXPECT_LT(det.deepest, 1.0);
+    EXPECT_LT(mpc.deepest, 0.5);
+    EXPECT_LT(det.deepest, 0.5);
     EXPECT_EQ(r.readStringAttribute("/gpc_cddp/plan", "status"), "converged");
     EXPECT_EQ(r.readDoubleAttribute("/gpc_mpc_cddp/summary", "collision_prob"), 0.0);
     reached += mpc.withinGoal;
     realizations += 4;
+    for (const std::int64_t o : r.readIntegers("/gpc_mpc_cddp/realizations/cycle_outcome")) {
+      leastViolation += o == 4;  // least_violation (docs/hdf5.md)
+      ++cycles;
+    }
     if (seed != 2) continue;
     const gpcddp::ddp::Quadrotor quad(0.02);
     for (const char* m : {"gpc_cddp", "gpc_mpc_cddp", "mpc_cddp"})
       expectRealizationsReproducible(r, m, quad);
   }
   EXPECT_GE(reached, realizations - 2) << reached << " of " << realizations << " within 0.3 m";
+  // Cycles without a plan that keeps the roll and pitch chance constraints: 0.01-0.02 % at
+  // R = 100 (seeds 1-3), 3-5 % before the guide's lookahead; at most 1 % of the 1200 here.
+  EXPECT_LE(leastViolation, cycles / 100) << leastViolation << " of " << cycles;
 }
 
 // Two runs started together with one --out and no --overwrite: both pass the start-up check,

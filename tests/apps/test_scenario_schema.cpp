@@ -76,6 +76,15 @@ TEST(ScenarioSchema, UnknownKeysAreNamedWithTheNearestValidOne) {
   const std::string bound =
       refusal(edited("quadrotor.json", [](json& j) { j["state_bounds"][0]["uper"] = 1.0; }));
   EXPECT_NE(bound.find("'state_bounds[0].uper'"), std::string::npos) << bound;
+  // The solvers narrow the bounds by their tolerance: a bound as narrow as twice it is refused.
+  const std::string narrow = refusal(edited("quadrotor.json", [](json& j) {
+    j["state_bounds"][1]["lower"] = -0.01;
+    j["state_bounds"][1]["upper"] = 0.01;
+  }));
+  EXPECT_NE(narrow.find("'state_bounds[1]' must be wider than twice the solver's constraint "
+                        "tolerance 0.01 (upper - lower > 0.02)"),
+            std::string::npos)
+      << narrow;
 }
 
 TEST(ScenarioSchema, DuplicateKeysAreRefusedAtAnyDepth) {

@@ -10,13 +10,13 @@
 
 namespace {
 
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
 using gpcddp::ddp::BallObstacleConstraint;
 using gpcddp::ddp::Constraint;
 using gpcddp::ddp::ConstraintDerivatives;
 using gpcddp::ddp::StateBound;
 using gpcddp::ddp::StateBoundConstraint;
-using Eigen::MatrixXd;
-using Eigen::VectorXd;
 
 // Central differences of g (gradient) and of the analytic gradient (Hessian).
 void expectDerivativesMatchFiniteDifferences(const Constraint& c, const VectorXd& x) {
@@ -62,8 +62,7 @@ TEST(BallObstacleConstraint, DerivativesMatchFiniteDifferencesIn2DAnd3D) {
   const BallObstacleConstraint disc({0, 2}, (VectorXd(2) << 0.3, -0.4).finished(), 0.5);
   expectDerivativesMatchFiniteDifferences(disc, (VectorXd(3) << 1.1, 7.0, 0.2).finished());
   const BallObstacleConstraint sphere({1, 2, 3}, (VectorXd(3) << 0.0, 1.0, 2.0).finished(), 0.4);
-  expectDerivativesMatchFiniteDifferences(sphere,
-                                          (VectorXd(4) << 5.0, 0.3, 1.2, 2.9).finished());
+  expectDerivativesMatchFiniteDifferences(sphere, (VectorXd(4) << 5.0, 0.3, 1.2, 2.9).finished());
 }
 
 TEST(BallObstacleConstraint, FiniteAtTheCentre) {
@@ -93,6 +92,20 @@ TEST(StateBoundConstraint, RejectsEmptyOrInvertedBounds) {
   EXPECT_THROW(StateBoundConstraint({}), std::invalid_argument);
   EXPECT_THROW(StateBoundConstraint({StateBound{0, 1.0, 1.0}}), std::invalid_argument);
   EXPECT_THROW(StateBoundConstraint({StateBound{-1, 0.0, 1.0}}), std::invalid_argument);
+}
+
+// Narrowed by a margin on both sides; a bound not wider than twice the margin is refused.
+TEST(StateBoundConstraint, TightenedBoundsNarrowByTheMargin) {
+  const auto t =
+      gpcddp::ddp::tightenedStateBounds({StateBound{1, -0.5, 0.7}, StateBound{3, -1.0, 1.0}}, 0.25);
+  ASSERT_EQ(t.size(), 2u);
+  EXPECT_EQ(t[0].state, 1);
+  EXPECT_DOUBLE_EQ(t[0].lower, -0.25);
+  EXPECT_DOUBLE_EQ(t[0].upper, 0.45);
+  EXPECT_DOUBLE_EQ(t[1].lower, -0.75);
+  EXPECT_DOUBLE_EQ(t[1].upper, 0.75);
+  EXPECT_THROW(gpcddp::ddp::tightenedStateBounds({StateBound{0, 0.0, 0.5}}, 0.25),
+               std::invalid_argument);
 }
 
 }  // namespace

@@ -262,3 +262,33 @@ TEST(ValidationAccumulator, CoverageUsesTheVarianceFloorOfItsScaling) {
     EXPECT_DOUBLE_EQ(st.coverage[1], floor > 0 ? 1.0 : 0.0) << floor;
   }
 }
+
+// A predicted spread at the rounding level of the mean (the quadrotor's position one step after
+// hover: standard deviations of 1e-16 m at 3 m) is none: realizations that sit on the mean up to
+// rounding are inside (coverage 1, not the 0 of a Mahalanobis distance of noise), one off it by
+// a millimetre is outside.
+TEST(ValidationAccumulator, SpreadAtTheRoundingLevelCountsAsNone) {
+  Prediction prediction;
+  Eigen::MatrixXd sigma = Eigen::MatrixXd::Zero(2, 2);
+  sigma(0, 0) = 4e-32;
+  sigma(1, 1) = 1e-32;
+  Eigen::VectorXd mean(2);
+  mean << 3.0, -3.0;
+  prediction.mean.assign(2, mean);
+  prediction.covariance.assign(2, sigma);
+  prediction.scaling = Eigen::VectorXd::Zero(2);
+  prediction.varianceFloor = 0.01;
+  const ObstacleSet obstacles{{0, 1}, {Eigen::VectorXd::Constant(2, 10.0)}, {0.1}};
+  ValidationAccumulator acc(2, 2, obstacles, &prediction);
+  Eigen::VectorXd collisions(2);
+  Realization r;
+  r.states = mean.replicate(1, 2);
+  for (const double dx : {4.4e-16, -2.2e-16}) {
+    r.states(0, 1) = 3.0 + dx;
+    acc.add(r, collisions);
+  }
+  EXPECT_DOUBLE_EQ(acc.statistics().coverage[1], 1.0);
+  r.states(0, 1) = 3.001;
+  acc.add(r, collisions);
+  EXPECT_DOUBLE_EQ(acc.statistics().coverage[1], 2.0 / 3.0);
+}

@@ -71,6 +71,11 @@ TEST(GuidePath, ProjectionNeverGoesBackAndVisibilityTurnsTheCorner) {
   // Where the straight line is free, the target is the goal itself.
   const std::vector<BallObstacle> none;
   EXPECT_NEAR(path->visibleAhead(Vector2d(-2.0, 0.0), 0.0, none, 0.05, 0.01), path->length(), 1e-9);
+  // A lookahead bounds the target: from the top, 0.7 m ahead instead of the goal; from the start,
+  // the first tangent point is nearer than 2 m, so the bound changes nothing there (up to the
+  // search step, whose grid starts at the bound).
+  EXPECT_NEAR(path->visibleAhead(top, half, disc, 0.05, 0.01, 0.7), half + 0.7, 1e-9);
+  EXPECT_NEAR(path->visibleAhead(Vector2d(-2.0, 0.0), 0.0, disc, 0.15, 0.01, 2.0), fromStart, 0.01);
 }
 
 TEST(GuidePath, ThreeDimensionsAroundASphere) {

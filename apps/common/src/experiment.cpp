@@ -266,7 +266,10 @@ Eigen::MatrixXd truncationIndicator(const ddp::GpcSystem& system, const Eigen::M
         all += v;
         if (indices.indices().row(j).sum() == r) top += v;
       }
-      out(k, i) = all > 0.0 ? top / all : 0.0;
+      const double mean = std::abs(states(system.index(i, 0), k));
+      // No variance, or only rounding's (GpcSystem::kRoundingSpread): no truncation to measure.
+      out(k, i) =
+          all > 0.0 && std::sqrt(all) > ddp::GpcSystem::kRoundingSpread * mean ? top / all : 0.0;
     }
   return out;
 }

@@ -250,8 +250,10 @@ void ExperimentWriter::finish(const ExperimentResult& res, bool replaceExisting)
       w.setAttribute(g + "/plan/s_p_ci", "units",
                      "1 (the s(p) estimator's 95 % interval at the plan's states: lower, upper)");
       w.writeVector(g + "/plan/s_p_gaussian", p.scalingGaussian);
-      w.setAttribute(g + "/plan/s_p_gaussian", "units",
-                     "1 (chi2inv(p, rank of the position covariance), the Gaussian reference)");
+      w.setAttribute(
+          g + "/plan/s_p_gaussian", "units",
+          "1 (the Gaussian reference: chi2inv(p, rank of the position covariance), 0 without "
+          "spread; = s_p with scaling.source gaussian)");
       w.writeMatrix(g + "/plan/truncation_indicator", truncationIndicator(sys, p.states));
       w.setAttribute(g + "/plan/truncation_indicator", "units",
                      "1 (per knot and state: share of the variance in the degree-r terms)");

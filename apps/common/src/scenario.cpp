@@ -410,7 +410,7 @@ void parseSolver(const Reader& in, const json& root, mpc::ExperimentSpec& s) {
 void parseGuide(const Reader& in, const json& root, mpc::ExperimentSpec& s) {
   if (in.has(root, "guide")) {
     const json& g = root["guide"];
-    in.onlyKeys(g, "guide", {"enabled", "clearance", "resolution"});
+    in.onlyKeys(g, "guide", {"enabled", "clearance", "resolution", "lookahead"});
     bool enabled = true;
     if (in.has(g, "enabled")) {
       if (!g["enabled"].is_boolean()) in.fail("guide.enabled", "must be true or false");
@@ -420,6 +420,8 @@ void parseGuide(const Reader& in, const json& root, mpc::ExperimentSpec& s) {
       s.guideSettings.clearance = in.number(g, "clearance", "guide.clearance", 0.0, 1e3);
     if (in.has(g, "resolution"))
       s.guideSettings.resolution = in.number(g, "resolution", "guide.resolution", 1e-3, 1.0);
+    if (in.has(g, "lookahead"))
+      s.guideSettings.lookahead = in.number(g, "lookahead", "guide.lookahead", 0.0, 1e6);
     if (enabled) {
       try {
         s.guidePath = mpc::makeGuidePath(s);
@@ -556,6 +558,14 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
   parseStateBounds(in, root, *model, s);
   parseCostAndControls(in, root, s);
   parseSolver(in, root, s);
+  // The solvers narrow each bound by their constraint tolerance (ddp::tightenedStateBounds).
+  const double tolerance =
+      std::max(s.openLoopSolver.constraintTolerance, s.mpcSolver.constraintTolerance);
+  for (std::size_t b = 0; b < s.stateBounds.size(); ++b)
+    if (!(s.stateBounds[b].upper - s.stateBounds[b].lower > 2.0 * tolerance))
+      in.fail("state_bounds[" + std::to_string(b) + "]",
+              "must be wider than twice the solver's constraint tolerance " + str(tolerance) +
+                  " (upper - lower > " + str(2.0 * tolerance) + ")");
   if (in.has(root, "scaling")) {
     const json& sp = root["scaling"];
     in.onlyKeys(sp, "scaling",
@@ -703,7 +713,8 @@ std::string resolvedScenarioJson(const Scenario& sc) {
   j["safe_control"] = array(s.safeControl);
   j["guide"] = {{"enabled", s.guidePath != nullptr},
                 {"clearance", s.guideSettings.clearance},
-                {"resolution", s.guideSettings.resolution}};
+                {"resolution", s.guideSettings.resolution},
+                {"lookahead", s.guideSettings.lookahead}};
   j["solver"] = {{"open_loop_max_iterations", s.openLoopSolver.maxIterations},
                  {"mpc_max_iterations", s.mpcSolver.maxIterations},
                  {"mpc_first_max_iterations", s.mpcFirstMaxIterations},

@@ -36,4 +36,9 @@ class StateBoundConstraint final : public Constraint {
 /// with lower < upper; throws std::invalid_argument naming the state.
 void validateStateBounds(const std::vector<StateBound>& bounds, int stateSize);
 
+/// The bounds narrowed by margin on each side (e.g. a solver's constraint tolerance, so that an
+/// accepted violation stays inside the true bounds, as inflatedObstacles for the obstacles).
+/// Throws std::invalid_argument when a bound's width is not larger than 2 margin.
+std::vector<StateBound> tightenedStateBounds(std::vector<StateBound> bounds, double margin);
+
 }  // namespace gpcddp::ddp

@@ -36,8 +36,8 @@
 // Singular Sigma: the pseudo-inverse over eigenvalues above relativeRankTolerance * lambda_max
 // (directions without spread carry no distance); Sigma = 0 (every sample equals the mean) gives
 // s(p) = 0, with the interval [0, 0]. A spread at the rounding level of the mean (largest
-// standard deviation <= kRoundingSpread times the largest |zbar_a|) counts as Sigma = 0: a
-// standstill's Galerkin projection of a constant leaves higher coefficients of order 1e-17, and
+// standard deviation <= GpcSystem::kRoundingSpread times the largest |zbar_a|) counts as Sigma = 0:
+// a standstill's Galerkin projection of a constant leaves higher coefficients of order 1e-17, and
 // the quantile of their random shape is noise (it cost a full estimate per knot of the robot's
 // standstill fallback). gaussian reports chi2inv(p, rank) beside it.
 
@@ -113,8 +113,6 @@ class MonteCarloScaling final : public ddp::ConfidenceScaling {
   /// Intervals in compute() too (they cost a second selection per knot); off by default.
   bool computeIntervals = false;
   double relativeRankTolerance = 1e-10;
-  /// Relative to the mean's magnitude: spreads at or below it are rounding (header).
-  static constexpr double kRoundingSpread = 1e-12;
 
  private:
   struct Form;  // the whitened map of one knot

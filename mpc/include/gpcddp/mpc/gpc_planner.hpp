@@ -49,7 +49,7 @@ class GpcPlanner {
   static ddp::OptimalControlProblem makeProblem(
       const ExperimentSpec& spec, const std::shared_ptr<const ddp::GpcSystem>& system, int horizon,
       const std::shared_ptr<ddp::GpcChanceConstraints>& constraints,
-      const std::shared_ptr<ddp::QuadraticTrackingCost>& cost);
+      const std::shared_ptr<ddp::QuadraticTrackingCost>& cost, double tolerance);
   std::shared_ptr<const ddp::GpcSystem> system_;
   int horizon_;
   std::shared_ptr<ddp::QuadraticTrackingCost> cost_;

@@ -30,6 +30,9 @@ struct GuidePathSettings {
   double resolution = 0.05;  ///< [m] grid cell size
   double border = 1.0;       ///< [m] around the bounding box of start, goal and obstacles
   long maxCells = 4000000;   ///< refuse grids larger than this (memory and time)
+  /// [m] how far along the path ahead of the progress a cycle's target may lie; 0: as far as
+  /// visible. A bound keeps the target from jumping ahead where a corner opens the view.
+  double lookahead = 0.0;
 };
 
 class GuidePath {
@@ -53,12 +56,13 @@ class GuidePath {
   Eigen::VectorXd pointAt(double s) const;
   /// Arc length of the point of the path closest to z, among the points at arc length >= from.
   double project(const Eigen::Ref<const Eigen::VectorXd>& z, double from) const;
-  /// The largest arc length s >= from (searched backwards from the end in steps of `step`) whose
-  /// point is visible from z: the segment from z to it keeps `clearance` from every obstacle, or
-  /// as much as z itself has where z is closer than that. `from` when none is.
+  /// The largest arc length s in [from, from + lookahead] (searched backwards from its end in
+  /// steps of `step`; lookahead 0: up to the path's end) whose point is visible from z: the
+  /// segment from z to it keeps `clearance` from every obstacle, or as much as z itself has where
+  /// z is closer than that. `from` when none is.
   double visibleAhead(const Eigen::Ref<const Eigen::VectorXd>& z, double from,
                       const std::vector<ddp::BallObstacle>& obstacles, double clearance,
-                      double step) const;
+                      double step, double lookahead = 0.0) const;
   /// The smallest distance of the path from an obstacle's surface (negative: it enters one).
   double clearanceFrom(const std::vector<ddp::BallObstacle>& obstacles) const;
 

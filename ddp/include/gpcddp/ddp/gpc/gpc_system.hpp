@@ -40,6 +40,12 @@ class GpcSystem {
   using ConstCoefficientMap =
       Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>;
 
+  /// A standard deviation at most this times the mean's magnitude is rounding, not uncertainty:
+  /// the Galerkin projection of a constant (e.g. a state that does not move) leaves higher
+  /// coefficients of order 1e-17 times it. s(p), the coverage check and the truncation indicator
+  /// treat such a spread as none.
+  static constexpr double kRoundingSpread = 1e-12;
+
   /// Throws std::invalid_argument on a parameter count that differs from the model's, an initial
   /// state index out of range or repeated, degree < 0, or quadrature points < 1.
   GpcSystem(std::shared_ptr<const ParametricModel> model,
