@@ -42,6 +42,10 @@ void BoxQpSolver::factorize() {
   llt_.compute(reduced_);
   if (llt_.info() != Eigen::Success) return;
   for (int i = 0; i < n_; ++i) pivotInverse_[i] = 1.0 / llt_.matrixLLT()(i, i);
+  if (n_ == 4) {
+    inverse4_.setIdentity();
+    llt_.solveInPlace(inverse4_);
+  }
 }
 
 double BoxQpSolver::objective(const Eigen::Ref<const Eigen::MatrixXd>& h,
@@ -70,7 +74,12 @@ void BoxQpSolver::solveFree(Eigen::Ref<Eigen::MatrixXd> rhs) const {
       substituteColumns<2>(l, ld, inverse, rhs.data(), cols, stride);
       break;
     case 4:
-      substituteColumns<4>(l, ld, inverse, rhs.data(), cols, stride);
+      // Four independent 4-wide multiply-adds per column instead of the substitution's chain of
+      // dependent ones (the quadrotor's 4 x 72 gains: the substitution was latency-bound).
+      for (Eigen::Index j = 0; j < cols; ++j) {
+        const Eigen::Vector4d b = rhs.col(j);
+        rhs.col(j) = inverse4_ * b;
+      }
       break;
     default:
       substituteColumns<0>(l, ld, inverse, rhs.data(), cols, stride, n_);

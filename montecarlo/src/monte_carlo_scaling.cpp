@@ -69,17 +69,32 @@ MonteCarloScaling::MonteCarloScaling(const ddp::GpcSystem& system, long samples,
   drawGerms(system, seed);
 }
 
+MonteCarloScaling::MonteCarloScaling(const MonteCarloScaling& germs,
+                                     const MonteCarloScalingOptions& options)
+    : options_(options), phiTable_(germs.phiTable_) {
+  checkOptions(options_);
+  if (options.samples != germs.options_.samples || options.sampling != germs.options_.sampling ||
+      (options.sampling == GermSampling::ScrambledSobol &&
+       options.randomizations != germs.options_.randomizations))
+    throw std::invalid_argument(
+        "MonteCarloScaling: sharing germs needs the same samples, sampling and randomizations");
+  generations_.resize(static_cast<std::size_t>(options_.reuseGenerations) + 1);
+  scratch_.distances.resize(static_cast<std::size_t>(options_.samples));
+}
+
 void MonteCarloScaling::drawGerms(const ddp::GpcSystem& system, std::uint64_t seed) {
   const int d = system.germDimension(), k1 = system.terms();
   const long samples = options_.samples;
+  auto table = std::make_shared<Eigen::MatrixXd>(samples, k1 - 1);
+  Eigen::MatrixXd& phi = *table;
+  phiTable_ = table;
   std::vector<uq::RandomVariable> germs;
   for (const auto& p : system.parameters()) germs.push_back(p);
   for (const auto& s : system.initialStates()) germs.push_back(s.variable);
-  phi_.resize(samples, k1 - 1);
   scratch_.distances.resize(static_cast<std::size_t>(samples));
   auto tabulate = [&](long i, const Eigen::VectorXd& xi, Eigen::VectorXd& column) {
     system.basis().evaluate(xi, column);
-    phi_.row(i) = column.tail(k1 - 1).transpose();
+    phi.row(i) = column.tail(k1 - 1).transpose();
   };
   if (options_.sampling == GermSampling::ScrambledSobol) {
     const long m = samples / options_.randomizations;
@@ -120,7 +135,7 @@ MonteCarloScaling::Form MonteCarloScaling::formOf(
     const Eigen::Ref<const Eigen::VectorXd>& X) const {
   const int dim = static_cast<int>(positions.size()), k1 = system.terms();
   if (dim < 1 || dim > 3) throw std::invalid_argument("MonteCarloScaling: need 1 to 3 positions");
-  if (phi_.cols() != k1 - 1)
+  if (phiTable_->cols() != k1 - 1)
     throw std::invalid_argument("MonteCarloScaling: system differs from construction");
   // Position coefficients Z (dim x K1), covariance, whitening W (rank x dim) from the
   // pseudo-inverse: D = |W (z - zbar)|^2 with z - zbar = Z_{:,1:} Phi_{1:}.
@@ -184,25 +199,37 @@ void distances(const Eigen::MatrixXd& phi, const Eigen::MatrixXd& mapT, long beg
 }
 
 // The k-th smallest (1-based) of values. A guess g > 0 of it (the knot's previous estimate)
-// brackets it in [g (1 - w), g (1 + w)]: one pass counts the values below and gathers those
-// inside, and only the few inside are selected from. The result is the exact order statistic
-// either way; a bracket that misses falls back to the full selection.
+// brackets it in [g (1 - w), g (1 + w)]: one pass counts the values below and above, and only
+// the few inside are gathered and selected from. A bracket that misses moves to the side the
+// counts point to, four times as wide, up to three times (a neighbour's shape or a new plan's
+// moves s by more than w); then the full selection. The result is the exact order statistic
+// either way.
 double select(std::vector<double>& values, long k, double guess, std::vector<double>& inside) {
   constexpr double kBracket = 0.05;
   if (guess > 0.0) {
-    const double lo = guess * (1.0 - kBracket), hi = guess * (1.0 + kBracket);
-    long below = 0, above = 0;
-    for (double v : values) {  // counts only: vectorizes
-      below += v < lo;
-      above += v > hi;
-    }
-    const long n = static_cast<long>(values.size()) - below - above, rank = k - below;
-    if (rank >= 1 && rank <= n) {  // the k-th lies inside: gather the few there, select
-      inside.clear();
-      for (double v : values)
-        if (v >= lo && v <= hi) inside.push_back(v);
-      std::nth_element(inside.begin(), inside.begin() + (rank - 1), inside.end());
-      return inside[static_cast<std::size_t>(rank - 1)];
+    double lo = guess * (1.0 - kBracket), hi = guess * (1.0 + kBracket), width = hi - lo;
+    for (int attempt = 0; attempt < 3; ++attempt) {
+      long below = 0, above = 0;
+      for (double v : values) {  // counts only: vectorizes
+        below += v < lo;
+        above += v > hi;
+      }
+      const long n = static_cast<long>(values.size()) - below - above, rank = k - below;
+      if (rank >= 1 && rank <= n) {  // the k-th lies inside: gather the few there, select
+        inside.clear();
+        for (double v : values)
+          if (v >= lo && v <= hi) inside.push_back(v);
+        std::nth_element(inside.begin(), inside.begin() + (rank - 1), inside.end());
+        return inside[static_cast<std::size_t>(rank - 1)];
+      }
+      width *= 4.0;
+      if (rank < 1) {
+        hi = lo;
+        lo = std::max(0.0, lo - width);
+      } else {
+        lo = hi;
+        hi += width;
+      }
     }
   }
   std::nth_element(values.begin(), values.begin() + (k - 1), values.end());
@@ -227,7 +254,7 @@ ScalingEstimate MonteCarloScaling::estimateForm(const Form& form, double probabi
   if (!form.mapT.allFinite())
     throw std::invalid_argument("MonteCarloScaling: non-finite coefficients");
   auto fill = [&](long begin, long end) {
-    montecarlo::distances(phi_, form.mapT, begin, end, distances.data());
+    montecarlo::distances(*phiTable_, form.mapT, begin, end, distances.data());
   };
   if (parallelSamples)
     tbb::parallel_for(tbb::blocked_range<long>(0, samples, 8192),

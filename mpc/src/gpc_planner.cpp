@@ -30,7 +30,8 @@ std::shared_ptr<ddp::GpcSystem> makeGpcSystem(const ExperimentSpec& spec,
 std::shared_ptr<ddp::ConfidenceScaling> makeScaling(const ExperimentSpec& spec,
                                                     const ddp::GpcSystem& system,
                                                     const ddp::SolverOptions& options,
-                                                    std::uint64_t seed) {
+                                                    std::uint64_t seed,
+                                                    const ddp::ConfidenceScaling* germs) {
   if (spec.scaling == ScalingSource::MonteCarlo) {
     // A neighbour knot's estimate serves a receding horizon's shift; within a solve that
     // refreshes repeatedly it would make s depend on the path of the iterates.
@@ -42,6 +43,11 @@ std::shared_ptr<ddp::ConfidenceScaling> makeScaling(const ExperimentSpec& spec,
     // candidate and once more to return to the chosen one: four generations cover a cycle.
     if (recedingHorizon) o.reuseGenerations = 4;
     if (!recedingHorizon) o.samples = spec.openLoopSamples();
+    const auto* shared = dynamic_cast<const montecarlo::MonteCarloScaling*>(germs);
+    if (shared && shared->options().samples == o.samples &&
+        shared->options().sampling == o.sampling &&
+        shared->options().randomizations == o.randomizations)
+      return std::make_shared<montecarlo::MonteCarloScaling>(*shared, o);
     return std::make_shared<montecarlo::MonteCarloScaling>(system, o, seed);
   }
   return std::make_shared<ddp::GaussianScaling>();
@@ -82,13 +88,15 @@ std::shared_ptr<ddp::GpcChanceConstraints> makeConstraints(
 }  // namespace
 
 GpcPlanner::GpcPlanner(const ExperimentSpec& spec, std::shared_ptr<const ddp::GpcSystem> system,
-                       int horizon, const ddp::SolverOptions& options, std::uint64_t seed)
+                       int horizon, const ddp::SolverOptions& options, std::uint64_t seed,
+                       const ddp::ConfidenceScaling* germs)
     : system_(std::move(system)),
       horizon_(horizon),
       cost_(ddp::makeExpectedCost(*system_, spec.stateWeight, spec.terminalWeight,
                                   spec.controlWeight, spec.goal)),
       expandedTarget_(VectorXd::Zero(system_->expandedSize())),
-      scaling_(spec.obstacles.empty() ? nullptr : makeScaling(spec, *system_, options, seed)),
+      scaling_(spec.obstacles.empty() ? nullptr
+                                      : makeScaling(spec, *system_, options, seed, germs)),
       constraints_(makeConstraints(spec, system_, horizon, scaling_, options.constraintTolerance)),
       solver_(makeProblem(spec, system_, horizon, constraints_, cost_, options.constraintTolerance),
               options) {

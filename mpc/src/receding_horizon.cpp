@@ -65,6 +65,12 @@ void WarmStart::applyMultipliers(ddp::ConstrainedDdpSolver& solver, bool enabled
   solver.warmStartMultipliers(multipliers_, initialPenalties_);
 }
 
+void WarmStart::takeMultipliers(const ddp::SolverResult& result) {
+  multipliers_ = result.multipliers;
+  penalties_ = result.penalties;
+  hasMultipliers_ = true;
+}
+
 void WarmStart::shiftFrom(const MatrixXd& applied, const ddp::SolverResult& result) {
   applied_ = applied;
   shiftInPlace(applied_);
@@ -78,13 +84,15 @@ void WarmStart::shiftFrom(const MatrixXd& applied, const ddp::SolverResult& resu
 }
 
 RecedingHorizonCycle::RecedingHorizonCycle(const ExperimentSpec& spec, int stateSize,
-                                           int constraintRows, const MatrixXd* initialPlan)
+                                           int constraintRows, const ddp::SolverResult* initialPlan)
     : spec_(spec),
-      warm_(initialPlan ? *initialPlan : initialControls(spec, spec.predictionHorizon),
+      warm_(initialPlan ? initialPlan->controls : initialControls(spec, spec.predictionHorizon),
             constraintRows),
       selector_(stateSize, spec.model->controlSize(), spec.predictionHorizon),
       safe_(safeControls(spec, spec.predictionHorizon)),
-      warmFromPlan_(initialPlan != nullptr) {}
+      warmFromPlan_(initialPlan != nullptr) {
+  if (initialPlan) warm_.takeMultipliers(*initialPlan);
+}
 
 const ddp::SolverResult& RecedingHorizonCycle::run(ddp::ConstrainedDdpSolver& solver, int k,
                                                    const VectorXd& x0) {
@@ -104,10 +112,11 @@ const ddp::SolverResult& RecedingHorizonCycle::run(ddp::ConstrainedDdpSolver& so
 
 GpcMpcController::GpcMpcController(const ExperimentSpec& spec, std::uint64_t seed, int realization,
                                    std::vector<CyclePrediction>* cycles,
-                                   const MatrixXd* initialPlan)
+                                   const ddp::SolverResult* initialPlan,
+                                   const ddp::ConfidenceScaling* germs)
     : spec_(spec),
       system_(makeGpcSystem(spec, hasNoise(spec))),
-      planner_(spec, system_, spec.predictionHorizon, spec.mpcSolver, seed),
+      planner_(spec, system_, spec.predictionHorizon, spec.mpcSolver, seed, germs),
       cycles_(cycles),
       seed_(seed),
       realization_(realization),
@@ -169,7 +178,7 @@ ddp::OptimalControlProblem makeDeterministicProblem(const ExperimentSpec& spec, 
 
 DeterministicMpcController::DeterministicMpcController(const ExperimentSpec& spec,
                                                        std::uint64_t seed, int realization,
-                                                       const MatrixXd* initialPlan)
+                                                       const ddp::SolverResult* initialPlan)
     : spec_(spec),
       seed_(seed),
       realization_(realization),
@@ -190,23 +199,30 @@ double DeterministicMpcController::control(int k, const VectorXd& x, VectorXd& u
 GpcMpcPolicy::GpcMpcPolicy(const ExperimentSpec& spec, std::uint64_t seed,
                            std::vector<CyclePrediction>* cyclesOfFirst)
     : spec_(spec), seed_(seed), cycles_(cyclesOfFirst) {
-  if (!spec.mpcPlanBeforeStart) return;
   const auto system = makeGpcSystem(spec, hasNoise(spec));
+  if (!spec.obstacles.empty() && spec.scaling == ScalingSource::MonteCarlo)
+    germs_ = makeScaling(spec, *system, spec.mpcSolver, seed);
+  if (!spec.mpcPlanBeforeStart) return;
   ddp::SolverOptions options = spec.mpcSolver;
   options.maxIterations = spec.mpcFirstMaxIterations;
-  GpcPlanner planner(spec, system, spec.predictionHorizon, options, seed);
+  // Solved once, before the clock starts, like the open-loop plan: s(p) refreshed at every
+  // accepted step (relaxed), so that the plan's constants are its own trajectory's and the first
+  // cycle, which refreshes once on that trajectory, starts from converged multipliers. Refreshed
+  // once, on the cold start's standstill (no spread: s = 0), the plan ignored the uncertainty.
+  options.refreshConstants = ddp::SolverOptions::ConstantsRefresh::EveryStep;
+  GpcPlanner planner(spec, system, spec.predictionHorizon, options, seed, germs_.get());
   double progress = 0.0;
   if (spec.guidePath) planner.setTarget(guideTarget(spec, spec.x0, progress));
   const ddp::SolverResult& r = planner.solve(system->initialCoefficients(spec.x0),
                                              initialControls(spec, spec.predictionHorizon));
-  plan_ = r.controls;
+  plan_ = r;
   planTime_ = r.wallTime;
 }
 
 std::unique_ptr<montecarlo::ControllerInstance> GpcMpcPolicy::start(int realization) const {
   return std::make_unique<GpcMpcController>(spec_, seed_, realization,
                                             realization == 0 ? cycles_ : nullptr,
-                                            plan_.size() > 0 ? &plan_ : nullptr);
+                                            plan_ ? &*plan_ : nullptr, germs_.get());
 }
 
 DeterministicMpcPolicy::DeterministicMpcPolicy(const ExperimentSpec& spec, std::uint64_t seed)
@@ -220,14 +236,14 @@ DeterministicMpcPolicy::DeterministicMpcPolicy(const ExperimentSpec& spec, std::
   ddp::ConstrainedDdpSolver solver(makeDeterministicProblem(spec, spec.predictionHorizon, cost),
                                    options);
   const ddp::SolverResult& r = solver.solve(spec.x0, initialControls(spec, spec.predictionHorizon));
-  plan_ = r.controls;
+  plan_ = r;
   planTime_ = r.wallTime;
 }
 
 std::unique_ptr<montecarlo::ControllerInstance> DeterministicMpcPolicy::start(
     int realization) const {
   return std::make_unique<DeterministicMpcController>(spec_, seed_, realization,
-                                                      plan_.size() > 0 ? &plan_ : nullptr);
+                                                      plan_ ? &*plan_ : nullptr);
 }
 
 }  // namespace gpcddp::mpc

@@ -331,6 +331,45 @@ TEST(MonteCarloScaling, OlderGenerationsServeATrajectoryThatReturns) {
   }
 }
 
+// An estimator made from another's germ table gives the other's numbers exactly (the table
+// drawn once instead of once per realization), with a reuse history of its own; different
+// sample counts are refused. The selection is the exact order statistic however far the
+// previous refresh's value (the bracket's guess) lies from the new one.
+TEST(MonteCarloScaling, SharedGermsAndAnyGuessGiveTheSameEstimates) {
+  const auto system = gpcddp::testing::paperRobotGpcSystem();
+  Eigen::MatrixXd a(system->expandedSize(), 4);
+  for (int k = 0; k < 4; ++k) {
+    a.col(k) = system->deterministicCoefficients(Eigen::Vector3d(k, 1, 0));
+    for (int j = 1; j < system->terms(); ++j) {
+      a(system->index(0, j), k) = 0.01 * (k + 1) * std::sin(j + 2 * k);
+      a(system->index(1, j), k) = 0.02 * std::cos(j * (k + 1));
+    }
+  }
+  // b: knot k's y spread nearly gone (s moves towards chi2inv(p, 1)) or x and y coupled.
+  Eigen::MatrixXd b = a;
+  for (int j = 1; j < system->terms(); ++j) {
+    b(system->index(1, j), 0) *= 1e-3;
+    b(system->index(1, j), 1) = b(system->index(0, j), 1) + 1e-2 * b(system->index(1, j), 1);
+    b(system->index(0, j), 2) *= 30.0;
+    b(system->index(1, j), 3) = 0.5 * std::sin(3.0 * j);
+  }
+  MonteCarloScalingOptions o = sobol(4096, 16);
+  const MonteCarloScaling original(*system, o, 7);
+  MonteCarloScaling shared(original, o), fresh(*system, o, 7);
+  Eigen::VectorXd s(4), t(4);
+  shared.compute(*system, {0, 1}, a, 0.95, s);
+  shared.compute(*system, {0, 1}, b, 0.95, s);  // guesses from a
+  for (int k = 0; k < 4; ++k) {
+    const double exact = fresh.estimate(*system, {0, 1}, b.col(k), 0.95).quantile.value;
+    EXPECT_EQ(s[k], exact) << k;
+  }
+  fresh.compute(*system, {0, 1}, b, 0.95, t);  // no guess
+  EXPECT_EQ(s, t);
+  MonteCarloScalingOptions other = o;
+  other.samples = 8192;
+  EXPECT_THROW(MonteCarloScaling(original, other), std::invalid_argument);
+}
+
 // A neighbour knot's estimate is reused only where reuseNeighbours is set: a trajectory shifted
 // by one knot then keeps every estimate but the last; without it, the shifted knots are new.
 TEST(MonteCarloScaling, NeighbourReuseOnlyWhenAsked) {

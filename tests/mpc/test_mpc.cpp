@@ -83,6 +83,32 @@ TEST(RecedingHorizon, FirstCycleMatchesAnIndependentGpcCddpSolveAndResetsTheSpre
   EXPECT_EQ(cycles[1].mean.col(0), vec({0.15, -0.04, 0.25}));
 }
 
+// The plan made before the start refreshes s(p) along its own iterates (as the open-loop plan),
+// and the first cycle starts from its controls and multipliers: from the same state it then
+// converges at once. (Refreshed once, on the cold start's standstill, where s = 0, the plan
+// ignored the uncertainty and the first cycle took 12 iterations.)
+TEST(RecedingHorizon, PlanBeforeStartWarmStartsTheFirstCycle) {
+  mpc::ExperimentSpec spec = robotSpec();
+  spec.scaling = mpc::ScalingSource::MonteCarlo;
+  spec.scalingOptions.samples = 4096;
+  spec.scalingOptions.randomizations = 16;
+  spec.scalingOptions.reuseTolerance = 1e-2;
+  spec.scalingOptions.varianceFloor = 1e-2;
+  spec.mpcPlanBeforeStart = true;
+  const mpc::GpcMpcPolicy policy(spec, 5);
+  const auto instance = policy.start(0);
+  auto* controller = dynamic_cast<mpc::GpcMpcController*>(instance.get());
+  ASSERT_NE(controller, nullptr);
+  VectorXd u(2);
+  controller->control(0, spec.x0, u);
+  EXPECT_EQ(controller->lastResult().status, ddp::SolverStatus::Converged);
+  EXPECT_LE(controller->lastResult().iterations, 3);
+  // Another realization's controller shares the policy's germ table: the same first control.
+  VectorXd v(2);
+  policy.start(1)->control(0, spec.x0, v);
+  EXPECT_EQ(u, v);
+}
+
 TEST(RecedingHorizon, MeasurementNoiseResetCarriesTheNoiseCovariance) {
   mpc::ExperimentSpec spec = robotSpec();
   spec.measurementNoiseStd = vec({0.01, 0.02, 0.0});

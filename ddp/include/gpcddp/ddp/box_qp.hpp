@@ -50,6 +50,7 @@ class BoxQpSolver {
   Eigen::VectorXd free_, gradient_, direction_, candidate_;
   Eigen::MatrixXd reduced_;
   Eigen::VectorXd pivotInverse_;  // 1 / L_ii of the factorization, for solveFree
+  Eigen::Matrix4d inverse4_;      // the reduced Hessian's inverse when n = 4, for solveFree
   Eigen::LLT<Eigen::MatrixXd> llt_;
 };
 

@@ -89,6 +89,11 @@ class MonteCarloScaling final : public ddp::ConfidenceScaling {
   /// Throws std::invalid_argument for options out of range; draws the germs with `seed`.
   MonteCarloScaling(const ddp::GpcSystem& system, const MonteCarloScalingOptions& options,
                     std::uint64_t seed);
+  /// The germ table of `germs` (drawn for the same system and seed), shared, with these options
+  /// for everything else and a history of its own: what a receding horizon's realizations use,
+  /// instead of drawing the same table once per realization. Throws std::invalid_argument unless
+  /// samples, sampling and randomizations are those of `germs`.
+  MonteCarloScaling(const MonteCarloScaling& germs, const MonteCarloScalingOptions& options);
   /// Plain Monte Carlo with M = samples independent germs, no reuse.
   MonteCarloScaling(const ddp::GpcSystem& system, long samples, std::uint64_t seed,
                     bool parallel = true);
@@ -128,8 +133,9 @@ class MonteCarloScaling final : public ddp::ConfidenceScaling {
 
   MonteCarloScalingOptions options_;
   // M x K: Phi_1..Phi_K at the germs (the constant Phi_0 dropped), one column per basis
-  // function so that the distances vectorize across samples; rows randomization-major.
-  Eigen::MatrixXd phi_;
+  // function so that the distances vectorize across samples; rows randomization-major. Shared,
+  // read-only, by the estimators made from this one.
+  std::shared_ptr<const Eigen::MatrixXd> phiTable_;
   Scratch scratch_;
   // One refresh's per-knot estimates and the forms F they were estimated for.
   struct Generation {

@@ -17,17 +17,22 @@ namespace gpcddp::mpc {
 std::shared_ptr<ddp::GpcSystem> makeGpcSystem(const ExperimentSpec& spec,
                                               bool withMeasurementNoise);
 
-/// The s(p) source named by the spec (one per planner: it carries the germ samples); a Monte
+/// The s(p) source named by the spec (one per planner: it carries its reuse history); a Monte
 /// Carlo one reuses neighbour knots only for solves that refresh once (receding horizon).
+/// germs (optional): an estimator made by this function for the same spec, system, options and
+/// seed, whose germ table the new one shares instead of drawing its own (the same numbers).
 std::shared_ptr<ddp::ConfidenceScaling> makeScaling(const ExperimentSpec& spec,
                                                     const ddp::GpcSystem& system,
                                                     const ddp::SolverOptions& options,
-                                                    std::uint64_t seed);
+                                                    std::uint64_t seed,
+                                                    const ddp::ConfidenceScaling* germs = nullptr);
 
 class GpcPlanner {
  public:
+  /// germs: as for makeScaling.
   GpcPlanner(const ExperimentSpec& spec, std::shared_ptr<const ddp::GpcSystem> system, int horizon,
-             const ddp::SolverOptions& options, std::uint64_t seed);
+             const ddp::SolverOptions& options, std::uint64_t seed,
+             const ddp::ConfidenceScaling* germs = nullptr);
 
   /// Solves from expanded state X0 with the initial controls (m x horizon).
   const ddp::SolverResult& solve(const VectorXd& X0, const MatrixXd& controls);

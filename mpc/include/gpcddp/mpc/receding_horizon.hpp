@@ -12,6 +12,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "gpcddp/ddp/constrained_ddp_solver.hpp"
@@ -52,6 +53,9 @@ class WarmStart {
   void applyMultipliers(ddp::ConstrainedDdpSolver& solver, bool enabled, bool withPenalties);
   /// After a cycle: the plan applied, and the result of its solve.
   void shiftFrom(const MatrixXd& applied, const ddp::SolverResult& result);
+  /// The multipliers and penalties of a solve from the first cycle's own state (the plan made
+  /// before the start), unshifted: the first solve then starts where that one ended.
+  void takeMultipliers(const ddp::SolverResult& result);
   /// The next solve's initial controls.
   const MatrixXd& controls() const { return controls_; }
   /// The plan applied last, shifted.
@@ -68,9 +72,10 @@ class WarmStart {
 /// predictions) stays in the controllers.
 class RecedingHorizonCycle {
  public:
-  /// initialPlan (optional): the plan of a solve made before the start.
+  /// initialPlan (optional): the solve made before the start, from x0 (its controls and
+  /// multipliers warm-start the first cycle).
   RecedingHorizonCycle(const ExperimentSpec& spec, int stateSize, int constraintRows,
-                       const MatrixXd* initialPlan);
+                       const ddp::SolverResult* initialPlan);
   /// Cycle k from (expanded) state x0 with `solver`; returns the solve's result.
   const ddp::SolverResult& run(ddp::ConstrainedDdpSolver& solver, int k, const VectorXd& x0);
   /// The plan applied (m x H) and its predicted states (n x (H+1)).
@@ -92,11 +97,14 @@ class RecedingHorizonCycle {
 class GpcMpcController final : public montecarlo::ControllerInstance {
  public:
   /// cycles: if set, each cycle's prediction is appended there (the paper's Figure 2c).
-  /// initialPlan (m x H, optional): the controls of a solve made before the loop started; the
-  /// first solve is warm-started from it (else it starts cold from spec.initialControl).
+  /// initialPlan (optional): a solve made from x0 before the loop started; the first solve is
+  /// warm-started from its controls and multipliers (else it starts cold from
+  /// spec.initialControl).
+  /// germs (optional): an s(p) estimator whose germ table the planner's shares (makeScaling).
   GpcMpcController(const ExperimentSpec& spec, std::uint64_t seed, int realization,
                    std::vector<CyclePrediction>* cycles = nullptr,
-                   const MatrixXd* initialPlan = nullptr);
+                   const ddp::SolverResult* initialPlan = nullptr,
+                   const ddp::ConfidenceScaling* germs = nullptr);
   double control(int k, const VectorXd& x, VectorXd& u) override;
   int status() const override { return cycle_.status(); }
   int cycleOutcome() const override { return static_cast<int>(cycle_.outcome()); }
@@ -119,7 +127,7 @@ class DeterministicMpcController final : public montecarlo::ControllerInstance {
   /// seed, realization: select the measurement-noise streams (the ones the gPC MPC controller
   /// of the same realization uses); initialPlan as for GpcMpcController.
   DeterministicMpcController(const ExperimentSpec& spec, std::uint64_t seed, int realization,
-                             const MatrixXd* initialPlan = nullptr);
+                             const ddp::SolverResult* initialPlan = nullptr);
   double control(int k, const VectorXd& x, VectorXd& u) override;
   int status() const override { return cycle_.status(); }
   int cycleOutcome() const override { return static_cast<int>(cycle_.outcome()); }
@@ -152,8 +160,11 @@ class GpcMpcPolicy final : public montecarlo::Policy {
   const ExperimentSpec& spec_;
   std::uint64_t seed_;
   std::vector<CyclePrediction>* cycles_;
-  MatrixXd plan_;  ///< empty without a plan before the start
+  std::optional<ddp::SolverResult> plan_;  ///< the solve before the start, if any
   double planTime_ = 0.0;
+  // The s(p) germ table drawn once and shared by every realization's planner (null without a
+  // Monte Carlo s(p)): the same table each would draw, without drawing it R times.
+  std::shared_ptr<ddp::ConfidenceScaling> germs_;
 };
 
 class DeterministicMpcPolicy final : public montecarlo::Policy {
@@ -166,7 +177,7 @@ class DeterministicMpcPolicy final : public montecarlo::Policy {
  private:
   const ExperimentSpec& spec_;
   std::uint64_t seed_;
-  MatrixXd plan_;
+  std::optional<ddp::SolverResult> plan_;
   double planTime_ = 0.0;
 };
 
