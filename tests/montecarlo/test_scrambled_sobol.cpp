@@ -42,6 +42,20 @@ MonteCarloScalingOptions sobol(long samples, int randomizations) {
   return o;
 }
 
+// A robot trajectory of `knots` knots at (k, 1) whose position spreads change shape from knot to
+// knot: x's coefficients 0.01 (k + 1) sin(j + phase k), y's 0.02 cos(j (k + 1)).
+Eigen::MatrixXd spreadTrajectory(const GpcSystem& system, int knots, int phase) {
+  Eigen::MatrixXd states(system.expandedSize(), knots);
+  for (int k = 0; k < knots; ++k) {
+    states.col(k) = system.deterministicCoefficients(Eigen::Vector3d(k, 1, 0));
+    for (int j = 1; j < system.terms(); ++j) {
+      states(system.index(0, j), k) = 0.01 * (k + 1) * std::sin(j + phase * k);
+      states(system.index(1, j), k) = 0.02 * std::cos(j * (k + 1));
+    }
+  }
+  return states;
+}
+
 }  // namespace
 
 // Sobol's first two coordinates form a (0, k, 2)-net, which Owen scrambling preserves: every
@@ -168,14 +182,7 @@ TEST(MonteCarloScaling, OptionsOutOfRangeAreRefused) {
 // Serial and parallel refreshes agree exactly.
 TEST(MonteCarloScaling, KnotsThatMovedLessThanTheToleranceAreReused) {
   const auto system = gpcddp::testing::paperRobotGpcSystem();
-  Eigen::MatrixXd states(system->expandedSize(), 6);
-  for (int k = 0; k < 6; ++k) {
-    states.col(k) = system->deterministicCoefficients(Eigen::Vector3d(k, 1, 0));
-    for (int j = 1; j < system->terms(); ++j) {
-      states(system->index(0, j), k) = 0.01 * (k + 1) * std::sin(j + k);
-      states(system->index(1, j), k) = 0.02 * std::cos(j * (k + 1));
-    }
-  }
+  Eigen::MatrixXd states = spreadTrajectory(*system, 6, 1);
   MonteCarloScalingOptions o = sobol(4096, 16);
   o.reuseTolerance = 1e-3;
   MonteCarloScaling serial(*system, o, 3);
@@ -302,14 +309,7 @@ TEST(MonteCarloScaling, VarianceFloorMatchesItsClosedFormAndKeepsTheGuarantee) {
 // reference is B, whose shapes differ); the values are the same either way (the same germs).
 TEST(MonteCarloScaling, OlderGenerationsServeATrajectoryThatReturns) {
   const auto system = gpcddp::testing::paperRobotGpcSystem();
-  Eigen::MatrixXd a(system->expandedSize(), 5);
-  for (int k = 0; k < 5; ++k) {
-    a.col(k) = system->deterministicCoefficients(Eigen::Vector3d(k, 1, 0));
-    for (int j = 1; j < system->terms(); ++j) {
-      a(system->index(0, j), k) = 0.01 * (k + 1) * std::sin(j + 2 * k);
-      a(system->index(1, j), k) = 0.02 * std::cos(j * (k + 1));
-    }
-  }
+  Eigen::MatrixXd a = spreadTrajectory(*system, 5, 2);
   Eigen::MatrixXd b = a;  // another shape (a linear map of the position would leave F as it is)
   for (int k = 0; k < 5; ++k)
     for (int j = 1; j < system->terms(); ++j)
@@ -337,14 +337,7 @@ TEST(MonteCarloScaling, OlderGenerationsServeATrajectoryThatReturns) {
 // previous refresh's value (the bracket's guess) lies from the new one.
 TEST(MonteCarloScaling, SharedGermsAndAnyGuessGiveTheSameEstimates) {
   const auto system = gpcddp::testing::paperRobotGpcSystem();
-  Eigen::MatrixXd a(system->expandedSize(), 4);
-  for (int k = 0; k < 4; ++k) {
-    a.col(k) = system->deterministicCoefficients(Eigen::Vector3d(k, 1, 0));
-    for (int j = 1; j < system->terms(); ++j) {
-      a(system->index(0, j), k) = 0.01 * (k + 1) * std::sin(j + 2 * k);
-      a(system->index(1, j), k) = 0.02 * std::cos(j * (k + 1));
-    }
-  }
+  Eigen::MatrixXd a = spreadTrajectory(*system, 4, 2);
   // b: knot k's y spread nearly gone (s moves towards chi2inv(p, 1)) or x and y coupled.
   Eigen::MatrixXd b = a;
   for (int j = 1; j < system->terms(); ++j) {
@@ -374,14 +367,7 @@ TEST(MonteCarloScaling, SharedGermsAndAnyGuessGiveTheSameEstimates) {
 // by one knot then keeps every estimate but the last; without it, the shifted knots are new.
 TEST(MonteCarloScaling, NeighbourReuseOnlyWhenAsked) {
   const auto system = gpcddp::testing::paperRobotGpcSystem();
-  Eigen::MatrixXd states(system->expandedSize(), 6);
-  for (int k = 0; k < 6; ++k) {
-    states.col(k) = system->deterministicCoefficients(Eigen::Vector3d(k, 1, 0));
-    for (int j = 1; j < system->terms(); ++j) {
-      states(system->index(0, j), k) = 0.01 * (k + 1) * std::sin(j + 2 * k);
-      states(system->index(1, j), k) = 0.02 * std::cos(j * (k + 1));
-    }
-  }
+  Eigen::MatrixXd states = spreadTrajectory(*system, 6, 2);
   Eigen::MatrixXd shifted = states;
   shifted.leftCols(5) = states.rightCols(5);
   for (const bool neighbours : {true, false}) {
