@@ -45,6 +45,9 @@ TEST(GpcValidity, CoverageIntervalAndTheKnotFromWhichItIsTooNarrow) {
   EXPECT_GT(ci(3, 1), 0.95);
   EXPECT_EQ(apps::coverageTooNarrowFrom(ci, 0.95), 4);
   EXPECT_EQ(apps::coverageTooNarrowFrom(ci, 0.5), -1);
+  // Every knot below p, "from" or not: knots 2 and 4 (warned as "at knots 2" and "from 4").
+  EXPECT_EQ(apps::coverageBelow(ci, 0.95), (std::vector<int>{2, 4}));
+  EXPECT_TRUE(apps::coverageBelow(ci, 0.5).empty());
   // No finite realization: no interval (the coverage there is 0 / 0), nothing too narrow.
   m.statistics.finiteRealizations = 0;
   m.statistics.coverage.setConstant(std::numeric_limits<double>::quiet_NaN());

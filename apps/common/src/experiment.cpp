@@ -200,6 +200,23 @@ namespace {
 // than p of the realizations, with 95 % confidence. (The truncation indicator is recorded, not
 // warned on: a coordinate whose linear terms vanish, such as the robot's lateral position early
 // on, has a large degree-r share while the expansion is accurate.)
+// "3-11, 20": runs of consecutive knots.
+std::string knotRanges(const std::vector<int>& knots) {
+  std::string out;
+  for (std::size_t i = 0; i < knots.size();) {
+    std::size_t j = i;
+    while (j + 1 < knots.size() && knots[j + 1] == knots[j] + 1) ++j;
+    if (!out.empty()) out += ", ";
+    out += std::to_string(knots[i]);
+    if (j > i) {
+      out += '-';
+      out += std::to_string(knots[j]);
+    }
+    i = j + 1;
+  }
+  return out;
+}
+
 std::string validityWarnings(const ExperimentResult& res) {
   std::ostringstream s;
   const mpc::ExperimentSpec& spec = res.scenario.spec;
@@ -226,6 +243,22 @@ std::string validityWarnings(const ExperimentResult& res) {
                     spec.probability);
       s << line;
     }
+    // Knots before that (or without it) where the bound dips below p: said too, more softly
+    // (with R realizations and N + 1 knots one such dip is expected now and then by chance).
+    std::vector<int> below = coverageBelow(ci, spec.probability);
+    if (from >= 0) below.erase(std::find(below.begin(), below.end(), from), below.end());
+    if (!below.empty()) {
+      int lowest = below.front();
+      for (int k : below)
+        if (m.statistics.coverage[k] < m.statistics.coverage[lowest]) lowest = k;
+      s << "warning: " << m.name << ": gPC prediction too narrow at knots " << knotRanges(below)
+        << " (the upper bound of the coverage's 95 % interval below p = " << spec.probability
+        << "; lowest ";
+      char numbers[96];
+      std::snprintf(numbers, sizeof numbers, "%.3f [%.3f, %.3f] at knot %d)\n",
+                    m.statistics.coverage[lowest], ci(lowest, 0), ci(lowest, 1), lowest);
+      s << numbers;
+    }
   }
   return s.str();
 }
@@ -250,6 +283,13 @@ int coverageTooNarrowFrom(const Eigen::MatrixXd& ci, double probability) {
   for (Eigen::Index k = ci.rows() - 1; k >= 0 && ci(k, 1) < probability; --k)
     from = static_cast<int>(k);
   return from;
+}
+
+std::vector<int> coverageBelow(const Eigen::MatrixXd& ci, double probability) {
+  std::vector<int> knots;
+  for (Eigen::Index k = 0; k < ci.rows(); ++k)
+    if (ci(k, 1) < probability) knots.push_back(static_cast<int>(k));
+  return knots;
 }
 
 Eigen::MatrixXd truncationIndicator(const ddp::GpcSystem& system, const Eigen::MatrixXd& states) {

@@ -221,6 +221,8 @@ void ExperimentWriter::finish(const ExperimentResult& res, bool replaceExisting)
       }
       w.setAttribute(g + "/summary", "coverage_too_narrow_from_knot",
                      static_cast<std::int64_t>(coverageTooNarrowFrom(ci, spec_.probability)));
+      w.setAttribute(g + "/summary", "coverage_below_p_knots",
+                     static_cast<std::int64_t>(coverageBelow(ci, spec_.probability).size()));
     }
 
     if (mo.hasPlan) {

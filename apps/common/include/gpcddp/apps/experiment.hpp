@@ -105,6 +105,9 @@ Eigen::MatrixXd coverageInterval(const MethodOutcome& method);
 /// The first knot from which the upper bounds of a coverageInterval() stay below p (the gPC
 /// prediction is too narrow from there on), or -1.
 int coverageTooNarrowFrom(const Eigen::MatrixXd& coverageInterval, double probability);
+/// The knots whose coverage upper bound is below p (ascending; those of a prediction too narrow
+/// from some knot on included).
+std::vector<int> coverageBelow(const Eigen::MatrixXd& coverageInterval, double probability);
 /// Per knot and state ((N+1) x n): the share of a state's gPC variance in the terms of the
 /// highest degree r, sum_{|a| = r} c_a^2 gamma_a / sum_{|a| >= 1} c_a^2 gamma_a (0 without
 /// variance). Near 0 the expansion has converged in r; a large share says that the terms of
