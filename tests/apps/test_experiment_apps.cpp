@@ -397,6 +397,11 @@ TEST(ExperimentApps, RobotPlanScalingIsWithinTwoPercentOfAnIndependentEstimate) 
     ASSERT_EQ(ci.rows(), static_cast<Eigen::Index>(knots));
     EXPECT_EQ(r.readIntegerAttribute("/scenario", "scaling_samples"), 16384);
     EXPECT_EQ(r.readIntegerAttribute("/scenario", "scaling_open_loop_samples"), 32768);
+    EXPECT_EQ(r.readIntegerAttribute("/gpc_cddp/plan/s_p", "samples"), 32768);
+    // Knot 0 has no spread: s = 0, inside its interval [0, 0].
+    EXPECT_EQ(s[0], 0.0);
+    EXPECT_EQ(ci(0, 0), 0.0);
+    EXPECT_EQ(ci(0, 1), 0.0);
     for (std::size_t k = 1; k < knots; ++k) {
       Eigen::VectorXd X(static_cast<Eigen::Index>(n * K1));
       for (std::size_t i = 0; i < n; ++i)

@@ -32,6 +32,9 @@ void recordScalingReference(OpenLoopPlan& plan, const mpc::GpcPlanner& planner,
           monteCarlo->estimate(system, spec.positions, plan.states.col(k), spec.probability);
       plan.scalingInterval.row(k) << e.quantile.lower, e.quantile.upper;
       plan.scalingGaussian[k] = e.gaussian;
+      // No spread (knot 0): no region, s = 0 as its interval; the relaxed refresh leaves the
+      // remainder of a geometric decay there (1e-12 and below), which scales nothing.
+      if (e.rank == 0) plan.scaling[k] = 0.0;
     } else {
       plan.scalingInterval.row(k).setConstant(plan.scaling[k]);
       plan.scalingGaussian[k] = ddp::GaussianScaling::chiSquareQuantile(spec.probability, dim);

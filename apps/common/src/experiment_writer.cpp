@@ -248,6 +248,10 @@ void ExperimentWriter::finish(const ExperimentResult& res, bool replaceExisting)
                     static_cast<std::size_t>(K1)},
                    coeffs.data());
       w.writeVector(g + "/plan/s_p", p.scaling);
+      w.setAttribute(g + "/plan/s_p", "samples",
+                     static_cast<std::int64_t>(spec_.scaling == mpc::ScalingSource::MonteCarlo
+                                                   ? spec_.openLoopSamples()
+                                                   : 0));
       w.writeMatrix(g + "/plan/s_p_ci", p.scalingInterval);
       w.setAttribute(g + "/plan/s_p_ci", "units",
                      "1 (the s(p) estimator's 95 % interval at the plan's states: lower, upper)");
