@@ -37,8 +37,8 @@ if(GPCDDP_NATIVE)
   include(CheckCXXCompilerFlag)
   check_cxx_compiler_flag("-march=native" GPCDDP_HAS_MARCH_NATIVE)
   if(GPCDDP_HAS_MARCH_NATIVE)
-    # Also a PUBLIC usage requirement of every module (see gpcddp_add_module): Eigen's object
-    # layout depends on the vector width, so consumers must compile with the same flags.
+    # For this project's own targets only: an installed gpcddp does not impose them on its
+    # consumers (see gpcddp_add_module for how their Eigen layouts still agree).
     set(GPCDDP_ARCH_FLAGS -march=native -mtune=generic -mno-avx512f)
     add_compile_options(${GPCDDP_ARCH_FLAGS})
   endif()
@@ -103,7 +103,11 @@ function(gpcddp_add_module name)
   target_link_libraries(gpcddp_${name} PUBLIC ${ARG_PUBLIC_DEPS}
                         PRIVATE ${ARG_PRIVATE_DEPS} $<BUILD_INTERFACE:gpcddp_warnings>)
   target_compile_features(gpcddp_${name} PUBLIC cxx_std_20)
-  target_compile_options(gpcddp_${name} PUBLIC ${GPCDDP_ARCH_FLAGS})
+  # Eigen's object layout (the alignment of fixed-size members) follows the vector width the
+  # compiler targets; pinning both alignments to AVX's 32 bytes makes the library's layouts and
+  # a consumer's agree whatever the consumer's -march (an SSE build only over-aligns).
+  target_compile_definitions(gpcddp_${name} PUBLIC EIGEN_MAX_ALIGN_BYTES=32
+                                                   EIGEN_MAX_STATIC_ALIGN_BYTES=32)
   gpcddp_precompile(gpcddp_${name})
   install(TARGETS gpcddp_${name} EXPORT gpcddpTargets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -85,6 +85,21 @@ TEST(ScenarioSchema, UnknownKeysAreNamedWithTheNearestValidOne) {
                         "tolerance 0.01 (upper - lower > 0.02)"),
             std::string::npos)
       << narrow;
+  const std::string twice = refusal(edited("quadrotor.json", [](json& j) {
+    j["state_bounds"].push_back({{"state", "phi"}, {"lower", -0.5}, {"upper", 0.5}});
+  }));
+  EXPECT_NE(twice.find("'state_bounds[2].state' 'phi' is bounded twice (also state_bounds[0])"),
+            std::string::npos)
+      << twice;
+  // The obstacles grow by the tolerance: a start outside a sphere but inside the grown one.
+  const std::string grown = refusal(edited("quadrotor.json", [](json& j) {
+    j["solver"]["mpc_constraint_tolerance"] = 1.0;
+    j["obstacles"][0]["radius"] = 1.0;
+  }));
+  EXPECT_NE(grown.find("'obstacles[0]' grown by the solver's constraint tolerance 1 (radius 2) "
+                       "contains the start x0"),
+            std::string::npos)
+      << grown;
 }
 
 TEST(ScenarioSchema, DuplicateKeysAreRefusedAtAnyDepth) {

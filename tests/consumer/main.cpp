@@ -3,6 +3,10 @@
 #include <cstdio>
 #include <gpcddp/uq/gauss_quadrature.hpp>
 
+// The package's Eigen layout, whatever -march this consumer is compiled for.
+static_assert(EIGEN_MAX_STATIC_ALIGN_BYTES == 32 && EIGEN_MAX_ALIGN_BYTES == 32,
+              "gpcddp exports its Eigen alignment");
+
 int main() {
   const auto rule = gpcddp::uq::gaussQuadrature(gpcddp::uq::PolynomialFamily::hermite(), 20);
   const double value = rule.weights.dot(rule.nodes.array().exp().matrix());

@@ -16,6 +16,11 @@ execute_process(COMMAND ${CMAKE_COMMAND} --build ${WORK_DIR}/build RESULT_VARIAB
 if(rc)
   message(FATAL_ERROR "building the consumer failed: ${rc}")
 endif()
+# The installed package must not force the build machine's instruction set on its consumers.
+file(READ ${WORK_DIR}/build/CMakeFiles/consumer.dir/flags.make consumer_flags)
+if(consumer_flags MATCHES "-march")
+  message(FATAL_ERROR "the installed package adds -march to its consumers: ${consumer_flags}")
+endif()
 execute_process(COMMAND ${WORK_DIR}/build/consumer RESULT_VARIABLE rc OUTPUT_VARIABLE out)
 if(rc)
   message(FATAL_ERROR "consumer returned ${rc}: ${out}")

@@ -301,6 +301,10 @@ void parseStateBounds(const Reader& in, const json& root, const ddp::ParametricM
       bound.upper = in.number(bounds[b], "upper", path + ".upper", bound.lower, 1e300, true);
       if (s.x0[bound.state] < bound.lower || s.x0[bound.state] > bound.upper)
         in.fail(path, "excludes the start x0 (" + name + " = " + str(s.x0[bound.state]) + ")");
+      for (std::size_t c = 0; c < s.stateBounds.size(); ++c)
+        if (s.stateBounds[c].state == bound.state)
+          in.fail(path + ".state", "'" + name + "' is bounded twice (also state_bounds[" +
+                                       std::to_string(c) + "]): give one bound per state");
       s.stateBounds.push_back(bound);
     }
   }
@@ -566,6 +570,23 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
       in.fail("state_bounds[" + std::to_string(b) + "]",
               "must be wider than twice the solver's constraint tolerance " + str(tolerance) +
                   " (upper - lower > " + str(2.0 * tolerance) + ")");
+  // ... and grow the obstacles by it: start and goal must stay outside the grown spheres too.
+  for (std::size_t o = 0; o < s.obstacles.size(); ++o) {
+    const auto dim = static_cast<Eigen::Index>(s.positions.size());
+    Eigen::VectorXd start(dim), goal(dim);
+    for (Eigen::Index a = 0; a < dim; ++a) {
+      start[a] = s.x0[s.positions[static_cast<std::size_t>(a)]];
+      goal[a] = s.goal[s.positions[static_cast<std::size_t>(a)]];
+    }
+    const double grown = s.obstacles[o].radius + tolerance;
+    const std::string path = "obstacles[" + std::to_string(o) + "]";
+    if ((start - s.obstacles[o].center).norm() <= grown)
+      in.fail(path, "grown by the solver's constraint tolerance " + str(tolerance) +
+                        " (radius " + str(grown) + ") contains the start x0");
+    if ((goal - s.obstacles[o].center).norm() <= grown)
+      in.fail(path, "grown by the solver's constraint tolerance " + str(tolerance) +
+                        " (radius " + str(grown) + ") contains the goal x_goal");
+  }
   if (in.has(root, "scaling")) {
     const json& sp = root["scaling"];
     in.onlyKeys(sp, "scaling",
