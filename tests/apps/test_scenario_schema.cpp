@@ -85,6 +85,14 @@ TEST(ScenarioSchema, UnknownKeysAreNamedWithTheNearestValidOne) {
                         "tolerance 0.01 (upper - lower > 0.02)"),
             std::string::npos)
       << narrow;
+  const std::string inverted = refusal(edited("quadrotor.json", [](json& j) {
+    j["state_bounds"][0]["lower"] = 1.0;
+    j["state_bounds"][0]["upper"] = -1.0;
+  }));
+  EXPECT_NE(inverted.find("'state_bounds[0].upper' = -1 must be greater than "
+                          "state_bounds[0].lower = 1"),
+            std::string::npos)
+      << inverted;
   const std::string twice = refusal(edited("quadrotor.json", [](json& j) {
     j["state_bounds"].push_back({{"state", "phi"}, {"lower", -0.5}, {"upper", 0.5}});
   }));

@@ -298,7 +298,10 @@ void parseStateBounds(const Reader& in, const json& root, const ddp::ParametricM
       bound.state = static_cast<int>(in.choice(bounds[b], "state", path + ".state", stateNames));
       const std::string& name = stateNames[static_cast<std::size_t>(bound.state)];
       bound.lower = in.number(bounds[b], "lower", path + ".lower", -1e300, 1e300);
-      bound.upper = in.number(bounds[b], "upper", path + ".upper", bound.lower, 1e300, true);
+      bound.upper = in.number(bounds[b], "upper", path + ".upper", -1e300, 1e300);
+      if (!(bound.upper > bound.lower))
+        in.fail(path + ".upper", "= " + str(bound.upper) + " must be greater than " + path +
+                                     ".lower = " + str(bound.lower));
       if (s.x0[bound.state] < bound.lower || s.x0[bound.state] > bound.upper)
         in.fail(path, "excludes the start x0 (" + name + " = " + str(s.x0[bound.state]) + ")");
       for (std::size_t c = 0; c < s.stateBounds.size(); ++c)
@@ -581,11 +584,11 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
     const double grown = s.obstacles[o].radius + tolerance;
     const std::string path = "obstacles[" + std::to_string(o) + "]";
     if ((start - s.obstacles[o].center).norm() <= grown)
-      in.fail(path, "grown by the solver's constraint tolerance " + str(tolerance) +
-                        " (radius " + str(grown) + ") contains the start x0");
+      in.fail(path, "grown by the solver's constraint tolerance " + str(tolerance) + " (radius " +
+                        str(grown) + ") contains the start x0");
     if ((goal - s.obstacles[o].center).norm() <= grown)
-      in.fail(path, "grown by the solver's constraint tolerance " + str(tolerance) +
-                        " (radius " + str(grown) + ") contains the goal x_goal");
+      in.fail(path, "grown by the solver's constraint tolerance " + str(tolerance) + " (radius " +
+                        str(grown) + ") contains the goal x_goal");
   }
   if (in.has(root, "scaling")) {
     const json& sp = root["scaling"];
