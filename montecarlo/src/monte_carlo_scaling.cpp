@@ -73,13 +73,17 @@ MonteCarloScaling::MonteCarloScaling(const MonteCarloScaling& germs,
                                      const MonteCarloScalingOptions& options)
     : options_(options), phiTable_(germs.phiTable_) {
   checkOptions(options_);
-  if (options.samples != germs.options_.samples || options.sampling != germs.options_.sampling ||
-      (options.sampling == GermSampling::ScrambledSobol &&
-       options.randomizations != germs.options_.randomizations))
+  if (!germs.sharesGermsWith(options))
     throw std::invalid_argument(
         "MonteCarloScaling: sharing germs needs the same samples, sampling and randomizations");
   generations_.resize(static_cast<std::size_t>(options_.reuseGenerations) + 1);
   scratch_.distances.resize(static_cast<std::size_t>(options_.samples));
+}
+
+bool MonteCarloScaling::sharesGermsWith(const MonteCarloScalingOptions& options) const {
+  return options.samples == options_.samples && options.sampling == options_.sampling &&
+         (options.sampling != GermSampling::ScrambledSobol ||
+          options.randomizations == options_.randomizations);
 }
 
 void MonteCarloScaling::drawGerms(const ddp::GpcSystem& system, std::uint64_t seed) {
@@ -150,7 +154,7 @@ MonteCarloScaling::Form MonteCarloScaling::formOf(
   for (int a = 0; a < dim; ++a)
     magnitude = std::max(magnitude, std::abs(X[system.index(positions[a], 0)]));
   // A spread at the rounding level of the mean is no uncertainty (header: singular Sigma).
-  if (std::sqrt(lambdaMax) <= ddp::GpcSystem::kRoundingSpread * magnitude) lambdaMax = 0.0;
+  if (ddp::GpcSystem::isRoundingSpread(lambdaMax, magnitude)) lambdaMax = 0.0;
   std::vector<int> kept;
   for (int a = 0; a < dim; ++a)
     if (lambdaMax > 0.0 && eig.eigenvalues()[a] > relativeRankTolerance * lambdaMax)

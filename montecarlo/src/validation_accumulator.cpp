@@ -46,7 +46,7 @@ bool ValidationAccumulator::insideConfidenceRegion(int k, const Realization& r) 
   for (int b = 0; b < dim; ++b)
     magnitude = std::max(magnitude, std::abs(prediction_.mean[k][obstacles_.positions[b]]));
   // A spread at the rounding level of the mean is none, as for the estimator of s(p).
-  if (std::sqrt(lmax) <= ddp::GpcSystem::kRoundingSpread * magnitude) lmax = 0.0;
+  if (ddp::GpcSystem::isRoundingSpread(lmax, magnitude)) lmax = 0.0;
   double d2 = 0.0;
   for (int a = 0; a < dim; ++a) {
     double proj = 0.0;  // eigenvector a . (z - zbar)

@@ -44,9 +44,7 @@ std::shared_ptr<ddp::ConfidenceScaling> makeScaling(const ExperimentSpec& spec,
     if (recedingHorizon) o.reuseGenerations = 4;
     if (!recedingHorizon) o.samples = spec.openLoopSamples();
     const auto* shared = dynamic_cast<const montecarlo::MonteCarloScaling*>(germs);
-    if (shared && shared->options().samples == o.samples &&
-        shared->options().sampling == o.sampling &&
-        shared->options().randomizations == o.randomizations)
+    if (shared && shared->sharesGermsWith(o))
       return std::make_shared<montecarlo::MonteCarloScaling>(*shared, o);
     return std::make_shared<montecarlo::MonteCarloScaling>(system, o, seed);
   }
@@ -117,28 +115,21 @@ void GpcPlanner::warmStart(const MatrixXd& multipliers, const MatrixXd& penaltie
 }
 
 std::shared_ptr<const GuidePath> makeGuidePath(const ExperimentSpec& spec) {
-  const auto dim = static_cast<Eigen::Index>(spec.positions.size());
-  VectorXd start(dim), goal(dim);
-  for (Eigen::Index a = 0; a < dim; ++a) {
-    start[a] = spec.x0[spec.positions[static_cast<std::size_t>(a)]];
-    goal[a] = spec.goal[spec.positions[static_cast<std::size_t>(a)]];
-  }
-  auto path = GuidePath::plan(start, goal, spec.obstacles, spec.guideSettings);
+  auto path = GuidePath::plan(spec.positionOf(spec.x0), spec.positionOf(spec.goal), spec.obstacles,
+                              spec.guideSettings);
   if (!path) return nullptr;
   return std::make_shared<const GuidePath>(std::move(*path));
 }
 
 VectorXd guideTarget(const ExperimentSpec& spec, const VectorXd& state, double& progress) {
   const GuidePath& guide = *spec.guidePath;
-  const auto dim = static_cast<Eigen::Index>(spec.positions.size());
-  VectorXd z(dim);
-  for (Eigen::Index a = 0; a < dim; ++a) z[a] = state[spec.positions[static_cast<std::size_t>(a)]];
+  const VectorXd z = spec.positionOf(state);
   progress = guide.project(z, progress);
   const VectorXd carrot = guide.pointAt(
       guide.visibleAhead(z, progress, spec.obstacles, 0.5 * spec.guideSettings.clearance,
                          spec.guideSettings.resolution, spec.guideSettings.lookahead));
   VectorXd target = spec.goal;
-  for (Eigen::Index a = 0; a < dim; ++a)
+  for (Eigen::Index a = 0; a < carrot.size(); ++a)
     target[spec.positions[static_cast<std::size_t>(a)]] = carrot[a];
   return target;
 }

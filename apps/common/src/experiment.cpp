@@ -311,8 +311,7 @@ Eigen::MatrixXd truncationIndicator(const ddp::GpcSystem& system, const Eigen::M
       }
       const double mean = std::abs(states(system.index(i, 0), k));
       // No variance, or only rounding's (GpcSystem::kRoundingSpread): no truncation to measure.
-      out(k, i) =
-          all > 0.0 && std::sqrt(all) > ddp::GpcSystem::kRoundingSpread * mean ? top / all : 0.0;
+      out(k, i) = ddp::GpcSystem::isRoundingSpread(all, mean) ? 0.0 : top / all;
     }
   return out;
 }

@@ -272,14 +272,9 @@ void parseObstacles(const Reader& in, const json& root, mpc::ExperimentSpec& s) 
     ddp::BallObstacle b;
     b.center = in.vector(obstacles[o], "center", path + ".center", dim, -kMaxState, kMaxState);
     b.radius = in.number(obstacles[o], "radius", path + ".radius", 0.0, 1e6, true);
-    Eigen::VectorXd start(dim), goal(dim);
-    for (int a = 0; a < dim; ++a) {
-      start[a] = s.x0[s.positions[static_cast<std::size_t>(a)]];
-      goal[a] = s.goal[s.positions[static_cast<std::size_t>(a)]];
-    }
-    if ((start - b.center).norm() <= b.radius)
+    if ((s.positionOf(s.x0) - b.center).norm() <= b.radius)
       in.fail(path, "contains the start x0: no collision-free start");
-    if ((goal - b.center).norm() <= b.radius)
+    if ((s.positionOf(s.goal) - b.center).norm() <= b.radius)
       in.fail(path, "contains the goal x_goal: the task cannot be completed");
     s.obstacles.push_back(b);
   }
@@ -574,13 +569,8 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
               "must be wider than twice the solver's constraint tolerance " + str(tolerance) +
                   " (upper - lower > " + str(2.0 * tolerance) + ")");
   // ... and grow the obstacles by it: start and goal must stay outside the grown spheres too.
+  const Eigen::VectorXd start = s.positionOf(s.x0), goal = s.positionOf(s.goal);
   for (std::size_t o = 0; o < s.obstacles.size(); ++o) {
-    const auto dim = static_cast<Eigen::Index>(s.positions.size());
-    Eigen::VectorXd start(dim), goal(dim);
-    for (Eigen::Index a = 0; a < dim; ++a) {
-      start[a] = s.x0[s.positions[static_cast<std::size_t>(a)]];
-      goal[a] = s.goal[s.positions[static_cast<std::size_t>(a)]];
-    }
     const double grown = s.obstacles[o].radius + tolerance;
     const std::string path = "obstacles[" + std::to_string(o) + "]";
     if ((start - s.obstacles[o].center).norm() <= grown)

@@ -94,6 +94,9 @@ class MonteCarloScaling final : public ddp::ConfidenceScaling {
   /// instead of drawing the same table once per realization. Throws std::invalid_argument unless
   /// samples, sampling and randomizations are those of `germs`.
   MonteCarloScaling(const MonteCarloScaling& germs, const MonteCarloScalingOptions& options);
+  /// Whether an estimator with these options can share this one's germ table (same samples,
+  /// sampling and, for scrambled Sobol', randomizations).
+  bool sharesGermsWith(const MonteCarloScalingOptions& options) const;
   /// Plain Monte Carlo with M = samples independent germs, no reuse.
   MonteCarloScaling(const ddp::GpcSystem& system, long samples, std::uint64_t seed,
                     bool parallel = true);

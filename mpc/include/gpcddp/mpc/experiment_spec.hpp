@@ -53,6 +53,12 @@ struct ExperimentSpec {
   double probability = 0.95;          ///< p
   VectorXd x0, goal;
   std::vector<int> positions;  ///< state indices of the position
+  /// The position coordinates of a state x (its entries at `positions`).
+  VectorXd positionOf(const VectorXd& x) const {
+    VectorXd z(static_cast<Eigen::Index>(positions.size()));
+    for (Eigen::Index a = 0; a < z.size(); ++a) z[a] = x[positions[static_cast<std::size_t>(a)]];
+    return z;
+  }
   std::vector<ddp::BallObstacle> obstacles;
   /// Bounds on single states (e.g. the quadrotor's roll and pitch), as chance constraints with
   /// probability p on the gPC state (GpcStateBoundConstraints) and plain bounds for the

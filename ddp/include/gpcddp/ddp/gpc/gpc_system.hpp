@@ -9,6 +9,8 @@
 // j of state i sits at index i (K+1) + j; viewed as an n x (K+1) row-major matrix C, row i holds
 // the expansion of state i. Mean of x_i: C(i, 0); covariance: sum_{j>=1} C(i,j) C(g,j) gamma_j.
 
+#include <algorithm>
+#include <cmath>
 #include <memory>
 #include <vector>
 
@@ -45,6 +47,11 @@ class GpcSystem {
   /// coefficients of order 1e-17 times it. s(p), the coverage check and the truncation indicator
   /// treat such a spread as none.
   static constexpr double kRoundingSpread = 1e-12;
+  /// Whether a variance (largest over the coordinates considered) is rounding by that rule, for
+  /// means of at most meanMagnitude in absolute value (a zero variance always is).
+  static bool isRoundingSpread(double variance, double meanMagnitude) {
+    return std::sqrt(std::max(variance, 0.0)) <= kRoundingSpread * meanMagnitude;
+  }
 
   /// Throws std::invalid_argument on a parameter count that differs from the model's, an initial
   /// state index out of range or repeated, degree < 0, or quadrature points < 1.
