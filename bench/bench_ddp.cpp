@@ -62,9 +62,9 @@ static void BM_GpcRobotCalcDiff(benchmark::State& state) {
 }
 BENCHMARK(BM_GpcRobotCalcDiff)->ArgsProduct({{3, 5, 8}, {0, 1}})->UseRealTime();
 
-// The two O(n^3) products of a backward-pass knot, V fx and fx^T (V fx), with fx of the gPC
-// dynamics of the paper's systems (robot n(K+1) = 30, quadrotor 72): as dense products (arg 0)
-// and through the Jacobian's zero / c I / dense block structure (arg 1).
+// The two O(n^3) products of a backward-pass knot, V fx and the lower half of (V fx)^T fx, with fx
+// of the gPC dynamics of the paper's systems (robot n(K+1) = 30, quadrotor 72): as dense products
+// (arg 0) and through the Jacobian's zero / c I / dense block structure (arg 1).
 static void BM_BackwardProducts(benchmark::State& state, bool quadrotorSystem) {
   const auto system = quadrotorSystem ? gpcddp::testing::paperQuadrotorGpcSystem()
                                       : gpcddp::testing::paperRobotGpcSystem();
@@ -79,13 +79,14 @@ static void BM_BackwardProducts(benchmark::State& state, bool quadrotorSystem) {
   const int n = system->expandedSize();
   const MatrixXd A = MatrixXd::Random(n, n);
   const MatrixXd V = A * A.transpose();
-  MatrixXd VF(n, n), Q(n, n);
+  MatrixXd VF(n, n), VFt(n, n), Q(n, n);
   const JacobianBlocks dense;
   const JacobianBlocks& blocks = state.range(0) ? data->fxBlocks : dense;
   for (auto _ : state) {
     blocks.multiplyRight(V, data->fx, VF);
+    VFt = VF.transpose();
     Q.setZero();
-    blocks.addTransposeProduct(data->fx, VF, Q);
+    blocks.addProductLower(VFt, data->fx, Q);
     benchmark::DoNotOptimize(Q.data());
   }
   state.counters["expanded_state"] = n;

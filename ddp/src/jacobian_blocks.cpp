@@ -42,41 +42,38 @@ void JacobianBlocks::multiplyRight(const Eigen::MatrixXd& V, const Eigen::Matrix
     out.noalias() = V * fx;
     return;
   }
-  const int b = blockSize_;
-  // Column block g of V fx is the sum over i of V's column block i times block (i, g). A run that
-  // holds a dense block is one product with the run's rows of fx (its c I blocks are stored in fx
-  // too); a run of c I blocks only is a sum of scaled columns.
   out.setZero();
-  for (int g = 0; g < blocks_; ++g) {
-    auto target = out.middleCols(g * b, b);
-    forEachRun(g, [&](int first, int end, bool anyDense) {
-      const int rows = (end - first) * b;
-      if (anyDense) {
-        target.noalias() += V.middleCols(first * b, rows) * fx.block(first * b, g * b, rows, b);
-      } else {
-        for (int j = first; j < end; ++j) target += scale(j, g) * V.middleCols(j * b, b);
-      }
-    });
-  }
+  addProduct(V, fx, out, false);
 }
 
-void JacobianBlocks::addTransposeProduct(const Eigen::MatrixXd& fx, const Eigen::MatrixXd& B,
-                                         Eigen::MatrixXd& out) const {
+void JacobianBlocks::addProductLower(const Eigen::MatrixXd& A, const Eigen::MatrixXd& fx,
+                                     Eigen::MatrixXd& out) const {
   if (!known()) {
-    out.noalias() += fx.transpose() * B;
+    out.noalias() += A * fx;
     return;
   }
-  const int b = blockSize_;
-  // Row block g of fx^T B is the sum over i of block (i, g)^T times B's row block i.
+  addProduct(A, fx, out, true);
+}
+
+void JacobianBlocks::addProduct(const Eigen::MatrixXd& A, const Eigen::MatrixXd& fx,
+                                Eigen::MatrixXd& out, bool lowerOnly) const {
+  const int b = blockSize_, height = static_cast<int>(A.rows());
+  // Column block g of A fx is the sum over i of A's column block i times block (i, g). A run that
+  // holds a dense block is one matrix-vector product per column with the run's rows of fx (its
+  // c I blocks are stored in fx too): at these sizes (b about 6) Eigen's GEMV beats its blocked
+  // GEMM, which packs both operands for a product only b columns wide. A run of c I blocks only is
+  // a sum of scaled columns. lowerOnly keeps rows from g b on.
   for (int g = 0; g < blocks_; ++g) {
-    auto target = out.middleRows(g * b, b);
+    const int r0 = lowerOnly ? g * b : 0, rows = height - r0;
     forEachRun(g, [&](int first, int end, bool anyDense) {
-      const int rows = (end - first) * b;
+      const int depth = (end - first) * b;
       if (anyDense) {
-        target.noalias() +=
-            fx.block(first * b, g * b, rows, b).transpose() * B.middleRows(first * b, rows);
+        const auto Arun = A.block(r0, first * b, rows, depth);
+        for (int c = g * b; c < (g + 1) * b; ++c)
+          out.col(c).tail(rows).noalias() += Arun * fx.col(c).segment(first * b, depth);
       } else {
-        for (int j = first; j < end; ++j) target += scale(j, g) * B.middleRows(j * b, b);
+        for (int j = first; j < end; ++j)
+          out.block(r0, g * b, rows, b) += scale(j, g) * A.block(r0, j * b, rows, b);
       }
     });
   }

@@ -1,6 +1,7 @@
 // The block-structured product V fx against Eigen's dense product, for random structures that
 // mix zero, c I and dense blocks (including runs of c I blocks next to dense ones, and whole
-// columns of zeros), and the symmetric triple product fx^T V fx the backward pass forms with it.
+// columns of zeros), and the lower half of the symmetric triple product fx^T V fx the backward
+// pass forms with it.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -57,19 +58,34 @@ TEST(JacobianBlocks, MultiplyRightMatchesTheDenseProduct) {
   }
 }
 
-TEST(JacobianBlocks, TripleProductOfTheBackwardPassIsFxTransposeVFx) {
+TEST(JacobianBlocks, LowerTripleProductOfTheBackwardPassIsFxTransposeVFx) {
   std::mt19937 rng(8);
-  JacobianBlocks blocks(10, 3);
-  const MatrixXd fx = randomStructuredJacobian(blocks, rng);
-  const MatrixXd A = MatrixXd::Random(30, 30);
-  const MatrixXd V = A * A.transpose();  // symmetric, as the value Hessian
-  MatrixXd VF(30, 30);
-  blocks.multiplyRight(V, fx, VF);
-  const MatrixXd offset = MatrixXd::Random(30, 30);
-  MatrixXd Q = offset;
-  blocks.addTransposeProduct(fx, VF, Q);
-  const MatrixXd reference = offset + fx.transpose() * V * fx;
-  EXPECT_LT((Q - reference).cwiseAbs().maxCoeff(), 1e-12 * reference.cwiseAbs().maxCoeff());
+  for (const auto& [b, nb] : std::vector<std::pair<int, int>>{{1, 1}, {10, 3}, {6, 12}, {4, 5}}) {
+    for (int trial = 0; trial < 10; ++trial) {
+      JacobianBlocks blocks(b, nb);
+      const int n = b * nb;
+      const MatrixXd fx = randomStructuredJacobian(blocks, rng);
+      const MatrixXd A = MatrixXd::Random(n, n);
+      const MatrixXd V = A * A.transpose();  // symmetric, as the value Hessian
+      MatrixXd VF(n, n);
+      blocks.multiplyRight(V, fx, VF);
+      const MatrixXd VFt = VF.transpose();
+      const MatrixXd offset = MatrixXd::Random(n, n);
+      MatrixXd Q = offset;
+      blocks.addProductLower(VFt, fx, Q);
+      const MatrixXd reference = offset + fx.transpose() * V * fx;
+      const double scale = 1.0 + reference.cwiseAbs().maxCoeff();
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+          if (i / b >= j / b) {  // on or below the diagonal blocks: the product
+            EXPECT_NEAR(Q(i, j), reference(i, j), 1e-12 * scale)
+                << "b " << b << ", " << i << "," << j;
+          } else {  // above: untouched
+            EXPECT_EQ(Q(i, j), offset(i, j)) << "b " << b << ", " << i << "," << j;
+          }
+        }
+    }
+  }
 }
 
 TEST(JacobianBlocks, UnknownStructureIsTheDenseProductAndCountsAreReported) {
@@ -79,10 +95,10 @@ TEST(JacobianBlocks, UnknownStructureIsTheDenseProductAndCountsAreReported) {
   EXPECT_FALSE(unknown.known());
   unknown.multiplyRight(V, fx, out);
   EXPECT_EQ(out, (V * fx).eval());
-  MatrixXd sum = MatrixXd::Ones(5, 3);
-  unknown.addTransposeProduct(fx, V.transpose(), sum);
-  EXPECT_LT((sum - (MatrixXd::Ones(5, 3) + fx.transpose() * V.transpose())).cwiseAbs().maxCoeff(),
-            1e-14);
+  const MatrixXd W = MatrixXd::Random(5, 5);
+  MatrixXd sum = MatrixXd::Ones(5, 5);
+  unknown.addProductLower(W, fx, sum);  // the full product when no structure is known
+  EXPECT_LT((sum - (MatrixXd::Ones(5, 5) + W * fx)).cwiseAbs().maxCoeff(), 1e-14);
   JacobianBlocks blocks(2, 3);
   EXPECT_EQ(blocks.denseCount(), 9);
   blocks.set(0, 1, JacobianBlocks::Kind::Zero);

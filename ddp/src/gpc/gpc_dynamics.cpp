@@ -185,14 +185,17 @@ void GpcDynamics::calcHessianProduct(DynamicsData& data, const ConstVectorRef& X
     model.stepHessianProduct(d.hessianStates.col(q), u, zeta.col(q), d.hessianWeights.col(q), hxx,
                              hux, huu);
   }
+  // H_xx is symmetric block by block (block (g2, g) is block (g, g2) transposed): form the blocks
+  // on and below the diagonal, mirror the rest.
   Hxx.setZero();
   for (int g2 = 0; g2 < n; ++g2)
-    for (int g = 0; g < n; ++g) {
+    for (int g = g2; g < n; ++g) {
       d.hessianValues = d.nodeHxx.row(g + n * g2).transpose();
       if ((d.hessianValues.array() == 0.0).all()) continue;
       d.hessianBlock.noalias() = phiOuter_ * d.hessianValues;
-      Hxx.block(g * K1, g2 * K1, K1, K1) =
-          Eigen::Map<const MatrixXd>(d.hessianBlock.data(), K1, K1);
+      const Eigen::Map<const MatrixXd> block(d.hessianBlock.data(), K1, K1);
+      Hxx.block(g * K1, g2 * K1, K1, K1) = block;
+      if (g != g2) Hxx.block(g2 * K1, g * K1, K1, K1) = block.transpose();
     }
   Hux.setZero();
   for (int g = 0; g < n; ++g)

@@ -6,10 +6,11 @@
 namespace gpcddp::ddp {
 namespace {
 
-// A = (A + A^T) / 2 in place: rounding leaves the value-function update slightly asymmetric.
-void symmetrize(MatrixXd& a) {
+// The strict upper triangle of a from its lower one: the value-function update forms only the
+// lower half of the symmetric fx^T V_xx fx.
+void mirrorLower(MatrixXd& a) {
   for (Eigen::Index j = 0; j < a.cols(); ++j)
-    for (Eigen::Index i = 0; i < j; ++i) a(i, j) = a(j, i) = 0.5 * (a(i, j) + a(j, i));
+    for (Eigen::Index i = 0; i < j; ++i) a(i, j) = a(j, i);
 }
 
 }  // namespace
@@ -36,8 +37,11 @@ bool ConstrainedDdpSolver::backwardPass(bool secondOrder) {
     w.Qu.noalias() += f.fu.transpose() * w.Vx;
     blocks.multiplyRight(w.Vxx, f.fx, w.VxxFx);  // skips zero blocks of fx, scales c I ones
     w.VxxFu.noalias() = w.Vxx * f.fu;
+    // Q_xx's lower block triangle only (f_x^T V_xx f_x = (V_xx f_x)^T f_x): V_xx below is formed
+    // from it and mirrored.
+    w.VxxFxT = w.VxxFx.transpose();
     w.Qxx = d.lxx;
-    blocks.addTransposeProduct(f.fx, w.VxxFx, w.Qxx);
+    blocks.addProductLower(w.VxxFxT, f.fx, w.Qxx);
     w.Quu = d.luu;
     w.Quu.noalias() += f.fu.transpose() * w.VxxFu;
     w.Qux = d.lux;
@@ -76,14 +80,15 @@ bool ConstrainedDdpSolver::backwardPass(bool secondOrder) {
     w.Vx = w.Qx;
     w.Vx.noalias() += K.transpose() * w.u;
     w.Vx.noalias() += w.Qux.transpose() * w.du;
-    // V_xx = Q_xx + K^T Q_uu K + K^T Q_ux + Q_ux^T K = Q_xx + S + S^T, S = K^T (Q_uu K / 2 + Q_ux).
+    // V_xx = Q_xx + K^T Q_uu K + K^T Q_ux + Q_ux^T K = Q_xx + S + S^T, S = K^T (Q_uu K / 2 + Q_ux),
+    // exactly symmetric by mirroring its lower triangle.
     w.coupling = w.Qux;
     w.coupling.noalias() += 0.5 * w.Quu * K;
     w.KtCoupling.noalias() = K.transpose() * w.coupling;
     w.Vxx = w.Qxx;
     w.Vxx += w.KtCoupling;
     w.Vxx += w.KtCoupling.transpose();
-    symmetrize(w.Vxx);
+    mirrorLower(w.Vxx);
   }
   result_.timing.backwardPass += std::chrono::duration<double>(Clock::now() - t0).count();
   return ok;

@@ -38,7 +38,7 @@ ConstrainedDdpSolver::Workspace::Workspace(const OptimalControlProblem& p)
   feedforward = MatrixXd::Zero(m, horizon);
   Vx = Qx = VectorXd::Zero(n);
   Qu = VectorXd::Zero(m);
-  Vxx = Qxx = VxxFx = KtCoupling = MatrixXd::Zero(n, n);
+  Vxx = Qxx = VxxFx = VxxFxT = KtCoupling = MatrixXd::Zero(n, n);
   Quu = QuuReg = MatrixXd::Zero(m, m);
   Qux = coupling = MatrixXd::Zero(m, n);
   VxxFu = MatrixXd::Zero(n, m);

@@ -50,7 +50,7 @@ struct ConstrainedDdpSolver::Workspace {
   double expected1 = 0.0, expected2 = 0.0;  // sum k^T Q_u, sum k^T Q_uu k / 2
   double regularization = 0.0, regularizationStep = 1.0;
   VectorXd Vx, Qx, Qu;
-  MatrixXd Vxx, Qxx, Quu, QuuReg, Qux, VxxFx, VxxFu, coupling, KtCoupling;
+  MatrixXd Vxx, Qxx, Quu, QuuReg, Qux, VxxFx, VxxFxT, VxxFu, coupling, KtCoupling;
   VectorXd lowerDu, upperDu, du;
   bool secondOrder = false;  // the dynamics' second-order terms enter Q
   MatrixXd Hxx, Hux, Huu;    // their Hessian product with V_x

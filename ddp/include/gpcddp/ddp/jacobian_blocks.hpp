@@ -42,16 +42,19 @@ class JacobianBlocks {
   /// Number of Dense blocks.
   int denseCount() const;
 
-  /// out = V fx (V: r x n, out: r x n, not aliasing V). For a symmetric V, fx^T V fx is then
-  /// multiplyRight((V fx)^T, fx): the backward pass uses this routine for both of its products.
+  /// out = V fx (V: r x n, out: r x n, not aliasing V).
   void multiplyRight(const Eigen::MatrixXd& V, const Eigen::MatrixXd& fx,
                      Eigen::MatrixXd& out) const;
-  /// out += fx^T B (B: n x c, out: n x c, not aliasing B): fx^T V fx = fx^T (V fx) in the
-  /// backward pass.
-  void addTransposeProduct(const Eigen::MatrixXd& fx, const Eigen::MatrixXd& B,
-                           Eigen::MatrixXd& out) const;
+  /// out += A fx on out's lower block triangle, the blocks (i, g) with i >= g (A, out: n x n, not
+  /// aliasing). The blocks above it are left as they were, or (structure unknown) also updated.
+  /// For a symmetric V, fx^T V fx = (V fx)^T fx: the backward pass forms its lower half as
+  /// addProductLower((V fx)^T, fx) and mirrors it, half the work of the full product.
+  void addProductLower(const Eigen::MatrixXd& A, const Eigen::MatrixXd& fx,
+                       Eigen::MatrixXd& out) const;
 
  private:
+  void addProduct(const Eigen::MatrixXd& A, const Eigen::MatrixXd& fx, Eigen::MatrixXd& out,
+                  bool lowerOnly) const;
   template <class Run>
   void forEachRun(int g, Run&& run) const;
   int index(int i, int g) const {
