@@ -176,6 +176,11 @@ def main():
         print(f"plot_results.py: error: cannot open {args.result}: {e}", file=sys.stderr)
         return 2
     prefix = args.out_prefix or os.path.splitext(args.result)[0]
+    out_dir = os.path.dirname(prefix)
+    if out_dir and not os.path.isdir(out_dir):
+        print(f"plot_results.py: error: --out-prefix {prefix}: directory {out_dir} does not exist",
+              file=sys.stderr)
+        return 2
     model = f["scenario"].attrs["model"]
     model = model.decode() if isinstance(model, bytes) else model
     files = robot_figures(f, prefix, args.max_realizations) if model == "wheeled_robot" else \

@@ -171,8 +171,10 @@ int run(int argc, char** argv) {
     const std::string g = "/layouts/" + std::to_string(i);
     w.createGroup(g);
     w.setAttribute(g, "config", text);
-    if (scenario.spec.guidePath) {
-      w.writeMatrix(g + "/guide", scenario.spec.guidePath->waypoints().transpose());
+    const auto& guide =
+        scenario.spec.guidePath ? scenario.spec.guidePath : scenario.spec.deterministicGuidePath;
+    if (guide) {
+      w.writeMatrix(g + "/guide", guide->waypoints().transpose());
       w.setAttribute(g + "/guide", "units", "m");
     }
     for (const auto& m : result.methods) {

@@ -121,13 +121,14 @@ std::shared_ptr<const GuidePath> makeGuidePath(const ExperimentSpec& spec) {
   return std::make_shared<const GuidePath>(std::move(*path));
 }
 
-VectorXd guideTarget(const ExperimentSpec& spec, const VectorXd& state, double& progress) {
-  const GuidePath& guide = *spec.guidePath;
+VectorXd guideTarget(const ExperimentSpec& spec, const GuidePath& guide, const VectorXd& state,
+                     double& progress) {
+  const GuidePathSettings& settings = spec.guideSettings;
   const VectorXd z = spec.positionOf(state);
   progress = guide.project(z, progress);
-  const VectorXd carrot = guide.pointAt(
-      guide.visibleAhead(z, progress, spec.obstacles, 0.5 * spec.guideSettings.clearance,
-                         spec.guideSettings.resolution, spec.guideSettings.lookahead));
+  const VectorXd carrot =
+      guide.pointAt(guide.visibleAhead(z, progress, spec.obstacles, 0.5 * settings.clearance,
+                                       settings.resolution, settings.lookahead));
   VectorXd target = spec.goal;
   for (Eigen::Index a = 0; a < carrot.size(); ++a)
     target[spec.positions[static_cast<std::size_t>(a)]] = carrot[a];

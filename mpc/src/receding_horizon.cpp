@@ -128,7 +128,8 @@ double GpcMpcController::control(int k, const VectorXd& x, VectorXd& u) {
   const VectorXd measured = measuredState(spec_, seed_, realization_, k, x);
   // Reset: mean := measurement, higher coefficients := 0 (or the measurement-noise terms).
   const VectorXd X0 = system_->initialCoefficients(measured);
-  if (spec_.guidePath) planner_.setTarget(guideTarget(spec_, measured, progress_));
+  if (spec_.guidePath)
+    planner_.setTarget(guideTarget(spec_, *spec_.guidePath, measured, progress_));
   const ddp::SolverResult& r = cycle_.run(planner_.solver(), k, X0);
   u = cycle_.controls().col(0);
   if (cycles_) {
@@ -190,7 +191,9 @@ double DeterministicMpcController::control(int k, const VectorXd& x, VectorXd& u
   const auto start = std::chrono::steady_clock::now();
   // The same noisy measurement the gPC MPC of this realization sees (same seed, same streams).
   const VectorXd measured = measuredState(spec_, seed_, realization_, k, x);
-  if (spec_.guidePath) cost_->setDesiredColumn(0, guideTarget(spec_, measured, progress_));
+  if (spec_.deterministicGuidePath)
+    cost_->setDesiredColumn(0,
+                            guideTarget(spec_, *spec_.deterministicGuidePath, measured, progress_));
   cycle_.run(solver_, k, measured);
   u = cycle_.controls().col(0);
   return secondsSince(start);
@@ -212,7 +215,7 @@ GpcMpcPolicy::GpcMpcPolicy(const ExperimentSpec& spec, std::uint64_t seed,
   options.refreshConstants = ddp::SolverOptions::ConstantsRefresh::EveryStep;
   GpcPlanner planner(spec, system, spec.predictionHorizon, options, seed, germs_.get());
   double progress = 0.0;
-  if (spec.guidePath) planner.setTarget(guideTarget(spec, spec.x0, progress));
+  if (spec.guidePath) planner.setTarget(guideTarget(spec, *spec.guidePath, spec.x0, progress));
   const ddp::SolverResult& r = planner.solve(system->initialCoefficients(spec.x0),
                                              initialControls(spec, spec.predictionHorizon));
   plan_ = r;
@@ -232,7 +235,8 @@ DeterministicMpcPolicy::DeterministicMpcPolicy(const ExperimentSpec& spec, std::
   options.maxIterations = spec.mpcFirstMaxIterations;
   const auto cost = makeDeterministicCost(spec);
   double progress = 0.0;
-  if (spec.guidePath) cost->setDesiredColumn(0, guideTarget(spec, spec.x0, progress));
+  if (spec.deterministicGuidePath)
+    cost->setDesiredColumn(0, guideTarget(spec, *spec.deterministicGuidePath, spec.x0, progress));
   ddp::ConstrainedDdpSolver solver(makeDeterministicProblem(spec, spec.predictionHorizon, cost),
                                    options);
   const ddp::SolverResult& r = solver.solve(spec.x0, initialControls(spec, spec.predictionHorizon));

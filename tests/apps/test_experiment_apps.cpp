@@ -593,11 +593,12 @@ TEST(ExperimentApps, SameSeedSameDatasetsForOneAndTwoThreads) {
 }
 
 // The paper's Figure 3, pooled over three seeds at R = 4 (12 realizations per method). At
-// R = 100 and seeds 1-3 gPC MPC CDDP reaches 0.3 m in 0.98-1.00 (docs/experiments.md): 10 or
-// more of 12 fails with probability below 1e-3 at a true rate of 0.98. Per seed: the receding
+// R = 100 and seeds 1-3 gPC MPC CDDP reaches 0.3 m in all realizations (docs/experiments.md): 10
+// or more of 12 fails with probability below 1e-3 at a true rate of 0.98. Per seed: the receding
 // horizon ends closer and tighter than the open-loop plan, the plan converges, nothing rolls over
-// (tilt < 90 deg), nothing falls (at most 1 m below the goal: 0.76 m is the deepest dip measured
-// at R = 300; the 0.5 m is not met, docs/limitations.md), and gPC MPC collides nowhere.
+// (tilt < 90 deg), the receding horizons do not fall (less than 0.5 m below the goal: 0.21 m is
+// the deepest dip of the gPC MPC at R = 100, 0.47 m of the deterministic one), and the gPC MPC
+// collides nowhere.
 TEST(ExperimentApps, QuadrotorMpcReachesAndEndsTighterThanOpenLoopOverThreeSeeds) {
   int reached = 0, realizations = 0;
   long leastViolation = 0, cycles = 0;
@@ -659,6 +660,31 @@ TEST(ExperimentApps, QuadrotorMpcReachesAndEndsTighterThanOpenLoopOverThreeSeeds
   // Cycles without a plan that keeps the roll and pitch chance constraints: 0.01-0.02 % at
   // R = 100 (seeds 1-3), 3-5 % before the guide's lookahead; at most 1 % of the 1200 here.
   EXPECT_LE(leastViolation, cycles / 100) << leastViolation << " of " << cycles;
+}
+
+// The paper's deterministic baseline (nominal model, tracking the goal: the scenario's guide is
+// the gPC MPC's) rides the first sphere and, with the model error, collides in 8-20 % of the
+// realizations at R = 100 (seeds 1-6), where the gPC MPC collides in none. Pooled over 300
+// realizations, the Clopper-Pearson interval of its collision rate lies above 1 - p = 0.05, the
+// most the gPC MPC's chance constraints allow at any knot.
+TEST(ExperimentApps, QuadrotorDeterministicMpcCollidesMoreOftenThanTheChanceConstraintsAllow) {
+  long collided = 0, realizations = 0;
+  for (int seed : {2, 3, 4}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const fs::path out = scratch() / ("quad_det" + std::to_string(seed) + ".h5");
+    fs::remove(out);
+    const auto o = runApp(kQuadrotor,
+                          "--method mpc_cddp --realizations 100 --seed " + std::to_string(seed) +
+                              " --out " + out.string(),
+                          scratch());
+    ASSERT_EQ(o.status, 0) << o.stderrText;
+    const H5Reader r(out);
+    collided += std::lround(100 * r.readDoubleAttribute("/mpc_cddp/summary", "collision_prob"));
+    realizations += 100;
+    fs::remove(out);
+  }
+  const auto rate = gpcddp::montecarlo::clopperPearson(collided, realizations);
+  EXPECT_GT(rate.lower, 0.05) << collided << " of " << realizations << " collided";
 }
 
 // Two runs started together with one --out and no --overwrite: both pass the start-up check,

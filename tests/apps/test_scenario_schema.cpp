@@ -8,6 +8,7 @@
 #include <functional>
 #include <iterator>
 #include <nlohmann/json.hpp>
+#include <tuple>
 
 #include "gpcddp/apps/scenario.hpp"
 
@@ -73,6 +74,34 @@ TEST(ScenarioSchema, UnknownKeysAreNamedWithTheNearestValidOne) {
   EXPECT_NE(quad.find("'guide.clearence' is not a known field: did you mean 'clearance'?"),
             std::string::npos)
       << quad;
+  // guide.methods: receding-horizon method names, each at most once.
+  const struct {
+    json methods;
+    std::string expected;
+  } guided[] = {
+      {json::array(),
+       "'guide.methods' must be a non-empty array of distinct method names: "
+       "allowed gpc_mpc_cddp, mpc_cddp"},
+      {json::array({"gpc_mpc_cddp", "gpc_cddp"}),
+       "'guide.methods[1]' is 'gpc_cddp': allowed gpc_mpc_cddp, mpc_cddp"},
+      {json::array({"mpc_cddp", "mpc_cddp"}), "'guide.methods[1]' names a method twice"},
+      {json::array({1}), "'guide.methods[0]' must be a string: allowed gpc_mpc_cddp, mpc_cddp"},
+      {"mpc_cddp", "'guide.methods' must be a non-empty array"},
+  };
+  for (const auto& c : guided) {
+    const std::string message =
+        refusal(edited("quadrotor.json", [&](json& j) { j["guide"]["methods"] = c.methods; }));
+    EXPECT_NE(message.find(c.expected), std::string::npos) << message;
+  }
+  for (const auto& [methods, gpc, deterministic] : std::vector<std::tuple<json, bool, bool>>{
+           {json::array({"gpc_mpc_cddp"}), true, false},
+           {json::array({"mpc_cddp"}), false, true},
+           {json::array({"mpc_cddp", "gpc_mpc_cddp"}), true, true}}) {
+    const auto sc = parseScenario(
+        edited("quadrotor.json", [&](json& j) { j["guide"]["methods"] = methods; }), "", "test");
+    EXPECT_EQ(sc.spec.guidePath != nullptr, gpc) << methods;
+    EXPECT_EQ(sc.spec.deterministicGuidePath != nullptr, deterministic) << methods;
+  }
   const std::string bound =
       refusal(edited("quadrotor.json", [](json& j) { j["state_bounds"][0]["uper"] = 1.0; }));
   EXPECT_NE(bound.find("'state_bounds[0].uper'"), std::string::npos) << bound;
@@ -235,6 +264,7 @@ TEST(ScenarioSchema, ResolvedScenarioRereadsToTheSameExperiment) {
       EXPECT_EQ(a.parameters[i].variance(), b.parameters[i].variance());
     }
     EXPECT_EQ(a.guidePath != nullptr, b.guidePath != nullptr);
+    EXPECT_EQ(a.deterministicGuidePath != nullptr, b.deterministicGuidePath != nullptr);
     EXPECT_EQ(original.seed, reread.seed);
     EXPECT_EQ(original.realizations, reread.realizations);
   }

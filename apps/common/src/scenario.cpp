@@ -130,7 +130,12 @@ class Reader {
   /// The index of the text among the allowed choices (refused naming them otherwise).
   std::size_t choice(const json& obj, const std::string& key, const std::string& path,
                      const std::vector<std::string>& allowed) const {
-    const std::string t = text(obj, key, path);
+    return choice(at(obj, key, path), path, allowed);
+  }
+  std::size_t choice(const json& v, const std::string& path,
+                     const std::vector<std::string>& allowed) const {
+    if (!v.is_string()) fail(path, "must be a string: " + allowedList(allowed));
+    const std::string t = v.get<std::string>();
     for (std::size_t i = 0; i < allowed.size(); ++i)
       if (allowed[i] == t) return i;
     fail(path, "is '" + t + "': " + allowedList(allowed));
@@ -412,7 +417,7 @@ void parseSolver(const Reader& in, const json& root, mpc::ExperimentSpec& s) {
 void parseGuide(const Reader& in, const json& root, mpc::ExperimentSpec& s) {
   if (in.has(root, "guide")) {
     const json& g = root["guide"];
-    in.onlyKeys(g, "guide", {"enabled", "clearance", "resolution", "lookahead"});
+    in.onlyKeys(g, "guide", {"enabled", "methods", "clearance", "resolution", "lookahead"});
     bool enabled = true;
     if (in.has(g, "enabled")) {
       if (!g["enabled"].is_boolean()) in.fail("guide.enabled", "must be true or false");
@@ -420,22 +425,41 @@ void parseGuide(const Reader& in, const json& root, mpc::ExperimentSpec& s) {
     }
     if (in.has(g, "clearance"))
       s.guideSettings.clearance = in.number(g, "clearance", "guide.clearance", 0.0, 1e3);
+    // Which receding-horizon methods follow it (default: both).
+    bool forGpc = true, forDeterministic = true;
+    if (in.has(g, "methods")) {
+      const std::vector<std::string> allowed{"gpc_mpc_cddp", "mpc_cddp"};
+      const json& methods = g["methods"];
+      if (!methods.is_array() || methods.empty() || methods.size() > allowed.size())
+        in.fail("guide.methods",
+                "must be a non-empty array of distinct method names: " + allowedList(allowed));
+      forGpc = forDeterministic = false;
+      for (std::size_t i = 0; i < methods.size(); ++i) {
+        const std::string field = "guide.methods[" + std::to_string(i) + "]";
+        bool& follows = (in.choice(methods[i], field, allowed) == 0) ? forGpc : forDeterministic;
+        if (follows) in.fail(field, "names a method twice");
+        follows = true;
+      }
+    }
     if (in.has(g, "resolution"))
       s.guideSettings.resolution = in.number(g, "resolution", "guide.resolution", 1e-3, 1.0);
     if (in.has(g, "lookahead"))
       s.guideSettings.lookahead = in.number(g, "lookahead", "guide.lookahead", 0.0, 1e6);
     if (enabled) {
+      std::shared_ptr<const mpc::GuidePath> path;
       try {
-        s.guidePath = mpc::makeGuidePath(s);
+        path = mpc::makeGuidePath(s);
       } catch (const std::invalid_argument& e) {
         in.fail("guide.resolution", std::string("is too fine for this layout (") + e.what() + ")");
       }
-      if (!s.guidePath)
+      if (!path)
         in.fail("guide",
                 "finds no path from x0 to x_goal that keeps guide.clearance = " +
                     str(s.guideSettings.clearance) +
                     " from the obstacles at guide.resolution = " + str(s.guideSettings.resolution) +
                     " (a finer resolution or a smaller clearance may find one)");
+      if (forGpc) s.guidePath = path;
+      if (forDeterministic) s.deterministicGuidePath = path;
     }
   }
 }
@@ -725,10 +749,14 @@ std::string resolvedScenarioJson(const Scenario& sc) {
   j["control_bounds"] = {{"lower", array(s.controlLower)}, {"upper", array(s.controlUpper)}};
   j["initial_control"] = array(s.initialControl);
   j["safe_control"] = array(s.safeControl);
-  j["guide"] = {{"enabled", s.guidePath != nullptr},
+  json guided = json::array();
+  if (s.guidePath) guided.push_back("gpc_mpc_cddp");
+  if (s.deterministicGuidePath) guided.push_back("mpc_cddp");
+  j["guide"] = {{"enabled", !guided.empty()},
                 {"clearance", s.guideSettings.clearance},
                 {"resolution", s.guideSettings.resolution},
                 {"lookahead", s.guideSettings.lookahead}};
+  if (!guided.empty()) j["guide"]["methods"] = guided;
   j["solver"] = {{"open_loop_max_iterations", s.openLoopSolver.maxIterations},
                  {"mpc_max_iterations", s.mpcSolver.maxIterations},
                  {"mpc_first_max_iterations", s.mpcFirstMaxIterations},

@@ -103,9 +103,12 @@ struct ExperimentSpec {
     return openLoopScalingSamples > 0 ? openLoopScalingSamples : scalingOptions.samples;
   }
   VectorXd measurementNoiseStd;  ///< per state; empty or zeros: exact state
-  /// The receding-horizon methods' cost-to-go: track a guide path (mpc/guide_path.hpp) instead
-  /// of the goal. Computed once from the scenario (makeGuidePath); null: track the goal.
-  std::shared_ptr<const GuidePath> guidePath;
+  /// The receding-horizon cost-to-go: track a guide path (mpc/guide_path.hpp) instead of the
+  /// goal. Computed once from the scenario (makeGuidePath); null: track the goal. guidePath is
+  /// the gPC MPC's, deterministicGuidePath the deterministic MPC's (the same path or null: the
+  /// paper's deterministic baseline tracks the goal, and a guide planned with the gPC MPC's
+  /// clearance would lend it a margin for an uncertainty it does not model).
+  std::shared_ptr<const GuidePath> guidePath, deterministicGuidePath;
   GuidePathSettings guideSettings;
   double goalTolerance = 0.1;  ///< final position error counted as reached [m]
 };

@@ -71,11 +71,12 @@ MatrixXd shiftColumns(const MatrixXd& m);
 /// exists with that clearance on the grid.
 std::shared_ptr<const GuidePath> makeGuidePath(const ExperimentSpec& spec);
 
-/// The guide's target for a receding-horizon cycle from state x: advances `progress` (arc
-/// length, never decreasing) to the projection of x's position and returns spec.goal with its
-/// positions replaced by the farthest guide point that x's position sees with half the guide's
-/// clearance (GuidePath::visibleAhead): the goal itself wherever the straight line to it is
-/// free, so that the guide changes nothing there. spec.guidePath must be set.
-VectorXd guideTarget(const ExperimentSpec& spec, const VectorXd& state, double& progress);
+/// The target of a receding-horizon cycle from state x along `guide` (one of the spec's):
+/// advances `progress` (arc length, never decreasing) to the projection of x's position and
+/// returns spec.goal with its positions replaced by the farthest guide point that x's position
+/// sees with half the guide's clearance (GuidePath::visibleAhead): the goal itself wherever the
+/// straight line to it is free, so that the guide changes nothing there.
+VectorXd guideTarget(const ExperimentSpec& spec, const GuidePath& guide, const VectorXd& state,
+                     double& progress);
 
 }  // namespace gpcddp::mpc
