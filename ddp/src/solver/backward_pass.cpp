@@ -6,11 +6,11 @@
 namespace gpcddp::ddp {
 namespace {
 
-// The strict upper triangle of a from its lower one: the value-function update forms only the
-// lower half of the symmetric fx^T V_xx fx.
-void mirrorLower(MatrixXd& a) {
-  for (Eigen::Index j = 0; j < a.cols(); ++j)
-    for (Eigen::Index i = 0; i < j; ++i) a(i, j) = a(j, i);
+// V = Q + S + S^T from the lower triangle of Q (the backward pass forms only that half of the
+// symmetric f_x^T V_xx f_x), exactly symmetric: one pass instead of a copy, two sums and a mirror.
+void symmetricUpdate(const MatrixXd& Q, const MatrixXd& S, MatrixXd& V) {
+  for (Eigen::Index j = 0; j < Q.cols(); ++j)
+    for (Eigen::Index i = j; i < Q.rows(); ++i) V(i, j) = V(j, i) = Q(i, j) + S(i, j) + S(j, i);
 }
 
 }  // namespace
@@ -80,15 +80,11 @@ bool ConstrainedDdpSolver::backwardPass(bool secondOrder) {
     w.Vx = w.Qx;
     w.Vx.noalias() += K.transpose() * w.u;
     w.Vx.noalias() += w.Qux.transpose() * w.du;
-    // V_xx = Q_xx + K^T Q_uu K + K^T Q_ux + Q_ux^T K = Q_xx + S + S^T, S = K^T (Q_uu K / 2 + Q_ux),
-    // exactly symmetric by mirroring its lower triangle.
+    // V_xx = Q_xx + K^T Q_uu K + K^T Q_ux + Q_ux^T K = Q_xx + S + S^T, S = K^T (Q_uu K / 2 + Q_ux).
     w.coupling = w.Qux;
     w.coupling.noalias() += 0.5 * w.Quu * K;
     w.KtCoupling.noalias() = K.transpose() * w.coupling;
-    w.Vxx = w.Qxx;
-    w.Vxx += w.KtCoupling;
-    w.Vxx += w.KtCoupling.transpose();
-    mirrorLower(w.Vxx);
+    symmetricUpdate(w.Qxx, w.KtCoupling, w.Vxx);
   }
   result_.timing.backwardPass += std::chrono::duration<double>(Clock::now() - t0).count();
   return ok;
