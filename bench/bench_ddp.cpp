@@ -103,7 +103,7 @@ static void BM_ChanceConstraintDerivatives(benchmark::State& state) {
                                {{Eigen::Vector2d(0.9, 2.1), 0.45},
                                 {Eigen::Vector2d(2.1, 0.9), 0.45},
                                 {Eigen::Vector2d(2.3, 2.9), 0.25}},
-                               0.95, std::make_shared<GaussianScaling>(), 20);
+                               0.95, std::make_shared<GaussianScaling>());
   const GpcDynamics f(system);
   auto data = f.createData();
   VectorXd X = system->initialCoefficients(Eigen::Vector3d::Zero());

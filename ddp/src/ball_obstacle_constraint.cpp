@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace gpcddp::ddp {
 
@@ -48,6 +49,14 @@ void BallObstacleConstraint::derivatives(int, const ConstVectorRef& x, const Con
       d.gxx[0](ja, jb) = ea * eb / (dist2 * dist) - (a == b ? 1.0 / dist : 0.0);
     }
   }
+}
+
+void BallObstacleConstraint::checkSizes(int stateSize, int, int) const {
+  for (int i : indices_)
+    if (i < 0 || i >= stateSize)
+      throw std::invalid_argument("BallObstacleConstraint: position index " + std::to_string(i) +
+                                  " is out of range for a state of size " +
+                                  std::to_string(stateSize));
 }
 
 }  // namespace gpcddp::ddp

@@ -24,9 +24,18 @@ void OptimalControlProblem::validate() const {
     if (!(controlLower[i] <= controlUpper[i]))
       throw std::invalid_argument("problem: control bound " + std::to_string(i) +
                                   " has lower > upper (or NaN)");
-  for (const auto& c : constraints) {
-    if (!c) throw std::invalid_argument("problem: a constraint is null");
-    if (c->count() < 1) throw std::invalid_argument("problem: a constraint has no rows");
+  const int n = dynamics->stateSize();
+  cost->checkSizes(n, m, horizon);
+  for (std::size_t i = 0; i < constraints.size(); ++i) {
+    const auto& c = constraints[i];
+    const std::string which = "problem: constraints[" + std::to_string(i) + "]";
+    if (!c) throw std::invalid_argument(which + " is null");
+    if (c->count() < 1) throw std::invalid_argument(which + " has no rows");
+    try {
+      c->checkSizes(n, m, horizon);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(which + ": " + e.what());
+    }
   }
 }
 

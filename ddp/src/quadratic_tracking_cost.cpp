@@ -36,6 +36,20 @@ void QuadraticTrackingCost::setDesired(MatrixXd desired) {
   desired_ = std::move(desired);
 }
 
+void QuadraticTrackingCost::checkSizes(int stateSize, int controlSize, int horizon) const {
+  auto mismatch = [](const std::string& what, Eigen::Index have, int need) {
+    throw std::invalid_argument("QuadraticTrackingCost: " + what + " has size " +
+                                std::to_string(have) + ", the problem needs " +
+                                std::to_string(need));
+  };
+  if (a_.rows() != stateSize) mismatch("A (state weight)", a_.rows(), stateSize);
+  if (r_.rows() != controlSize) mismatch("R (control weight)", r_.rows(), controlSize);
+  if (desired_.cols() != 1 && desired_.cols() < horizon + 1)
+    throw std::invalid_argument("QuadraticTrackingCost: the desired trajectory has " +
+                                std::to_string(desired_.cols()) +
+                                " columns: 1, or at least N + 1 = " + std::to_string(horizon + 1));
+}
+
 void QuadraticTrackingCost::setControlReference(VectorXd reference) {
   if (reference.size() != r_.rows() || !reference.allFinite())
     throw std::invalid_argument("QuadraticTrackingCost: control reference needs m finite entries");

@@ -61,4 +61,8 @@ void StateBoundConstraint::derivatives(int, const ConstVectorRef&, const ConstVe
   }
 }
 
+void StateBoundConstraint::checkSizes(int stateSize, int, int) const {
+  validateStateBounds(bounds_, stateSize);
+}
+
 }  // namespace gpcddp::ddp

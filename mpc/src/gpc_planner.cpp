@@ -74,12 +74,12 @@ namespace {
 // true obstacle rather than up to a tolerance inside it (the state bounds narrow by it likewise,
 // in makeProblem).
 std::shared_ptr<ddp::GpcChanceConstraints> makeConstraints(
-    const ExperimentSpec& spec, const std::shared_ptr<const ddp::GpcSystem>& system, int horizon,
+    const ExperimentSpec& spec, const std::shared_ptr<const ddp::GpcSystem>& system,
     const std::shared_ptr<ddp::ConfidenceScaling>& scaling, double tolerance) {
   if (spec.obstacles.empty()) return nullptr;
   auto c = std::make_shared<ddp::GpcChanceConstraints>(
       system, spec.positions, ddp::inflatedObstacles(spec.obstacles, tolerance), spec.probability,
-      scaling, horizon);
+      scaling);
   c->setScalingRelaxation(spec.scalingRelaxation);
   return c;
 }
@@ -95,7 +95,7 @@ GpcPlanner::GpcPlanner(const ExperimentSpec& spec, std::shared_ptr<const ddp::Gp
       expandedTarget_(VectorXd::Zero(system_->expandedSize())),
       scaling_(spec.obstacles.empty() ? nullptr
                                       : makeScaling(spec, *system_, options, seed, germs)),
-      constraints_(makeConstraints(spec, system_, horizon, scaling_, options.constraintTolerance)),
+      constraints_(makeConstraints(spec, system_, scaling_, options.constraintTolerance)),
       solver_(makeProblem(spec, system_, horizon, constraints_, cost_, options.constraintTolerance),
               options) {
   if (spec.controlReference.size() > 0) cost_->setControlReference(spec.controlReference);

@@ -84,7 +84,7 @@ TEST(ScenarioSchema, UnknownKeysAreNamedWithTheNearestValidOne) {
        "allowed gpc_mpc_cddp, mpc_cddp"},
       {json::array({"gpc_mpc_cddp", "gpc_cddp"}),
        "'guide.methods[1]' is 'gpc_cddp': allowed gpc_mpc_cddp, mpc_cddp"},
-      {json::array({"mpc_cddp", "mpc_cddp"}), "'guide.methods[1]' names a method twice"},
+      {json::array({"mpc_cddp", "mpc_cddp"}), "'guide.methods[1]' names 'mpc_cddp' a second time"},
       {json::array({1}), "'guide.methods[0]' must be a string: allowed gpc_mpc_cddp, mpc_cddp"},
       {"mpc_cddp", "'guide.methods' must be a non-empty array"},
   };

@@ -26,7 +26,7 @@ GpcChanceConstraints robotConstraints(const std::shared_ptr<GpcSystem>& system, 
                                       int boundOrder = GpcChanceConstraints::kDefaultBoundOrder) {
   GpcChanceConstraints c(system, {0, 1},
                          {{Eigen::Vector2d(1.0, 0.5), 0.3}, {Eigen::Vector2d(-0.5, 0.2), 0.2}},
-                         0.95, std::make_shared<GaussianScaling>(), 10, eps);
+                         0.95, std::make_shared<GaussianScaling>(), eps);
   c.setBoundOrder(boundOrder);
   return c;
 }
@@ -181,7 +181,10 @@ TEST(ChanceConstraint, RepeatedEigenvalueGivesASubgradientAndBoundedHessian) {
 TEST(ChanceConstraint, SphericalObstacleForTheQuadrotor) {
   const auto system = gpcddp::testing::paperQuadrotorGpcSystem();
   GpcChanceConstraints c(system, {0, 1, 2}, {{Eigen::Vector3d(1.0, -1.0, 1.0), 0.4}}, 0.95,
-                         std::make_shared<GaussianScaling>(), 10);
+                         std::make_shared<GaussianScaling>());
+  EXPECT_EQ(c.scalingPerKnot().size(), 0);  // chi2inv(0.95, 3) at every knot until a refresh
+  c.onNominalTrajectory(MatrixXd::Zero(system->expandedSize(), 11), MatrixXd::Zero(4, 10));
+  EXPECT_EQ(c.scalingPerKnot().size(), 11);
   EXPECT_NEAR(c.scalingPerKnot()[0], 7.814727903251178, 1e-12);  // chi2inv(0.95, 3)
   for (int order : {0, 8}) {
     c.setBoundOrder(order);
@@ -194,17 +197,15 @@ TEST(ChanceConstraint, SphericalObstacleForTheQuadrotor) {
 TEST(ChanceConstraint, RejectsBadConfiguration) {
   const auto system = paperRobotGpcSystem();
   auto scaling = std::make_shared<GaussianScaling>();
+  EXPECT_THROW(GpcChanceConstraints(system, {0, 1}, {{Eigen::Vector2d(1, 1), 0.3}}, 1.0, scaling),
+               std::invalid_argument);
+  EXPECT_THROW(GpcChanceConstraints(system, {0, 1}, {{Eigen::Vector2d(1, 1), -0.3}}, 0.9, scaling),
+               std::invalid_argument);
   EXPECT_THROW(
-      GpcChanceConstraints(system, {0, 1}, {{Eigen::Vector2d(1, 1), 0.3}}, 1.0, scaling, 10),
+      GpcChanceConstraints(system, {0, 1}, {{Eigen::Vector3d(1, 1, 1), 0.3}}, 0.9, scaling),
       std::invalid_argument);
-  EXPECT_THROW(
-      GpcChanceConstraints(system, {0, 1}, {{Eigen::Vector2d(1, 1), -0.3}}, 0.9, scaling, 10),
-      std::invalid_argument);
-  EXPECT_THROW(
-      GpcChanceConstraints(system, {0, 1}, {{Eigen::Vector3d(1, 1, 1), 0.3}}, 0.9, scaling, 10),
-      std::invalid_argument);
-  EXPECT_THROW(GpcChanceConstraints(system, {0, 1}, {}, 0.9, scaling, 10), std::invalid_argument);
-  GpcChanceConstraints c(system, {0, 1}, {{Eigen::Vector2d(1, 1), 0.3}}, 0.9, scaling, 10);
+  EXPECT_THROW(GpcChanceConstraints(system, {0, 1}, {}, 0.9, scaling), std::invalid_argument);
+  GpcChanceConstraints c(system, {0, 1}, {{Eigen::Vector2d(1, 1), 0.3}}, 0.9, scaling);
   EXPECT_THROW(c.setBoundOrder(1), std::invalid_argument);
   EXPECT_THROW(c.setBoundOrder(33), std::invalid_argument);
   for (const double beta : {0.0, -0.1, 1.5, std::nan("")})
@@ -231,9 +232,9 @@ class SetScaling final : public ConfidenceScaling {
 TEST(ChanceConstraint, RelaxedRefreshMovesPartOfTheWay) {
   const auto system = paperRobotGpcSystem();
   auto source = std::make_shared<SetScaling>();
-  GpcChanceConstraints c(system, {0, 1}, {{Eigen::Vector2d(1, 1), 0.3}}, 0.95, source, 4);
-  const double chi2 = 5.991464547107979;  // chi2inv(0.95, 2)
-  ASSERT_NEAR(c.scalingPerKnot()[2], chi2, 1e-12);
+  GpcChanceConstraints c(system, {0, 1}, {{Eigen::Vector2d(1, 1), 0.3}}, 0.95, source);
+  const double chi2 = 5.991464547107979;    // chi2inv(0.95, 2)
+  ASSERT_EQ(c.scalingPerKnot().size(), 0);  // chi2 at every knot until the first refresh
   const MatrixXd states = MatrixXd::Zero(system->expandedSize(), 5);
   const MatrixXd controls = MatrixXd::Zero(2, 4);
   c.setScalingRelaxation(0.25);

@@ -23,7 +23,7 @@ TEST(GpcCddp, RobotWithPaperUncertaintyMeetsChanceConstraints) {
   auto constraints = std::make_shared<GpcChanceConstraints>(
       system, std::vector<int>{0, 1},
       std::vector<BallObstacle>{{Eigen::Vector2d(1.0, 0.8), 0.3}, {Eigen::Vector2d(2.0, 2.6), 0.2}},
-      0.95, std::make_shared<GaussianScaling>(), N);
+      0.95, std::make_shared<GaussianScaling>());
   OptimalControlProblem p;
   p.dynamics = std::make_shared<GpcDynamics>(system);
   p.cost = makeExpectedCost(*system, Eigen::Vector3d(1, 1, 0).asDiagonal(),
@@ -61,7 +61,7 @@ TEST(GpcCddp, QuadrotorWithUniformLiftAndDragMeetsChanceConstraints) {
   auto constraints = std::make_shared<GpcChanceConstraints>(
       system, std::vector<int>{0, 1, 2},
       std::vector<BallObstacle>{{Eigen::Vector3d(2.6, -2.5, 2.6), 0.3}}, 0.95,
-      std::make_shared<GaussianScaling>(), N);
+      std::make_shared<GaussianScaling>());
   VectorXd wRun = VectorXd::Zero(12), wEnd = VectorXd::Constant(12, 100.0);
   wRun.head(3).setConstant(1.0);
   wEnd.head(3).setConstant(1000.0);

@@ -5,6 +5,7 @@
 #include "../support/reference_problems.hpp"
 #include "gpcddp/ddp/ball_obstacle_constraint.hpp"
 #include "gpcddp/ddp/constrained_ddp_solver.hpp"
+#include "gpcddp/ddp/gpc/chance_constraint.hpp"
 #include "gpcddp/ddp/models/quadrotor.hpp"
 #include "gpcddp/ddp/models/wheeled_robot.hpp"
 #include "gpcddp/ddp/quadratic_tracking_cost.hpp"
@@ -184,4 +185,56 @@ TEST(NonlinearDdp, ProblemValidationNamesTheField) {
   p = robotProblem({}, {3, 3, 0});
   p.controlLower[1] = 200;
   EXPECT_THROW(ConstrainedDdpSolver{p}, std::invalid_argument);
+}
+
+// Every component's sizes against the problem's (state n, control m, horizon N): a mismatch is
+// refused when the solver is built, naming the component, instead of indexing past its data.
+TEST(NonlinearDdp, ProblemChecksTheSizesOfEveryComponent) {
+  auto message = [](const OptimalControlProblem& p) {
+    try {
+      ConstrainedDdpSolver solver(p);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  OptimalControlProblem p = robotProblem({}, {3, 3, 0});
+  p.constraints.push_back(
+      std::make_shared<BallObstacleConstraint>(std::vector<int>{0, 5}, Eigen::Vector2d(1, 1), 0.2));
+  EXPECT_EQ(message(p),
+            "problem: constraints[0]: BallObstacleConstraint: position index 5 is out of range for "
+            "a state of size 3");
+  p = robotProblem({}, {3, 3, 0});
+  p.cost = std::make_shared<QuadraticTrackingCost>(
+      Eigen::MatrixXd::Identity(3, 3), Eigen::MatrixXd::Identity(3, 3),
+      Eigen::MatrixXd::Identity(3, 3), Eigen::MatrixXd::Zero(3, 1));
+  EXPECT_EQ(message(p),
+            "QuadraticTrackingCost: R (control weight) has size 3, the problem needs 2");
+  p = robotProblem({}, {3, 3, 0});
+  p.cost = std::make_shared<QuadraticTrackingCost>(
+      Eigen::MatrixXd::Identity(3, 3), Eigen::MatrixXd::Identity(3, 3),
+      Eigen::MatrixXd::Identity(2, 2), Eigen::MatrixXd::Zero(3, 31));
+  EXPECT_EQ(message(p),
+            "QuadraticTrackingCost: the desired trajectory has 31 columns: 1, or at least N + 1 = "
+            "61");
+  // gPC chance constraints: on another system's expanded state, or with s(p) for another horizon
+  // (the constraint has no horizon of its own: its s(p) follows the trajectories it is given).
+  const auto robot = gpcddp::testing::paperRobotGpcSystem();
+  OptimalControlProblem g = gpcddp::testing::robotGpcCycleProblem(robot);
+  EXPECT_EQ(message(g), "accepted");
+  auto chance = std::static_pointer_cast<GpcChanceConstraints>(g.constraints[0]);
+  chance->setScaling(Eigen::VectorXd::Constant(31, 6.0));
+  EXPECT_EQ(message(g),
+            "problem: constraints[0]: GpcChanceConstraints: s(p) holds 31 knots, the problem's "
+            "horizon N = 10 has 11");
+  chance->setScaling(Eigen::VectorXd::Constant(11, 6.0));
+  EXPECT_EQ(message(g), "accepted");
+  g.constraints.push_back(std::make_shared<GpcChanceConstraints>(
+      gpcddp::testing::paperQuadrotorGpcSystem(), std::vector<int>{0, 1, 2},
+      std::vector<BallObstacle>{{Eigen::Vector3d(1, 1, 1), 0.3}}, 0.95,
+      std::make_shared<GaussianScaling>()));
+  EXPECT_EQ(
+      message(g),
+      "problem: constraints[1]: GpcChanceConstraints: built for an expanded state of size 72, "
+      "the problem's state has size 30");
 }

@@ -23,7 +23,7 @@ TEST(ReadmeExample, GpcCddpOfTheRobot) {
       Eigen::Vector3d(3, 3, 0));
   p.constraints.push_back(std::make_shared<GpcChanceConstraints>(system, std::vector<int>{0, 1},
       std::vector<BallObstacle>{{Eigen::Vector2d(1.0, 0.8), 0.3}}, /*p=*/0.95,
-      std::make_shared<GaussianScaling>(), /*N=*/60));  // P[outside the disc] >= 0.95
+      std::make_shared<GaussianScaling>()));  // P[outside the disc] >= 0.95
   p.controlLower = Eigen::VectorXd::Constant(2, -100);  // |u| <= 100 rad/s
   p.controlUpper = Eigen::VectorXd::Constant(2, 100);
   p.horizon = 60;

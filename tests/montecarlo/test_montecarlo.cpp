@@ -321,7 +321,7 @@ TEST(MonteCarloScaling, PlugsIntoTheChanceConstraintsAndRefreshesOnEachNominal) 
       std::vector<UncertainInitialState>{}, GpcSettings{2, {3, 3, 3}});
   auto scaling = std::make_shared<MonteCarloScaling>(*system, 20000, 4, true);
   gpcddp::ddp::GpcChanceConstraints constraints(system, {0, 1}, {{Eigen::Vector2d(1.0, 0.6), 0.3}},
-                                                0.95, scaling, 20);
+                                                0.95, scaling);
   // A nominal trajectory: the gPC rollout of constant controls.
   const gpcddp::ddp::GpcDynamics f(system);
   auto data = f.createData();

@@ -100,7 +100,7 @@ inline ddp::OptimalControlProblem robotGpcCycleProblem(
   p.constraints.push_back(std::make_shared<ddp::GpcChanceConstraints>(
       system, std::vector<int>{0, 1},
       std::vector<ddp::BallObstacle>{{Eigen::Vector2d(1.3, 1.0), 0.15}}, 0.95,
-      std::make_shared<ddp::GaussianScaling>(), H));
+      std::make_shared<ddp::GaussianScaling>()));
   p.controlLower = VectorXd::Constant(2, -100);
   p.controlUpper = VectorXd::Constant(2, 100);
   p.horizon = H;

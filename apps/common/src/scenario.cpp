@@ -437,7 +437,7 @@ void parseGuide(const Reader& in, const json& root, mpc::ExperimentSpec& s) {
       for (std::size_t i = 0; i < methods.size(); ++i) {
         const std::string field = "guide.methods[" + std::to_string(i) + "]";
         bool& follows = (in.choice(methods[i], field, allowed) == 0) ? forGpc : forDeterministic;
-        if (follows) in.fail(field, "names a method twice");
+        if (follows) in.fail(field, "names '" + methods[i].get<std::string>() + "' a second time");
         follows = true;
       }
     }

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace gpcddp::ddp {
@@ -84,7 +85,7 @@ Spectral spectralDerivatives(const SmallVector& lambdas, int dim, int order, dou
 GpcChanceConstraints::GpcChanceConstraints(std::shared_ptr<const GpcSystem> system,
                                            std::vector<int> positions,
                                            std::vector<BallObstacle> obstacles, double probability,
-                                           std::shared_ptr<ConfidenceScaling> scaling, int horizon,
+                                           std::shared_ptr<ConfidenceScaling> scaling,
                                            double epsilon)
     : system_(std::move(system)),
       positions_(std::move(positions)),
@@ -112,9 +113,31 @@ GpcChanceConstraints::GpcChanceConstraints(std::shared_ptr<const GpcSystem> syst
     throw std::invalid_argument("GpcChanceConstraints: probability p must be in (0, 1)");
   if (!(epsilon_ > 0.0)) throw std::invalid_argument("GpcChanceConstraints: epsilon must be > 0");
   setBoundOrder(kDefaultBoundOrder);
-  if (horizon < 1) throw std::invalid_argument("GpcChanceConstraints: horizon must be >= 1");
-  s_ =
-      Eigen::VectorXd::Constant(horizon + 1, GaussianScaling::chiSquareQuantile(probability_, dim));
+  defaultScale_ = GaussianScaling::chiSquareQuantile(probability_, dim);
+}
+
+void GpcChanceConstraints::checkSizes(int stateSize, int, int horizon) const {
+  if (stateSize != system_->expandedSize())
+    throw std::invalid_argument("GpcChanceConstraints: built for an expanded state of size " +
+                                std::to_string(system_->expandedSize()) +
+                                ", the problem's state has size " + std::to_string(stateSize));
+  if (s_.size() > 0 && s_.size() != horizon + 1)
+    throw std::invalid_argument("GpcChanceConstraints: s(p) holds " + std::to_string(s_.size()) +
+                                " knots, the problem's horizon N = " + std::to_string(horizon) +
+                                " has " + std::to_string(horizon + 1));
+}
+
+double GpcChanceConstraints::scaleAt(int k) const {
+  if (s_.size() == 0) return defaultScale_;
+  if (k < 0 || k >= s_.size())
+    throw std::out_of_range("GpcChanceConstraints: knot " + std::to_string(k) + " is beyond the " +
+                            std::to_string(s_.size()) + " knots of the last s(p) refresh");
+  return s_[k];
+}
+
+void GpcChanceConstraints::resizeScaling(Eigen::Index knots) {
+  if (s_.size() == knots) return;
+  s_ = Eigen::VectorXd::Constant(knots, defaultScale_);
   fresh_ = s_;
 }
 
@@ -131,12 +154,15 @@ void GpcChanceConstraints::setBoundOrder(int order) {
 }
 
 void GpcChanceConstraints::setScaling(const Eigen::VectorXd& s) {
-  if (s.size() != s_.size()) throw std::invalid_argument("setScaling: one value per knot");
+  if (s.size() < 2 || !s.allFinite() || (s.array() < 0.0).any())
+    throw std::invalid_argument("setScaling: one finite value >= 0 per knot (N + 1 >= 2)");
+  resizeScaling(s.size());
   s_ = s;
 }
 
 void GpcChanceConstraints::onNominalTrajectory(const ConstMatrixRef& states,
                                                const ConstMatrixRef&) {
+  resizeScaling(states.cols());
   scaling_->compute(*system_, positions_, states, probability_, s_);
 }
 
@@ -146,6 +172,7 @@ void GpcChanceConstraints::onNominalStep(const ConstMatrixRef& states,
     onNominalTrajectory(states, controls);
     return;
   }
+  resizeScaling(states.cols());
   scaling_->compute(*system_, positions_, states, probability_, fresh_);
   s_ += relaxation_ * (fresh_ - s_);
 }
@@ -162,7 +189,7 @@ double GpcChanceConstraints::confidenceRadius(int k, const ConstVectorRef& X) co
   const SmallMatrix sigma = positionCovariance(*system_, positions_, X);
   Eigen::SelfAdjointEigenSolver<SmallMatrix> eig(sigma, Eigen::EigenvaluesOnly);
   const double bound = spectralBound(eig.eigenvalues().cwiseMax(0.0), dim, boundOrder_);
-  return std::sqrt(s_[k] * bound + epsilon_ * epsilon_);
+  return std::sqrt(scaleAt(k) * bound + epsilon_ * epsilon_);
 }
 
 void GpcChanceConstraints::evaluate(int k, const ConstVectorRef& X, const ConstVectorRef&,
@@ -186,7 +213,7 @@ void GpcChanceConstraints::derivatives(int k, const ConstVectorRef& X, const Con
                                        ConstraintDerivatives& d) const {
   const int dim = static_cast<int>(positions_.size()), K1 = system_->terms();
   const auto& gamma = system_->basis().norms();
-  const double s = s_[k];
+  const double s = scaleAt(k);
   // Position coefficients Z (dim x K1), covariance and its eigen-decomposition.
   auto z = [&](int a, int j) { return X[system_->index(positions_[a], j)]; };
   Eigen::SelfAdjointEigenSolver<SmallMatrix> eig(positionCovariance(*system_, positions_, X));

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "gpcddp/ddp/gpc/confidence_scaling.hpp"
 
@@ -70,6 +71,13 @@ void GpcStateBoundConstraints::derivatives(int, const ConstVectorRef& X, const C
     d.gux[2 * b].setZero();
     d.gux[2 * b + 1].setZero();
   }
+}
+
+void GpcStateBoundConstraints::checkSizes(int stateSize, int, int) const {
+  if (stateSize != system_->expandedSize())
+    throw std::invalid_argument("GpcStateBoundConstraints: built for an expanded state of size " +
+                                std::to_string(system_->expandedSize()) +
+                                ", the problem's state has size " + std::to_string(stateSize));
 }
 
 }  // namespace gpcddp::ddp

@@ -27,6 +27,8 @@ class BallObstacleConstraint final : public Constraint {
                 VectorRef g) const override;
   void derivatives(int k, const ConstVectorRef& x, const ConstVectorRef& u,
                    ConstraintDerivatives& d) const override;
+  /// Every position index below the state size.
+  void checkSizes(int stateSize, int controlSize, int horizon) const override;
 
   const VectorXd& center() const { return center_; }
   double radius() const { return radius_; }

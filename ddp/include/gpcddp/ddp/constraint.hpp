@@ -28,6 +28,14 @@ class Constraint {
   /// Number of rows of g.
   virtual int count() const = 0;
   virtual bool dependsOnControl() const { return true; }
+  /// Throws std::invalid_argument, naming the mismatch, unless the constraint fits a problem with
+  /// these sizes (state n, control m, horizon N). OptimalControlProblem::validate calls it, so a
+  /// solver is never built over a constraint that would index past its data.
+  virtual void checkSizes(int stateSize, int controlSize, int horizon) const {
+    (void)stateSize;
+    (void)controlSize;
+    (void)horizon;
+  }
 
   /// g(x, u) at knot k. Must not allocate.
   virtual void evaluate(int k, const ConstVectorRef& x, const ConstVectorRef& u,

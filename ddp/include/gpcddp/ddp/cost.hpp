@@ -21,6 +21,13 @@ class Cost {
  public:
   virtual ~Cost() = default;
 
+  /// Throws std::invalid_argument, naming the mismatch, unless the cost fits a problem with these
+  /// sizes (state n, control m, horizon N); called by OptimalControlProblem::validate.
+  virtual void checkSizes(int stateSize, int controlSize, int horizon) const {
+    (void)stateSize;
+    (void)controlSize;
+    (void)horizon;
+  }
   /// l(x, u) at knot k (0 <= k < N).
   virtual double running(int k, const ConstVectorRef& x, const ConstVectorRef& u) const = 0;
   /// Overwrites every block of d with the derivatives of l at knot k. Must not allocate.

@@ -26,6 +26,8 @@ class QuadraticTrackingCost final : public Cost {
   /// Overwrites column k of the desired trajectory in place (no allocation).
   void setDesiredColumn(int k, const ConstVectorRef& x);
   const MatrixXd& desired() const { return desired_; }
+  /// A and A_f n x n, R m x m, the desired trajectory one column or at least N + 1.
+  void checkSizes(int stateSize, int controlSize, int horizon) const override;
   /// Sets u_r (size m; throws std::invalid_argument otherwise, or on a non-finite entry).
   void setControlReference(VectorXd reference);
   const VectorXd& controlReference() const { return uRef_; }

@@ -26,6 +26,8 @@ class StateBoundConstraint final : public Constraint {
                 VectorRef g) const override;
   void derivatives(int k, const ConstVectorRef& x, const ConstVectorRef& u,
                    ConstraintDerivatives& d) const override;
+  /// Every bounded state index below the state size.
+  void checkSizes(int stateSize, int controlSize, int horizon) const override;
   const std::vector<StateBound>& bounds() const { return bounds_; }
 
  private:

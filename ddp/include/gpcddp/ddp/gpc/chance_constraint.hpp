@@ -69,11 +69,12 @@ class GpcChanceConstraints final : public Constraint {
   /// Added to ||zbar - z_c||^2 in the distance form (m^2): differentiable at the centre.
   static constexpr double kDistanceSmoothing = 1e-12;
 
-  /// positions: state indices of z (2 or 3); horizon: N (s(p) has N+1 entries).
+  /// positions: state indices of z (1 to 3). The horizon is the problem's: s(p) has one entry
+  /// per knot of the trajectories it is refreshed on, chi2inv(p, dim) at every knot before the
+  /// first refresh.
   GpcChanceConstraints(std::shared_ptr<const GpcSystem> system, std::vector<int> positions,
                        std::vector<BallObstacle> obstacles, double probability,
-                       std::shared_ptr<ConfidenceScaling> scaling, int horizon,
-                       double epsilon = 1e-4);
+                       std::shared_ptr<ConfidenceScaling> scaling, double epsilon = 1e-4);
 
   int count() const override { return static_cast<int>(obstacles_.size()); }
   bool dependsOnControl() const override { return false; }
@@ -81,6 +82,8 @@ class GpcChanceConstraints final : public Constraint {
                 VectorRef g) const override;
   void derivatives(int k, const ConstVectorRef& X, const ConstVectorRef& u,
                    ConstraintDerivatives& d) const override;
+  /// The problem's state is the system's expanded one, n(K+1); s(p), if set, has N + 1 entries.
+  void checkSizes(int stateSize, int controlSize, int horizon) const override;
   void onNominalTrajectory(const ConstMatrixRef& states, const ConstMatrixRef& controls) override;
   /// s += beta (s(p) of states - s): see the header comment.
   void onNominalStep(const ConstMatrixRef& states, const ConstMatrixRef& controls) override;
@@ -89,7 +92,7 @@ class GpcChanceConstraints final : public Constraint {
   void setScalingRelaxation(double beta);
   double scalingRelaxation() const { return relaxation_; }
 
-  /// s(p) per knot from the last refresh.
+  /// s(p) per knot from the last refresh or setScaling (empty before either).
   const Eigen::VectorXd& scalingPerKnot() const { return s_; }
   void setForm(ObstacleForm form);
   ObstacleForm form() const { return form_; }
@@ -97,7 +100,7 @@ class GpcChanceConstraints final : public Constraint {
   /// for the Schatten p-norm; throws std::invalid_argument otherwise.
   void setBoundOrder(int order);
   int boundOrder() const { return boundOrder_; }
-  /// Sets s(p) for every knot (e.g. in tests), until the next refresh.
+  /// Sets s(p) for every knot (e.g. in tests), until the next refresh: N + 1 finite values >= 0.
   void setScaling(const Eigen::VectorXd& s);
   /// The confidence radius rho at knot k for expanded state X.
   double confidenceRadius(int k, const ConstVectorRef& X) const;
@@ -117,6 +120,12 @@ class GpcChanceConstraints final : public Constraint {
   int boundOrder_ = kDefaultBoundOrder;
   ObstacleForm form_ = ObstacleForm::Distance;
   double relaxation_ = 1.0;
+  /// s(p) at knot k: the refreshed value, or chi2inv(p, dim) before the first refresh. Throws
+  /// std::out_of_range for a knot the last refresh did not cover (a problem of another horizon).
+  double scaleAt(int k) const;
+  /// Sizes s_ and fresh_ for these many knots (allocates only when the count changes).
+  void resizeScaling(Eigen::Index knots);
+  double defaultScale_;        // chi2inv(p, dim)
   Eigen::VectorXd s_, fresh_;  // fresh_: the relaxed step's new values (no allocation per step)
 };
 

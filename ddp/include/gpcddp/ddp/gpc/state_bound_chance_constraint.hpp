@@ -31,6 +31,8 @@ class GpcStateBoundConstraints final : public Constraint {
                 VectorRef g) const override;
   void derivatives(int k, const ConstVectorRef& X, const ConstVectorRef& u,
                    ConstraintDerivatives& d) const override;
+  /// The problem's state is the system's expanded one, n(K+1).
+  void checkSizes(int stateSize, int controlSize, int horizon) const override;
 
   double kappa() const { return kappa_; }
   const std::vector<StateBound>& bounds() const { return bounds_; }
