@@ -1,21 +1,15 @@
 #include "gpcddp/ddp/parametric_model.hpp"
 
 #include <stdexcept>
-#include <vector>
 
 namespace gpcddp::ddp {
 
 void ParametricModel::stepWithJacobians(const ConstVectorRef& x, const ConstVectorRef& u,
                                         const ConstVectorRef& zeta, VectorRef xNext, MatrixRef fx,
                                         MatrixRef fu) const {
-  // Per thread, grown to the largest model seen (never shrunk), so that it allocates only on
-  // the first calls of a thread.
-  thread_local std::vector<double> scratch;
-  const std::size_t size = static_cast<std::size_t>(stateSize()) * parameterSize();
-  if (scratch.size() < size) scratch.resize(size);
-  Eigen::Map<MatrixXd> fzeta(scratch.data(), stateSize(), parameterSize());
+  Eigen::Map<MatrixXd> notWanted(nullptr, 0, 0);  // df/dzeta is optional
   step(x, u, zeta, xNext);
-  stepJacobians(x, u, zeta, fx, fu, fzeta);
+  stepJacobians(x, u, zeta, fx, fu, notWanted);
 }
 
 void ParametricModel::stepHessianProduct(const ConstVectorRef&, const ConstVectorRef&,

@@ -132,20 +132,19 @@ TEST(Allocations, GpcRobotSolveWithChanceConstraintsAllocatesNothing) {
   ConstrainedDdpSolver solver(gpcddp::testing::robotGpcCycleProblem(system));
   const VectorXd X0 = gpcddp::testing::robotCycleStart(*system);
   const MatrixXd U0 = gpcddp::testing::robotCycleControls();
-  solver.solve(X0, U0);  // the chance constraints size their thread-local scratch on first use
+  solver.solve(X0, U0);  // the chance constraints size their per-knot scratch on first use
   EXPECT_EQ(countAllocationsDuringSolve(solver, X0, U0), 0);
   EXPECT_GT(solver.result().multipliers.maxCoeff(), 0.0) << "the chance constraint is active";
 }
 
-// The default combined call keeps df/dzeta in per-thread scratch: it allocates on a thread's
-// first calls only, not in later solves.
-TEST(Allocations, DefaultCombinedModelCallAllocatesNothingAfterItsFirstUse) {
+// The default combined call asks for no df/dzeta (an empty one): it allocates nothing, from the
+// first solve on.
+TEST(Allocations, DefaultCombinedModelCallAllocatesNothing) {
   OptimalControlProblem p = gpcddp::testing::robotProblem({{1.5, 1.5, 0.5}}, {3, 3, 0});
   p.dynamics = std::make_shared<FixedParameterDynamics>(
       std::make_shared<gpcddp::testing::DefaultCombinedCallModel>(
           std::make_shared<WheeledRobot>(0.02)),
       Eigen::Vector3d(0.2, 0.2, 0.2));
   ConstrainedDdpSolver solver(p);
-  solver.solve(Eigen::Vector3d::Zero(), MatrixXd::Zero(2, 60));
   EXPECT_EQ(countAllocationsDuringSolve(solver, Eigen::Vector3d::Zero(), MatrixXd::Zero(2, 60)), 0);
 }

@@ -40,7 +40,7 @@ class Decay final : public ParametricModel {
                      MatrixRef fx, MatrixRef fu, MatrixRef fz) const override {
     fx(0, 0) = 1.0 - z[0] * dt_;
     fu(0, 0) = 0.0;
-    fz(0, 0) = -x[0] * dt_;
+    if (fz.size() > 0) fz(0, 0) = -x[0] * dt_;
   }
 
  private:
@@ -297,7 +297,7 @@ TEST(GpcDynamics, LinearSystemWithGaussianParameterMatchesClosedForm) {
                        MatrixRef fx, MatrixRef fu, MatrixRef fz) const override {
       fx(0, 0) = 1 + 0.1 * z[0];
       fu(0, 0) = 0.1;
-      fz(0, 0) = 0.1 * x[0];
+      if (fz.size() > 0) fz(0, 0) = 0.1 * x[0];
     }
   };
   const double m = 1 - 0.05, s = 0.03;

@@ -59,6 +59,11 @@ void expectCombinedCallMatchesSeparateCalls(const ParametricModel& model, const 
   EXPECT_TRUE(close(nextCombined, next));
   EXPECT_TRUE(close(fxC, fx));
   EXPECT_TRUE(close(fuC, fu));
+  // df/dzeta is optional: without it (an empty fzeta) the other Jacobians are the same, exactly.
+  MatrixXd fxN = MatrixXd::Constant(n, n, 7.0), fuN = MatrixXd::Constant(n, m, 7.0), none(0, 0);
+  model.stepJacobians(x, u, zeta, fxN, fuN, none);
+  EXPECT_EQ(fxN, fx);
+  EXPECT_EQ(fuN, fu);
 }
 
 // The Hessian product sum_i w_i d2f_i against central differences of the Jacobians' products

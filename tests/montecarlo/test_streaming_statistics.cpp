@@ -148,7 +148,7 @@ class FragileModel final : public gpcddp::testing::ScalarModel {
                      ddp::MatrixRef fz) const override {
     fx(0, 0) = 1.0;
     fu(0, 0) = 0.1 * zeta[0];
-    fz(0, 0) = 0.1 * u[0];
+    if (fz.size() > 0) fz(0, 0) = 0.1 * u[0];
   }
 };
 

@@ -17,7 +17,7 @@ class CarrierModel final : public ScalarModel {
                      ddp::MatrixRef fz) const override {
     fx.setIdentity();
     fu.setZero();
-    fz.setZero();
+    fz.setZero();  // a no-op when df/dzeta is not wanted (empty)
   }
 };
 

@@ -226,11 +226,11 @@ void GpcChanceConstraints::derivatives(int k, const ConstVectorRef& X, const Con
   // Local variables y = (a, j), flat index a * K1 + j, are the position coefficients; the
   // coefficients of position a sit at rows positions[a] K1 + j of X. The local Hessians are
   // stored column-major ([q * nLocal + p] holds entry (p, q)), so that the final Hessians are
-  // written one contiguous column segment at a time. Scratch is thread-local (sized on first
-  // use), so concurrent knots never share it and repeated calls do not allocate.
+  // written one contiguous column segment at a time. Scratch is the knot's own (d.scratch, sized
+  // on first use), so concurrent knots never share it and repeated calls do not allocate.
   const int nLocal = dim * K1, pairs = dim * (dim + 1) / 2;
   auto first = [&](int a) { return system_->index(positions_[a], 0); };
-  thread_local std::vector<double> scratch;
+  std::vector<double>& scratch = d.scratch;
   const std::size_t need = static_cast<std::size_t>(nLocal) * (nLocal + pairs + dim + 2) +
                            static_cast<std::size_t>(dim) * K1;
   if (scratch.size() < need) scratch.resize(need);

@@ -153,7 +153,7 @@ void Quadrotor::stepJacobians(const ConstVectorRef& x, const ConstVectorRef& u,
                               MatrixRef fzeta) const {
   const QuadrotorTerms t(x, u, zeta);
   stateControlJacobiansFromTerms(t, x, dt_, fx, fu);
-  parameterJacobianFromTerms(t, u, dt_, fzeta);
+  if (fzeta.size() > 0) parameterJacobianFromTerms(t, u, dt_, fzeta);  // optional
 }
 
 void Quadrotor::stepWithJacobians(const ConstVectorRef& x, const ConstVectorRef& u,

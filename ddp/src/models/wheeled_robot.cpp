@@ -81,7 +81,7 @@ void WheeledRobot::stepJacobians(const ConstVectorRef& x, const ConstVectorRef& 
                                  MatrixRef fzeta) const {
   const RobotTerms t(x, u, zeta);
   stateControlJacobiansFromTerms(t, dt_, fx, fu);
-  parameterJacobianFromTerms(t, u, dt_, fzeta);
+  if (fzeta.size() > 0) parameterJacobianFromTerms(t, u, dt_, fzeta);  // optional
 }
 
 void WheeledRobot::stepWithJacobians(const ConstVectorRef& x, const ConstVectorRef& u,

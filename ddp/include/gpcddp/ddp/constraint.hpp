@@ -19,6 +19,9 @@ struct ConstraintDerivatives {
   std::vector<MatrixXd> gxx;  ///< one n x n Hessian per row
   std::vector<MatrixXd> guu;  ///< one m x m Hessian per row
   std::vector<MatrixXd> gux;  ///< one m x n mixed Hessian per row
+  /// The constraint's own workspace for this knot (a constraint may grow it on its first use
+  /// and reuse it after: one per knot, so knots evaluated in parallel never share it).
+  std::vector<double> scratch;
 };
 
 class Constraint {

@@ -44,7 +44,9 @@ class ParametricModel {
   /// xNext = f(x, u; zeta). Must not allocate.
   virtual void step(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& zeta,
                     VectorRef xNext) const = 0;
-  /// df/dx (n x n), df/du (n x m) and df/dzeta (n x p) at (x, u; zeta). Must not allocate.
+  /// df/dx (n x n), df/du (n x m) and df/dzeta (n x p) at (x, u; zeta); every entry of each is
+  /// written. df/dzeta is optional: a caller that does not need it (every solver) passes an
+  /// empty fzeta (0 x 0), which must then be left alone. Must not allocate.
   virtual void stepJacobians(const ConstVectorRef& x, const ConstVectorRef& u,
                              const ConstVectorRef& zeta, MatrixRef fx, MatrixRef fu,
                              MatrixRef fzeta) const = 0;
@@ -52,8 +54,7 @@ class ParametricModel {
   /// call, with the same results (no df/dzeta: no solver needs it). Models override it to
   /// compute their shared terms (e.g. trigonometric functions) once. calcDiff of
   /// FixedParameterDynamics and of the gPC dynamics (at every quadrature node) call it. Must not
-  /// allocate (the default computes df/dzeta into per-thread scratch, allocated on a thread's
-  /// first calls only).
+  /// allocate (the default calls step() and stepJacobians() with an empty fzeta).
   virtual void stepWithJacobians(const ConstVectorRef& x, const ConstVectorRef& u,
                                  const ConstVectorRef& zeta, VectorRef xNext, MatrixRef fx,
                                  MatrixRef fu) const;
