@@ -10,6 +10,8 @@
 #include <boost/random/uniform_01.hpp>
 #include <cmath>
 #include <limits>
+#include <random>
+#include <vector>
 
 #include "gpcddp/ddp/gpc/chance_constraint.hpp"
 #include "gpcddp/ddp/gpc/gpc_dynamics.hpp"
@@ -336,11 +338,29 @@ TEST(MonteCarloScaling, PlugsIntoTheChanceConstraintsAndRefreshesOnEachNominal) 
   constraints.onNominalTrajectory(states, controls);
   const Eigen::VectorXd s = constraints.scalingPerKnot();  // a copy: the next refresh overwrites it
   EXPECT_EQ(s[0], 0.0);                                    // Sigma = 0 at the start
+  // A second method at three knots: the 0.95 quantile of the Mahalanobis distance of 2e5
+  // positions x(xi) of standard normal germs from std::mt19937 (another generator).
+  std::mt19937 rng(11);
+  std::normal_distribution<double> normal;
   for (int k = 2; k <= 20; ++k) {
     const ScalingEstimate e = scaling->estimate(*system, {0, 1}, states.col(k), 0.95);
     EXPECT_EQ(s[k], e.quantile.value) << k;
-    EXPECT_GT(s[k], 0.0);
-    EXPECT_NE(s[k], chi2inv(0.95, 2));  // the position is not Gaussian
+    if (k % 9 != 2) continue;  // knots 2, 11, 20
+    const Eigen::Vector2d mean = system->mean(states.col(k)).head(2);
+    const Eigen::Matrix2d info = system->covariance(states.col(k), {0, 1}).inverse();
+    std::vector<double> d2(200000);
+    Eigen::Vector3d germ;
+    for (double& d : d2) {
+      for (int a = 0; a < 3; ++a) germ[a] = normal(rng);
+      const Eigen::Vector2d z = system->stateAt(states.col(k), germ).head(2) - mean;
+      d = z.dot(info * z);
+    }
+    // The estimator's 95 % interval and the brute force's 99.9 % one overlap (the same quantile).
+    const QuantileEstimate brute = sampleQuantile(d2, 0.95, 0.999);
+    EXPECT_LE(e.quantile.lower, brute.upper) << k;
+    EXPECT_GE(e.quantile.upper, brute.lower) << k;
+    // And the position is not Gaussian: chi2inv(0.95, 2) lies below the brute force's interval.
+    EXPECT_LT(chi2inv(0.95, 2), brute.lower) << k;
   }
   // A different nominal gives different s(p).
   Eigen::MatrixXd scaled = states;
