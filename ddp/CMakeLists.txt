@@ -2,6 +2,7 @@ gpcddp_add_module(ddp
   SOURCES
     src/dynamics_model.cpp
     src/parametric_model.cpp
+    src/numdiff_model.cpp
     src/linear_dynamics.cpp
     src/quadratic_tracking_cost.cpp
     src/constraint.cpp

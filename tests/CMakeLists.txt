@@ -28,7 +28,7 @@ gpcddp_add_test(test_ddp
           ddp/test_block_backward_pass.cpp ddp/test_solver_work.cpp
           ddp/test_quadratic_tracking_cost.cpp ddp/test_solver_first_order.cpp
           ddp/test_readme_gpc_cddp.cpp ddp/test_deterministic_constraints.cpp
-          ddp/test_solver_options.cpp
+          ddp/test_solver_options.cpp ddp/test_numdiff_model.cpp
   LIBS gpcddp::ddp COST 10)
 
 # Counts heap allocations with a replaced global operator new: its own executable.

@@ -12,6 +12,12 @@ void ParametricModel::stepWithJacobians(const ConstVectorRef& x, const ConstVect
   stepJacobians(x, u, zeta, fx, fu, notWanted);
 }
 
+void ParametricModel::stepJacobians(const ConstVectorRef&, const ConstVectorRef&,
+                                    const ConstVectorRef&, MatrixRef, MatrixRef, MatrixRef) const {
+  throw std::logic_error(
+      "ParametricModel: this model has no analytic Jacobians (wrap it in NumDiffModel)");
+}
+
 void ParametricModel::stepHessianProduct(const ConstVectorRef&, const ConstVectorRef&,
                                          const ConstVectorRef&, const ConstVectorRef&, MatrixRef,
                                          MatrixRef, MatrixRef) const {

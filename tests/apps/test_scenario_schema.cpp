@@ -93,14 +93,17 @@ TEST(ScenarioSchema, UnknownKeysAreNamedWithTheNearestValidOne) {
         refusal(edited("quadrotor.json", [&](json& j) { j["guide"]["methods"] = c.methods; }));
     EXPECT_NE(message.find(c.expected), std::string::npos) << message;
   }
-  for (const auto& [methods, gpc, deterministic] : std::vector<std::tuple<json, bool, bool>>{
-           {json::array({"gpc_mpc_cddp"}), true, false},
-           {json::array({"mpc_cddp"}), false, true},
-           {json::array({"mpc_cddp", "gpc_mpc_cddp"}), true, true}}) {
+  const struct {
+    json methods;
+    bool gpc, deterministic;
+  } followers[] = {{json::array({"gpc_mpc_cddp"}), true, false},
+                   {json::array({"mpc_cddp"}), false, true},
+                   {json::array({"mpc_cddp", "gpc_mpc_cddp"}), true, true}};
+  for (const auto& f : followers) {
     const auto sc = parseScenario(
-        edited("quadrotor.json", [&](json& j) { j["guide"]["methods"] = methods; }), "", "test");
-    EXPECT_EQ(sc.spec.guidePath != nullptr, gpc) << methods;
-    EXPECT_EQ(sc.spec.deterministicGuidePath != nullptr, deterministic) << methods;
+        edited("quadrotor.json", [&](json& j) { j["guide"]["methods"] = f.methods; }), "", "test");
+    EXPECT_EQ(sc.spec.guidePath != nullptr, f.gpc) << f.methods;
+    EXPECT_EQ(sc.spec.deterministicGuidePath != nullptr, f.deterministic) << f.methods;
   }
   const std::string bound =
       refusal(edited("quadrotor.json", [](json& j) { j["state_bounds"][0]["uper"] = 1.0; }));

@@ -13,6 +13,7 @@
 #include "gpcddp/ddp/constrained_ddp_solver.hpp"
 #include "gpcddp/ddp/models/quadrotor.hpp"
 #include "gpcddp/ddp/models/wheeled_robot.hpp"
+#include "gpcddp/ddp/numdiff_model.hpp"
 #include "gpcddp/ddp/quadratic_tracking_cost.hpp"
 
 namespace {
@@ -144,6 +145,16 @@ TEST(Allocations, DefaultCombinedModelCallAllocatesNothing) {
   p.dynamics = std::make_shared<FixedParameterDynamics>(
       std::make_shared<gpcddp::testing::DefaultCombinedCallModel>(
           std::make_shared<WheeledRobot>(0.02)),
+      Eigen::Vector3d(0.2, 0.2, 0.2));
+  ConstrainedDdpSolver solver(p);
+  EXPECT_EQ(countAllocationsDuringSolve(solver, Eigen::Vector3d::Zero(), MatrixXd::Zero(2, 60)), 0);
+}
+
+// The numerical-differences wrapper keeps its scratch on the stack.
+TEST(Allocations, NumDiffModelSolveAllocatesNothing) {
+  OptimalControlProblem p = gpcddp::testing::robotProblem({{1.5, 1.5, 0.5}}, {3, 3, 0});
+  p.dynamics = std::make_shared<FixedParameterDynamics>(
+      std::make_shared<NumDiffModel>(std::make_shared<WheeledRobot>(0.02)),
       Eigen::Vector3d(0.2, 0.2, 0.2));
   ConstrainedDdpSolver solver(p);
   EXPECT_EQ(countAllocationsDuringSolve(solver, Eigen::Vector3d::Zero(), MatrixXd::Zero(2, 60)), 0);

@@ -4,41 +4,22 @@
 #include <random>
 
 #include "../support/default_combined_call_model.hpp"
-#include "finite_difference.hpp"
 #include "gpcddp/ddp/models/quadrotor.hpp"
 #include "gpcddp/ddp/models/wheeled_robot.hpp"
+#include "gpcddp/ddp/numdiff_model.hpp"
 
 using namespace gpcddp::ddp;
-using gpcddp::testing::centralDifference;
 
 namespace {
 
+// The library's checker (ddp/numdiff_model.hpp): analytic Jacobians against central differences.
 void expectJacobiansMatchFiniteDifferences(const ParametricModel& model, const VectorXd& x,
                                            const VectorXd& u, const VectorXd& zeta, double tol) {
-  const int n = model.stateSize(), m = model.controlSize(), p = model.parameterSize();
-  MatrixXd fx(n, n), fu(n, m), fz(n, p);
-  model.stepJacobians(x, u, zeta, fx, fu, fz);
-  const MatrixXd fdX = centralDifference(
-      [&](const VectorXd& xx, VectorXd& out) { model.step(xx, u, zeta, out); }, x, n, 1e-6);
-  const MatrixXd fdU = centralDifference(
-      [&](const VectorXd& uu, VectorXd& out) { model.step(x, uu, zeta, out); }, u, n, 1e-6);
-  // Parameters are tiny for the quadrotor (1e-7): step relative to each parameter.
-  MatrixXd fdZ(n, p);
-  for (int j = 0; j < p; ++j) {
-    VectorXd zp = zeta, zm = zeta, a(n), b(n);
-    const double h = 1e-6 * std::abs(zeta[j]);
-    zp[j] += h;
-    zm[j] -= h;
-    model.step(x, u, zp, a);
-    model.step(x, u, zm, b);
-    fdZ.col(j) = (a - b) / (2 * h);
-  }
-  EXPECT_LT((fx - fdX).cwiseAbs().maxCoeff(), tol) << "fx\n" << fx << "\nfd\n" << fdX;
-  EXPECT_LT((fu - fdU).cwiseAbs().maxCoeff(), tol) << "fu\n" << fu << "\nfd\n" << fdU;
-  for (int j = 0; j < p; ++j) {
-    const double scale = std::max(1.0, fdZ.col(j).cwiseAbs().maxCoeff());
-    EXPECT_LT((fz.col(j) - fdZ.col(j)).cwiseAbs().maxCoeff(), tol * scale) << "fzeta col " << j;
-  }
+  const DerivativeCheck c = checkDerivatives(model, x, u, zeta, VectorXd::Zero(model.stateSize()));
+  EXPECT_LT(c.fx, tol);
+  EXPECT_LT(c.fu, tol);
+  EXPECT_LT(c.fzeta, tol);
+  EXPECT_LT(c.combined, 1e-14);
 }
 
 // stepWithJacobians() must give what step() and stepJacobians() give separately, to rounding (the
@@ -67,28 +48,18 @@ void expectCombinedCallMatchesSeparateCalls(const ParametricModel& model, const 
 }
 
 // The Hessian product sum_i w_i d2f_i against central differences of the Jacobians' products
-// (fx^T w, fu^T w) with respect to (x, u).
+// (fx^T w, fu^T w) with respect to (x, u), by the library's checker.
 void expectHessianProductMatchesFiniteDifferences(const ParametricModel& model, const VectorXd& x,
                                                   const VectorXd& u, const VectorXd& zeta,
                                                   const VectorXd& w, double tol) {
-  const int n = model.stateSize(), m = model.controlSize(), p = model.parameterSize();
   ASSERT_TRUE(model.hasHessianProduct());
+  const DerivativeCheck c = checkDerivatives(model, x, u, zeta, w);
+  EXPECT_LT(c.hxx, tol);
+  EXPECT_LT(c.hux, tol);
+  EXPECT_LT(c.huu, tol);
+  const int n = model.stateSize(), m = model.controlSize();
   MatrixXd hxx(n, n), hux(m, n), huu(m, m);
   model.stepHessianProduct(x, u, zeta, w, hxx, hux, huu);
-  VectorXd xu(n + m);
-  xu << x, u;
-  const MatrixXd fd = centralDifference(
-      [&](const VectorXd& z, VectorXd& out) {
-        MatrixXd fx(n, n), fu(n, m), fz(n, p);
-        model.stepJacobians(z.head(n), z.tail(m), zeta, fx, fu, fz);
-        out.resize(n + m);
-        out << fx.transpose() * w, fu.transpose() * w;
-      },
-      xu, n + m, 1e-6);
-  const double scale = 1.0 + fd.cwiseAbs().maxCoeff();
-  EXPECT_LT((hxx - fd.topLeftCorner(n, n)).cwiseAbs().maxCoeff(), tol * scale) << "Hxx\n" << hxx;
-  EXPECT_LT((hux - fd.bottomLeftCorner(m, n)).cwiseAbs().maxCoeff(), tol * scale) << "Hux\n" << hux;
-  EXPECT_LT((huu - fd.bottomRightCorner(m, m)).cwiseAbs().maxCoeff(), tol * scale);
   EXPECT_EQ(hxx, hxx.transpose());
 }
 

@@ -5,6 +5,7 @@
 #include <tbb/global_control.h>
 #include "../support/carrier_model.hpp"
 
+#include <Eigen/LU>
 #include <algorithm>
 #include <boost/math/distributions/chi_squared.hpp>
 #include <boost/random/uniform_01.hpp>

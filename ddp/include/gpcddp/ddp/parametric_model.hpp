@@ -46,10 +46,11 @@ class ParametricModel {
                     VectorRef xNext) const = 0;
   /// df/dx (n x n), df/du (n x m) and df/dzeta (n x p) at (x, u; zeta); every entry of each is
   /// written. df/dzeta is optional: a caller that does not need it (every solver) passes an
-  /// empty fzeta (0 x 0), which must then be left alone. Must not allocate.
+  /// empty fzeta (0 x 0), which must then be left alone. Must not allocate. The default throws
+  /// std::logic_error: a model with step() only runs inside NumDiffModel (numdiff_model.hpp).
   virtual void stepJacobians(const ConstVectorRef& x, const ConstVectorRef& u,
                              const ConstVectorRef& zeta, MatrixRef fx, MatrixRef fu,
-                             MatrixRef fzeta) const = 0;
+                             MatrixRef fzeta) const;
   /// step() and the state and control Jacobians of stepJacobians() at the same point in one
   /// call, with the same results (no df/dzeta: no solver needs it). Models override it to
   /// compute their shared terms (e.g. trigonometric functions) once. calcDiff of
