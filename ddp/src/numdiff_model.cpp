@@ -21,9 +21,9 @@ double parameterStep(double h, double v) {
 
 // Column j of a Jacobian by central differences: perturb entry j of `v` (a copy of the point,
 // restored on return) by +-step and difference f.
-template <class F>
-void centralColumn(F&& f, StackVector& v, Eigen::Index j, double step, StackVector& plus,
-                   StackVector& minus, MatrixRef jacobian) {
+template <class Vector, class F>
+void centralColumn(F&& f, Vector& v, Eigen::Index j, double step, Vector& plus, Vector& minus,
+                   MatrixRef jacobian) {
   const double v0 = v[j];
   v[j] = v0 + step;
   f(v, plus);
@@ -126,15 +126,8 @@ DerivativeCheck checkDerivatives(const ParametricModel& model, const VectorXd& x
     model.stepJacobians(z.head(n), z.tail(m), zeta, jx, ju, none);
     out << jx.transpose() * w, ju.transpose() * w;
   };
-  for (int j = 0; j < n + m; ++j) {
-    const double h = stateStep(step, xu[j]), v0 = xu[j];
-    xu[j] = v0 + h;
-    gradient(xu, plus);
-    xu[j] = v0 - h;
-    gradient(xu, minus);
-    xu[j] = v0;
-    d.col(j) = (plus - minus) / (2.0 * h);
-  }
+  for (int j = 0; j < n + m; ++j)
+    centralColumn(gradient, xu, j, stateStep(step, xu[j]), plus, minus, d);
   check.hxx = deviation(hxx, d.topLeftCorner(n, n));
   check.hux = deviation(hux, d.bottomLeftCorner(m, n));
   check.huu = deviation(huu, d.bottomRightCorner(m, m));

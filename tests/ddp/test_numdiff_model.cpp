@@ -17,11 +17,9 @@ using namespace gpcddp::ddp;
 
 namespace {
 
-// The robot with one Jacobian entry wrong by `error`, or (error = 0) with fx written only where
-// it is non-zero at the nominal point (the stale-entry mistake the contract forbids).
-class FaultyRobot final : public ParametricModel {
+// The robot's sizes, names and step(), for the test models below to vary its Jacobians.
+class RobotStep : public ParametricModel {
  public:
-  explicit FaultyRobot(double error) : error_(error) {}
   int stateSize() const override { return 3; }
   int controlSize() const override { return 2; }
   int parameterSize() const override { return 3; }
@@ -31,6 +29,19 @@ class FaultyRobot final : public ParametricModel {
             VectorRef next) const override {
     robot_.step(x, u, z, next);
   }
+
+ protected:
+  WheeledRobot robot_{0.02};
+};
+
+// The robot with step() alone: its Jacobians come from the wrapper.
+class StepOnlyRobot final : public RobotStep {};
+
+// The robot with one Jacobian entry wrong by `error`, or (error = 0) with fx written only where
+// it is non-zero at the nominal point (the stale-entry mistake the contract forbids).
+class FaultyRobot final : public RobotStep {
+ public:
+  explicit FaultyRobot(double error) : error_(error) {}
   void stepJacobians(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& z,
                      MatrixRef fx, MatrixRef fu, MatrixRef fz) const override {
     if (error_ != 0.0) {
@@ -46,25 +57,7 @@ class FaultyRobot final : public ParametricModel {
   }
 
  private:
-  WheeledRobot robot_{0.02};
   double error_;
-};
-
-// The robot with step() alone: its Jacobians come from the wrapper.
-class StepOnlyRobot final : public ParametricModel {
- public:
-  int stateSize() const override { return 3; }
-  int controlSize() const override { return 2; }
-  int parameterSize() const override { return 3; }
-  std::vector<std::string> parameterNames() const override { return robot_.parameterNames(); }
-  std::vector<std::string> stateNames() const override { return robot_.stateNames(); }
-  void step(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& z,
-            VectorRef next) const override {
-    robot_.step(x, u, z, next);
-  }
-
- private:
-  WheeledRobot robot_{0.02};
 };
 
 }  // namespace
