@@ -459,6 +459,7 @@ TEST(ExperimentApps, RobotReproducesThePapersStoryAtThreeSeeds) {
     EXPECT_EQ(std::count(outcome.begin(), outcome.end(), 4), 0);
     if (seed != 3) continue;
     // Layout details of the contract.
+    EXPECT_FALSE(r.exists("/scenario/guide"));  // the robot's default scenario has none
     EXPECT_EQ(r.shape("/gpc_mpc_cddp/realizations/x"), (std::vector<std::size_t>{20, 61, 3}));
     EXPECT_EQ(r.shape("/gpc_mpc_cddp/realizations/u"), (std::vector<std::size_t>{20, 60, 2}));
     EXPECT_EQ(r.shape("/gpc_mpc_cddp/cycles/mean"), (std::vector<std::size_t>{60, 11, 3}));
@@ -652,6 +653,14 @@ TEST(ExperimentApps, QuadrotorMpcReachesAndEndsTighterThanOpenLoopOverThreeSeeds
       ++cycles;
     }
     if (seed != 2) continue;
+    // The guide path in the file: from the start to the goal, followed by the gPC MPC only.
+    const Eigen::MatrixXd guide = r.readMatrix("/scenario/guide");
+    ASSERT_EQ(guide.cols(), 3);
+    ASSERT_GE(guide.rows(), 3);  // it turns around the first sphere
+    EXPECT_LT((guide.row(0).transpose() - Eigen::Vector3d(3, -3, 3)).norm(), 1e-12);
+    EXPECT_LT(guide.row(guide.rows() - 1).norm(), 1e-12);
+    EXPECT_EQ(r.readStringAttribute("/scenario/guide", "methods"), "gpc_mpc_cddp");
+    EXPECT_EQ(r.readStringAttribute("/scenario/guide", "units"), "m");
     const gpcddp::ddp::Quadrotor quad(0.02);
     for (const char* m : {"gpc_cddp", "gpc_mpc_cddp", "mpc_cddp"})
       expectRealizationsReproducible(r, m, quad);

@@ -80,6 +80,15 @@ ExperimentWriter::ExperimentWriter(const std::string& path, const Scenario& scen
   w.writeStrings("/scenario/obstacle_columns", columns);
   w.writeStrings("/scenario/obstacle_units", columnUnits);
   w.setAttribute("/scenario/obstacles", "units", "per column: /scenario/obstacle_units");
+  // The guide path the receding horizons track (one path; `methods` says which follow it).
+  const auto& guide = spec.guidePath ? spec.guidePath : spec.deterministicGuidePath;
+  if (guide) {
+    w.writeMatrix("/scenario/guide", guide->waypoints().transpose());
+    w.setAttribute("/scenario/guide", "units", columnUnits.front());
+    std::string methods = spec.guidePath ? "gpc_mpc_cddp" : "";
+    if (spec.deterministicGuidePath) methods += methods.empty() ? "mpc_cddp" : ",mpc_cddp";
+    w.setAttribute("/scenario/guide", "methods", methods);
+  }
   w.writeStrings("/scenario/param_names", spec.model->parameterNames());
   w.writeStrings("/scenario/param_units", spec.model->parameterUnits());
   w.writeStrings("/scenario/state_names", stateNames);
