@@ -171,9 +171,7 @@ int run(int argc, char** argv) {
     const std::string g = "/layouts/" + std::to_string(i);
     w.createGroup(g);
     w.setAttribute(g, "config", text);
-    const auto& guide =
-        scenario.spec.guidePath ? scenario.spec.guidePath : scenario.spec.deterministicGuidePath;
-    if (guide) {
+    if (const auto& guide = scenario.spec.anyGuidePath()) {
       w.writeMatrix(g + "/guide", guide->waypoints().transpose());
       w.setAttribute(g + "/guide", "units", "m");
     }

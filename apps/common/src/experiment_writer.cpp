@@ -81,12 +81,11 @@ ExperimentWriter::ExperimentWriter(const std::string& path, const Scenario& scen
   w.writeStrings("/scenario/obstacle_units", columnUnits);
   w.setAttribute("/scenario/obstacles", "units", "per column: /scenario/obstacle_units");
   // The guide path the receding horizons track (one path; `methods` says which follow it).
-  const auto& guide = spec.guidePath ? spec.guidePath : spec.deterministicGuidePath;
-  if (guide) {
+  if (const auto& guide = spec.anyGuidePath()) {
     w.writeMatrix("/scenario/guide", guide->waypoints().transpose());
     w.setAttribute("/scenario/guide", "units", columnUnits.front());
-    std::string methods = spec.guidePath ? "gpc_mpc_cddp" : "";
-    if (spec.deterministicGuidePath) methods += methods.empty() ? "mpc_cddp" : ",mpc_cddp";
+    std::string methods;
+    for (const auto& name : spec.guidedMethods()) methods += (methods.empty() ? "" : ",") + name;
     w.setAttribute("/scenario/guide", "methods", methods);
   }
   w.writeStrings("/scenario/param_names", spec.model->parameterNames());

@@ -749,9 +749,7 @@ std::string resolvedScenarioJson(const Scenario& sc) {
   j["control_bounds"] = {{"lower", array(s.controlLower)}, {"upper", array(s.controlUpper)}};
   j["initial_control"] = array(s.initialControl);
   j["safe_control"] = array(s.safeControl);
-  json guided = json::array();
-  if (s.guidePath) guided.push_back("gpc_mpc_cddp");
-  if (s.deterministicGuidePath) guided.push_back("mpc_cddp");
+  const std::vector<std::string> guided = s.guidedMethods();
   j["guide"] = {{"enabled", !guided.empty()},
                 {"clearance", s.guideSettings.clearance},
                 {"resolution", s.guideSettings.resolution},

@@ -117,10 +117,7 @@ GpcChanceConstraints::GpcChanceConstraints(std::shared_ptr<const GpcSystem> syst
 }
 
 void GpcChanceConstraints::checkSizes(int stateSize, int, int horizon) const {
-  if (stateSize != system_->expandedSize())
-    throw std::invalid_argument("GpcChanceConstraints: built for an expanded state of size " +
-                                std::to_string(system_->expandedSize()) +
-                                ", the problem's state has size " + std::to_string(stateSize));
+  system_->requireExpandedSize(stateSize, "GpcChanceConstraints");
   if (s_.size() > 0 && s_.size() != horizon + 1)
     throw std::invalid_argument("GpcChanceConstraints: s(p) holds " + std::to_string(s_.size()) +
                                 " knots, the problem's horizon N = " + std::to_string(horizon) +

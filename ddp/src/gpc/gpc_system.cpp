@@ -118,6 +118,13 @@ Eigen::MatrixXd GpcSystem::covariance(const Eigen::Ref<const Eigen::VectorXd>& X
   return uq::expansionCovariance(sub, basis_.norms());
 }
 
+void GpcSystem::requireExpandedSize(int stateSize, const char* who) const {
+  if (stateSize != expandedSize())
+    throw std::invalid_argument(std::string(who) + ": built for an expanded state of size " +
+                                std::to_string(expandedSize()) + ", the problem's state has size " +
+                                std::to_string(stateSize));
+}
+
 Eigen::VectorXd GpcSystem::stateAt(const Eigen::Ref<const Eigen::VectorXd>& X,
                                    const Eigen::Ref<const Eigen::VectorXd>& germ) const {
   return coefficients(X) * basis_.evaluate(germ);

@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <stdexcept>
-#include <string>
 
 #include "gpcddp/ddp/gpc/confidence_scaling.hpp"
 
@@ -74,10 +73,7 @@ void GpcStateBoundConstraints::derivatives(int, const ConstVectorRef& X, const C
 }
 
 void GpcStateBoundConstraints::checkSizes(int stateSize, int, int) const {
-  if (stateSize != system_->expandedSize())
-    throw std::invalid_argument("GpcStateBoundConstraints: built for an expanded state of size " +
-                                std::to_string(system_->expandedSize()) +
-                                ", the problem's state has size " + std::to_string(stateSize));
+  system_->requireExpandedSize(stateSize, "GpcStateBoundConstraints");
 }
 
 }  // namespace gpcddp::ddp

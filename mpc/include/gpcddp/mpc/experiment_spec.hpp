@@ -110,6 +110,17 @@ struct ExperimentSpec {
   /// clearance would lend it a margin for an uncertainty it does not model).
   std::shared_ptr<const GuidePath> guidePath, deterministicGuidePath;
   GuidePathSettings guideSettings;
+  /// The guide path (one path, whichever methods follow it), or null.
+  const std::shared_ptr<const GuidePath>& anyGuidePath() const {
+    return guidePath ? guidePath : deterministicGuidePath;
+  }
+  /// The receding-horizon methods that follow the guide: "gpc_mpc_cddp", "mpc_cddp" or both.
+  std::vector<std::string> guidedMethods() const {
+    std::vector<std::string> methods;
+    if (guidePath) methods.emplace_back("gpc_mpc_cddp");
+    if (deterministicGuidePath) methods.emplace_back("mpc_cddp");
+    return methods;
+  }
   double goalTolerance = 0.1;  ///< final position error counted as reached [m]
 };
 

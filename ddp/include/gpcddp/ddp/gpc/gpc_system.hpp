@@ -72,6 +72,9 @@ class GpcSystem {
   int controlSize() const { return model_->controlSize(); }
   int terms() const { return basis_.size(); }  ///< K + 1
   int expandedSize() const { return stateSize() * terms(); }
+  /// Throws std::invalid_argument, naming `who`, unless stateSize is expandedSize() (a component
+  /// built on this system in a problem of another state).
+  void requireExpandedSize(int stateSize, const char* who) const;
   int germDimension() const { return basis_.dimension(); }
   int index(int state, int term) const { return state * terms() + term; }
 
