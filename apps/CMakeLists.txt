@@ -12,8 +12,9 @@ target_link_libraries(gpcddp_build_info PUBLIC gpcddp::h5io PRIVATE Eigen3::Eige
                       nlohmann_json::nlohmann_json CLI11::CLI11 gpcddp_warnings)
 target_compile_definitions(gpcddp_build_info PRIVATE GPCDDP_VERSION="${PROJECT_VERSION}")
 
-# The experiment layer shared by wheeled_robot and quadrotor (scenario files, runner, HDF5 output).
-add_library(gpcddp_experiment common/src/scenario.cpp common/src/experiment.cpp common/src/experiment_writer.cpp
+# The experiment layer shared by the experiment programs (model registry, scenario files, runner,
+# HDF5 output).
+add_library(gpcddp_experiment common/src/model_registry.cpp common/src/scenario.cpp common/src/experiment.cpp common/src/experiment_writer.cpp
             common/src/experiment_cli.cpp common/src/resource_estimate.cpp
             common/src/progress_bar.cpp common/src/stop_signals.cpp common/src/layout_generator.cpp)
 add_library(gpcddp::experiment ALIAS gpcddp_experiment)
@@ -27,7 +28,7 @@ if(GPCDDP_BUILD_FUZZERS)
   target_compile_options(gpcddp_experiment PRIVATE -fsanitize=fuzzer-no-link)
 endif()
 
-foreach(app wheeled_robot quadrotor)
+foreach(app wheeled_robot quadrotor car)
   add_executable(${app} experiments/${app}.cpp)
   target_link_libraries(${app} PRIVATE gpcddp::experiment gpcddp_warnings)
   target_compile_definitions(${app} PRIVATE GPCDDP_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

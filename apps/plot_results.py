@@ -1,9 +1,11 @@
 #!/usr/bin/python3
 """Turns a gpcddp result file (HDF5) into the paper's figures.
 
-Robot (Figure 2):      <prefix>_a_gpc_cddp.png  <prefix>_b_gpc_mpc_cddp.png
+Planar models (the robot's Figure 2, the car):
+                       <prefix>_a_gpc_cddp.png  <prefix>_b_gpc_mpc_cddp.png
                        <prefix>_c_gpc_mpc_cycles.png  <prefix>_d_mpc_cddp.png
-Quadrotor (Figure 3):  <prefix>_a_gpc_cddp.png  <prefix>_b_gpc_mpc_cddp.png
+3-D models (the quadrotor's Figure 3):
+                       <prefix>_a_gpc_cddp.png  <prefix>_b_gpc_mpc_cddp.png
 
 usage: plot_results.py RESULT.h5 [--out-prefix PREFIX] [--max-realizations K]
 """
@@ -31,11 +33,19 @@ def draw_obstacles_2d(ax, obstacles):
         ax.add_patch(Circle((row[0], row[1]), row[2], color="#e7a1c6", alpha=0.9, zorder=1))
 
 
+def positions(f):
+    """State indices of the position (/scenario/positions; older files: the first 2 or 3)."""
+    if "scenario/positions" in f:
+        return [int(i) for i in f["scenario/positions"][:]]
+    return list(range(f["scenario/obstacles"].shape[1] - 1 if "scenario/obstacles" in f else 2))
+
+
 def setup_2d(ax, f, title):
     draw_obstacles_2d(ax, f["scenario/obstacles"][:])
+    a, b = positions(f)
     x0, xg = f["scenario/x0"][:], f["scenario/x_goal"][:]
-    ax.plot(x0[0], x0[1], "ko", ms=5, zorder=5)
-    ax.plot(xg[0], xg[1], "k*", ms=12, zorder=5)
+    ax.plot(x0[a], x0[b], "ko", ms=5, zorder=5)
+    ax.plot(xg[a], xg[b], "k*", ms=12, zorder=5)
     ax.set_aspect("equal")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
@@ -44,9 +54,10 @@ def setup_2d(ax, f, title):
 
 
 def realizations(ax, f, method, k_max, color):
+    a, b = positions(f)
     x = f[f"{method}/realizations/x"]
     for r in range(min(k_max, x.shape[0])):
-        ax.plot(x[r, :, 0], x[r, :, 1], color=color, lw=0.6, alpha=0.5, zorder=2)
+        ax.plot(x[r, :, a], x[r, :, b], color=color, lw=0.6, alpha=0.5, zorder=2)
 
 
 def summary_text(f, method):
@@ -55,18 +66,20 @@ def summary_text(f, method):
             f"[{a['collision_ci_low']:.2f}, {a['collision_ci_high']:.2f}]")
 
 
-def robot_figures(f, prefix, k_max):
+def planar_figures(f, prefix, k_max):
     out = []
     p = f["scenario"].attrs["p"]
+    P = positions(f)
+    a, b = P
     if "gpc_cddp" in f:
         fig, ax = plt.subplots(figsize=(5, 5))
         setup_2d(ax, f, "(a) gPC CDDP (open loop): mean, confidence region, realizations\n" + summary_text(f, "gpc_cddp"))
         realizations(ax, f, "gpc_cddp", k_max, "#4a7ab7")
         mean, cov, s = f["gpc_cddp/plan/mean"][:], f["gpc_cddp/plan/cov"][:], f["gpc_cddp/plan/s_p"][:]
         for k in range(0, mean.shape[0], 3):
-            rad = confidence_radius(cov[k, :2, :2], s[k])
-            ax.add_patch(Circle((mean[k, 0], mean[k, 1]), rad, fill=False, color="#1f3f7a", lw=0.8, zorder=3))
-        ax.plot(mean[:, 0], mean[:, 1], "-", color="#0b1f44", lw=2, zorder=4, label="mean")
+            rad = confidence_radius(cov[k][np.ix_(P, P)], s[k])
+            ax.add_patch(Circle((mean[k, a], mean[k, b]), rad, fill=False, color="#1f3f7a", lw=0.8, zorder=3))
+        ax.plot(mean[:, a], mean[:, b], "-", color="#0b1f44", lw=2, zorder=4, label="mean")
         ax.legend(loc="upper left", fontsize=8)
         out.append(save(fig, prefix + "_a_gpc_cddp.png"))
     if "gpc_mpc_cddp" in f:
@@ -81,11 +94,11 @@ def robot_figures(f, prefix, k_max):
             mean, cov, s = f["gpc_mpc_cddp/cycles/mean"][:], f["gpc_mpc_cddp/cycles/cov"][:], f["gpc_mpc_cddp/cycles/s_p"][:]
             colors = plt.cm.viridis(np.linspace(0, 0.9, mean.shape[0]))
             for c in range(0, mean.shape[0], 6):
-                ax.plot(mean[c, :, 0], mean[c, :, 1], "-", color=colors[c], lw=1.2, zorder=3)
+                ax.plot(mean[c, :, a], mean[c, :, b], "-", color=colors[c], lw=1.2, zorder=3)
                 for j in range(mean.shape[1]):
-                    rad = confidence_radius(cov[c, j, :2, :2], s[c, j])
-                    ax.add_patch(Circle((mean[c, j, 0], mean[c, j, 1]), rad, fill=False, color=colors[c], lw=0.6, zorder=3))
-            ax.plot(x[:, 0], x[:, 1], "k-", lw=1.5, zorder=4, label="realization 0")
+                    rad = confidence_radius(cov[c, j][np.ix_(P, P)], s[c, j])
+                    ax.add_patch(Circle((mean[c, j, a], mean[c, j, b]), rad, fill=False, color=colors[c], lw=0.6, zorder=3))
+            ax.plot(x[:, a], x[:, b], "k-", lw=1.5, zorder=4, label="realization 0")
             ax.legend(loc="upper left", fontsize=8)
             out.append(save(fig, prefix + "_c_gpc_mpc_cycles.png"))
     if "mpc_cddp" in f:
@@ -181,9 +194,8 @@ def main():
         print(f"plot_results.py: error: --out-prefix {prefix}: directory {out_dir} does not exist",
               file=sys.stderr)
         return 2
-    model = f["scenario"].attrs["model"]
-    model = model.decode() if isinstance(model, bytes) else model
-    files = robot_figures(f, prefix, args.max_realizations) if model == "wheeled_robot" else \
+    planar = len(positions(f)) == 2
+    files = planar_figures(f, prefix, args.max_realizations) if planar else \
         quadrotor_figures(f, prefix, args.max_realizations)
     for p in files:
         print("wrote", p)

@@ -111,11 +111,11 @@ static void BM_ChanceConstraintDerivatives(benchmark::State& state) {
     f.calc(*data, X, Eigen::Vector2d(20, 15));
     X = data->xNext;
   }
-  ConstraintDerivatives d(3, system->expandedSize(), 2);
+  const auto gData = g.createData(system->expandedSize(), 2);
   const VectorXd u = VectorXd::Zero(2);
   for (auto _ : state) {
-    g.derivatives(20, X, u, d);
-    benchmark::DoNotOptimize(d.gxx[0].data());
+    g.calcDiff(*gData, 20, X, u);
+    benchmark::DoNotOptimize(gData->gxx[0].data());
   }
 }
 BENCHMARK(BM_ChanceConstraintDerivatives);

@@ -39,22 +39,20 @@ double rolloutCost(const ddp::OptimalControlProblem& p, const Eigen::VectorXd& x
   for (int k = 0; k < p.horizon; ++k) {
     for (const auto& c : p.constraints)
       if (c->dependsOnControl()) {
-        g.resize(c->count());
-        c->evaluate(k, x, controls.col(k), g);
+        g = ddp::constraintValues(*c, k, x, controls.col(k));
         violation = std::max(violation, g.maxCoeff());
       }
-    cost += p.cost->running(k, x, controls.col(k));
+    cost += ddp::costValue(*p.cost, k, p.horizon, x, controls.col(k));
     p.dynamics->calc(*data, x, controls.col(k));
     x = data->xNext;
     for (const auto& c : p.constraints)
       if (!c->dependsOnControl()) {
-        g.resize(c->count());
-        c->evaluate(k + 1, x, zero, g);
+        g = ddp::constraintValues(*c, k + 1, x, zero);
         violation = std::max(violation, g.maxCoeff());
       }
   }
   *maxViolation = violation;
-  return cost + p.cost->terminal(x);
+  return cost + ddp::costValue(*p.cost, p.horizon, p.horizon, x, zero);
 }
 
 int run(int argc, char** argv) {

@@ -5,6 +5,7 @@ gpcddp_add_module(ddp
     src/numdiff_model.cpp
     src/linear_dynamics.cpp
     src/quadratic_tracking_cost.cpp
+    src/cost.cpp
     src/constraint.cpp
     src/ball_obstacle_constraint.cpp
     src/state_bound_constraint.cpp

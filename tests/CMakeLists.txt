@@ -52,6 +52,15 @@ if(GPCDDP_BUILD_APPS)
     GPCDDP_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
   add_dependencies(test_experiment_apps wheeled_robot quadrotor scenario_sweep)
 
+  gpcddp_add_test(test_own_model SOURCES apps/test_own_model_car.cpp
+                  LIBS gpcddp::experiment COST 20)
+  target_include_directories(test_own_model PRIVATE ${PROJECT_SOURCE_DIR}/apps/experiments)
+  target_compile_definitions(test_own_model PRIVATE
+    GPCDDP_CAR_PATH="$<TARGET_FILE:car>"
+    GPCDDP_WHEELED_ROBOT_PATH="$<TARGET_FILE:wheeled_robot>"
+    GPCDDP_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+  add_dependencies(test_own_model car wheeled_robot)
+
   gpcddp_add_test(test_app_layer SOURCES apps/test_fuzz_regressions.cpp apps/test_progress_bar.cpp
                   apps/test_layout_generator.cpp apps/test_scenario_schema.cpp
                   apps/test_command_line_text.cpp apps/test_gpc_validity.cpp

@@ -29,11 +29,11 @@ TranscribedOcp::TranscribedOcp(const ddp::OptimalControlProblem& problem, const 
       m_(problem.controlSize()),
       N_(problem.horizon),
       x0_(x0),
-      costDerivatives_(problem.stateSize(), problem.controlSize()) {
+      costData_(problem.cost->createData(problem.stateSize(), problem.controlSize())) {
   problem_.validate();
   for (const auto& c : problem_.constraints) {
     (c->dependsOnControl() ? controlRows_ : stateRows_) += c->count();
-    constraintDerivatives_.emplace_back(c->count(), n_, m_);
+    constraintData_.push_back(c->createData(n_, m_));
   }
   variables_ = N_ * stageSize();
   rows_ = N_ * (n_ + controlRows_ + stateRows_);
@@ -42,7 +42,6 @@ TranscribedOcp::TranscribedOcp(const ddp::OptimalControlProblem& problem, const 
     jacobianEntries_ += n_ + n_ * m_ + n_ * xk + controlRows_ * (m_ + xk) + stateRows_ * n_;
   }
   for (int k = 0; k < N_; ++k) data_.push_back(problem_.dynamics->createData());
-  gScratch_.resize(std::max(1, std::max(controlRows_, stateRows_)));
 
   // The initial guess: the controls clamped into the box and the states they produce.
   guessControls_ = initialControls;
@@ -135,8 +134,13 @@ bool TranscribedOcp::eval_f(Ipopt::Index, const Ipopt::Number* z, bool new_x,
   const ScopedTimer timer(evaluationSeconds_);
   refresh(z, new_x);
   double f = 0.0;
-  for (int k = 0; k < N_; ++k) f += problem_.cost->running(k, states_.col(k), controls_.col(k));
-  f += problem_.cost->terminal(states_.col(N_));
+  ddp::CostData& d = *costData_;
+  for (int k = 0; k < N_; ++k) {
+    problem_.cost->calc(d, k, states_.col(k), controls_.col(k));
+    f += d.value;
+  }
+  problem_.cost->calcTerminal(d, states_.col(N_));
+  f += d.value;
   obj_value = f;
   return std::isfinite(f);
 }
@@ -145,15 +149,15 @@ bool TranscribedOcp::eval_grad_f(Ipopt::Index, const Ipopt::Number* z, bool new_
                                  Ipopt::Number* grad_f) {
   const ScopedTimer timer(evaluationSeconds_);
   refresh(z, new_x);
-  ddp::CostDerivatives& d = costDerivatives_;
+  ddp::CostData& d = *costData_;
   for (int k = 0; k < N_; ++k) {
-    problem_.cost->runningDerivatives(k, states_.col(k), controls_.col(k), d);
+    problem_.cost->calcDiff(d, k, states_.col(k), controls_.col(k));
     for (int j = 0; j < m_; ++j) grad_f[controlOffset(k) + j] = d.lu[j];
     // The running cost at k >= 1 acts on x_k; at k = 0 on the fixed x_0.
     if (k >= 1)
       for (int i = 0; i < n_; ++i) grad_f[stateOffset(k) + i] = d.lx[i];
   }
-  problem_.cost->terminalDerivatives(states_.col(N_), d);
+  problem_.cost->calcDiffTerminal(d, states_.col(N_));
   for (int i = 0; i < n_; ++i) grad_f[stateOffset(N_) + i] = d.lx[i];
   return true;
 }
@@ -167,17 +171,19 @@ bool TranscribedOcp::eval_g(Ipopt::Index, const Ipopt::Number* z, bool new_x, Ip
   int row = 0;
   for (int k = 0; k < N_; ++k) {
     for (int i = 0; i < n_; ++i, ++row) g[row] = states_(i, k + 1) - data_[k]->xNext[i];
-    for (const auto& c : problem_.constraints) {
-      if (!c->dependsOnControl()) continue;
-      auto gk = gScratch_.head(c->count());
-      c->evaluate(k, states_.col(k), controls_.col(k), gk);
-      for (int i = 0; i < c->count(); ++i, ++row) g[row] = gk[i];
+    for (std::size_t c = 0; c < problem_.constraints.size(); ++c) {
+      const auto& con = problem_.constraints[c];
+      if (!con->dependsOnControl()) continue;
+      ddp::ConstraintData& d = *constraintData_[c];
+      con->calc(d, k, states_.col(k), controls_.col(k));
+      for (int i = 0; i < con->count(); ++i, ++row) g[row] = d.g[i];
     }
-    for (const auto& c : problem_.constraints) {
-      if (c->dependsOnControl()) continue;
-      auto gk = gScratch_.head(c->count());
-      c->evaluate(k + 1, states_.col(k + 1), zeroControl, gk);
-      for (int i = 0; i < c->count(); ++i, ++row) g[row] = gk[i];
+    for (std::size_t c = 0; c < problem_.constraints.size(); ++c) {
+      const auto& con = problem_.constraints[c];
+      if (con->dependsOnControl()) continue;
+      ddp::ConstraintData& d = *constraintData_[c];
+      con->calc(d, k + 1, states_.col(k + 1), zeroControl);
+      for (int i = 0; i < con->count(); ++i, ++row) g[row] = d.g[i];
     }
   }
   for (int r = 0; r < row; ++r)
@@ -218,8 +224,8 @@ bool TranscribedOcp::eval_jac_g(Ipopt::Index, const Ipopt::Number* z, bool new_x
     for (std::size_t c = 0; c < problem_.constraints.size(); ++c) {
       const auto& con = problem_.constraints[c];
       if (!con->dependsOnControl()) continue;
-      ddp::ConstraintDerivatives& d = constraintDerivatives_[c];
-      if (!structure) con->derivatives(k, states_.col(k), controls_.col(k), d);
+      ddp::ConstraintData& d = *constraintData_[c];
+      if (!structure) con->calcDiff(d, k, states_.col(k), controls_.col(k));
       for (int r = 0; r < con->count(); ++r, ++row) {
         for (int j = 0; j < m_; ++j) put(row, controlOffset(k) + j, structure ? 0.0 : d.gu(r, j));
         if (k >= 1)
@@ -229,8 +235,8 @@ bool TranscribedOcp::eval_jac_g(Ipopt::Index, const Ipopt::Number* z, bool new_x
     for (std::size_t c = 0; c < problem_.constraints.size(); ++c) {
       const auto& con = problem_.constraints[c];
       if (con->dependsOnControl()) continue;
-      ddp::ConstraintDerivatives& d = constraintDerivatives_[c];
-      if (!structure) con->derivatives(k + 1, states_.col(k + 1), zeroControl, d);
+      ddp::ConstraintData& d = *constraintData_[c];
+      if (!structure) con->calcDiff(d, k + 1, states_.col(k + 1), zeroControl);
       for (int r = 0; r < con->count(); ++r, ++row)
         for (int j = 0; j < n_; ++j) put(row, stateOffset(k + 1) + j, structure ? 0.0 : d.gx(r, j));
     }

@@ -80,9 +80,8 @@ class TranscribedOcp final : public Ipopt::TNLP {
   Eigen::MatrixXd guessControls_, guessStates_;
   Eigen::MatrixXd states_, controls_;  ///< the current iterate
   std::vector<std::unique_ptr<ddp::DynamicsData>> data_;
-  std::vector<ddp::ConstraintDerivatives> constraintDerivatives_;  ///< one per constraint
-  ddp::CostDerivatives costDerivatives_;
-  Eigen::VectorXd gScratch_;
+  std::vector<std::unique_ptr<ddp::ConstraintData>> constraintData_;  ///< one per constraint
+  std::unique_ptr<ddp::CostData> costData_;
   bool valuesFresh_ = false, derivativesFresh_ = false;
   double evaluationSeconds_ = 0.0;
 

@@ -15,8 +15,9 @@ BallObstacleConstraint::BallObstacleConstraint(std::vector<int> positionIndices,
     throw std::invalid_argument("BallObstacleConstraint: radius must be finite and >= 0");
 }
 
-void BallObstacleConstraint::evaluate(int, const ConstVectorRef& x, const ConstVectorRef&,
-                                      VectorRef g) const {
+void BallObstacleConstraint::calc(ConstraintData& data, int, const ConstVectorRef& x,
+                                  const ConstVectorRef&) const {
+  VectorXd& g = data.g;
   double dist2 = kDistanceSmoothing;
   for (std::size_t i = 0; i < indices_.size(); ++i) {
     const double e = x[indices_[i]] - center_[static_cast<Eigen::Index>(i)];
@@ -26,8 +27,8 @@ void BallObstacleConstraint::evaluate(int, const ConstVectorRef& x, const ConstV
 }
 
 // dg = -e / |e|, d2g = -(I - e e^T / |e|^2) / |e| on the position coordinates.
-void BallObstacleConstraint::derivatives(int, const ConstVectorRef& x, const ConstVectorRef&,
-                                         ConstraintDerivatives& d) const {
+void BallObstacleConstraint::calcDiff(ConstraintData& d, int, const ConstVectorRef& x,
+                                      const ConstVectorRef&) const {
   d.gx.setZero();
   d.gu.setZero();
   d.gxx[0].setZero();

@@ -62,25 +62,25 @@ NumDiffModel::NumDiffModel(std::shared_ptr<const ParametricModel> model, double 
                                   " is above the largest supported, " + std::to_string(kMaxSize));
 }
 
-void NumDiffModel::step(const ConstVectorRef& x, const ConstVectorRef& u,
+void NumDiffModel::calc(const ConstVectorRef& x, const ConstVectorRef& u,
                         const ConstVectorRef& zeta, VectorRef xNext) const {
-  model_->step(x, u, zeta, xNext);
+  model_->calc(x, u, zeta, xNext);
 }
 
-void NumDiffModel::stepJacobians(const ConstVectorRef& x, const ConstVectorRef& u,
-                                 const ConstVectorRef& zeta, MatrixRef fx, MatrixRef fu,
-                                 MatrixRef fzeta) const {
+void NumDiffModel::calcDiff(const ConstVectorRef& x, const ConstVectorRef& u,
+                            const ConstVectorRef& zeta, MatrixRef fx, MatrixRef fu,
+                            MatrixRef fzeta) const {
   const int n = stateSize();
   StackVector plus(n), minus(n), xv = x, uv = u, zv = zeta;
   for (Eigen::Index j = 0; j < xv.size(); ++j)
-    centralColumn([&](const StackVector& v, StackVector& out) { model_->step(v, u, zeta, out); },
+    centralColumn([&](const StackVector& v, StackVector& out) { model_->calc(v, u, zeta, out); },
                   xv, j, stateStep(step_, x[j]), plus, minus, fx);
   for (Eigen::Index j = 0; j < uv.size(); ++j)
-    centralColumn([&](const StackVector& v, StackVector& out) { model_->step(x, v, zeta, out); },
+    centralColumn([&](const StackVector& v, StackVector& out) { model_->calc(x, v, zeta, out); },
                   uv, j, stateStep(step_, u[j]), plus, minus, fu);
   if (fzeta.size() == 0) return;  // optional
   for (Eigen::Index j = 0; j < zv.size(); ++j)
-    centralColumn([&](const StackVector& v, StackVector& out) { model_->step(x, u, v, out); }, zv,
+    centralColumn([&](const StackVector& v, StackVector& out) { model_->calc(x, u, v, out); }, zv,
                   j, parameterStep(step_, zeta[j]), plus, minus, fzeta);
 }
 
@@ -100,8 +100,8 @@ DerivativeCheck checkDerivatives(const ParametricModel& model, const VectorXd& x
   const double nan = std::numeric_limits<double>::quiet_NaN();
   MatrixXd fx = MatrixXd::Constant(n, n, nan), fu = MatrixXd::Constant(n, m, nan),
            fz = MatrixXd::Constant(n, p, nan), nfx(n, n), nfu(n, m), nfz(n, p);
-  model.stepJacobians(x, u, zeta, fx, fu, fz);
-  numeric.stepJacobians(x, u, zeta, nfx, nfu, nfz);
+  model.calcDiff(x, u, zeta, fx, fu, fz);
+  numeric.calcDiff(x, u, zeta, nfx, nfu, nfz);
   DerivativeCheck check;
   check.fx = deviation(fx, nfx);
   check.fu = deviation(fu, nfu);
@@ -109,8 +109,8 @@ DerivativeCheck checkDerivatives(const ParametricModel& model, const VectorXd& x
   // The combined call gives what the separate ones give.
   VectorXd next(n), nextCombined = VectorXd::Constant(n, nan);
   MatrixXd fxC = MatrixXd::Constant(n, n, nan), fuC = MatrixXd::Constant(n, m, nan);
-  model.step(x, u, zeta, next);
-  model.stepWithJacobians(x, u, zeta, nextCombined, fxC, fuC);
+  model.calc(x, u, zeta, next);
+  model.calcWithDiff(x, u, zeta, nextCombined, fxC, fuC);
   check.combined =
       std::max({deviation(nextCombined, next), deviation(fxC, fx), deviation(fuC, fu)});
   if (!model.hasHessianProduct()) return check;
@@ -118,12 +118,12 @@ DerivativeCheck checkDerivatives(const ParametricModel& model, const VectorXd& x
   // Jacobians.
   MatrixXd hxx = MatrixXd::Constant(n, n, nan), hux = MatrixXd::Constant(m, n, nan),
            huu = MatrixXd::Constant(m, m, nan);
-  model.stepHessianProduct(x, u, zeta, w, hxx, hux, huu);
+  model.calcHessianProduct(x, u, zeta, w, hxx, hux, huu);
   MatrixXd d(n + m, n + m), jx(n, n), ju(n, m), none(0, 0);
   VectorXd xu(n + m), plus(n + m), minus(n + m);
   xu << x, u;
   auto gradient = [&](const VectorXd& z, VectorXd& out) {
-    model.stepJacobians(z.head(n), z.tail(m), zeta, jx, ju, none);
+    model.calcDiff(z.head(n), z.tail(m), zeta, jx, ju, none);
     out << jx.transpose() * w, ju.transpose() * w;
   };
   for (int j = 0; j < n + m; ++j)

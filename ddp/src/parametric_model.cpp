@@ -4,21 +4,21 @@
 
 namespace gpcddp::ddp {
 
-void ParametricModel::stepWithJacobians(const ConstVectorRef& x, const ConstVectorRef& u,
-                                        const ConstVectorRef& zeta, VectorRef xNext, MatrixRef fx,
-                                        MatrixRef fu) const {
+void ParametricModel::calcWithDiff(const ConstVectorRef& x, const ConstVectorRef& u,
+                                   const ConstVectorRef& zeta, VectorRef xNext, MatrixRef fx,
+                                   MatrixRef fu) const {
   Eigen::Map<MatrixXd> notWanted(nullptr, 0, 0);  // df/dzeta is optional
-  step(x, u, zeta, xNext);
-  stepJacobians(x, u, zeta, fx, fu, notWanted);
+  calc(x, u, zeta, xNext);
+  calcDiff(x, u, zeta, fx, fu, notWanted);
 }
 
-void ParametricModel::stepJacobians(const ConstVectorRef&, const ConstVectorRef&,
-                                    const ConstVectorRef&, MatrixRef, MatrixRef, MatrixRef) const {
+void ParametricModel::calcDiff(const ConstVectorRef&, const ConstVectorRef&, const ConstVectorRef&,
+                               MatrixRef, MatrixRef, MatrixRef) const {
   throw std::logic_error(
       "ParametricModel: this model has no analytic Jacobians (wrap it in NumDiffModel)");
 }
 
-void ParametricModel::stepHessianProduct(const ConstVectorRef&, const ConstVectorRef&,
+void ParametricModel::calcHessianProduct(const ConstVectorRef&, const ConstVectorRef&,
                                          const ConstVectorRef&, const ConstVectorRef&, MatrixRef,
                                          MatrixRef, MatrixRef) const {
   throw std::logic_error("ParametricModel: this model has no second derivatives");
@@ -40,12 +40,12 @@ std::unique_ptr<DynamicsData> FixedParameterDynamics::createData() const {
 
 void FixedParameterDynamics::calc(DynamicsData& data, const ConstVectorRef& x,
                                   const ConstVectorRef& u) const {
-  model_->step(x, u, parameters_, data.xNext);
+  model_->calc(x, u, parameters_, data.xNext);
 }
 
 void FixedParameterDynamics::calcDiff(DynamicsData& data, const ConstVectorRef& x,
                                       const ConstVectorRef& u) const {
-  model_->stepWithJacobians(x, u, parameters_, data.xNext, data.fx, data.fu);
+  model_->calcWithDiff(x, u, parameters_, data.xNext, data.fx, data.fu);
 }
 
 }  // namespace gpcddp::ddp
@@ -55,7 +55,7 @@ namespace gpcddp::ddp {
 void FixedParameterDynamics::calcHessianProduct(DynamicsData&, const ConstVectorRef& x,
                                                 const ConstVectorRef& u, const ConstVectorRef& w,
                                                 MatrixRef Hxx, MatrixRef Hux, MatrixRef Huu) const {
-  model_->stepHessianProduct(x, u, parameters_, w, Hxx, Hux, Huu);
+  model_->calcHessianProduct(x, u, parameters_, w, Hxx, Hux, Huu);
 }
 
 std::vector<std::string> ParametricModel::controlNames() const {

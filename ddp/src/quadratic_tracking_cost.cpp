@@ -89,8 +89,17 @@ double QuadraticTrackingCost::running(int k, const ConstVectorRef& x,
   return 0.5 * quadraticForm(a_, aWeight_, dx) + 0.5 * quadraticForm(r_, rWeight_, u - uRef_);
 }
 
-void QuadraticTrackingCost::runningDerivatives(int k, const ConstVectorRef& x,
-                                               const ConstVectorRef& u, CostDerivatives& d) const {
+void QuadraticTrackingCost::calc(CostData& data, int k, const ConstVectorRef& x,
+                                 const ConstVectorRef& u) const {
+  data.value = running(k, x, u);
+}
+
+void QuadraticTrackingCost::calcTerminal(CostData& data, const ConstVectorRef& x) const {
+  data.value = terminal(x);
+}
+
+void QuadraticTrackingCost::calcDiff(CostData& d, int k, const ConstVectorRef& x,
+                                     const ConstVectorRef& u) const {
   gradient(a_, aWeight_, x - desired_.col(desiredColumn(k)), d.lx);
   gradient(r_, rWeight_, u - uRef_, d.lu);
   d.lxx = a_;
@@ -102,7 +111,7 @@ double QuadraticTrackingCost::terminal(const ConstVectorRef& x) const {
   return 0.5 * quadraticForm(aFinal_, aFinalWeight_, x - desired_.col(desired_.cols() - 1));
 }
 
-void QuadraticTrackingCost::terminalDerivatives(const ConstVectorRef& x, CostDerivatives& d) const {
+void QuadraticTrackingCost::calcDiffTerminal(CostData& d, const ConstVectorRef& x) const {
   gradient(aFinal_, aFinalWeight_, x - desired_.col(desired_.cols() - 1), d.lx);
   d.lxx = aFinal_;
   d.lu.setZero();

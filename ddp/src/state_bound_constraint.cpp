@@ -34,8 +34,9 @@ StateBoundConstraint::StateBoundConstraint(std::vector<StateBound> bounds)
   validateStateBounds(bounds_, -1);
 }
 
-void StateBoundConstraint::evaluate(int, const ConstVectorRef& x, const ConstVectorRef&,
-                                    VectorRef g) const {
+void StateBoundConstraint::calc(ConstraintData& data, int, const ConstVectorRef& x,
+                                const ConstVectorRef&) const {
+  VectorXd& g = data.g;
   for (std::size_t b = 0; b < bounds_.size(); ++b) {
     const auto row = static_cast<Eigen::Index>(2 * b);
     const double v = x[bounds_[b].state];
@@ -44,8 +45,8 @@ void StateBoundConstraint::evaluate(int, const ConstVectorRef& x, const ConstVec
   }
 }
 
-void StateBoundConstraint::derivatives(int, const ConstVectorRef&, const ConstVectorRef&,
-                                       ConstraintDerivatives& d) const {
+void StateBoundConstraint::calcDiff(ConstraintData& d, int, const ConstVectorRef&,
+                                    const ConstVectorRef&) const {
   d.gx.setZero();
   d.gu.setZero();
   for (std::size_t b = 0; b < bounds_.size(); ++b) {

@@ -78,7 +78,7 @@ Realization simulateRealization(const SimulationSetup& setup, const Policy& poli
     r.solveTime[k] = controller->control(k, x, u);
     r.cycleOutcome[k] = controller->cycleOutcome();
     r.controls.col(k) = u;
-    setup.model->step(x, u, parameters, next);
+    setup.model->calc(x, u, parameters, next);
     if (!next.allFinite() || !u.allFinite()) {
       r.status = RealizationStatus::NonFiniteState;
       // Keep the last finite state for the rest of the trajectory (no NaN in the output).

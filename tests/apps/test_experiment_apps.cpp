@@ -68,7 +68,7 @@ void expectRealizationsReproducible(const H5Reader& r, const std::string& method
     for (std::size_t k = 0; k + 1 < K; ++k) {
       const Eigen::VectorXd control = Eigen::Map<const Eigen::VectorXd>(
           &u[(i * (K - 1) + k) * m], static_cast<Eigen::Index>(m));
-      model.step(state, control, params.row(static_cast<Eigen::Index>(i)).transpose(), next);
+      model.calc(state, control, params.row(static_cast<Eigen::Index>(i)).transpose(), next);
       const Eigen::VectorXd recorded =
           Eigen::Map<const Eigen::VectorXd>(&x[(i * K + k + 1) * n], static_cast<Eigen::Index>(n));
       ASSERT_EQ(next, recorded) << method << " realization " << i << " knot " << k + 1;

@@ -42,17 +42,15 @@ void expectDerivativesMatch(const GpcChanceConstraints& c, const VectorXd& X, do
                             double tolGrad, double tolHess) {
   const int n = static_cast<int>(X.size()), rows = c.count();
   const VectorXd u = VectorXd::Zero(2);
-  ConstraintDerivatives d(rows, n, 2);
-  c.derivatives(3, X, u, d);
+  const auto dData = evaluateConstraint(c, 3, X, u);
+  const ConstraintData& d = *dData;
   const MatrixXd fd = centralDifference(
-      [&](const VectorXd& xx, VectorXd& g) { c.evaluate(3, xx, u, g); }, X, rows, h);
+      [&](const VectorXd& xx, VectorXd& g) { g = constraintValues(c, 3, xx, u); }, X, rows, h);
   EXPECT_LT((d.gx - fd).cwiseAbs().maxCoeff(), tolGrad) << "analytic\n" << d.gx << "\nfd\n" << fd;
   for (int row = 0; row < rows; ++row) {
     const MatrixXd fdH = centralDifference(
         [&](const VectorXd& xx, VectorXd& grad) {
-          ConstraintDerivatives dd(rows, n, 2);
-          c.derivatives(3, xx, u, dd);
-          grad = dd.gx.row(row).transpose();
+          grad = evaluateConstraint(c, 3, xx, u)->gx.row(row).transpose();
         },
         X, n, h);
     EXPECT_LT((d.gxx[row] - fdH).cwiseAbs().maxCoeff(), tolHess) << "row " << row;
@@ -83,11 +81,11 @@ TEST(ChanceConstraint, ValueMatchesClosedFormEigenvalues) {
     const double d0 = (mean - Eigen::Vector2d(1.0, 0.5)).norm(),
                  d1 = (mean - Eigen::Vector2d(-0.5, 0.2)).norm();
     VectorXd g(2);
-    c.evaluate(3, X, VectorXd::Zero(2), g);  // the distance form (default)
+    g = constraintValues(c, 3, X, VectorXd::Zero(2));  // the distance form (default)
     EXPECT_NEAR(g[0], 0.3 + rho - d0, 1e-12) << "order " << order;
     EXPECT_NEAR(g[1], 0.2 + rho - d1, 1e-12) << "order " << order;
     c.setForm(ObstacleForm::Squared);
-    c.evaluate(3, X, VectorXd::Zero(2), g);
+    g = constraintValues(c, 3, X, VectorXd::Zero(2));
     EXPECT_NEAR(g[0], std::pow(0.3 + rho, 2) - d0 * d0, 1e-12) << "order " << order;
     EXPECT_NEAR(g[1], std::pow(0.2 + rho, 2) - d1 * d1, 1e-12) << "order " << order;
     EXPECT_NEAR(c.confidenceRadius(3, X), rho, 1e-14) << "order " << order;
@@ -137,13 +135,13 @@ TEST(ChanceConstraint, ZeroCovarianceIsFiniteAndConservative) {
   c.setForm(ObstacleForm::Squared);
   const VectorXd X = system->deterministicCoefficients(Eigen::Vector3d(0.2, 0.1, 0.0));
   VectorXd g(2);
-  c.evaluate(1, X, VectorXd::Zero(2), g);
+  g = constraintValues(c, 1, X, VectorXd::Zero(2));
   EXPECT_NEAR(g[0],
               std::pow(0.3 + 1e-4, 2) -
                   (Eigen::Vector2d(0.2, 0.1) - Eigen::Vector2d(1.0, 0.5)).squaredNorm(),
               1e-15);
-  ConstraintDerivatives d(2, system->expandedSize(), 2);
-  c.derivatives(1, X, VectorXd::Zero(2), d);
+  const auto dData = evaluateConstraint(c, 1, X, VectorXd::Zero(2));
+  const ConstraintData& d = *dData;
   EXPECT_TRUE(d.gx.allFinite());
   EXPECT_TRUE(d.gxx[0].allFinite() && d.gxx[1].allFinite());
   // Only the means move G at Sigma = 0 (first order): gradient on the higher terms is zero.
@@ -162,8 +160,8 @@ TEST(ChanceConstraint, RepeatedEigenvalueGivesASubgradientAndBoundedHessian) {
   const MatrixXd sigma = system->covariance(X, {0, 1});
   ASSERT_NEAR(sigma(0, 0), sigma(1, 1), 1e-16);
   ASSERT_NEAR(sigma(0, 1), 0.0, 1e-16);
-  ConstraintDerivatives d(2, system->expandedSize(), 2);
-  c.derivatives(2, X, VectorXd::Zero(2), d);
+  const auto dData = evaluateConstraint(c, 2, X, VectorXd::Zero(2));
+  const ConstraintData& d = *dData;
   EXPECT_TRUE(d.gx.allFinite());
   EXPECT_TRUE(d.gxx[0].allFinite());
   EXPECT_LT(d.gxx[0].cwiseAbs().maxCoeff(), 1e8);
@@ -173,8 +171,8 @@ TEST(ChanceConstraint, RepeatedEigenvalueGivesASubgradientAndBoundedHessian) {
       direction[system->index(i, j)] = X[system->index(i, j)];
   const double h = 1e-6;
   VectorXd gp(2), gm(2);
-  c.evaluate(2, X + h * direction, VectorXd::Zero(2), gp);
-  c.evaluate(2, X - h * direction, VectorXd::Zero(2), gm);
+  gp = constraintValues(c, 2, X + h * direction, VectorXd::Zero(2));
+  gm = constraintValues(c, 2, X - h * direction, VectorXd::Zero(2));
   EXPECT_NEAR(d.gx.row(0).dot(direction), (gp[0] - gm[0]) / (2 * h), 1e-7);
 }
 

@@ -14,7 +14,9 @@ using Eigen::MatrixXd;
 using Eigen::VectorXd;
 using gpcddp::ddp::BallObstacleConstraint;
 using gpcddp::ddp::Constraint;
-using gpcddp::ddp::ConstraintDerivatives;
+using gpcddp::ddp::ConstraintData;
+using gpcddp::ddp::constraintValues;
+using gpcddp::ddp::evaluateConstraint;
 using gpcddp::ddp::StateBound;
 using gpcddp::ddp::StateBoundConstraint;
 
@@ -22,22 +24,21 @@ using gpcddp::ddp::StateBoundConstraint;
 void expectDerivativesMatchFiniteDifferences(const Constraint& c, const VectorXd& x) {
   const int n = static_cast<int>(x.size()), rows = c.count();
   const VectorXd u = VectorXd::Zero(1);
-  ConstraintDerivatives d(rows, n, 1), dp(rows, n, 1), dm(rows, n, 1);
-  c.derivatives(1, x, u, d);
+  const auto dData = evaluateConstraint(c, 1, x, u);
+  const ConstraintData& d = *dData;
   const double h = 1e-6;
   VectorXd gp(rows), gm(rows);
   for (int j = 0; j < n; ++j) {
     VectorXd xp = x, xm = x;
     xp[j] += h;
     xm[j] -= h;
-    c.evaluate(1, xp, u, gp);
-    c.evaluate(1, xm, u, gm);
-    c.derivatives(1, xp, u, dp);
-    c.derivatives(1, xm, u, dm);
+    gp = constraintValues(c, 1, xp, u);
+    gm = constraintValues(c, 1, xm, u);
+    const auto dp = evaluateConstraint(c, 1, xp, u), dm = evaluateConstraint(c, 1, xm, u);
     for (int r = 0; r < rows; ++r) {
       EXPECT_NEAR(d.gx(r, j), (gp[r] - gm[r]) / (2 * h), 1e-7) << "row " << r << " x" << j;
       for (int i = 0; i < n; ++i)
-        EXPECT_NEAR(d.gxx[r](i, j), (dp.gx(r, i) - dm.gx(r, i)) / (2 * h), 1e-6)
+        EXPECT_NEAR(d.gxx[r](i, j), (dp->gx(r, i) - dm->gx(r, i)) / (2 * h), 1e-6)
             << "row " << r << " (" << i << "," << j << ")";
     }
   }
@@ -51,10 +52,10 @@ TEST(BallObstacleConstraint, ValueIsRadiusMinusDistance) {
   const BallObstacleConstraint disc({0, 1}, (VectorXd(2) << 1.0, 2.0).finished(), 0.5);
   VectorXd x(3), g(1);
   x << 4.0, 6.0, 9.0;  // 3-4-5 triangle from the centre; x[2] is not a position
-  disc.evaluate(1, x, VectorXd::Zero(1), g);
+  g = constraintValues(disc, 1, x, VectorXd::Zero(1));
   EXPECT_NEAR(g[0], 0.5 - 5.0, 1e-12);
   x << 1.0, 2.3, 0.0;  // inside by 0.2 m: the violation is the penetration depth
-  disc.evaluate(1, x, VectorXd::Zero(1), g);
+  g = constraintValues(disc, 1, x, VectorXd::Zero(1));
   EXPECT_NEAR(g[0], 0.2, 1e-9);
 }
 
@@ -67,12 +68,12 @@ TEST(BallObstacleConstraint, DerivativesMatchFiniteDifferencesIn2DAnd3D) {
 
 TEST(BallObstacleConstraint, FiniteAtTheCentre) {
   const BallObstacleConstraint disc({0, 1}, VectorXd::Zero(2), 0.5);
-  ConstraintDerivatives d(1, 2, 1);
-  disc.derivatives(1, VectorXd::Zero(2), VectorXd::Zero(1), d);
+  const auto dData = evaluateConstraint(disc, 1, VectorXd::Zero(2), VectorXd::Zero(1));
+  const ConstraintData& d = *dData;
   EXPECT_TRUE(d.gx.allFinite());
   EXPECT_TRUE(d.gxx[0].allFinite());
   VectorXd g(1);
-  disc.evaluate(1, VectorXd::Zero(2), VectorXd::Zero(1), g);
+  g = constraintValues(disc, 1, VectorXd::Zero(2), VectorXd::Zero(1));
   EXPECT_NEAR(g[0], 0.5, 1e-5);
 }
 
@@ -80,7 +81,7 @@ TEST(StateBoundConstraint, ValuesAndDerivatives) {
   const StateBoundConstraint bounds({StateBound{1, -0.5, 0.7}, StateBound{3, -1.0, 1.0}});
   VectorXd x(4), g(4);
   x << 9.0, 0.9, 9.0, -1.2;
-  bounds.evaluate(1, x, VectorXd::Zero(1), g);
+  g = constraintValues(bounds, 1, x, VectorXd::Zero(1));
   EXPECT_NEAR(g[0], 0.9 - 0.7, 1e-15);
   EXPECT_NEAR(g[1], -0.5 - 0.9, 1e-15);
   EXPECT_NEAR(g[2], -1.2 - 1.0, 1e-15);

@@ -44,7 +44,7 @@ TEST(GpcCddp, RobotWithPaperUncertaintyMeetsChanceConstraints) {
   VectorXd g(2);
   double worst = -1e9;
   for (int k = 1; k <= N; ++k) {
-    constraints->evaluate(k, res.states.col(k), VectorXd::Zero(2), g);
+    g = constraintValues(*constraints, k, res.states.col(k), VectorXd::Zero(2));
     worst = std::max(worst, g.maxCoeff());
   }
   EXPECT_LE(worst, 1e-4);
@@ -85,7 +85,7 @@ TEST(GpcCddp, QuadrotorWithUniformLiftAndDragMeetsChanceConstraints) {
   EXPECT_TRUE(res.states.allFinite());
   VectorXd g(1);
   for (int k = 1; k <= N; ++k) {
-    constraints->evaluate(k, res.states.col(k), VectorXd::Zero(4), g);
+    g = constraintValues(*constraints, k, res.states.col(k), VectorXd::Zero(4));
     EXPECT_LE(g[0], 1e-4) << "k=" << k;
   }
   EXPECT_GE(res.controls.minCoeff(), 0.0);

@@ -32,12 +32,12 @@ class Decay final : public ParametricModel {
   int parameterSize() const override { return 1; }
   std::vector<std::string> parameterNames() const override { return {"beta"}; }
   std::vector<std::string> stateNames() const override { return {"u"}; }
-  void step(const ConstVectorRef& x, const ConstVectorRef&, const ConstVectorRef& z,
+  void calc(const ConstVectorRef& x, const ConstVectorRef&, const ConstVectorRef& z,
             VectorRef next) const override {
     next[0] = x[0] * (1.0 - z[0] * dt_);
   }
-  void stepJacobians(const ConstVectorRef& x, const ConstVectorRef&, const ConstVectorRef& z,
-                     MatrixRef fx, MatrixRef fu, MatrixRef fz) const override {
+  void calcDiff(const ConstVectorRef& x, const ConstVectorRef&, const ConstVectorRef& z,
+                MatrixRef fx, MatrixRef fu, MatrixRef fz) const override {
     fx(0, 0) = 1.0 - z[0] * dt_;
     fu(0, 0) = 0.0;
     if (fz.size() > 0) fz(0, 0) = -x[0] * dt_;
@@ -81,7 +81,7 @@ MatrixXd galerkinStateJacobian(const GpcSystem& s, const VectorXd& X, const Vect
            fz(n, s.model().parameterSize());
   for (int q = 0; q < Q; ++q) {
     const VectorXd x = s.coefficients(X) * phi.row(q).transpose();
-    s.model().stepJacobians(x, u, s.parametersAtNodes().col(q), fx, fu, fz);
+    s.model().calcDiff(x, u, s.parametersAtNodes().col(q), fx, fu, fz);
     for (int i = 0; i < n; ++i)
       for (int g = 0; g < n; ++g)
         for (int j = 0; j < K1; ++j)
@@ -289,12 +289,12 @@ TEST(GpcDynamics, LinearSystemWithGaussianParameterMatchesClosedForm) {
   class Scale final : public gpcddp::testing::ScalarModel {
    public:
     Scale() : ScalarModel("a", "x") {}
-    void step(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& z,
+    void calc(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& z,
               VectorRef n) const override {
       n[0] = (1 + 0.1 * z[0]) * x[0] + 0.1 * u[0];
     }
-    void stepJacobians(const ConstVectorRef& x, const ConstVectorRef&, const ConstVectorRef& z,
-                       MatrixRef fx, MatrixRef fu, MatrixRef fz) const override {
+    void calcDiff(const ConstVectorRef& x, const ConstVectorRef&, const ConstVectorRef& z,
+                  MatrixRef fx, MatrixRef fu, MatrixRef fz) const override {
       fx(0, 0) = 1 + 0.1 * z[0];
       fu(0, 0) = 0.1;
       if (fz.size() > 0) fz(0, 0) = 0.1 * x[0];

@@ -36,7 +36,7 @@ Moments monteCarlo(const WheeledRobot& robot, const RandomVariable& p) {
     const Eigen::Vector3d zeta(p.sample(engine), p.sample(engine), p.sample(engine));
     Eigen::VectorXd x = Eigen::Vector3d::Zero(), next(3);
     for (int k = 1; k <= kSteps; ++k) {
-      robot.step(x, control(k - 1), zeta, next);
+      robot.calc(x, control(k - 1), zeta, next);
       x = next;
       sum[k] += x;
       sum2[k] += x * x.transpose();

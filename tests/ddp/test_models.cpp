@@ -22,17 +22,17 @@ void expectJacobiansMatchFiniteDifferences(const ParametricModel& model, const V
   EXPECT_LT(c.combined, 1e-14);
 }
 
-// stepWithJacobians() must give what step() and stepJacobians() give separately, to rounding (the
-// gPC dynamics use it in calcDiff and step() in calc); the base class's default (step +
-// stepJacobians) is checked through a model that does not override it.
+// calcWithDiff() must give what calc() and calcDiff() give separately, to rounding (the
+// gPC dynamics use it in calcDiff and calc() in calc); the base class's default (step +
+// calcDiff) is checked through a model that does not override it.
 void expectCombinedCallMatchesSeparateCalls(const ParametricModel& model, const VectorXd& x,
                                             const VectorXd& u, const VectorXd& zeta) {
   const int n = model.stateSize(), m = model.controlSize(), p = model.parameterSize();
   VectorXd next(n), nextCombined(n);
   MatrixXd fx(n, n), fu(n, m), fz(n, p), fxC(n, n), fuC(n, m);
-  model.step(x, u, zeta, next);
-  model.stepJacobians(x, u, zeta, fx, fu, fz);
-  model.stepWithJacobians(x, u, zeta, nextCombined, fxC, fuC);
+  model.calc(x, u, zeta, next);
+  model.calcDiff(x, u, zeta, fx, fu, fz);
+  model.calcWithDiff(x, u, zeta, nextCombined, fxC, fuC);
   // A few ulps: the compiler may contract the inlined copies into fused multiply-adds differently.
   auto close = [](const MatrixXd& a, const MatrixXd& b) {
     return (a - b).cwiseAbs().maxCoeff() <= 1e-14 * (1.0 + b.cwiseAbs().maxCoeff());
@@ -42,7 +42,7 @@ void expectCombinedCallMatchesSeparateCalls(const ParametricModel& model, const 
   EXPECT_TRUE(close(fuC, fu));
   // df/dzeta is optional: without it (an empty fzeta) the other Jacobians are the same, exactly.
   MatrixXd fxN = MatrixXd::Constant(n, n, 7.0), fuN = MatrixXd::Constant(n, m, 7.0), none(0, 0);
-  model.stepJacobians(x, u, zeta, fxN, fuN, none);
+  model.calcDiff(x, u, zeta, fxN, fuN, none);
   EXPECT_EQ(fxN, fx);
   EXPECT_EQ(fuN, fu);
 }
@@ -59,7 +59,7 @@ void expectHessianProductMatchesFiniteDifferences(const ParametricModel& model, 
   EXPECT_LT(c.huu, tol);
   const int n = model.stateSize(), m = model.controlSize();
   MatrixXd hxx(n, n), hux(m, n), huu(m, m);
-  model.stepHessianProduct(x, u, zeta, w, hxx, hux, huu);
+  model.calcHessianProduct(x, u, zeta, w, hxx, hux, huu);
   EXPECT_EQ(hxx, hxx.transpose());
 }
 
@@ -70,7 +70,7 @@ TEST(WheeledRobot, StepMatchesPaperEquations) {
   const Eigen::Vector3d x(0.5, -0.2, 0.3), zeta(0.21, 0.19, 0.2);
   const Eigen::Vector2d u(30, 20);
   Eigen::VectorXd next(3);
-  robot.step(x, u, zeta, next);
+  robot.calc(x, u, zeta, next);
   const double v = (0.19 * 30 + 0.2 * 20) / 2, w = (0.19 * 30 - 0.2 * 20) / (2 * 0.21);
   EXPECT_NEAR(next[0], 0.5 + v * std::cos(0.3) * 0.02, 1e-15);
   EXPECT_NEAR(next[1], -0.2 + v * std::sin(0.3) * 0.02, 1e-15);
@@ -108,17 +108,17 @@ TEST(Quadrotor, HoverIsAnEquilibriumAtNominalParameters) {
   const VectorXd u = VectorXd::Constant(4, Quadrotor::hoverForce());
   const Eigen::Vector2d zeta(Quadrotor::kMeanDrag, Quadrotor::kMeanLift);
   VectorXd next(12);
-  quad.step(x, u, zeta, next);
+  quad.calc(x, u, zeta, next);
   EXPECT_LT((next - x).cwiseAbs().maxCoeff(), 1e-15);
   // 10 % more lift: vertical acceleration 0.1 g, nothing else moves.
-  quad.step(x, u, Eigen::Vector2d(Quadrotor::kMeanDrag, 1.1 * Quadrotor::kMeanLift), next);
+  quad.calc(x, u, Eigen::Vector2d(Quadrotor::kMeanDrag, 1.1 * Quadrotor::kMeanLift), next);
   EXPECT_NEAR(next[8], 0.1 * 9.81 * 0.02, 1e-14);
   // Differential rotor 3 vs 1: pitch acceleration l dF / Iyy; yaw from drag k_d/k_l (u1 + u3 - u2 -
   // u4).
   VectorXd uPitch = u;
   uPitch[2] += 0.1;
   uPitch[0] -= 0.1;
-  quad.step(x, uPitch, zeta, next);
+  quad.calc(x, uPitch, zeta, next);
   EXPECT_NEAR(next[10], 0.225 * 0.2 / 4.856e-3 * 0.02, 1e-13);
   EXPECT_NEAR(next[11], 0.0, 1e-15);
   VectorXd uYaw = u;
@@ -126,7 +126,7 @@ TEST(Quadrotor, HoverIsAnEquilibriumAtNominalParameters) {
   uYaw[1] -= 0.1;
   uYaw[2] += 0.1;
   uYaw[3] -= 0.1;
-  quad.step(x, uYaw, zeta, next);
+  quad.calc(x, uYaw, zeta, next);
   EXPECT_NEAR(next[11], (1.140e-7 / 2.980e-6) * 0.4 / 8.801e-3 * 0.02, 1e-13);
 }
 

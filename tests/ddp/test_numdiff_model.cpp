@@ -17,7 +17,7 @@ using namespace gpcddp::ddp;
 
 namespace {
 
-// The robot's sizes, names and step(), for the test models below to vary its Jacobians.
+// The robot's sizes, names and calc(), for the test models below to vary its Jacobians.
 class RobotStep : public ParametricModel {
  public:
   int stateSize() const override { return 3; }
@@ -25,16 +25,16 @@ class RobotStep : public ParametricModel {
   int parameterSize() const override { return 3; }
   std::vector<std::string> parameterNames() const override { return robot_.parameterNames(); }
   std::vector<std::string> stateNames() const override { return robot_.stateNames(); }
-  void step(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& z,
+  void calc(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& z,
             VectorRef next) const override {
-    robot_.step(x, u, z, next);
+    robot_.calc(x, u, z, next);
   }
 
  protected:
   WheeledRobot robot_{0.02};
 };
 
-// The robot with step() alone: its Jacobians come from the wrapper.
+// The robot with calc() alone: its Jacobians come from the wrapper.
 class StepOnlyRobot final : public RobotStep {};
 
 // The robot with one Jacobian entry wrong by `error`, or (error = 0) with fx written only where
@@ -42,15 +42,15 @@ class StepOnlyRobot final : public RobotStep {};
 class FaultyRobot final : public RobotStep {
  public:
   explicit FaultyRobot(double error) : error_(error) {}
-  void stepJacobians(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& z,
-                     MatrixRef fx, MatrixRef fu, MatrixRef fz) const override {
+  void calcDiff(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& z,
+                MatrixRef fx, MatrixRef fu, MatrixRef fz) const override {
     if (error_ != 0.0) {
-      robot_.stepJacobians(x, u, z, fx, fu, fz);
+      robot_.calcDiff(x, u, z, fx, fu, fz);
       fx(0, 2) += error_;
       return;
     }
     MatrixXd full(3, 3);
-    robot_.stepJacobians(x, u, z, full, fu, fz);
+    robot_.calcDiff(x, u, z, full, fu, fz);
     for (int j = 0; j < 3; ++j)
       for (int i = 0; i < 3; ++i)
         if (full(i, j) != 0.0) fx(i, j) = full(i, j);
@@ -66,9 +66,9 @@ TEST(NumDiffModel, GivesAModelWithStepAloneItsJacobians) {
   const Eigen::Vector3d x(0.3, -0.1, 0.7), z(0.21, 0.19, 0.2);
   const Eigen::Vector2d u(30, 20);
   MatrixXd fx(3, 3), fu(3, 2), fz(3, 3), nfx(3, 3), nfu(3, 2), nfz(3, 3);
-  EXPECT_THROW(StepOnlyRobot().stepJacobians(x, u, z, fx, fu, fz), std::logic_error);
-  WheeledRobot(0.02).stepJacobians(x, u, z, fx, fu, fz);
-  NumDiffModel(std::make_shared<StepOnlyRobot>()).stepJacobians(x, u, z, nfx, nfu, nfz);
+  EXPECT_THROW(StepOnlyRobot().calcDiff(x, u, z, fx, fu, fz), std::logic_error);
+  WheeledRobot(0.02).calcDiff(x, u, z, fx, fu, fz);
+  NumDiffModel(std::make_shared<StepOnlyRobot>()).calcDiff(x, u, z, nfx, nfu, nfz);
   EXPECT_LT((nfx - fx).cwiseAbs().maxCoeff(), 1e-7);
   EXPECT_LT((nfu - fu).cwiseAbs().maxCoeff(), 1e-7);
   EXPECT_LT((nfz - fz).cwiseAbs().maxCoeff(), 1e-6 * (1 + fz.cwiseAbs().maxCoeff()));
@@ -84,8 +84,8 @@ TEST(NumDiffModel, JacobiansMatchTheAnalyticOnes) {
     const Eigen::Vector2d u(100 * U(rng), 100 * U(rng));
     const NumDiffModel numeric(robot);
     MatrixXd fx(3, 3), fu(3, 2), fz(3, 3), nfx(3, 3), nfu(3, 2), nfz(3, 3);
-    robot->stepJacobians(x, u, z, fx, fu, fz);
-    numeric.stepJacobians(x, u, z, nfx, nfu, nfz);
+    robot->calcDiff(x, u, z, fx, fu, fz);
+    numeric.calcDiff(x, u, z, nfx, nfu, nfz);
     EXPECT_LT((nfx - fx).cwiseAbs().maxCoeff(), 1e-7);
     EXPECT_LT((nfu - fu).cwiseAbs().maxCoeff(), 1e-7);
     EXPECT_LT((nfz - fz).cwiseAbs().maxCoeff(), 1e-6 * (1 + fz.cwiseAbs().maxCoeff()));
@@ -93,8 +93,8 @@ TEST(NumDiffModel, JacobiansMatchTheAnalyticOnes) {
     for (int i = 0; i < 12; ++i) xq[i] = 0.5 * U(rng);
     const Eigen::Vector2d zq(Quadrotor::kMeanDrag, Quadrotor::kMeanLift);
     MatrixXd qx(12, 12), qu(12, 4), qz(12, 2), nqx(12, 12), nqu(12, 4), none(0, 0);
-    quad->stepJacobians(xq, uq, zq, qx, qu, qz);
-    NumDiffModel(quad).stepJacobians(xq, uq, zq, nqx, nqu, none);  // df/dzeta not asked for
+    quad->calcDiff(xq, uq, zq, qx, qu, qz);
+    NumDiffModel(quad).calcDiff(xq, uq, zq, nqx, nqu, none);  // df/dzeta not asked for
     EXPECT_LT((nqx - qx).cwiseAbs().maxCoeff(), 1e-7);
     EXPECT_LT((nqu - qu).cwiseAbs().maxCoeff(), 1e-7);
   }

@@ -35,7 +35,8 @@ void expectCostMatchesFormula(const MatrixXd& a, const MatrixXd& aFinal, const M
   QuadraticTrackingCost cost(a, aFinal, r, desired);
   const VectorXd reference = uRef.size() > 0 ? uRef : VectorXd(VectorXd::Zero(m));
   if (uRef.size() > 0) cost.setControlReference(uRef);
-  CostDerivatives d(n, m);
+  const auto data = cost.createData(n, m);
+  CostData& d = *data;
   for (int k = 0; k < N; ++k) {
     VectorXd x(n), u(m);
     for (int i = 0; i < n; ++i) x[i] = U(rng);
@@ -44,7 +45,9 @@ void expectCostMatchesFormula(const MatrixXd& a, const MatrixXd& aFinal, const M
     const VectorXd du = u - reference;
     const double expected = formula(a, dx) + formula(r, du);
     EXPECT_NEAR(cost.running(k, x, u), expected, 1e-13 * (1.0 + std::abs(expected)));
-    cost.runningDerivatives(k, x, u, d);
+    cost.calc(d, k, x, u);
+    EXPECT_EQ(d.value, cost.running(k, x, u));
+    cost.calcDiff(d, k, x, u);
     EXPECT_LT((d.lx - formulaGradient(a, dx)).cwiseAbs().maxCoeff(), 1e-13);
     EXPECT_LT((d.lu - formulaGradient(r, du)).cwiseAbs().maxCoeff(), 1e-13);
     EXPECT_EQ(d.lxx, a);
@@ -55,7 +58,9 @@ void expectCostMatchesFormula(const MatrixXd& a, const MatrixXd& aFinal, const M
   for (int i = 0; i < n; ++i) x[i] = U(rng);
   const VectorXd dx = x - desired.col(N);
   EXPECT_NEAR(cost.terminal(x), formula(aFinal, dx), 1e-13 * (1.0 + formula(aFinal, dx)));
-  cost.terminalDerivatives(x, d);
+  cost.calcTerminal(d, x);
+  EXPECT_EQ(d.value, cost.terminal(x));
+  cost.calcDiffTerminal(d, x);
   EXPECT_LT((d.lx - formulaGradient(aFinal, dx)).cwiseAbs().maxCoeff(), 1e-13);
   EXPECT_EQ(d.lxx, aFinal);
 }
@@ -95,9 +100,12 @@ TEST(QuadraticTrackingCost, ControlReferenceShiftsTheControlTerm) {
   QuadraticTrackingCost cost(a, a, r, VectorXd::Zero(3));
   // At u = u_r and x on the target the running cost and its control gradient vanish.
   cost.setControlReference(uRef);
-  CostDerivatives d(3, 2);
+  const auto data = cost.createData(3, 2);
+  CostData& d = *data;
   EXPECT_EQ(cost.running(0, VectorXd::Zero(3), uRef), 0.0);
-  cost.runningDerivatives(0, VectorXd::Zero(3), uRef, d);
+  cost.calc(d, 0, VectorXd::Zero(3), uRef);
+  EXPECT_EQ(d.value, cost.running(0, VectorXd::Zero(3), uRef));
+  cost.calcDiff(d, 0, VectorXd::Zero(3), uRef);
   EXPECT_EQ(d.lu, VectorXd::Zero(2));
   EXPECT_THROW(cost.setControlReference(VectorXd::Zero(3)), std::invalid_argument);
   EXPECT_THROW(cost.setControlReference(

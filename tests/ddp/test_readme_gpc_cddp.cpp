@@ -14,16 +14,18 @@ TEST(ReadmeExample, GpcCddpOfTheRobot) {
   using namespace gpcddp::ddp;
   // --- the README's lines ---
   const auto wheel = gpcddp::uq::RandomVariable::normalFromVariance(0.2, 1.5e-3);  // d, r_R, r_L
-  auto system = std::make_shared<GpcSystem>(std::make_shared<WheeledRobot>(/*dt=*/0.02),
-      std::vector(3, wheel), std::vector<UncertainInitialState>{}, GpcSettings{2, {3, 3, 3}});
+  auto system = std::make_shared<GpcSystem>(
+      std::make_shared<WheeledRobot>(/*dt=*/0.02), std::vector(3, wheel),
+      std::vector<UncertainInitialState>{}, GpcSettings{2, {3, 3, 3}});
   OptimalControlProblem p;
   p.dynamics = std::make_shared<GpcDynamics>(system);  // F, its Jacobians and Hessian products
   p.cost = makeExpectedCost(*system, Eigen::Vector3d(10, 10, 0).asDiagonal(),  // E[l]: A, A_f, R
-      Eigen::Vector3d(100, 100, 0).asDiagonal(), 5e-3 * Eigen::Matrix2d::Identity(),
-      Eigen::Vector3d(3, 3, 0));
-  p.constraints.push_back(std::make_shared<GpcChanceConstraints>(system, std::vector<int>{0, 1},
-      std::vector<BallObstacle>{{Eigen::Vector2d(1.0, 0.8), 0.3}}, /*p=*/0.95,
-      std::make_shared<GaussianScaling>()));  // P[outside the disc] >= 0.95
+                            Eigen::Vector3d(100, 100, 0).asDiagonal(),
+                            5e-3 * Eigen::Matrix2d::Identity(), Eigen::Vector3d(3, 3, 0));
+  p.constraints.push_back(std::make_shared<GpcChanceConstraints>(
+      system, std::vector<int>{0, 1}, std::vector<BallObstacle>{{Eigen::Vector2d(1.0, 0.8), 0.3}},
+      /*p=*/0.95,
+      std::make_shared<GaussianScaling>()));            // P[outside the disc] >= 0.95
   p.controlLower = Eigen::VectorXd::Constant(2, -100);  // |u| <= 100 rad/s
   p.controlUpper = Eigen::VectorXd::Constant(2, 100);
   p.horizon = 60;
@@ -34,10 +36,9 @@ TEST(ReadmeExample, GpcCddpOfTheRobot) {
   // --- end ---
   EXPECT_EQ(plan.status, SolverStatus::Converged) << toString(plan.status);
   EXPECT_LE(plan.relativeStationarity, SolverOptions{}.stationarityTolerance);
-  Eigen::VectorXd g(1);
   const Eigen::VectorXd u = Eigen::VectorXd::Zero(2);
   for (int k = 1; k <= 60; ++k) {
-    p.constraints[0]->evaluate(k, plan.states.col(k), u, g);
+    const Eigen::VectorXd g = constraintValues(*p.constraints[0], k, plan.states.col(k), u);
     EXPECT_LE(g[0], SolverOptions{}.constraintTolerance) << "knot " << k;
   }
   // The open-loop plan trades the expected cost's variance term against arriving: it ends short

@@ -24,13 +24,13 @@ double merit(const OptimalControlProblem& p, const VectorXd& x0, const MatrixXd&
   double total = 0.0;
   for (int k = 0; k <= p.horizon; ++k) {
     const VectorXd u = k < p.horizon ? VectorXd(U.col(k)) : VectorXd::Zero(U.rows());
-    total += k < p.horizon ? p.cost->running(k, x, u) : p.cost->terminal(x);
+    total += costValue(*p.cost, k, p.horizon, x, u);
     int row = 0;
     for (const auto& c : p.constraints) {
-      VectorXd g(c->count());
       const bool active = c->dependsOnControl() ? k < p.horizon : k >= 1;
       if (active) {
-        c->evaluate(k, x, c->dependsOnControl() ? u : VectorXd::Zero(U.rows()), g);
+        const VectorXd g =
+            constraintValues(*c, k, x, c->dependsOnControl() ? u : VectorXd::Zero(U.rows()));
         for (int i = 0; i < c->count(); ++i)
           total += PhrPenalty::value(lambda(row + i, k), mu(row + i, k), g[i]);
       }

@@ -31,16 +31,19 @@ class CountingConstraint final : public Constraint {
       : calls(horizon + 1, 0), lastState(horizon + 1), inner_(std::move(inner)) {}
   int count() const override { return inner_->count(); }
   bool dependsOnControl() const override { return inner_->dependsOnControl(); }
-  void evaluate(int k, const ConstVectorRef& x, const ConstVectorRef& u,
-                VectorRef g) const override {
-    inner_->evaluate(k, x, u, g);
+  std::unique_ptr<ConstraintData> createData(int n, int m) const override {
+    return inner_->createData(n, m);
   }
-  void derivatives(int k, const ConstVectorRef& x, const ConstVectorRef& u,
-                   ConstraintDerivatives& d) const override {
+  void calc(ConstraintData& data, int k, const ConstVectorRef& x,
+            const ConstVectorRef& u) const override {
+    inner_->calc(data, k, x, u);
+  }
+  void calcDiff(ConstraintData& data, int k, const ConstVectorRef& x,
+                const ConstVectorRef& u) const override {
     ++calls[k];
     if (lastState[k].size() == x.size() && lastState[k] == x) ++repeats;
     lastState[k] = x;
-    inner_->derivatives(k, x, u, d);
+    inner_->calcDiff(data, k, x, u);
   }
   void onNominalTrajectory(const ConstMatrixRef& states, const ConstMatrixRef& controls) override {
     ++refreshes;

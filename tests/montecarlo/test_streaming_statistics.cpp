@@ -138,14 +138,14 @@ namespace {
 class FragileModel final : public gpcddp::testing::ScalarModel {
  public:
   FragileModel() : ScalarModel("a", "x") {}
-  void step(const ddp::ConstVectorRef& x, const ddp::ConstVectorRef& u,
+  void calc(const ddp::ConstVectorRef& x, const ddp::ConstVectorRef& u,
             const ddp::ConstVectorRef& zeta, ddp::VectorRef next) const override {
     next[0] = x[0] + 0.1 * zeta[0] * u[0];
     if (zeta[0] > 1.0 && x[0] > 0.25) next[0] = std::numeric_limits<double>::infinity();
   }
-  void stepJacobians(const ddp::ConstVectorRef&, const ddp::ConstVectorRef& u,
-                     const ddp::ConstVectorRef& zeta, ddp::MatrixRef fx, ddp::MatrixRef fu,
-                     ddp::MatrixRef fz) const override {
+  void calcDiff(const ddp::ConstVectorRef&, const ddp::ConstVectorRef& u,
+                const ddp::ConstVectorRef& zeta, ddp::MatrixRef fx, ddp::MatrixRef fu,
+                ddp::MatrixRef fz) const override {
     fx(0, 0) = 1.0;
     fu(0, 0) = 0.1 * zeta[0];
     if (fz.size() > 0) fz(0, 0) = 0.1 * u[0];

@@ -8,13 +8,12 @@ namespace gpcddp::testing {
 class CarrierModel final : public ScalarModel {
  public:
   CarrierModel() : ScalarModel("p", "z") {}
-  void step(const ddp::ConstVectorRef& x, const ddp::ConstVectorRef&, const ddp::ConstVectorRef&,
+  void calc(const ddp::ConstVectorRef& x, const ddp::ConstVectorRef&, const ddp::ConstVectorRef&,
             ddp::VectorRef next) const override {
     next = x;
   }
-  void stepJacobians(const ddp::ConstVectorRef&, const ddp::ConstVectorRef&,
-                     const ddp::ConstVectorRef&, ddp::MatrixRef fx, ddp::MatrixRef fu,
-                     ddp::MatrixRef fz) const override {
+  void calcDiff(const ddp::ConstVectorRef&, const ddp::ConstVectorRef&, const ddp::ConstVectorRef&,
+                ddp::MatrixRef fx, ddp::MatrixRef fu, ddp::MatrixRef fz) const override {
     fx.setIdentity();
     fu.setZero();
     fz.setZero();  // a no-op when df/dzeta is not wanted (empty)

@@ -1,6 +1,6 @@
 #pragma once
-// A ParametricModel that forwards everything to another one except stepWithJacobians(): the
-// base class's default combined call (step + stepJacobians) is then what runs.
+// A ParametricModel that forwards everything to another one except calcWithDiff(): the
+// base class's default combined call (step + calcDiff) is then what runs.
 #include <memory>
 #include <string>
 #include <utility>
@@ -19,14 +19,14 @@ class DefaultCombinedCallModel final : public ddp::ParametricModel {
   int parameterSize() const override { return inner_->parameterSize(); }
   std::vector<std::string> parameterNames() const override { return inner_->parameterNames(); }
   std::vector<std::string> stateNames() const override { return inner_->stateNames(); }
-  void step(const ddp::ConstVectorRef& x, const ddp::ConstVectorRef& u,
+  void calc(const ddp::ConstVectorRef& x, const ddp::ConstVectorRef& u,
             const ddp::ConstVectorRef& zeta, ddp::VectorRef xNext) const override {
-    inner_->step(x, u, zeta, xNext);
+    inner_->calc(x, u, zeta, xNext);
   }
-  void stepJacobians(const ddp::ConstVectorRef& x, const ddp::ConstVectorRef& u,
-                     const ddp::ConstVectorRef& zeta, ddp::MatrixRef fx, ddp::MatrixRef fu,
-                     ddp::MatrixRef fzeta) const override {
-    inner_->stepJacobians(x, u, zeta, fx, fu, fzeta);
+  void calcDiff(const ddp::ConstVectorRef& x, const ddp::ConstVectorRef& u,
+                const ddp::ConstVectorRef& zeta, ddp::MatrixRef fx, ddp::MatrixRef fu,
+                ddp::MatrixRef fzeta) const override {
+    inner_->calcDiff(x, u, zeta, fx, fu, fzeta);
   }
 
  private:

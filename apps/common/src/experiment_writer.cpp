@@ -68,6 +68,9 @@ ExperimentWriter::ExperimentWriter(const std::string& path, const Scenario& scen
     obstacles(row, obstacles.cols() - 1) = spec.obstacles[o].radius;
   }
   w.writeMatrix("/scenario/obstacles", obstacles);
+  // Which states are the position (the obstacles' coordinates, in this order).
+  w.writeIntegers("/scenario/positions",
+                  std::vector<std::int64_t>(spec.positions.begin(), spec.positions.end()));
   const auto stateNames = spec.model->stateNames();
   const auto stateUnits = spec.model->stateUnits();
   std::vector<std::string> columns, columnUnits;

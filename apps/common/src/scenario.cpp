@@ -11,8 +11,7 @@
 #include <sstream>
 #include <vector>
 
-#include "gpcddp/ddp/models/quadrotor.hpp"
-#include "gpcddp/ddp/models/wheeled_robot.hpp"
+#include "gpcddp/apps/model_registry.hpp"
 #include "gpcddp/mpc/gpc_planner.hpp"
 #include "gpcddp/uq/gauss_quadrature.hpp"
 
@@ -561,16 +560,25 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
   s.degree = in.integer(root, "order", "order", 0, 6);
   s.probability = in.number(root, "p", "p", 0.0, 1.0, true, true);
 
-  std::shared_ptr<const ddp::ParametricModel> model;
-  if (s.modelName == "wheeled_robot") {
-    model = std::make_shared<ddp::WheeledRobot>(s.dt);
-    s.positions = {0, 1};
-  } else if (s.modelName == "quadrotor") {
-    model = std::make_shared<ddp::Quadrotor>(s.dt);
-    s.positions = {0, 1, 2};
-  } else {
-    in.fail("model", "is unknown: allowed wheeled_robot, quadrotor");
+  const ModelEntry* entry = findModel(s.modelName);
+  if (entry == nullptr) {
+    std::string allowed;
+    for (const std::string& name : registeredModelNames())
+      allowed += (allowed.empty() ? "" : ", ") + name;
+    in.fail("model", "'" + s.modelName + "' is unknown: allowed " + allowed);
   }
+  std::shared_ptr<const ddp::ParametricModel> model;
+  try {
+    model = entry->make(s.dt);
+  } catch (const std::invalid_argument& e) {
+    in.fail("dt", std::string("is refused by the model: ") + e.what());
+  }
+  if (!model) in.fail("model", "'" + s.modelName + "': its factory returned no model");
+  for (int a : entry->positions)
+    if (a >= model->stateSize())
+      in.fail("model", "'" + s.modelName + "': position index " + std::to_string(a) +
+                           " is not below the state size " + std::to_string(model->stateSize()));
+  s.positions = entry->positions;
   s.model = model;
   const int n = model->stateSize();
 

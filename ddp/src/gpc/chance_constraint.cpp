@@ -189,8 +189,30 @@ double GpcChanceConstraints::confidenceRadius(int k, const ConstVectorRef& X) co
   return std::sqrt(scaleAt(k) * bound + epsilon_ * epsilon_);
 }
 
-void GpcChanceConstraints::evaluate(int k, const ConstVectorRef& X, const ConstVectorRef&,
-                                    VectorRef g) const {
+namespace {
+// The local Hessian's scratch of calcDiff (see there), for dim position coordinates and K1 terms.
+std::size_t scratchSize(int dim, int K1) {
+  const std::size_t nLocal = static_cast<std::size_t>(dim) * K1;
+  const std::size_t pairs = static_cast<std::size_t>(dim) * (dim + 1) / 2;
+  return nLocal * (nLocal + pairs + dim + 2) + nLocal;
+}
+}  // namespace
+
+struct GpcChanceConstraints::Data final : ConstraintData {
+  Data(int count, int n, int m, std::size_t scratchSize)
+      : ConstraintData(count, n, m), scratch(scratchSize, 0.0) {}
+  std::vector<double> scratch;
+};
+
+std::unique_ptr<ConstraintData> GpcChanceConstraints::createData(int stateSize,
+                                                                 int controlSize) const {
+  return std::make_unique<Data>(count(), stateSize, controlSize,
+                                scratchSize(static_cast<int>(positions_.size()), system_->terms()));
+}
+
+void GpcChanceConstraints::calc(ConstraintData& data, int k, const ConstVectorRef& X,
+                                const ConstVectorRef&) const {
+  VectorXd& g = data.g;
   const double rho = confidenceRadius(k, X);
   const int dim = static_cast<int>(positions_.size());
   for (std::size_t o = 0; o < obstacles_.size(); ++o) {
@@ -206,8 +228,8 @@ void GpcChanceConstraints::evaluate(int k, const ConstVectorRef& X, const ConstV
   }
 }
 
-void GpcChanceConstraints::derivatives(int k, const ConstVectorRef& X, const ConstVectorRef&,
-                                       ConstraintDerivatives& d) const {
+void GpcChanceConstraints::calcDiff(ConstraintData& d, int k, const ConstVectorRef& X,
+                                    const ConstVectorRef&) const {
   const int dim = static_cast<int>(positions_.size()), K1 = system_->terms();
   const auto& gamma = system_->basis().norms();
   const double s = scaleAt(k);
@@ -223,15 +245,15 @@ void GpcChanceConstraints::derivatives(int k, const ConstVectorRef& X, const Con
   // Local variables y = (a, j), flat index a * K1 + j, are the position coefficients; the
   // coefficients of position a sit at rows positions[a] K1 + j of X. The local Hessians are
   // stored column-major ([q * nLocal + p] holds entry (p, q)), so that the final Hessians are
-  // written one contiguous column segment at a time. Scratch is the knot's own (d.scratch, sized
-  // on first use), so concurrent knots never share it and repeated calls do not allocate.
+  // written one contiguous column segment at a time. Scratch is the knot's own (sized by
+  // createData), so concurrent knots never share it and calls do not allocate.
   const int nLocal = dim * K1, pairs = dim * (dim + 1) / 2;
   auto first = [&](int a) { return system_->index(positions_[a], 0); };
-  std::vector<double>& scratch = d.scratch;
-  const std::size_t need = static_cast<std::size_t>(nLocal) * (nLocal + pairs + dim + 2) +
-                           static_cast<std::size_t>(dim) * K1;
-  if (scratch.size() < need) scratch.resize(need);
-  double* w = scratch.data();            // dim x K1: w[i * K1 + j] = v_i^T Z_j
+  auto* data = dynamic_cast<Data*>(&d);
+  if (data == nullptr)
+    throw std::invalid_argument(
+        "GpcChanceConstraints::calcDiff: data not made by GpcChanceConstraints::createData");
+  double* w = data->scratch.data();      // dim x K1: w[i * K1 + j] = v_i^T Z_j
   double* T = w + dim * K1;              // pairs x nLocal: T_ik(y) = v_i^T dSigma/dy v_k, i <= k
   double* U = T + pairs * nLocal;        // dim x nLocal: U_i = sum_k M_ik T_kk
   double* gradBound = U + dim * nLocal;  // nLocal

@@ -79,10 +79,10 @@ void GpcDynamics::evaluateNodes(Data& d, const ConstVectorRef& X, const ConstVec
   const MatrixXd& zeta = s.parametersAtNodes();
   auto node = [&](int q) {
     if (!jacobians) {
-      model.step(d.nodeStates.col(q), u, zeta.col(q), d.nodeNext.col(q));
+      model.calc(d.nodeStates.col(q), u, zeta.col(q), d.nodeNext.col(q));
     } else {
       Eigen::Map<MatrixXd> fx(d.nodeFx.col(q).data(), n, n), fu(d.nodeFu.col(q).data(), n, m);
-      model.stepWithJacobians(d.nodeStates.col(q), u, zeta.col(q), d.nodeNext.col(q), fx, fu);
+      model.calcWithDiff(d.nodeStates.col(q), u, zeta.col(q), d.nodeNext.col(q), fx, fu);
     }
   };
   if (parallel_) {
@@ -182,7 +182,7 @@ void GpcDynamics::calcHessianProduct(DynamicsData& data, const ConstVectorRef& X
   for (int q = 0; q < Q; ++q) {
     Eigen::Map<MatrixXd> hxx(d.nodeHxx.col(q).data(), n, n), hux(d.nodeHux.col(q).data(), m, n),
         huu(d.nodeHuu.col(q).data(), m, m);
-    model.stepHessianProduct(d.hessianStates.col(q), u, zeta.col(q), d.hessianWeights.col(q), hxx,
+    model.calcHessianProduct(d.hessianStates.col(q), u, zeta.col(q), d.hessianWeights.col(q), hxx,
                              hux, huu);
   }
   // H_xx is symmetric block by block (block (g2, g) is block (g, g2) transposed): form the blocks

@@ -28,8 +28,9 @@ double GpcStateBoundConstraints::sigma(int state, const ConstVectorRef& X) const
   return std::sqrt(variance);
 }
 
-void GpcStateBoundConstraints::evaluate(int, const ConstVectorRef& X, const ConstVectorRef&,
-                                        VectorRef g) const {
+void GpcStateBoundConstraints::calc(ConstraintData& data, int, const ConstVectorRef& X,
+                                    const ConstVectorRef&) const {
+  VectorXd& g = data.g;
   for (std::size_t b = 0; b < bounds_.size(); ++b) {
     const int i = bounds_[b].state;
     const double mean = X[system_->index(i, 0)], spread = kappa_ * sigma(i, X);
@@ -39,8 +40,8 @@ void GpcStateBoundConstraints::evaluate(int, const ConstVectorRef& X, const Cons
   }
 }
 
-void GpcStateBoundConstraints::derivatives(int, const ConstVectorRef& X, const ConstVectorRef&,
-                                           ConstraintDerivatives& d) const {
+void GpcStateBoundConstraints::calcDiff(ConstraintData& d, int, const ConstVectorRef& X,
+                                        const ConstVectorRef&) const {
   const auto& gamma = system_->basis().norms();
   const int K1 = system_->terms();
   d.gx.setZero();

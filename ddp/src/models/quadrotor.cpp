@@ -6,7 +6,7 @@
 namespace gpcddp::ddp {
 namespace {
 
-// Quantities shared by step() and stepJacobians() (computed once by stepWithJacobians()).
+// Quantities shared by calc() and calcDiff() (computed once by calcWithDiff()).
 struct QuadrotorTerms {
   QuadrotorTerms(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& zeta) {
     kd = zeta[0];
@@ -60,7 +60,7 @@ void stepFromTerms(const QuadrotorTerms& t, const ConstVectorRef& x, double dt, 
 }
 
 // df/dx and df/du (what the solvers need) of the Euler step from the shared terms, and df/dzeta;
-// each shared by stepJacobians() and stepWithJacobians().
+// each shared by calcDiff() and calcWithDiff().
 void stateControlJacobiansFromTerms(const QuadrotorTerms& t, const ConstVectorRef& x, double dt,
                                     MatrixRef fx, MatrixRef fu) {
   const double p = x[9], q = x[10], r = x[11];
@@ -143,28 +143,28 @@ std::vector<std::string> Quadrotor::stateNames() const {
   return {"x", "y", "z", "phi", "theta", "psi", "xdot", "ydot", "zdot", "p", "q", "r"};
 }
 
-void Quadrotor::step(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& zeta,
+void Quadrotor::calc(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& zeta,
                      VectorRef xNext) const {
   stepFromTerms(QuadrotorTerms(x, u, zeta), x, dt_, xNext);
 }
 
-void Quadrotor::stepJacobians(const ConstVectorRef& x, const ConstVectorRef& u,
-                              const ConstVectorRef& zeta, MatrixRef fx, MatrixRef fu,
-                              MatrixRef fzeta) const {
+void Quadrotor::calcDiff(const ConstVectorRef& x, const ConstVectorRef& u,
+                         const ConstVectorRef& zeta, MatrixRef fx, MatrixRef fu,
+                         MatrixRef fzeta) const {
   const QuadrotorTerms t(x, u, zeta);
   stateControlJacobiansFromTerms(t, x, dt_, fx, fu);
   if (fzeta.size() > 0) parameterJacobianFromTerms(t, u, dt_, fzeta);  // optional
 }
 
-void Quadrotor::stepWithJacobians(const ConstVectorRef& x, const ConstVectorRef& u,
-                                  const ConstVectorRef& zeta, VectorRef xNext, MatrixRef fx,
-                                  MatrixRef fu) const {
+void Quadrotor::calcWithDiff(const ConstVectorRef& x, const ConstVectorRef& u,
+                             const ConstVectorRef& zeta, VectorRef xNext, MatrixRef fx,
+                             MatrixRef fu) const {
   const QuadrotorTerms t(x, u, zeta);
   stepFromTerms(t, x, dt_, xNext);
   stateControlJacobiansFromTerms(t, x, dt_, fx, fu);
 }
 
-void Quadrotor::stepHessianProduct(const ConstVectorRef& x, const ConstVectorRef& u,
+void Quadrotor::calcHessianProduct(const ConstVectorRef& x, const ConstVectorRef& u,
                                    const ConstVectorRef& zeta, const ConstVectorRef& w,
                                    MatrixRef Hxx, MatrixRef Hux, MatrixRef Huu) const {
   const QuadrotorTerms t(x, u, zeta);

@@ -7,7 +7,7 @@ namespace gpcddp::ddp {
 
 namespace {
 
-// Quantities shared by step() and stepJacobians() (computed once by stepWithJacobians()).
+// Quantities shared by calc() and calcDiff() (computed once by calcWithDiff()).
 struct RobotTerms {
   RobotTerms(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& zeta)
       : d(zeta[0]),
@@ -26,8 +26,8 @@ void stepFromTerms(const RobotTerms& t, const ConstVectorRef& x, double dt, Vect
   xNext[2] = x[2] + t.omega * dt;
 }
 
-// df/dx and df/du (what the solvers need), and df/dzeta, each shared by stepJacobians() and
-// stepWithJacobians().
+// df/dx and df/du (what the solvers need), and df/dzeta, each shared by calcDiff() and
+// calcWithDiff().
 void stateControlJacobiansFromTerms(const RobotTerms& t, double dt, MatrixRef fx, MatrixRef fu) {
   const double d = t.d, rR = t.rR, rL = t.rL, v = t.v, c = t.c, s = t.s;
   // Entry by entry (setIdentity on a run-time sized Ref loops over the 3 x 3 generically).
@@ -71,28 +71,28 @@ WheeledRobot::WheeledRobot(double dt) : dt_(dt) {
     throw std::invalid_argument("WheeledRobot: dt must be finite and > 0");
 }
 
-void WheeledRobot::step(const ConstVectorRef& x, const ConstVectorRef& u,
+void WheeledRobot::calc(const ConstVectorRef& x, const ConstVectorRef& u,
                         const ConstVectorRef& zeta, VectorRef xNext) const {
   stepFromTerms(RobotTerms(x, u, zeta), x, dt_, xNext);
 }
 
-void WheeledRobot::stepJacobians(const ConstVectorRef& x, const ConstVectorRef& u,
-                                 const ConstVectorRef& zeta, MatrixRef fx, MatrixRef fu,
-                                 MatrixRef fzeta) const {
+void WheeledRobot::calcDiff(const ConstVectorRef& x, const ConstVectorRef& u,
+                            const ConstVectorRef& zeta, MatrixRef fx, MatrixRef fu,
+                            MatrixRef fzeta) const {
   const RobotTerms t(x, u, zeta);
   stateControlJacobiansFromTerms(t, dt_, fx, fu);
   if (fzeta.size() > 0) parameterJacobianFromTerms(t, u, dt_, fzeta);  // optional
 }
 
-void WheeledRobot::stepWithJacobians(const ConstVectorRef& x, const ConstVectorRef& u,
-                                     const ConstVectorRef& zeta, VectorRef xNext, MatrixRef fx,
-                                     MatrixRef fu) const {
+void WheeledRobot::calcWithDiff(const ConstVectorRef& x, const ConstVectorRef& u,
+                                const ConstVectorRef& zeta, VectorRef xNext, MatrixRef fx,
+                                MatrixRef fu) const {
   const RobotTerms t(x, u, zeta);
   stepFromTerms(t, x, dt_, xNext);
   stateControlJacobiansFromTerms(t, dt_, fx, fu);
 }
 
-void WheeledRobot::stepHessianProduct(const ConstVectorRef& x, const ConstVectorRef& u,
+void WheeledRobot::calcHessianProduct(const ConstVectorRef& x, const ConstVectorRef& u,
                                       const ConstVectorRef& zeta, const ConstVectorRef& w,
                                       MatrixRef Hxx, MatrixRef Hux, MatrixRef Huu) const {
   // Only x+ = x + v cos(theta) dt and y+ = y + v sin(theta) dt are nonlinear: in theta (twice)

@@ -23,11 +23,11 @@ bool ConstrainedDdpSolver::backwardPass(bool secondOrder) {
   const auto t0 = Clock::now();
   ++result_.timing.backwardPasses;
   w.expected1 = w.expected2 = 0.0;
-  w.Vx = w.derivatives[N].lx;
-  w.Vxx = w.derivatives[N].lxx;
+  w.Vx = w.derivatives[N]->lx;
+  w.Vxx = w.derivatives[N]->lxx;
   bool ok = true;
   for (int k = N - 1; k >= 0 && ok; --k) {
-    const CostDerivatives& d = w.derivatives[k];
+    const CostData& d = *w.derivatives[k];
     const DynamicsData& f = *w.dynamics[k];
     const JacobianBlocks& blocks = f.fxBlocks;
     // Q expansion: Q_x = l_x + f_x^T V_x, Q_xx = l_xx + f_x^T V_xx f_x, ... (V_xx symmetric).

@@ -29,9 +29,9 @@ ConstrainedDdpSolver::Workspace::Workspace(const OptimalControlProblem& p)
   mu = MatrixXd::Constant(rows, horizon + 1, 1.0);
   for (int k = 0; k < horizon; ++k) dynamics.push_back(p.dynamics->createData());
   for (int k = 0; k <= horizon; ++k) {
-    derivatives.emplace_back(n, m);
-    constraintDerivatives.emplace_back();
-    for (const auto& c : constraints) constraintDerivatives.back().emplace_back(c->count(), n, m);
+    derivatives.push_back(p.cost->createData(n, m));
+    constraintData.emplace_back();
+    for (const auto& c : constraints) constraintData.back().push_back(c->createData(n, m));
     constraintDerivativesCurrent.emplace_back(constraints.size(), 0);
   }
   gains.assign(horizon, MatrixXd::Zero(m, n));

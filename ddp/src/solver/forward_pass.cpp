@@ -36,7 +36,13 @@ ConstrainedDdpSolver::Merit ConstrainedDdpSolver::evaluateMerit(bool trial) {
   const int N = w.horizon;
   Merit v;
   for (int k = 0; k <= N; ++k) {
-    v.cost += k < N ? p.cost->running(k, Xm.col(k), Um.col(k)) : p.cost->terminal(Xm.col(N));
+    // The knot's data: calc writes its value only, the nominal's derivatives stay.
+    CostData& cost = *w.derivatives[k];
+    if (k < N)
+      p.cost->calc(cost, k, Xm.col(k), Um.col(k));
+    else
+      p.cost->calcTerminal(cost, Xm.col(N));
+    v.cost += cost.value;
     for (std::size_t c = 0; c < w.constraints.size(); ++c) {
       const int ci = static_cast<int>(c);
       const Constraint& con = *w.constraints[c];
@@ -45,7 +51,9 @@ ConstrainedDdpSolver::Merit ConstrainedDdpSolver::evaluateMerit(bool trial) {
         block.setZero();
         continue;
       }
-      con.evaluate(k, Xm.col(k), w.controlFor(ci, k, Um), block);
+      ConstraintData& data = *w.constraintData[k][c];
+      con.calc(data, k, Xm.col(k), w.controlFor(ci, k, Um));
+      block = data.g;
       for (int i = w.offsets[c]; i < w.offsets[c] + con.count(); ++i)
         v.penalty += PhrPenalty::value(w.lambda(i, k), w.mu(i, k), Gm(i, k));
     }

@@ -30,12 +30,12 @@ bool ConstrainedDdpSolver::linearize(bool withDynamics) {
   ++result_.timing.derivativeEvaluations;
 
   auto atKnot = [&](int k) {
-    CostDerivatives& d = w.derivatives[k];
+    CostData& d = *w.derivatives[k];
     if (k < N) {
       if (withDynamics) p.dynamics->calcDiff(*w.dynamics[k], w.X.col(k), w.U.col(k));
-      p.cost->runningDerivatives(k, w.X.col(k), w.U.col(k), d);
+      p.cost->calcDiff(d, k, w.X.col(k), w.U.col(k));
     } else {
-      p.cost->terminalDerivatives(w.X.col(N), d);
+      p.cost->calcDiffTerminal(d, w.X.col(N));
     }
     if (withDynamics)
       std::fill(w.constraintDerivativesCurrent[k].begin(), w.constraintDerivativesCurrent[k].end(),
@@ -50,12 +50,12 @@ bool ConstrainedDdpSolver::linearize(bool withDynamics) {
       for (int i = w.offsets[c]; i < w.offsets[c] + con.count() && !anyActive; ++i)
         anyActive = PhrPenalty::curvature(w.lambda(i, k), w.mu(i, k), w.G(i, k)) != 0.0;
       if (!anyActive) continue;
-      ConstraintDerivatives& cd = w.constraintDerivatives[k][c];
+      ConstraintData& cd = *w.constraintData[k][c];
       // After a multiplier update the nominal is the same: derivatives already evaluated along
       // it are still valid (only the penalty weights below change).
       char& current = w.constraintDerivativesCurrent[k][c];
       if (!current) {
-        con.derivatives(k, w.X.col(k), w.controlFor(ci, k, w.U), cd);
+        con.calcDiff(cd, k, w.X.col(k), w.controlFor(ci, k, w.U));
         current = 1;
       }
       const bool withControl = k < N && con.dependsOnControl();
@@ -101,7 +101,7 @@ bool ConstrainedDdpSolver::linearize(bool withDynamics) {
   result_.timing.derivatives += std::chrono::duration<double>(Clock::now() - t0).count();
 
   for (int k = 0; k <= N; ++k) {
-    const CostDerivatives& d = w.derivatives[k];
+    const CostData& d = *w.derivatives[k];
     if (!finite(d.lx) || !finite(d.lxx) || !finite(d.lu) || !finite(d.luu) || !finite(d.lux))
       return false;
     if (k < N && (!finite(w.dynamics[k]->fx) || !finite(w.dynamics[k]->fu))) return false;
@@ -116,10 +116,10 @@ double ConstrainedDdpSolver::stationarity() {
   Workspace& w = *ws_;
   const OptimalControlProblem& p = problem_;
   const int N = w.horizon;
-  w.costate = w.derivatives[N].lx;
+  w.costate = w.derivatives[N]->lx;
   double worst = 0.0;
   for (int k = N - 1; k >= 0; --k) {
-    const CostDerivatives& d = w.derivatives[k];
+    const CostData& d = *w.derivatives[k];
     const DynamicsData& f = *w.dynamics[k];
     w.gradientU = d.lu;
     w.gradientU.noalias() += f.fu.transpose() * w.costate;

@@ -39,10 +39,12 @@ struct ConstrainedDdpSolver::Workspace {
   Merit merit;  // of the nominal with the current multipliers and penalties
 
   // Derivatives along the nominal.
-  std::vector<std::unique_ptr<DynamicsData>> dynamics;                    // knots 0..N-1
-  std::vector<CostDerivatives> derivatives;                               // augmented, 0..N
-  std::vector<std::vector<ConstraintDerivatives>> constraintDerivatives;  // [knot][constraint]
-  std::vector<std::vector<char>> constraintDerivativesCurrent;            // evaluated along it
+  std::vector<std::unique_ptr<DynamicsData>> dynamics;  // knots 0..N-1
+  // The cost's data per knot, 0..N: its derivatives are augmented with the constraints' PHR
+  // penalty in place (linearize), its value is the last calc's.
+  std::vector<std::unique_ptr<CostData>> derivatives;
+  std::vector<std::vector<std::unique_ptr<ConstraintData>>> constraintData;  // [knot][constraint]
+  std::vector<std::vector<char>> constraintDerivativesCurrent;  // calcDiff evaluated along it
 
   // Backward pass: gains, feedforward, expected reduction, regularization.
   std::vector<MatrixXd> gains;

@@ -23,10 +23,10 @@ class BallObstacleConstraint final : public Constraint {
 
   int count() const override { return 1; }
   bool dependsOnControl() const override { return false; }
-  void evaluate(int k, const ConstVectorRef& x, const ConstVectorRef& u,
-                VectorRef g) const override;
-  void derivatives(int k, const ConstVectorRef& x, const ConstVectorRef& u,
-                   ConstraintDerivatives& d) const override;
+  void calc(ConstraintData& data, int k, const ConstVectorRef& x,
+            const ConstVectorRef& u) const override;
+  void calcDiff(ConstraintData& data, int k, const ConstVectorRef& x,
+                const ConstVectorRef& u) const override;
   /// Every position index below the state size.
   void checkSizes(int stateSize, int controlSize, int horizon) const override;
 

@@ -6,22 +6,26 @@
 // pure state constraint (dependsOnControl() == false) at k = 1..N on x_k (x_0 is given and
 // cannot be changed by the optimizer); u is then a zero vector and gu, guu, gux must be zero.
 
+#include <memory>
 #include <vector>
 
 #include "gpcddp/ddp/dynamics_model.hpp"
 
 namespace gpcddp::ddp {
 
-struct ConstraintDerivatives {
-  ConstraintDerivatives(int count, int n, int m);
-  MatrixXd gx;                ///< count x n
+/// One knot's evaluation of a constraint: values and derivatives. Created by the constraint
+/// (Constraint::createData), one per knot, owned by the solver; a constraint whose evaluation
+/// needs scratch memory derives from it and allocates that scratch here, once, so knots evaluated
+/// in parallel never share it (Crocoddyl's model/data split, as for the dynamics).
+struct ConstraintData {
+  ConstraintData(int count, int n, int m);
+  virtual ~ConstraintData() = default;
+  VectorXd g;                 ///< count values g(x, u) (calc)
+  MatrixXd gx;                ///< count x n (calcDiff, as every block below)
   MatrixXd gu;                ///< count x m
   std::vector<MatrixXd> gxx;  ///< one n x n Hessian per row
   std::vector<MatrixXd> guu;  ///< one m x m Hessian per row
   std::vector<MatrixXd> gux;  ///< one m x n mixed Hessian per row
-  /// The constraint's own workspace for this knot (a constraint may grow it on its first use
-  /// and reuse it after: one per knot, so knots evaluated in parallel never share it).
-  std::vector<double> scratch;
 };
 
 class Constraint {
@@ -40,14 +44,21 @@ class Constraint {
     (void)horizon;
   }
 
-  /// g(x, u) at knot k. Must not allocate.
-  virtual void evaluate(int k, const ConstVectorRef& x, const ConstVectorRef& u,
-                        VectorRef g) const = 0;
-  /// Overwrites every block of d at knot k. Must not allocate. The solver evaluates it at most
-  /// once per knot and nominal trajectory (its multiplier updates reuse the result), so it must
+  /// The workspace of one knot for a problem with state size n and control size m (the only
+  /// allocation a constraint may make). The default: a ConstraintData of count() rows.
+  virtual std::unique_ptr<ConstraintData> createData(int stateSize, int controlSize) const {
+    return std::make_unique<ConstraintData>(count(), stateSize, controlSize);
+  }
+  /// data.g = g(x, u) at knot k; the derivative blocks stay untouched (the solver keeps the
+  /// nominal's derivatives in the same data across its line search). Must not allocate.
+  virtual void calc(ConstraintData& data, int k, const ConstVectorRef& x,
+                    const ConstVectorRef& u) const = 0;
+  /// Overwrites every derivative block of data at knot k (not data.g), without relying on a
+  /// previous calc() at the same point. Must not allocate. The solver evaluates it at most once
+  /// per knot and nominal trajectory (its multiplier updates reuse the result), so it must
   /// depend only on (k, x, u) and the constants refreshed in onNominalTrajectory().
-  virtual void derivatives(int k, const ConstVectorRef& x, const ConstVectorRef& u,
-                           ConstraintDerivatives& d) const = 0;
+  virtual void calcDiff(ConstraintData& data, int k, const ConstVectorRef& x,
+                        const ConstVectorRef& u) const = 0;
 
   /// Called by the solver each time it accepts a new nominal trajectory (states N+1 columns,
   /// controls N columns), before the derivatives along it are evaluated: a constraint whose
@@ -66,5 +77,14 @@ class Constraint {
     onNominalTrajectory(states, controls);
   }
 };
+
+/// The constraint evaluated once at knot k (values and derivatives) in a data object of its own,
+/// sized by x and u. Allocates: for checks, tests and tools, not inside solver iterations.
+std::unique_ptr<ConstraintData> evaluateConstraint(const Constraint& constraint, int k,
+                                                   const ConstVectorRef& x,
+                                                   const ConstVectorRef& u);
+/// The values g(x, u) of the constraint at knot k (allocates, as evaluateConstraint).
+VectorXd constraintValues(const Constraint& constraint, int k, const ConstVectorRef& x,
+                          const ConstVectorRef& u);
 
 }  // namespace gpcddp::ddp

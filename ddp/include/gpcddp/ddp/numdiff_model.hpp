@@ -14,7 +14,7 @@
 
 namespace gpcddp::ddp {
 
-/// A model's Jacobians by central differences of its step(); everything else forwarded. No
+/// A model's Jacobians by central differences of its calc(); everything else forwarded. No
 /// Hessian products (a solver over it runs Gauss–Newton DDP). Does not allocate: its scratch
 /// lives on the stack, which bounds the sizes (kMaxSize).
 class NumDiffModel final : public ParametricModel {
@@ -35,11 +35,11 @@ class NumDiffModel final : public ParametricModel {
   std::vector<std::string> parameterUnits() const override { return model_->parameterUnits(); }
   ParameterDomain parameterDomain(int i) const override { return model_->parameterDomain(i); }
 
-  void step(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& zeta,
+  void calc(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& zeta,
             VectorRef xNext) const override;
-  /// Central differences of step(); fzeta optional (empty: not computed).
-  void stepJacobians(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& zeta,
-                     MatrixRef fx, MatrixRef fu, MatrixRef fzeta) const override;
+  /// Central differences of calc(); fzeta optional (empty: not computed).
+  void calcDiff(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& zeta,
+                MatrixRef fx, MatrixRef fu, MatrixRef fzeta) const override;
 
   const ParametricModel& model() const { return *model_; }
   double stepSize() const { return step_; }
@@ -50,8 +50,8 @@ class NumDiffModel final : public ParametricModel {
 };
 
 /// The largest deviations of a model's analytic derivatives from central differences, column by
-/// column relative to max(1, the column's largest |entry|): fx, fu, fzeta of stepJacobians(); the
-/// combined call stepWithJacobians() against step() and stepJacobians() (next state, fx, fu);
+/// column relative to max(1, the column's largest |entry|): fx, fu, fzeta of calcDiff(); the
+/// combined call calcWithDiff() against calc() and calcDiff() (next state, fx, fu);
 /// and, when the model has them, the Hessian products against central differences of
 /// fx^T w and fu^T w. -1 where not checked; infinity where the model left an entry unwritten
 /// (the checker fills every output with NaN before the call) or wrote a non-finite one.

@@ -42,31 +42,31 @@ class ParametricModel {
   virtual ParameterDomain parameterDomain(int /*i*/) const { return {}; }
 
   /// xNext = f(x, u; zeta). Must not allocate.
-  virtual void step(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& zeta,
+  virtual void calc(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& zeta,
                     VectorRef xNext) const = 0;
   /// df/dx (n x n), df/du (n x m) and df/dzeta (n x p) at (x, u; zeta); every entry of each is
   /// written. df/dzeta is optional: a caller that does not need it (every solver) passes an
   /// empty fzeta (0 x 0), which must then be left alone. Must not allocate. The default throws
-  /// std::logic_error: a model with step() only runs inside NumDiffModel (numdiff_model.hpp).
-  virtual void stepJacobians(const ConstVectorRef& x, const ConstVectorRef& u,
-                             const ConstVectorRef& zeta, MatrixRef fx, MatrixRef fu,
-                             MatrixRef fzeta) const;
-  /// step() and the state and control Jacobians of stepJacobians() at the same point in one
+  /// std::logic_error: a model with calc() only runs inside NumDiffModel (numdiff_model.hpp).
+  virtual void calcDiff(const ConstVectorRef& x, const ConstVectorRef& u,
+                        const ConstVectorRef& zeta, MatrixRef fx, MatrixRef fu,
+                        MatrixRef fzeta) const;
+  /// calc() and the state and control Jacobians of calcDiff() at the same point in one
   /// call, with the same results (no df/dzeta: no solver needs it). Models override it to
   /// compute their shared terms (e.g. trigonometric functions) once. calcDiff of
   /// FixedParameterDynamics and of the gPC dynamics (at every quadrature node) call it. Must not
-  /// allocate (the default calls step() and stepJacobians() with an empty fzeta).
-  virtual void stepWithJacobians(const ConstVectorRef& x, const ConstVectorRef& u,
-                                 const ConstVectorRef& zeta, VectorRef xNext, MatrixRef fx,
-                                 MatrixRef fu) const;
+  /// allocate (the default calls calc() and calcDiff() with an empty fzeta).
+  virtual void calcWithDiff(const ConstVectorRef& x, const ConstVectorRef& u,
+                            const ConstVectorRef& zeta, VectorRef xNext, MatrixRef fx,
+                            MatrixRef fu) const;
 
-  /// Whether stepHessianProduct() is implemented (then the nominal and the gPC dynamics built
+  /// Whether calcHessianProduct() is implemented (then the nominal and the gPC dynamics built
   /// on this model offer the solver their second-order terms).
   virtual bool hasHessianProduct() const { return false; }
   /// Hxx = sum_i w_i d2f_i/dx2 (n x n), Hux = sum_i w_i d2f_i/du dx (m x n) and
   /// Huu = sum_i w_i d2f_i/du2 (m x m) at (x, u; zeta), for a weight vector w (n); every entry
   /// is written. Must not allocate. The default throws std::logic_error.
-  virtual void stepHessianProduct(const ConstVectorRef& x, const ConstVectorRef& u,
+  virtual void calcHessianProduct(const ConstVectorRef& x, const ConstVectorRef& u,
                                   const ConstVectorRef& zeta, const ConstVectorRef& w,
                                   MatrixRef Hxx, MatrixRef Hux, MatrixRef Huu) const;
 };

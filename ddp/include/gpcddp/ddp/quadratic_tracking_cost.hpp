@@ -15,11 +15,14 @@ class QuadraticTrackingCost final : public Cost {
   /// Throws std::invalid_argument on inconsistent sizes or non-symmetric weights.
   QuadraticTrackingCost(MatrixXd a, MatrixXd aFinal, MatrixXd r, MatrixXd desired);
 
-  double running(int k, const ConstVectorRef& x, const ConstVectorRef& u) const override;
-  void runningDerivatives(int k, const ConstVectorRef& x, const ConstVectorRef& u,
-                          CostDerivatives& d) const override;
-  double terminal(const ConstVectorRef& x) const override;
-  void terminalDerivatives(const ConstVectorRef& x, CostDerivatives& d) const override;
+  void calc(CostData& data, int k, const ConstVectorRef& x, const ConstVectorRef& u) const override;
+  void calcDiff(CostData& data, int k, const ConstVectorRef& x,
+                const ConstVectorRef& u) const override;
+  void calcTerminal(CostData& data, const ConstVectorRef& x) const override;
+  void calcDiffTerminal(CostData& data, const ConstVectorRef& x) const override;
+  /// l(x, u) at knot k and phi(x), without a data object (checks and tests).
+  double running(int k, const ConstVectorRef& x, const ConstVectorRef& u) const;
+  double terminal(const ConstVectorRef& x) const;
 
   /// Replaces the desired trajectory (same number of rows; 1 or N+1 columns).
   void setDesired(MatrixXd desired);

@@ -22,10 +22,10 @@ class StateBoundConstraint final : public Constraint {
 
   int count() const override { return 2 * static_cast<int>(bounds_.size()); }
   bool dependsOnControl() const override { return false; }
-  void evaluate(int k, const ConstVectorRef& x, const ConstVectorRef& u,
-                VectorRef g) const override;
-  void derivatives(int k, const ConstVectorRef& x, const ConstVectorRef& u,
-                   ConstraintDerivatives& d) const override;
+  void calc(ConstraintData& data, int k, const ConstVectorRef& x,
+            const ConstVectorRef& u) const override;
+  void calcDiff(ConstraintData& data, int k, const ConstVectorRef& x,
+                const ConstVectorRef& u) const override;
   /// Every bounded state index below the state size.
   void checkSizes(int stateSize, int controlSize, int horizon) const override;
   const std::vector<StateBound>& bounds() const { return bounds_; }

@@ -78,10 +78,12 @@ class GpcChanceConstraints final : public Constraint {
 
   int count() const override { return static_cast<int>(obstacles_.size()); }
   bool dependsOnControl() const override { return false; }
-  void evaluate(int k, const ConstVectorRef& X, const ConstVectorRef& u,
-                VectorRef g) const override;
-  void derivatives(int k, const ConstVectorRef& X, const ConstVectorRef& u,
-                   ConstraintDerivatives& d) const override;
+  /// A ConstraintData with the Hessian's scratch (calcDiff refuses data made otherwise).
+  std::unique_ptr<ConstraintData> createData(int stateSize, int controlSize) const override;
+  void calc(ConstraintData& data, int k, const ConstVectorRef& X,
+            const ConstVectorRef& u) const override;
+  void calcDiff(ConstraintData& data, int k, const ConstVectorRef& X,
+                const ConstVectorRef& u) const override;
   /// The problem's state is the system's expanded one, n(K+1); s(p), if set, has N + 1 entries.
   void checkSizes(int stateSize, int controlSize, int horizon) const override;
   void onNominalTrajectory(const ConstMatrixRef& states, const ConstMatrixRef& controls) override;
@@ -111,6 +113,7 @@ class GpcChanceConstraints final : public Constraint {
   double gapFloor = 1e-2;
 
  private:
+  struct Data;
   std::shared_ptr<const GpcSystem> system_;
   std::vector<int> positions_;
   std::vector<BallObstacle> obstacles_;

@@ -27,10 +27,10 @@ class GpcStateBoundConstraints final : public Constraint {
 
   int count() const override { return 2 * static_cast<int>(bounds_.size()); }
   bool dependsOnControl() const override { return false; }
-  void evaluate(int k, const ConstVectorRef& X, const ConstVectorRef& u,
-                VectorRef g) const override;
-  void derivatives(int k, const ConstVectorRef& X, const ConstVectorRef& u,
-                   ConstraintDerivatives& d) const override;
+  void calc(ConstraintData& data, int k, const ConstVectorRef& X,
+            const ConstVectorRef& u) const override;
+  void calcDiff(ConstraintData& data, int k, const ConstVectorRef& X,
+                const ConstVectorRef& u) const override;
   /// The problem's state is the system's expanded one, n(K+1).
   void checkSizes(int stateSize, int controlSize, int horizon) const override;
 

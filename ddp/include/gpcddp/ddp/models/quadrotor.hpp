@@ -47,15 +47,14 @@ class Quadrotor final : public ParametricModel {
   /// Rotor force of each rotor at hover with the nominal lift: m g / 4.
   static double hoverForce() { return kMass * kGravity / 4.0; }
 
-  void step(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& zeta,
+  void calc(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& zeta,
             VectorRef xNext) const override;
-  void stepJacobians(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& zeta,
-                     MatrixRef fx, MatrixRef fu, MatrixRef fzeta) const override;
-  void stepWithJacobians(const ConstVectorRef& x, const ConstVectorRef& u,
-                         const ConstVectorRef& zeta, VectorRef xNext, MatrixRef fx,
-                         MatrixRef fu) const override;
+  void calcDiff(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& zeta,
+                MatrixRef fx, MatrixRef fu, MatrixRef fzeta) const override;
+  void calcWithDiff(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& zeta,
+                    VectorRef xNext, MatrixRef fx, MatrixRef fu) const override;
   bool hasHessianProduct() const override { return true; }
-  void stepHessianProduct(const ConstVectorRef& x, const ConstVectorRef& u,
+  void calcHessianProduct(const ConstVectorRef& x, const ConstVectorRef& u,
                           const ConstVectorRef& zeta, const ConstVectorRef& w, MatrixRef Hxx,
                           MatrixRef Hux, MatrixRef Huu) const override;
 

@@ -30,15 +30,14 @@ class WheeledRobot final : public ParametricModel {
   std::vector<std::string> parameterUnits() const override { return {"m", "m", "m"}; }
   double dt() const { return dt_; }
 
-  void step(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& zeta,
+  void calc(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& zeta,
             VectorRef xNext) const override;
-  void stepJacobians(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& zeta,
-                     MatrixRef fx, MatrixRef fu, MatrixRef fzeta) const override;
-  void stepWithJacobians(const ConstVectorRef& x, const ConstVectorRef& u,
-                         const ConstVectorRef& zeta, VectorRef xNext, MatrixRef fx,
-                         MatrixRef fu) const override;
+  void calcDiff(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& zeta,
+                MatrixRef fx, MatrixRef fu, MatrixRef fzeta) const override;
+  void calcWithDiff(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& zeta,
+                    VectorRef xNext, MatrixRef fx, MatrixRef fu) const override;
   bool hasHessianProduct() const override { return true; }
-  void stepHessianProduct(const ConstVectorRef& x, const ConstVectorRef& u,
+  void calcHessianProduct(const ConstVectorRef& x, const ConstVectorRef& u,
                           const ConstVectorRef& zeta, const ConstVectorRef& w, MatrixRef Hxx,
                           MatrixRef Hux, MatrixRef Huu) const override;
 
