@@ -14,11 +14,12 @@ target_compile_definitions(gpcddp_build_info PRIVATE GPCDDP_VERSION="${PROJECT_V
 
 # The experiment layer shared by the experiment programs (model registry, scenario files, runner,
 # HDF5 output).
-add_library(gpcddp_experiment common/src/model_registry.cpp common/src/scenario.cpp common/src/experiment.cpp common/src/experiment_writer.cpp
+add_library(gpcddp_experiment common/src/model_registry.cpp common/src/gpc_planner.cpp
+            common/src/mpc_controllers.cpp common/src/scenario.cpp common/src/experiment.cpp common/src/experiment_writer.cpp
             common/src/experiment_cli.cpp common/src/resource_estimate.cpp
             common/src/progress_bar.cpp common/src/stop_signals.cpp common/src/layout_generator.cpp)
 add_library(gpcddp::experiment ALIAS gpcddp_experiment)
-target_link_libraries(gpcddp_experiment PUBLIC gpcddp::mpc gpcddp::h5io gpcddp::app_common
+target_link_libraries(gpcddp_experiment PUBLIC gpcddp::mpc gpcddp::montecarlo gpcddp::h5io gpcddp::app_common
                       gpcddp_build_info
                       PUBLIC nlohmann_json::nlohmann_json
                       PRIVATE CLI11::CLI11 gpcddp_warnings)

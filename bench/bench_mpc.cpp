@@ -15,11 +15,11 @@
 
 #include <unistd.h>
 
+#include "gpcddp/apps/gpc_planner.hpp"
+#include "gpcddp/apps/mpc_controllers.hpp"
 #include "gpcddp/apps/scenario.hpp"
 #include "gpcddp/ddp/models/quadrotor.hpp"
 #include "gpcddp/montecarlo/sample_validation.hpp"
-#include "gpcddp/mpc/gpc_planner.hpp"
-#include "gpcddp/mpc/receding_horizon.hpp"
 
 using namespace gpcddp;
 
@@ -33,7 +33,7 @@ const apps::Scenario& scenario(const std::string& model) {
   // The robot with chi2inv for s(p) (the Gaussian reference) instead of the file's Monte Carlo.
   static const apps::Scenario robotGaussian = [] {
     apps::Scenario s = robot;
-    s.spec.scaling = mpc::ScalingSource::Gaussian;
+    s.spec.scaling = apps::ScalingSource::Gaussian;
     return s;
   }();
   if (model == "wheeled_robot_gaussian") return robotGaussian;
@@ -74,7 +74,7 @@ class RecordingController final : public montecarlo::ControllerInstance {
  public:
   RecordingController(std::unique_ptr<montecarlo::ControllerInstance> inner, StepLog& log)
       : inner_(std::move(inner)),
-        controller_(dynamic_cast<mpc::GpcMpcController&>(*inner_)),
+        controller_(dynamic_cast<apps::GpcMpcController&>(*inner_)),
         log_(log) {}
   double control(int k, const Eigen::VectorXd& x, Eigen::VectorXd& u) override {
     const double t = controller_.control(k, x, u);
@@ -88,13 +88,13 @@ class RecordingController final : public montecarlo::ControllerInstance {
 
  private:
   std::unique_ptr<montecarlo::ControllerInstance> inner_;
-  mpc::GpcMpcController& controller_;
+  apps::GpcMpcController& controller_;
   StepLog& log_;
 };
 
 class RecordingPolicy final : public montecarlo::Policy {
  public:
-  RecordingPolicy(const mpc::ExperimentSpec& spec, std::uint64_t seed, StepLog& log)
+  RecordingPolicy(const apps::ExperimentSpec& spec, std::uint64_t seed, StepLog& log)
       : inner_(spec, seed), log_(log) {}
   std::unique_ptr<montecarlo::ControllerInstance> start(int realization) const override {
     return std::make_unique<RecordingController>(inner_.start(realization), log_);
@@ -102,7 +102,7 @@ class RecordingPolicy final : public montecarlo::Policy {
   double planBeforeStartTime() const { return inner_.planBeforeStartTime(); }
 
  private:
-  mpc::GpcMpcPolicy inner_;
+  apps::GpcMpcPolicy inner_;
   StepLog& log_;
 };
 
@@ -120,7 +120,7 @@ void setTimingCounters(benchmark::State& state, const ddp::SolverTiming& t, int 
 // time is the summed solve time of that realization's control steps.
 void BM_GpcMpcClosedLoop(benchmark::State& state, const std::string& model) {
   const apps::Scenario& sc = scenario(model);
-  const mpc::ExperimentSpec& spec = sc.spec;
+  const apps::ExperimentSpec& spec = sc.spec;
   const montecarlo::SimulationSetup setup{spec.model, spec.parameters, spec.x0, spec.horizon};
   StepLog log;
   log.horizon = spec.predictionHorizon;
@@ -146,7 +146,7 @@ void BM_GpcMpcClosedLoop(benchmark::State& state, const std::string& model) {
   if (stealBefore >= 0.0 && stealAfter >= 0.0)
     state.counters["steal_ms"] = 1e3 * (stealAfter - stealBefore);  // all CPUs, whole run
   std::vector<double> iterations(log.iterations.begin(), log.iterations.end());
-  const auto system = mpc::makeGpcSystem(spec, false);
+  const auto system = apps::makeGpcSystem(spec, false);
   state.counters["expanded_state"] = system->expandedSize();
   state.counters["H"] = spec.predictionHorizon;
   state.counters["plan_before_start_ms"] = 1e3 * policy.planBeforeStartTime();
@@ -184,14 +184,14 @@ BENCHMARK_CAPTURE(BM_GpcMpcClosedLoop, quadrotor, std::string("quadrotor"))
 // sensitive from: see the README's known limitations and the `converged` counter).
 void BM_GpcCddpOpenLoop(benchmark::State& state, const std::string& model, bool fromHover) {
   const apps::Scenario& sc = scenario(model);
-  const mpc::ExperimentSpec& spec = sc.spec;
-  const auto system = mpc::makeGpcSystem(spec, false);
-  mpc::GpcPlanner planner(spec, system, spec.horizon, spec.openLoopSolver, sc.seed);
+  const apps::ExperimentSpec& spec = sc.spec;
+  const auto system = apps::makeGpcSystem(spec, false);
+  apps::GpcPlanner planner(spec, system, spec.horizon, spec.openLoopSolver, sc.seed);
   const Eigen::VectorXd X0 = system->initialCoefficients(spec.x0);
   const Eigen::MatrixXd U0 = fromHover
                                  ? Eigen::MatrixXd::Constant(spec.controlLower.size(), spec.horizon,
                                                              ddp::Quadrotor::hoverForce())
-                                 : mpc::initialControls(spec, spec.horizon);
+                                 : apps::initialControls(spec, spec.horizon);
   for (auto _ : state) {
     const ddp::SolverResult& r = planner.solve(X0, U0);
     benchmark::DoNotOptimize(r.cost);
@@ -223,15 +223,15 @@ BENCHMARK_CAPTURE(BM_GpcCddpOpenLoop, quadrotor_from_hover, std::string("quadrot
 void BM_GpcIterationScaling(benchmark::State& state) {
   const int order = static_cast<int>(state.range(0));
   const int horizon = static_cast<int>(state.range(1));
-  mpc::ExperimentSpec spec = scenario("wheeled_robot").spec;
+  apps::ExperimentSpec spec = scenario("wheeled_robot").spec;
   spec.degree = order;
   spec.quadraturePoints.assign(spec.parameters.size(), order + 1);
   ddp::SolverOptions options = spec.mpcSolver;
   options.maxIterations = 15;
   options.stationarityTolerance = 1e-15;  // spend the whole budget
   options.innerToleranceInit = 1e-12;
-  const auto system = mpc::makeGpcSystem(spec, false);
-  mpc::GpcPlanner planner(spec, system, horizon, options, 1);
+  const auto system = apps::makeGpcSystem(spec, false);
+  apps::GpcPlanner planner(spec, system, horizon, options, 1);
   const Eigen::VectorXd X0 = system->initialCoefficients(spec.x0);
   const Eigen::MatrixXd U0 = Eigen::MatrixXd::Constant(2, horizon, 5.0);
   double seconds = 0.0;

@@ -12,11 +12,11 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "gpcddp/apps/gpc_planner.hpp"
+#include "gpcddp/apps/mpc_controllers.hpp"
 #include "gpcddp/apps/scenario.hpp"
 #include "gpcddp/apps/usage_error.hpp"
 #include "gpcddp/montecarlo/running_median.hpp"
-#include "gpcddp/mpc/gpc_planner.hpp"
-#include "gpcddp/mpc/receding_horizon.hpp"
 #include "transcribed_ocp.hpp"
 
 using namespace gpcddp;
@@ -71,17 +71,17 @@ int run(int argc, char** argv) {
   if (!apps::parseCommandLine(cli, argc, argv)) return 0;
 
   const apps::Scenario scenario = apps::readScenario(scenarioPath, "wheeled_robot");
-  const mpc::ExperimentSpec& spec = scenario.spec;
-  if (spec.scaling != mpc::ScalingSource::Gaussian)
+  const apps::ExperimentSpec& spec = scenario.spec;
+  if (spec.scaling != apps::ScalingSource::Gaussian)
     throw apps::UsageError(
         "scaling.source: must be \"gaussian\" for this comparison (a Monte Carlo s(p) changes "
         "with the trajectory, so IPOPT would see a moving NLP)");
 
-  const auto system = mpc::makeGpcSystem(spec, false);
-  mpc::GpcPlanner planner(spec, system, spec.horizon, spec.openLoopSolver, scenario.seed);
+  const auto system = apps::makeGpcSystem(spec, false);
+  apps::GpcPlanner planner(spec, system, spec.horizon, spec.openLoopSolver, scenario.seed);
   const ddp::OptimalControlProblem& problem = planner.solver().problem();
   const Eigen::VectorXd X0 = system->initialCoefficients(spec.x0);
-  const Eigen::MatrixXd U0 = mpc::initialControls(spec, spec.horizon);
+  const Eigen::MatrixXd U0 = apps::initialControls(spec, spec.horizon);
 
   using Clock = std::chrono::steady_clock;
   std::vector<double> ddpTimes, ipoptTimes;

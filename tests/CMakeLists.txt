@@ -84,4 +84,5 @@ gpcddp_add_test(test_montecarlo
           montecarlo/test_scrambled_sobol.cpp
   LIBS gpcddp::montecarlo)
 
-gpcddp_add_test(test_mpc SOURCES mpc/test_mpc.cpp mpc/test_guide_path.cpp LIBS gpcddp::mpc)
+gpcddp_add_test(test_mpc SOURCES mpc/test_mpc.cpp mpc/test_guide_path.cpp
+                mpc/test_receding_horizon_controller.cpp LIBS gpcddp::experiment)

@@ -21,12 +21,12 @@
 #include <string>
 #include <vector>
 
+#include "gpcddp/apps/gpc_planner.hpp"
+#include "gpcddp/apps/mpc_controllers.hpp"
 #include "gpcddp/apps/scenario.hpp"
 #include "gpcddp/apps/usage_error.hpp"
 #include "gpcddp/ddp/models/quadrotor.hpp"
 #include "gpcddp/montecarlo/random_stream.hpp"
-#include "gpcddp/mpc/gpc_planner.hpp"
-#include "gpcddp/mpc/receding_horizon.hpp"
 
 namespace {
 
@@ -38,7 +38,7 @@ struct Start {
   MatrixXd controls;
 };
 
-MatrixXd perturbed(const MatrixXd& u0, const mpc::ExperimentSpec& spec, double eps,
+MatrixXd perturbed(const MatrixXd& u0, const apps::ExperimentSpec& spec, double eps,
                    std::uint64_t seed, int index) {
   montecarlo::RandomStream stream(seed, static_cast<std::uint64_t>(index),
                                   montecarlo::StreamPurpose::Perturbations);
@@ -94,13 +94,13 @@ int run(int argc, char** argv) {
     start = comma + 1;
   }
   const apps::Scenario scenario = apps::readScenario(config, "");
-  mpc::ExperimentSpec spec = scenario.spec;
+  apps::ExperimentSpec spec = scenario.spec;
   if (gaussNewton) spec.openLoopSolver.secondOrderDynamics = false;
-  const auto system = mpc::makeGpcSystem(spec, false);
-  mpc::GpcPlanner planner(spec, system, spec.horizon, spec.openLoopSolver, scenario.seed);
+  const auto system = apps::makeGpcSystem(spec, false);
+  apps::GpcPlanner planner(spec, system, spec.horizon, spec.openLoopSolver, scenario.seed);
   const Eigen::VectorXd X0 = system->initialCoefficients(spec.x0);
 
-  std::vector<Start> starts = {{"initial", mpc::initialControls(spec, spec.horizon)}};
+  std::vector<Start> starts = {{"initial", apps::initialControls(spec, spec.horizon)}};
   if (spec.modelName == "quadrotor")
     starts.push_back({"hover", MatrixXd::Constant(spec.model->controlSize(), spec.horizon,
                                                   ddp::Quadrotor::hoverForce())});

@@ -51,7 +51,7 @@ TEST(DecimalIntegerCheck, AcceptsDecimalOnly) {
 TEST(ResourceEstimate, SizesFollowTheirClosedForms) {
   std::ifstream in(std::string(GPCDDP_DATA_DIR) + "/wheeled_robot.json");
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  gpcddp::mpc::ExperimentSpec spec = gpcddp::apps::parseScenario(text, "", "test").spec;
+  gpcddp::apps::ExperimentSpec spec = gpcddp::apps::parseScenario(text, "", "test").spec;
   auto e = gpcddp::apps::estimateResources(spec, 2);
   EXPECT_EQ(e.germs, 3);
   EXPECT_EQ(e.terms, 10);

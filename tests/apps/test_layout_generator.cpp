@@ -6,9 +6,9 @@
 #include <cmath>
 #include <fstream>
 
+#include "gpcddp/apps/gpc_planner.hpp"
 #include "gpcddp/apps/layout_generator.hpp"
 #include "gpcddp/apps/scenario.hpp"
-#include "gpcddp/mpc/gpc_planner.hpp"
 
 using namespace gpcddp;
 using nlohmann::json;
@@ -37,7 +37,7 @@ TEST(LayoutGenerator, EveryLayoutKeepsItsContract) {
   for (int i = 0; i < 40; ++i) {
     const json layout = apps::generateLayout(t, 1, i, settings);
     const apps::Scenario sc = apps::parseScenario(layout.dump(), "wheeled_robot", "layout");
-    const mpc::ExperimentSpec& s = sc.spec;
+    const apps::ExperimentSpec& s = sc.spec;
     const Eigen::Vector2d start = s.x0.head(2), goal = s.goal.head(2);
     const double distance = (goal - start).norm();
     EXPECT_GE(distance, settings.minGoalDistance);

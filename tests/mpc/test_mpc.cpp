@@ -5,12 +5,12 @@
 #include <algorithm>
 #include <initializer_list>
 
+#include "gpcddp/apps/gpc_planner.hpp"
+#include "gpcddp/apps/mpc_controllers.hpp"
 #include "gpcddp/ddp/ball_obstacle_constraint.hpp"
 #include "gpcddp/ddp/models/wheeled_robot.hpp"
 #include "gpcddp/ddp/quadratic_tracking_cost.hpp"
-#include "gpcddp/mpc/gpc_planner.hpp"
 #include "gpcddp/mpc/plan_selection.hpp"
-#include "gpcddp/mpc/receding_horizon.hpp"
 
 using namespace gpcddp;
 using Eigen::MatrixXd;
@@ -26,8 +26,8 @@ VectorXd vec(std::initializer_list<double> values) {
   return v;
 }
 
-mpc::ExperimentSpec robotSpec() {
-  mpc::ExperimentSpec s;
+apps::ExperimentSpec robotSpec() {
+  apps::ExperimentSpec s;
   s.modelName = "wheeled_robot";
   s.model = std::make_shared<ddp::WheeledRobot>(0.02);
   s.parameters.assign(3, uq::RandomVariable::normalFromVariance(0.2, 1.5e-3));
@@ -54,19 +54,20 @@ TEST(RecedingHorizon, ShiftColumnsDropsTheFirstAndRepeatsTheLast) {
   m << 1, 2, 3, 4, 5, 6;
   MatrixXd expected(2, 3);
   expected << 2, 3, 3, 5, 6, 6;
-  EXPECT_EQ(mpc::shiftColumns(m), expected);
+  mpc::shiftColumnsInPlace(m);
+  EXPECT_EQ(m, expected);
 }
 
 TEST(RecedingHorizon, FirstCycleMatchesAnIndependentGpcCddpSolveAndResetsTheSpread) {
-  const mpc::ExperimentSpec spec = robotSpec();
-  std::vector<mpc::CyclePrediction> cycles;
-  mpc::GpcMpcController controller(spec, 5, 0, &cycles);
+  const apps::ExperimentSpec spec = robotSpec();
+  std::vector<apps::CyclePrediction> cycles;
+  apps::GpcMpcController controller(spec, 5, 0, &cycles);
   VectorXd u(2);
   const VectorXd x = vec({0.1, -0.05, 0.2});
   controller.control(0, x, u);
   // The same problem solved directly.
-  auto system = mpc::makeGpcSystem(spec, false);
-  mpc::GpcPlanner planner(spec, system, spec.predictionHorizon, spec.mpcSolver, 5);
+  auto system = apps::makeGpcSystem(spec, false);
+  apps::GpcPlanner planner(spec, system, spec.predictionHorizon, spec.mpcSolver, 5);
   planner.solver().options().maxIterations = spec.mpcFirstMaxIterations;
   const ddp::SolverResult& r =
       planner.solve(system->deterministicCoefficients(x), MatrixXd::Zero(2, 10));
@@ -88,16 +89,16 @@ TEST(RecedingHorizon, FirstCycleMatchesAnIndependentGpcCddpSolveAndResetsTheSpre
 // converges at once. (Refreshed once, on the cold start's standstill, where s = 0, the plan
 // ignored the uncertainty and the first cycle took 12 iterations.)
 TEST(RecedingHorizon, PlanBeforeStartWarmStartsTheFirstCycle) {
-  mpc::ExperimentSpec spec = robotSpec();
-  spec.scaling = mpc::ScalingSource::MonteCarlo;
+  apps::ExperimentSpec spec = robotSpec();
+  spec.scaling = apps::ScalingSource::MonteCarlo;
   spec.scalingOptions.samples = 4096;
   spec.scalingOptions.randomizations = 16;
   spec.scalingOptions.reuseTolerance = 1e-2;
   spec.scalingOptions.varianceFloor = 1e-2;
   spec.mpcPlanBeforeStart = true;
-  const mpc::GpcMpcPolicy policy(spec, 5);
+  const apps::GpcMpcPolicy policy(spec, 5);
   const auto instance = policy.start(0);
-  auto* controller = dynamic_cast<mpc::GpcMpcController*>(instance.get());
+  auto* controller = dynamic_cast<apps::GpcMpcController*>(instance.get());
   ASSERT_NE(controller, nullptr);
   VectorXd u(2);
   controller->control(0, spec.x0, u);
@@ -110,10 +111,10 @@ TEST(RecedingHorizon, PlanBeforeStartWarmStartsTheFirstCycle) {
 }
 
 TEST(RecedingHorizon, MeasurementNoiseResetCarriesTheNoiseCovariance) {
-  mpc::ExperimentSpec spec = robotSpec();
+  apps::ExperimentSpec spec = robotSpec();
   spec.measurementNoiseStd = vec({0.01, 0.02, 0.0});
-  std::vector<mpc::CyclePrediction> cycles;
-  mpc::GpcMpcController controller(spec, 5, 0, &cycles);
+  std::vector<apps::CyclePrediction> cycles;
+  apps::GpcMpcController controller(spec, 5, 0, &cycles);
   VectorXd u(2);
   controller.control(0, vec({0.1, 0.1, 0.3}), u);
   ASSERT_EQ(cycles.size(), 1u);

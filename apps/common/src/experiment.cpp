@@ -7,20 +7,20 @@
 #include <functional>
 #include <sstream>
 
+#include "gpcddp/apps/gpc_planner.hpp"
 #include "gpcddp/apps/progress_bar.hpp"
 #include "gpcddp/montecarlo/clopper_pearson.hpp"
 #include "gpcddp/montecarlo/monte_carlo_scaling.hpp"
 #include "gpcddp/montecarlo/running_median.hpp"
 #include "gpcddp/montecarlo/validation_accumulator.hpp"
-#include "gpcddp/mpc/gpc_planner.hpp"
 
 namespace gpcddp::apps {
 namespace {
 
 // The plan's s(p) estimator, re-run at the plan's states with its interval, and the Gaussian
 // reference chi2inv(p, rank) beside it.
-void recordScalingReference(OpenLoopPlan& plan, const mpc::GpcPlanner& planner,
-                            const mpc::ExperimentSpec& spec, const ddp::GpcSystem& system) {
+void recordScalingReference(OpenLoopPlan& plan, const apps::GpcPlanner& planner,
+                            const apps::ExperimentSpec& spec, const ddp::GpcSystem& system) {
   const Eigen::Index knots = plan.states.cols();
   plan.scalingInterval.resize(knots, 2);
   plan.scalingGaussian.resize(knots);
@@ -47,7 +47,7 @@ double since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
-montecarlo::ObstacleSet obstacleSet(const mpc::ExperimentSpec& spec) {
+montecarlo::ObstacleSet obstacleSet(const apps::ExperimentSpec& spec) {
   montecarlo::ObstacleSet set;
   set.positions = spec.positions;
   for (const auto& o : spec.obstacles) {
@@ -57,7 +57,7 @@ montecarlo::ObstacleSet obstacleSet(const mpc::ExperimentSpec& spec) {
   return set;
 }
 
-bool reachedGoal(const montecarlo::Realization& r, const mpc::ExperimentSpec& spec) {
+bool reachedGoal(const montecarlo::Realization& r, const apps::ExperimentSpec& spec) {
   double err2 = 0.0;
   for (int a : spec.positions) {
     const double e = r.states(a, r.states.cols() - 1) - spec.goal[a];
@@ -77,12 +77,12 @@ ExperimentResult runExperiment(const Scenario& scenario, const std::vector<std::
                                int realizations, std::uint64_t seed, bool progress,
                                const std::atomic<int>* stop, RealizationSink* sink) {
   const auto start = Clock::now();
-  const mpc::ExperimentSpec& spec = scenario.spec;
+  const apps::ExperimentSpec& spec = scenario.spec;
   ExperimentResult out;
   out.scenario = scenario;
   out.realizations = realizations;
   out.seed = seed;
-  out.system = mpc::makeGpcSystem(spec, false);
+  out.system = apps::makeGpcSystem(spec, false);
   const montecarlo::SimulationSetup setup{spec.model, spec.parameters, spec.x0, spec.horizon};
   const int knots = spec.horizon + 1;
 
@@ -149,9 +149,9 @@ ExperimentResult runExperiment(const Scenario& scenario, const std::vector<std::
     m.name = name;
     if (name == "gpc_cddp") {
       // One full-horizon gPC CDDP plan, applied open loop to every realization.
-      mpc::GpcPlanner planner(spec, out.system, spec.horizon, spec.openLoopSolver, seed);
+      apps::GpcPlanner planner(spec, out.system, spec.horizon, spec.openLoopSolver, seed);
       const ddp::SolverResult& r = planner.solve(out.system->initialCoefficients(spec.x0),
-                                                 mpc::initialControls(spec, spec.horizon));
+                                                 apps::initialControls(spec, spec.horizon));
       m.hasPlan = true;
       m.plan.controls = r.controls;
       m.plan.states = r.states;
@@ -171,7 +171,7 @@ ExperimentResult runExperiment(const Scenario& scenario, const std::vector<std::
         prediction.covariance.push_back(out.system->covariance(r.states.col(k)));
       }
       prediction.scaling = m.plan.scaling;
-      if (spec.scaling == mpc::ScalingSource::MonteCarlo)
+      if (spec.scaling == apps::ScalingSource::MonteCarlo)
         prediction.varianceFloor = spec.scalingOptions.varianceFloor;
       const double planTime = m.plan.solveTime;
       runMethod(m, montecarlo::OpenLoopPolicy(r.controls), &prediction,
@@ -182,10 +182,10 @@ ExperimentResult runExperiment(const Scenario& scenario, const std::vector<std::
                     real.status = montecarlo::RealizationStatus::SolverIssue;
                 });
     } else if (name == "gpc_mpc_cddp") {
-      const mpc::GpcMpcPolicy policy(spec, seed, &m.cycles);  // realization 0 records its cycles
+      const apps::GpcMpcPolicy policy(spec, seed, &m.cycles);  // realization 0 records its cycles
       runMethod(m, policy, nullptr, {});
     } else if (name == "mpc_cddp") {
-      const mpc::DeterministicMpcPolicy policy(spec, seed);
+      const apps::DeterministicMpcPolicy policy(spec, seed);
       runMethod(m, policy, nullptr, {});
     } else {
       throw UsageError("--method '" + name +
@@ -222,7 +222,7 @@ std::string knotRanges(const std::vector<int>& knots) {
 
 std::string validityWarnings(const ExperimentResult& res) {
   std::ostringstream s;
-  const mpc::ExperimentSpec& spec = res.scenario.spec;
+  const apps::ExperimentSpec& spec = res.scenario.spec;
   for (const auto& m : res.methods) {
     if (!m.hasPlan) continue;
     // Its realizations count as issues (status 1); say why once, with the solver's numbers.

@@ -20,7 +20,7 @@ ExperimentWriter::ExperimentWriter(const std::string& path, const Scenario& scen
     : writer_(std::make_unique<io::H5Writer>(path)),
       spec_(scenario.spec),
       realizations_(realizations) {
-  const mpc::ExperimentSpec& spec = scenario.spec;
+  const apps::ExperimentSpec& spec = scenario.spec;
   const int N = spec.horizon;
   io::H5Writer& w = *writer_;
   w.createGroup("/scenario");
@@ -33,7 +33,7 @@ ExperimentWriter::ExperimentWriter(const std::string& path, const Scenario& scen
   w.setAttribute("/scenario", "model", spec.modelName);
   w.setAttribute("/scenario", "realizations", realizations);
   w.setAttribute("/scenario", "scaling_source", scalingSourceName(spec.scaling));
-  if (spec.scaling == mpc::ScalingSource::MonteCarlo) {
+  if (spec.scaling == apps::ScalingSource::MonteCarlo) {
     const montecarlo::MonteCarloScalingOptions& o = spec.scalingOptions;
     w.setAttribute("/scenario", "scaling_samples", static_cast<std::int64_t>(o.samples));
     w.setAttribute("/scenario", "scaling_open_loop_samples",
@@ -166,7 +166,7 @@ void ExperimentWriter::append(const std::string& method, int,
 void ExperimentWriter::finish(const ExperimentResult& res, bool replaceExisting) {
   if (res.realizations != realizations_)
     throw std::logic_error("ExperimentWriter::finish: a different experiment's result");
-  const mpc::ExperimentSpec& spec = spec_;
+  const apps::ExperimentSpec& spec = spec_;
   const ddp::GpcSystem& sys = *res.system;
   const int n = sys.stateSize(), N = spec.horizon, K1 = sys.terms();
   io::H5Writer& w = *writer_;
@@ -260,7 +260,7 @@ void ExperimentWriter::finish(const ExperimentResult& res, bool replaceExisting)
                    coeffs.data());
       w.writeVector(g + "/plan/s_p", p.scaling);
       w.setAttribute(g + "/plan/s_p", "samples",
-                     static_cast<std::int64_t>(spec_.scaling == mpc::ScalingSource::MonteCarlo
+                     static_cast<std::int64_t>(spec_.scaling == apps::ScalingSource::MonteCarlo
                                                    ? spec_.openLoopSamples()
                                                    : 0));
       w.writeMatrix(g + "/plan/s_p_ci", p.scalingInterval);

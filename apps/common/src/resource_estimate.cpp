@@ -23,7 +23,7 @@ std::string format(const char* pattern, double value) {
 
 }  // namespace
 
-ResourceEstimate estimateResources(const mpc::ExperimentSpec& spec, int threads) {
+ResourceEstimate estimateResources(const apps::ExperimentSpec& spec, int threads) {
   ResourceEstimate e;
   const long n = spec.model->stateSize(), m = spec.model->controlSize();
   long noisy = 0;
@@ -34,7 +34,7 @@ ResourceEstimate estimateResources(const mpc::ExperimentSpec& spec, int threads)
   e.expandedSize = n * e.terms;
   e.nodes = 1.0;
   for (int q : spec.quadraturePoints) e.nodes *= q;
-  // Each noisy state's germ gets the points of the last parameter, as in mpc::makeGpcSystem.
+  // Each noisy state's germ gets the points of the last parameter, as in apps::makeGpcSystem.
   const int noisePoints = spec.quadraturePoints.empty() ? ddp::GpcSettings::kDefaultQuadraturePoints
                                                         : spec.quadraturePoints.back();
   for (long i = 0; i < noisy; ++i) e.nodes *= noisePoints;
@@ -51,7 +51,7 @@ ResourceEstimate estimateResources(const mpc::ExperimentSpec& spec, int threads)
   // The Monte Carlo s(p) (if chosen) evaluates every germ sample's position at every knot
   // (measured: 10^7 samples made the robot's MPC steps 0.4-1 s).
   const double positions = static_cast<double>(spec.positions.size());
-  const double scaling = spec.scaling == mpc::ScalingSource::MonteCarlo
+  const double scaling = spec.scaling == apps::ScalingSource::MonteCarlo
                              ? static_cast<double>(spec.scalingOptions.samples) * positions
                              : 0.0;
   const double knotOperations = ne * ne * ne +
@@ -63,7 +63,7 @@ ResourceEstimate estimateResources(const mpc::ExperimentSpec& spec, int threads)
   return e;
 }
 
-void requireAffordable(const mpc::ExperimentSpec& spec, int threads, bool force) {
+void requireAffordable(const apps::ExperimentSpec& spec, int threads, bool force) {
   if (force) return;
   const ResourceEstimate e = estimateResources(spec, threads);
   const std::string sizes =

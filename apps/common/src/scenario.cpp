@@ -11,8 +11,8 @@
 #include <sstream>
 #include <vector>
 
+#include "gpcddp/apps/gpc_planner.hpp"
 #include "gpcddp/apps/model_registry.hpp"
-#include "gpcddp/mpc/gpc_planner.hpp"
 #include "gpcddp/uq/gauss_quadrature.hpp"
 
 namespace gpcddp::apps {
@@ -169,7 +169,7 @@ class Reader {
 // the model's domain, else the model is evaluated where it means nothing (a wheel base <= 0
 // wrote NaN into the plan). Samples beyond the bulk are redrawn (montecarlo::sampleParameters).
 void checkParameterDomains(const Reader& in, const ddp::ParametricModel& model,
-                           const mpc::ExperimentSpec& s) {
+                           const apps::ExperimentSpec& s) {
   constexpr double kBulkStd = 4.891638475699;  // two-sided normal tail 1e-6
   const auto names = model.parameterNames();
   for (int i = 0; i < model.parameterSize(); ++i) {
@@ -199,7 +199,7 @@ void checkParameterDomains(const Reader& in, const ddp::ParametricModel& model,
 }
 
 void parseParameters(const Reader& in, const json& root, const ddp::ParametricModel& model,
-                     mpc::ExperimentSpec& s) {
+                     apps::ExperimentSpec& s) {
   const int dp = model.parameterSize();
   // Uncertain parameters, in the model's order.
   const json& params = in.at(root, "parameters", "parameters");
@@ -262,7 +262,7 @@ void parseParameters(const Reader& in, const json& root, const ddp::ParametricMo
   checkParameterDomains(in, model, s);
 }
 
-void parseObstacles(const Reader& in, const json& root, mpc::ExperimentSpec& s) {
+void parseObstacles(const Reader& in, const json& root, apps::ExperimentSpec& s) {
   const int dim = static_cast<int>(s.positions.size());
   const json& obstacles = in.at(root, "obstacles", "obstacles");
   if (!obstacles.is_array() || obstacles.empty())
@@ -285,7 +285,7 @@ void parseObstacles(const Reader& in, const json& root, mpc::ExperimentSpec& s) 
 }
 
 void parseStateBounds(const Reader& in, const json& root, const ddp::ParametricModel& model,
-                      mpc::ExperimentSpec& s) {
+                      apps::ExperimentSpec& s) {
   if (in.has(root, "state_bounds")) {
     const json& bounds = root["state_bounds"];
     if (!bounds.is_array()) in.fail("state_bounds", "must be an array of bound objects");
@@ -312,7 +312,7 @@ void parseStateBounds(const Reader& in, const json& root, const ddp::ParametricM
   }
 }
 
-void parseCostAndControls(const Reader& in, const json& root, mpc::ExperimentSpec& s) {
+void parseCostAndControls(const Reader& in, const json& root, apps::ExperimentSpec& s) {
   const int n = s.model->stateSize(), m = s.model->controlSize();
   const json& cost = in.at(root, "cost", "cost");
   in.onlyKeys(cost, "cost",
@@ -353,7 +353,7 @@ void parseCostAndControls(const Reader& in, const json& root, mpc::ExperimentSpe
   requireWithinBounds(s.safeControl, "safe_control");
 }
 
-void parseSolver(const Reader& in, const json& root, mpc::ExperimentSpec& s) {
+void parseSolver(const Reader& in, const json& root, apps::ExperimentSpec& s) {
   // s(p) refreshes: the spec's defaults (the open-loop plan at every accepted step, each
   // receding-horizon solve once); every_subproblem converged at fewer seeds.
   using Refresh = ddp::SolverOptions::ConstantsRefresh;
@@ -413,7 +413,7 @@ void parseSolver(const Reader& in, const json& root, mpc::ExperimentSpec& s) {
   }
 }
 
-void parseGuide(const Reader& in, const json& root, mpc::ExperimentSpec& s) {
+void parseGuide(const Reader& in, const json& root, apps::ExperimentSpec& s) {
   if (in.has(root, "guide")) {
     const json& g = root["guide"];
     in.onlyKeys(g, "guide", {"enabled", "methods", "clearance", "resolution", "lookahead"});
@@ -447,7 +447,7 @@ void parseGuide(const Reader& in, const json& root, mpc::ExperimentSpec& s) {
     if (enabled) {
       std::shared_ptr<const mpc::GuidePath> path;
       try {
-        path = mpc::makeGuidePath(s);
+        path = apps::makeGuidePath(s);
       } catch (const std::invalid_argument& e) {
         in.fail("guide.resolution", std::string("is too fine for this layout (") + e.what() + ")");
       }
@@ -550,7 +550,7 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
                "seed",
                "layout"});
   Scenario sc;
-  mpc::ExperimentSpec& s = sc.spec;
+  apps::ExperimentSpec& s = sc.spec;
   s.modelName = in.text(root, "model", "model");
   if (!expectedModel.empty() && s.modelName != expectedModel)
     in.fail("model", "is '" + s.modelName + "': this program runs '" + expectedModel + "'");
@@ -618,10 +618,10 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
                 {"source", "samples", "sampling", "randomizations", "reuse_tolerance",
                  "variance_floor", "relaxation", "open_loop_samples"});
     s.scaling = in.choice(sp, "source", "scaling.source",
-                          {scalingSourceName(mpc::ScalingSource::Gaussian),
-                           scalingSourceName(mpc::ScalingSource::MonteCarlo)}) == 0
-                    ? mpc::ScalingSource::Gaussian
-                    : mpc::ScalingSource::MonteCarlo;
+                          {scalingSourceName(apps::ScalingSource::Gaussian),
+                           scalingSourceName(apps::ScalingSource::MonteCarlo)}) == 0
+                    ? apps::ScalingSource::Gaussian
+                    : apps::ScalingSource::MonteCarlo;
     montecarlo::MonteCarloScalingOptions& o = s.scalingOptions;
     if (in.has(sp, "sampling"))
       o.sampling = in.choice(sp, "sampling", "scaling.sampling",
@@ -704,12 +704,12 @@ const char* germSamplingName(montecarlo::GermSampling sampling) {
   return sampling == montecarlo::GermSampling::ScrambledSobol ? "sobol" : "random";
 }
 
-const char* scalingSourceName(mpc::ScalingSource source) {
-  return source == mpc::ScalingSource::MonteCarlo ? "monte_carlo" : "gaussian";
+const char* scalingSourceName(apps::ScalingSource source) {
+  return source == apps::ScalingSource::MonteCarlo ? "monte_carlo" : "gaussian";
 }
 
 std::string resolvedScenarioJson(const Scenario& sc) {
-  const mpc::ExperimentSpec& s = sc.spec;
+  const apps::ExperimentSpec& s = sc.spec;
   const auto paramNames = s.model->parameterNames();
   const auto stateNames = s.model->stateNames();
   json j;

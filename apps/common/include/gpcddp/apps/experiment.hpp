@@ -18,10 +18,10 @@
 #include <string>
 #include <vector>
 
+#include "gpcddp/apps/mpc_controllers.hpp"
 #include "gpcddp/apps/scenario.hpp"
 #include "gpcddp/ddp/gpc/gpc_system.hpp"
 #include "gpcddp/montecarlo/sample_validation.hpp"
-#include "gpcddp/mpc/receding_horizon.hpp"
 
 namespace gpcddp::apps {
 
@@ -57,8 +57,8 @@ struct MethodOutcome {
   /// Receding-horizon methods: how many cycles ended with each mpc::CycleOutcome (0..4).
   std::array<long, 5> cycleOutcomes{};
   bool hasPlan = false;
-  OpenLoopPlan plan;                         ///< gpc_cddp only
-  std::vector<mpc::CyclePrediction> cycles;  ///< gpc_mpc_cddp, realization 0
+  OpenLoopPlan plan;                          ///< gpc_cddp only
+  std::vector<apps::CyclePrediction> cycles;  ///< gpc_mpc_cddp, realization 0
 };
 
 struct ExperimentResult {

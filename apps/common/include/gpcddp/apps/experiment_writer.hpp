@@ -33,7 +33,7 @@ class ExperimentWriter final : public RealizationSink {
 
  private:
   std::unique_ptr<io::H5Writer> writer_;
-  const mpc::ExperimentSpec& spec_;
+  const apps::ExperimentSpec& spec_;
   int realizations_;
   std::map<std::string, std::int64_t> parameterRedraws_;  // per method
 };

@@ -8,7 +8,7 @@
 
 #include <string>
 
-#include "gpcddp/mpc/experiment_spec.hpp"
+#include "gpcddp/apps/experiment_spec.hpp"
 
 namespace gpcddp::apps {
 
@@ -28,10 +28,10 @@ inline constexpr double kOpenLoopIterationLimitSeconds = 1.0;
 inline constexpr double kMpcStepLimitSeconds = 0.5;
 inline constexpr double kNominalOperationsPerSecond = 1e9;
 
-ResourceEstimate estimateResources(const mpc::ExperimentSpec& spec, int threads);
+ResourceEstimate estimateResources(const apps::ExperimentSpec& spec, int threads);
 
 /// Throws UsageError naming the fields that drive an estimate above its limit, with the
 /// estimate and the limit, unless `force`.
-void requireAffordable(const mpc::ExperimentSpec& spec, int threads, bool force);
+void requireAffordable(const apps::ExperimentSpec& spec, int threads, bool force);
 
 }  // namespace gpcddp::apps

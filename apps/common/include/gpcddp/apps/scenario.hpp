@@ -8,13 +8,13 @@
 #include <filesystem>
 #include <string>
 
+#include "gpcddp/apps/experiment_spec.hpp"
 #include "gpcddp/apps/usage_error.hpp"
-#include "gpcddp/mpc/experiment_spec.hpp"
 
 namespace gpcddp::apps {
 
 struct Scenario {
-  mpc::ExperimentSpec spec;
+  apps::ExperimentSpec spec;
   int realizations = 100;
   std::uint64_t seed = 1;
   std::filesystem::path source;
@@ -28,7 +28,7 @@ Scenario parseScenario(const std::string& text, const std::string& expectedModel
                        const std::string& origin);
 
 /// The s(p) source as the scenario file spells it ("gaussian", "monte_carlo").
-const char* scalingSourceName(mpc::ScalingSource source);
+const char* scalingSourceName(apps::ScalingSource source);
 /// "sobol" or "random": the spelling of scaling.sampling in scenario files and HDF5 attributes.
 const char* germSamplingName(montecarlo::GermSampling sampling);
 

@@ -1,7 +1,7 @@
 #pragma once
 // Everything that defines one of the paper's experiments (model, uncertainty, task, obstacles,
-// cost, solver budget): built by the apps from a scenario file, consumed by the planners and
-// controllers of this module.
+// cost, solver budget): built from a scenario file, consumed by the experiment's planners and
+// controllers (gpc_planner.hpp, mpc_controllers.hpp). The library (mpc/) never sees it.
 
 #include <memory>
 #include <string>
@@ -14,8 +14,9 @@
 #include "gpcddp/ddp/state_bound_constraint.hpp"
 #include "gpcddp/montecarlo/monte_carlo_scaling.hpp"
 #include "gpcddp/mpc/guide_path.hpp"
+#include "gpcddp/mpc/receding_horizon_controller.hpp"
 
-namespace gpcddp::mpc {
+namespace gpcddp::apps {
 
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
@@ -84,6 +85,14 @@ struct ExperimentSpec {
   bool mpcWarmStartMultipliers = true;
   /// With mpcWarmStartMultipliers: carry the penalties too (else they restart at penaltyInit).
   bool mpcWarmStartPenalties = false;
+  /// The receding-horizon cycle's settings above, for mpc::RecedingHorizonController.
+  mpc::RecedingHorizonOptions recedingHorizonOptions() const {
+    mpc::RecedingHorizonOptions o;
+    o.firstMaxIterations = mpcFirstMaxIterations;
+    o.warmStartMultipliers = mpcWarmStartMultipliers;
+    o.warmStartPenalties = mpcWarmStartPenalties;
+    return o;
+  }
   /// s(p): chi2inv(p, dim) (the default when a scenario names none), or Monte Carlo as in the
   /// paper (both scenarios).
   ScalingSource scaling = ScalingSource::Gaussian;
@@ -108,10 +117,10 @@ struct ExperimentSpec {
   /// the gPC MPC's, deterministicGuidePath the deterministic MPC's (the same path or null: the
   /// paper's deterministic baseline tracks the goal, and a guide planned with the gPC MPC's
   /// clearance would lend it a margin for an uncertainty it does not model).
-  std::shared_ptr<const GuidePath> guidePath, deterministicGuidePath;
-  GuidePathSettings guideSettings;
+  std::shared_ptr<const mpc::GuidePath> guidePath, deterministicGuidePath;
+  mpc::GuidePathSettings guideSettings;
   /// The guide path (one path, whichever methods follow it), or null.
-  const std::shared_ptr<const GuidePath>& anyGuidePath() const {
+  const std::shared_ptr<const mpc::GuidePath>& anyGuidePath() const {
     return guidePath ? guidePath : deterministicGuidePath;
   }
   /// The receding-horizon methods that follow the guide: "gpc_mpc_cddp", "mpc_cddp" or both.
@@ -124,4 +133,4 @@ struct ExperimentSpec {
   double goalTolerance = 0.1;  ///< final position error counted as reached [m]
 };
 
-}  // namespace gpcddp::mpc
+}  // namespace gpcddp::apps

@@ -1,16 +1,16 @@
 #pragma once
-// gPC CDDP over a horizon (the paper's Section III-B): the gPC-expanded dynamics, the expected
-// cost and the chance constraints assembled into a constrained DDP problem, with the warm-start
-// plumbing the receding-horizon loop needs.
+// gPC CDDP for an experiment (the paper's Section III-B): the gPC-expanded dynamics, the
+// expected cost and the chance constraints of an ExperimentSpec assembled into a constrained DDP
+// problem, the open-loop planner over it, and the guide-path target of a receding-horizon cycle.
 
 #include <memory>
 
+#include "gpcddp/apps/experiment_spec.hpp"
 #include "gpcddp/ddp/constrained_ddp_solver.hpp"
 #include "gpcddp/ddp/gpc/chance_constraint.hpp"
 #include "gpcddp/ddp/quadratic_tracking_cost.hpp"
-#include "gpcddp/mpc/experiment_spec.hpp"
 
-namespace gpcddp::mpc {
+namespace gpcddp::apps {
 
 /// The gPC system of an experiment; measurement noise (if any) adds one Normal initial-state germ
 /// per noisy state so that a reset can carry the measurement covariance.
@@ -27,56 +27,70 @@ std::shared_ptr<ddp::ConfidenceScaling> makeScaling(const ExperimentSpec& spec,
                                                     std::uint64_t seed,
                                                     const ddp::ConfidenceScaling* germs = nullptr);
 
+/// The gPC CDDP problem of a spec over a horizon, with handles on the parts a caller changes or
+/// reads between solves (the cost's target, the chance constraints' s(p)).
+class GpcProblem {
+ public:
+  /// options: the solves' (their refresh policy selects the s(p) reuse, their tolerance grows
+  /// the radii); germs: as for makeScaling.
+  GpcProblem(const ExperimentSpec& spec, std::shared_ptr<const ddp::GpcSystem> system, int horizon,
+             const ddp::SolverOptions& options, std::uint64_t seed,
+             const ddp::ConfidenceScaling* germs = nullptr);
+
+  /// Sets the desired state of every knot (deterministic, n entries: the mean terms of the
+  /// expected cost's target), in place of spec.goal.
+  void setTarget(const VectorXd& x);
+
+  const ddp::OptimalControlProblem& problem() const { return problem_; }
+  const ddp::GpcSystem& system() const { return *system_; }
+  /// The chance constraints on the obstacles (null without obstacles).
+  const std::shared_ptr<ddp::GpcChanceConstraints>& constraints() const { return constraints_; }
+  /// The s(p) source of the chance constraints (null without obstacles).
+  const std::shared_ptr<ddp::ConfidenceScaling>& scaling() const { return scaling_; }
+
+ private:
+  std::shared_ptr<const ddp::GpcSystem> system_;
+  std::shared_ptr<ddp::QuadraticTrackingCost> cost_;
+  VectorXd expandedTarget_;
+  std::shared_ptr<ddp::ConfidenceScaling> scaling_;
+  std::shared_ptr<ddp::GpcChanceConstraints> constraints_;
+  ddp::OptimalControlProblem problem_;
+};
+
+/// gPC CDDP over a horizon: a GpcProblem and its solver (the open-loop plan, the plan before a
+/// receding horizon starts).
 class GpcPlanner {
  public:
-  /// germs: as for makeScaling.
   GpcPlanner(const ExperimentSpec& spec, std::shared_ptr<const ddp::GpcSystem> system, int horizon,
              const ddp::SolverOptions& options, std::uint64_t seed,
              const ddp::ConfidenceScaling* germs = nullptr);
 
   /// Solves from expanded state X0 with the initial controls (m x horizon).
   const ddp::SolverResult& solve(const VectorXd& X0, const MatrixXd& controls);
-  /// Warm start of the multipliers for the next solve.
-  void warmStart(const MatrixXd& multipliers, const MatrixXd& penalties);
-  /// Sets the desired state of every knot (deterministic, n entries: the mean terms of the
-  /// expected cost's target), in place of spec.goal.
-  void setTarget(const VectorXd& x);
+  void setTarget(const VectorXd& x) { problem_.setTarget(x); }
 
-  const ddp::GpcSystem& system() const { return *system_; }
-  const ddp::GpcChanceConstraints& constraints() const { return *constraints_; }
-  /// The s(p) source of the chance constraints (null without obstacles).
-  const std::shared_ptr<ddp::ConfidenceScaling>& scaling() const { return scaling_; }
+  const ddp::GpcSystem& system() const { return problem_.system(); }
+  const ddp::GpcChanceConstraints& constraints() const { return *problem_.constraints(); }
+  const std::shared_ptr<ddp::ConfidenceScaling>& scaling() const { return problem_.scaling(); }
   ddp::ConstrainedDdpSolver& solver() { return solver_; }
   const ddp::SolverResult& result() const { return solver_.result(); }
-  int horizon() const { return horizon_; }
+  int horizon() const { return problem_.problem().horizon; }
 
  private:
-  static ddp::OptimalControlProblem makeProblem(
-      const ExperimentSpec& spec, const std::shared_ptr<const ddp::GpcSystem>& system, int horizon,
-      const std::shared_ptr<ddp::GpcChanceConstraints>& constraints,
-      const std::shared_ptr<ddp::QuadraticTrackingCost>& cost, double tolerance);
-  std::shared_ptr<const ddp::GpcSystem> system_;
-  int horizon_;
-  std::shared_ptr<ddp::QuadraticTrackingCost> cost_;
-  VectorXd expandedTarget_;
-  std::shared_ptr<ddp::ConfidenceScaling> scaling_;
-  std::shared_ptr<ddp::GpcChanceConstraints> constraints_;
+  GpcProblem problem_;
   ddp::ConstrainedDdpSolver solver_;
 };
 
-/// Shifts a warm start by one knot: column k+1 -> k, the last column repeated.
-MatrixXd shiftColumns(const MatrixXd& m);
-
 /// The guide path of a spec (its start, goal, obstacles and guideSettings), or null when none
 /// exists with that clearance on the grid.
-std::shared_ptr<const GuidePath> makeGuidePath(const ExperimentSpec& spec);
+std::shared_ptr<const mpc::GuidePath> makeGuidePath(const ExperimentSpec& spec);
 
 /// The target of a receding-horizon cycle from state x along `guide` (one of the spec's):
 /// advances `progress` (arc length, never decreasing) to the projection of x's position and
 /// returns spec.goal with its positions replaced by the farthest guide point that x's position
 /// sees with half the guide's clearance (GuidePath::visibleAhead): the goal itself wherever the
 /// straight line to it is free, so that the guide changes nothing there.
-VectorXd guideTarget(const ExperimentSpec& spec, const GuidePath& guide, const VectorXd& state,
+VectorXd guideTarget(const ExperimentSpec& spec, const mpc::GuidePath& guide, const VectorXd& state,
                      double& progress);
 
-}  // namespace gpcddp::mpc
+}  // namespace gpcddp::apps

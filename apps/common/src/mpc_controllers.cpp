@@ -1,4 +1,4 @@
-#include "gpcddp/mpc/receding_horizon.hpp"
+#include "gpcddp/apps/mpc_controllers.hpp"
 
 #include <boost/random/normal_distribution.hpp>
 #include <chrono>
@@ -8,16 +8,11 @@
 #include "gpcddp/ddp/state_bound_constraint.hpp"
 #include "gpcddp/montecarlo/random_stream.hpp"
 
-namespace gpcddp::mpc {
+namespace gpcddp::apps {
 namespace {
 
 bool hasNoise(const ExperimentSpec& spec) {
   return spec.measurementNoiseStd.size() > 0 && spec.measurementNoiseStd.maxCoeff() > 0.0;
-}
-
-// Column k + 1 -> k, the last column repeated.
-void shiftInPlace(MatrixXd& m) {
-  for (Eigen::Index j = 0; j + 1 < m.cols(); ++j) m.col(j) = m.col(j + 1);
 }
 
 double secondsSince(std::chrono::steady_clock::time_point t) {
@@ -48,102 +43,44 @@ MatrixXd safeControls(const ExperimentSpec& spec, int horizon) {
       .replicate(1, horizon);
 }
 
-WarmStart::WarmStart(const MatrixXd& controls, int rows)
-    : controls_(controls),
-      applied_(controls),
-      multipliers_(MatrixXd::Zero(rows, controls.cols() + 1)),
-      penalties_(MatrixXd::Zero(rows, controls.cols() + 1)) {}
-
-void WarmStart::applyMultipliers(ddp::ConstrainedDdpSolver& solver, bool enabled,
-                                 bool withPenalties) {
-  if (!enabled || !hasMultipliers_ || multipliers_.rows() == 0) return;
-  if (withPenalties) {
-    solver.warmStartMultipliers(multipliers_, penalties_);
-    return;
-  }
-  initialPenalties_.setConstant(penalties_.rows(), penalties_.cols(), solver.options().penaltyInit);
-  solver.warmStartMultipliers(multipliers_, initialPenalties_);
-}
-
-void WarmStart::takeMultipliers(const ddp::SolverResult& result) {
-  multipliers_ = result.multipliers;
-  penalties_ = result.penalties;
-  hasMultipliers_ = true;
-}
-
-void WarmStart::shiftFrom(const MatrixXd& applied, const ddp::SolverResult& result) {
-  applied_ = applied;
-  shiftInPlace(applied_);
-  controls_ = result.controls;
-  shiftInPlace(controls_);
-  multipliers_ = result.multipliers;
-  penalties_ = result.penalties;
-  shiftInPlace(multipliers_);
-  shiftInPlace(penalties_);
-  hasMultipliers_ = true;
-}
-
-RecedingHorizonCycle::RecedingHorizonCycle(const ExperimentSpec& spec, int stateSize,
-                                           int constraintRows, const ddp::SolverResult* initialPlan)
-    : spec_(spec),
-      warm_(initialPlan ? initialPlan->controls : initialControls(spec, spec.predictionHorizon),
-            constraintRows),
-      selector_(stateSize, spec.model->controlSize(), spec.predictionHorizon),
-      safe_(safeControls(spec, spec.predictionHorizon)),
-      warmFromPlan_(initialPlan != nullptr) {
-  if (initialPlan) warm_.takeMultipliers(*initialPlan);
-}
-
-const ddp::SolverResult& RecedingHorizonCycle::run(ddp::ConstrainedDdpSolver& solver, int k,
-                                                   const VectorXd& x0) {
-  warm_.applyMultipliers(solver, spec_.mpcWarmStartMultipliers, spec_.mpcWarmStartPenalties);
-  // The first solve starts cold and gets a larger budget; later ones are warm-started.
-  const bool previous = k > 0 || warmFromPlan_;
-  solver.options().maxIterations =
-      previous ? spec_.mpcSolver.maxIterations : spec_.mpcFirstMaxIterations;
-  const ddp::SolverResult& r = solver.solve(x0, warm_.controls());
-  // The previous plan: the last cycle's, shifted, or the plan made before the start.
-  outcome_ = selector_.select(solver, x0, previous ? &warm_.applied() : nullptr, safe_,
-                              spec_.mpcSolver.constraintTolerance);
-  if (outcome_ == CycleOutcome::LeastViolation) status_ |= kUnsafeCycle;
-  warm_.shiftFrom(selector_.controls(), r);
-  return r;
-}
-
 GpcMpcController::GpcMpcController(const ExperimentSpec& spec, std::uint64_t seed, int realization,
                                    std::vector<CyclePrediction>* cycles,
                                    const ddp::SolverResult* initialPlan,
                                    const ddp::ConfidenceScaling* germs)
     : spec_(spec),
       system_(makeGpcSystem(spec, hasNoise(spec))),
-      planner_(spec, system_, spec.predictionHorizon, spec.mpcSolver, seed, germs),
+      problem_(spec, system_, spec.predictionHorizon, spec.mpcSolver, seed, germs),
+      // Reset: mean := measurement, higher coefficients := 0 (or the measurement-noise terms).
+      controller_(
+          problem_.problem(), spec.mpcSolver,
+          [system = system_](const VectorXd& measured, VectorXd& X0) {
+            X0 = system->initialCoefficients(measured);
+          },
+          initialControls(spec, spec.predictionHorizon), safeControls(spec, spec.predictionHorizon),
+          spec.recedingHorizonOptions(), initialPlan),
       cycles_(cycles),
       seed_(seed),
-      realization_(realization),
-      cycle_(spec, system_->expandedSize(), planner_.solver().problem().constraintRows(),
-             initialPlan) {}
+      realization_(realization) {}
 
 double GpcMpcController::control(int k, const VectorXd& x, VectorXd& u) {
   const auto start = std::chrono::steady_clock::now();
   const VectorXd measured = measuredState(spec_, seed_, realization_, k, x);
-  // Reset: mean := measurement, higher coefficients := 0 (or the measurement-noise terms).
-  const VectorXd X0 = system_->initialCoefficients(measured);
   if (spec_.guidePath)
-    planner_.setTarget(guideTarget(spec_, *spec_.guidePath, measured, progress_));
-  const ddp::SolverResult& r = cycle_.run(planner_.solver(), k, X0);
-  u = cycle_.controls().col(0);
+    problem_.setTarget(guideTarget(spec_, *spec_.guidePath, measured, progress_));
+  u = controller_.control(measured);
   if (cycles_) {
+    const ddp::SolverResult& r = controller_.lastResult();
     CyclePrediction c;
-    const MatrixXd& states = cycle_.states();
+    const MatrixXd& states = controller_.predictedStates();
     c.mean.resize(system_->stateSize(), states.cols());
     for (Eigen::Index j = 0; j < states.cols(); ++j) {
       c.mean.col(j) = system_->mean(states.col(j));
       c.covariance.push_back(system_->covariance(states.col(j)));
     }
     c.scaling = spec_.obstacles.empty() ? VectorXd::Zero(states.cols())
-                                        : planner_.constraints().scalingPerKnot();
+                                        : problem_.constraints()->scalingPerKnot();
     c.solverStatus = static_cast<int>(r.status);
-    c.outcome = static_cast<int>(cycle_.outcome());
+    c.outcome = static_cast<int>(controller_.outcome());
     cycles_->push_back(std::move(c));
   }
   return secondsSince(start);
@@ -184,8 +121,10 @@ DeterministicMpcController::DeterministicMpcController(const ExperimentSpec& spe
       seed_(seed),
       realization_(realization),
       cost_(makeDeterministicCost(spec)),
-      solver_(makeDeterministicProblem(spec, spec.predictionHorizon, cost_), spec.mpcSolver),
-      cycle_(spec, spec.model->stateSize(), solver_.problem().constraintRows(), initialPlan) {}
+      controller_(makeDeterministicProblem(spec, spec.predictionHorizon, cost_), spec.mpcSolver,
+                  mpc::identityReset(), initialControls(spec, spec.predictionHorizon),
+                  safeControls(spec, spec.predictionHorizon), spec.recedingHorizonOptions(),
+                  initialPlan) {}
 
 double DeterministicMpcController::control(int k, const VectorXd& x, VectorXd& u) {
   const auto start = std::chrono::steady_clock::now();
@@ -194,8 +133,7 @@ double DeterministicMpcController::control(int k, const VectorXd& x, VectorXd& u
   if (spec_.deterministicGuidePath)
     cost_->setDesiredColumn(0,
                             guideTarget(spec_, *spec_.deterministicGuidePath, measured, progress_));
-  cycle_.run(solver_, k, measured);
-  u = cycle_.controls().col(0);
+  u = controller_.control(measured);
   return secondsSince(start);
 }
 
@@ -250,4 +188,4 @@ std::unique_ptr<montecarlo::ControllerInstance> DeterministicMpcPolicy::start(
                                                       plan_ ? &*plan_ : nullptr);
 }
 
-}  // namespace gpcddp::mpc
+}  // namespace gpcddp::apps

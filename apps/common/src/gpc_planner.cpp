@@ -1,4 +1,4 @@
-#include "gpcddp/mpc/gpc_planner.hpp"
+#include "gpcddp/apps/gpc_planner.hpp"
 
 #include "gpcddp/ddp/gpc/gpc_cost.hpp"
 #include "gpcddp/ddp/gpc/gpc_dynamics.hpp"
@@ -6,7 +6,7 @@
 #include "gpcddp/ddp/quadratic_tracking_cost.hpp"
 #include "gpcddp/montecarlo/monte_carlo_scaling.hpp"
 
-namespace gpcddp::mpc {
+namespace gpcddp::apps {
 
 std::shared_ptr<ddp::GpcSystem> makeGpcSystem(const ExperimentSpec& spec,
                                               bool withMeasurementNoise) {
@@ -51,28 +51,10 @@ std::shared_ptr<ddp::ConfidenceScaling> makeScaling(const ExperimentSpec& spec,
   return std::make_shared<ddp::GaussianScaling>();
 }
 
-ddp::OptimalControlProblem GpcPlanner::makeProblem(
-    const ExperimentSpec& spec, const std::shared_ptr<const ddp::GpcSystem>& system, int horizon,
-    const std::shared_ptr<ddp::GpcChanceConstraints>& constraints,
-    const std::shared_ptr<ddp::QuadraticTrackingCost>& cost, double tolerance) {
-  ddp::OptimalControlProblem p;
-  p.dynamics = std::make_shared<ddp::GpcDynamics>(system);
-  p.cost = cost;
-  if (constraints) p.constraints.push_back(constraints);
-  if (!spec.stateBounds.empty())
-    p.constraints.push_back(std::make_shared<ddp::GpcStateBoundConstraints>(
-        system, ddp::tightenedStateBounds(spec.stateBounds, tolerance), spec.probability));
-  p.controlLower = spec.controlLower;
-  p.controlUpper = spec.controlUpper;
-  p.horizon = horizon;
-  return p;
-}
-
 namespace {
 // The solver accepts a constraint violation up to its tolerance; in the distance form that is a
 // length, so the radii grow by it and a converged plan keeps the confidence region outside the
-// true obstacle rather than up to a tolerance inside it (the state bounds narrow by it likewise,
-// in makeProblem).
+// true obstacle rather than up to a tolerance inside it (the state bounds narrow by it likewise).
 std::shared_ptr<ddp::GpcChanceConstraints> makeConstraints(
     const ExperimentSpec& spec, const std::shared_ptr<const ddp::GpcSystem>& system,
     const std::shared_ptr<ddp::ConfidenceScaling>& scaling, double tolerance) {
@@ -85,45 +67,54 @@ std::shared_ptr<ddp::GpcChanceConstraints> makeConstraints(
 }
 }  // namespace
 
-GpcPlanner::GpcPlanner(const ExperimentSpec& spec, std::shared_ptr<const ddp::GpcSystem> system,
+GpcProblem::GpcProblem(const ExperimentSpec& spec, std::shared_ptr<const ddp::GpcSystem> system,
                        int horizon, const ddp::SolverOptions& options, std::uint64_t seed,
                        const ddp::ConfidenceScaling* germs)
     : system_(std::move(system)),
-      horizon_(horizon),
       cost_(ddp::makeExpectedCost(*system_, spec.stateWeight, spec.terminalWeight,
                                   spec.controlWeight, spec.goal)),
       expandedTarget_(VectorXd::Zero(system_->expandedSize())),
       scaling_(spec.obstacles.empty() ? nullptr
                                       : makeScaling(spec, *system_, options, seed, germs)),
-      constraints_(makeConstraints(spec, system_, scaling_, options.constraintTolerance)),
-      solver_(makeProblem(spec, system_, horizon, constraints_, cost_, options.constraintTolerance),
-              options) {
+      constraints_(makeConstraints(spec, system_, scaling_, options.constraintTolerance)) {
   if (spec.controlReference.size() > 0) cost_->setControlReference(spec.controlReference);
+  problem_.dynamics = std::make_shared<ddp::GpcDynamics>(system_);
+  problem_.cost = cost_;
+  if (constraints_) problem_.constraints.push_back(constraints_);
+  if (!spec.stateBounds.empty())
+    problem_.constraints.push_back(std::make_shared<ddp::GpcStateBoundConstraints>(
+        system_, ddp::tightenedStateBounds(spec.stateBounds, options.constraintTolerance),
+        spec.probability));
+  problem_.controlLower = spec.controlLower;
+  problem_.controlUpper = spec.controlUpper;
+  problem_.horizon = horizon;
 }
 
-void GpcPlanner::setTarget(const VectorXd& x) {
+void GpcProblem::setTarget(const VectorXd& x) {
   for (int i = 0; i < system_->stateSize(); ++i) expandedTarget_[system_->index(i, 0)] = x[i];
   cost_->setDesiredColumn(0, expandedTarget_);
 }
+
+GpcPlanner::GpcPlanner(const ExperimentSpec& spec, std::shared_ptr<const ddp::GpcSystem> system,
+                       int horizon, const ddp::SolverOptions& options, std::uint64_t seed,
+                       const ddp::ConfidenceScaling* germs)
+    : problem_(spec, std::move(system), horizon, options, seed, germs),
+      solver_(problem_.problem(), options) {}
 
 const ddp::SolverResult& GpcPlanner::solve(const VectorXd& X0, const MatrixXd& controls) {
   return solver_.solve(X0, controls);
 }
 
-void GpcPlanner::warmStart(const MatrixXd& multipliers, const MatrixXd& penalties) {
-  solver_.warmStartMultipliers(multipliers, penalties);
-}
-
-std::shared_ptr<const GuidePath> makeGuidePath(const ExperimentSpec& spec) {
-  auto path = GuidePath::plan(spec.positionOf(spec.x0), spec.positionOf(spec.goal), spec.obstacles,
-                              spec.guideSettings);
+std::shared_ptr<const mpc::GuidePath> makeGuidePath(const ExperimentSpec& spec) {
+  auto path = mpc::GuidePath::plan(spec.positionOf(spec.x0), spec.positionOf(spec.goal),
+                                   spec.obstacles, spec.guideSettings);
   if (!path) return nullptr;
-  return std::make_shared<const GuidePath>(std::move(*path));
+  return std::make_shared<const mpc::GuidePath>(std::move(*path));
 }
 
-VectorXd guideTarget(const ExperimentSpec& spec, const GuidePath& guide, const VectorXd& state,
+VectorXd guideTarget(const ExperimentSpec& spec, const mpc::GuidePath& guide, const VectorXd& state,
                      double& progress) {
-  const GuidePathSettings& settings = spec.guideSettings;
+  const mpc::GuidePathSettings& settings = spec.guideSettings;
   const VectorXd z = spec.positionOf(state);
   progress = guide.project(z, progress);
   const VectorXd carrot =
@@ -135,12 +126,4 @@ VectorXd guideTarget(const ExperimentSpec& spec, const GuidePath& guide, const V
   return target;
 }
 
-MatrixXd shiftColumns(const MatrixXd& m) {
-  MatrixXd out(m.rows(), m.cols());
-  if (m.cols() == 0) return out;
-  out.leftCols(m.cols() - 1) = m.rightCols(m.cols() - 1);
-  out.col(m.cols() - 1) = m.col(m.cols() - 1);
-  return out;
-}
-
-}  // namespace gpcddp::mpc
+}  // namespace gpcddp::apps

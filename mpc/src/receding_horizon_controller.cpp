@@ -1,0 +1,112 @@
+#include "gpcddp/mpc/receding_horizon_controller.hpp"
+
+#include <stdexcept>
+#include <string>
+
+namespace gpcddp::mpc {
+
+ResetPolicy identityReset() {
+  return [](const VectorXd& measured, VectorXd& initial) { initial = measured; };
+}
+
+void shiftColumnsInPlace(MatrixXd& m) {
+  for (Eigen::Index j = 0; j + 1 < m.cols(); ++j) m.col(j) = m.col(j + 1);
+}
+
+WarmStart::WarmStart(const MatrixXd& controls, int rows)
+    : controls_(controls),
+      applied_(controls),
+      multipliers_(MatrixXd::Zero(rows, controls.cols() + 1)),
+      penalties_(MatrixXd::Zero(rows, controls.cols() + 1)),
+      initialPenalties_(MatrixXd::Zero(rows, controls.cols() + 1)) {}
+
+void WarmStart::applyMultipliers(ddp::ConstrainedDdpSolver& solver, bool enabled,
+                                 bool withPenalties) {
+  if (!enabled || !hasMultipliers_ || multipliers_.rows() == 0) return;
+  if (withPenalties) {
+    solver.warmStartMultipliers(multipliers_, penalties_);
+    return;
+  }
+  initialPenalties_.setConstant(solver.options().penaltyInit);
+  solver.warmStartMultipliers(multipliers_, initialPenalties_);
+}
+
+void WarmStart::takeMultipliers(const ddp::SolverResult& result) {
+  multipliers_ = result.multipliers;
+  penalties_ = result.penalties;
+  hasMultipliers_ = true;
+}
+
+void WarmStart::shiftFrom(const MatrixXd& applied, const ddp::SolverResult& result) {
+  applied_ = applied;
+  shiftColumnsInPlace(applied_);
+  controls_ = result.controls;
+  shiftColumnsInPlace(controls_);
+  multipliers_ = result.multipliers;
+  penalties_ = result.penalties;
+  shiftColumnsInPlace(multipliers_);
+  shiftColumnsInPlace(penalties_);
+  hasMultipliers_ = true;
+}
+
+namespace {
+const MatrixXd& checkedControls(const MatrixXd& controls, const ddp::OptimalControlProblem& p,
+                                const char* what) {
+  if (controls.rows() != p.controlSize() || controls.cols() != p.horizon)
+    throw std::invalid_argument(std::string("RecedingHorizonController: ") + what + " must be " +
+                                std::to_string(p.controlSize()) + " x " +
+                                std::to_string(p.horizon) + " (controls x horizon), is " +
+                                std::to_string(controls.rows()) + " x " +
+                                std::to_string(controls.cols()));
+  return controls;
+}
+}  // namespace
+
+RecedingHorizonController::RecedingHorizonController(
+    ddp::OptimalControlProblem problem, const ddp::SolverOptions& options, ResetPolicy reset,
+    const MatrixXd& initialControls, const MatrixXd& safeControls,
+    const RecedingHorizonOptions& cycle, const ddp::SolverResult* initialPlan)
+    : solver_(std::move(problem), options),
+      reset_(std::move(reset)),
+      cycle_(cycle),
+      regularMaxIterations_(options.maxIterations),
+      warm_(initialPlan ? initialPlan->controls
+                        : checkedControls(initialControls, solver_.problem(), "initialControls"),
+            solver_.problem().constraintRows()),
+      selector_(solver_.problem().stateSize(), solver_.problem().controlSize(),
+                solver_.problem().horizon),
+      safe_(checkedControls(safeControls, solver_.problem(), "safeControls")),
+      initial_(VectorXd::Zero(solver_.problem().stateSize())),
+      u_(VectorXd::Zero(solver_.problem().controlSize())),
+      warmFromPlan_(initialPlan != nullptr) {
+  if (!reset_) throw std::invalid_argument("RecedingHorizonController: no reset policy");
+  if (cycle_.firstMaxIterations < 1)
+    throw std::invalid_argument("RecedingHorizonController: firstMaxIterations must be >= 1");
+  if (initialPlan) {
+    checkedControls(initialPlan->controls, solver_.problem(), "initialPlan's controls");
+    warm_.takeMultipliers(*initialPlan);
+  }
+}
+
+const VectorXd& RecedingHorizonController::control(const VectorXd& measured) {
+  reset_(measured, initial_);
+  if (initial_.size() != solver_.problem().stateSize())
+    throw std::invalid_argument("RecedingHorizonController: the reset gave a state of size " +
+                                std::to_string(initial_.size()) + ", the problem's is " +
+                                std::to_string(solver_.problem().stateSize()));
+  warm_.applyMultipliers(solver_, cycle_.warmStartMultipliers, cycle_.warmStartPenalties);
+  // Without a previous plan the solve starts cold and gets the larger budget.
+  const bool previous = cycles_ > 0 || warmFromPlan_;
+  solver_.options().maxIterations = previous ? regularMaxIterations_ : cycle_.firstMaxIterations;
+  const ddp::SolverResult& r = solver_.solve(initial_, warm_.controls());
+  // The previous plan: the last cycle's, shifted, or the plan made before the start.
+  outcome_ = selector_.select(solver_, initial_, previous ? &warm_.applied() : nullptr, safe_,
+                              solver_.options().constraintTolerance);
+  if (outcome_ == CycleOutcome::LeastViolation) status_ |= kUnsafeCycle;
+  warm_.shiftFrom(selector_.controls(), r);
+  u_ = selector_.controls().col(0);
+  ++cycles_;
+  return u_;
+}
+
+}  // namespace gpcddp::mpc
