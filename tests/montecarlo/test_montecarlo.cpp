@@ -5,6 +5,7 @@
 #include <tbb/global_control.h>
 #include "../support/carrier_model.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <algorithm>
 #include <boost/math/distributions/chi_squared.hpp>
@@ -273,10 +274,14 @@ TEST(SampleValidation, RobotOpenLoopMomentsMatchGpcPrediction) {
   Prediction prediction;
   MonteCarloScaling scaling(*system, 50000, 8);
   prediction.scaling.resize(N + 1);
+  Eigen::VectorXd sLower(N + 1), sUpper(N + 1);  // the estimator's 95 % interval of s(p)
   for (int k = 0; k <= N; ++k) {
     prediction.mean.push_back(system->mean(X));
     prediction.covariance.push_back(system->covariance(X));
-    prediction.scaling[k] = scaling.estimate(*system, {0, 1}, X, 0.95).quantile.value;
+    const ScalingEstimate e = scaling.estimate(*system, {0, 1}, X, 0.95);
+    prediction.scaling[k] = e.quantile.value;
+    sLower[k] = e.quantile.lower;
+    sUpper[k] = e.quantile.upper;
     if (k < N) {
       f.calc(*data, X, controls.col(k));
       X = data->xNext;
@@ -291,13 +296,40 @@ TEST(SampleValidation, RobotOpenLoopMomentsMatchGpcPrediction) {
   for (int k = 1; k <= N; ++k) {
     EXPECT_LT(st.meanError[k], 0.1) << k;         // in units of the empirical std
     EXPECT_LT(st.stdRelativeError[k], 0.1) << k;  // the propagation test's tolerance for r = 3
-    // Coverage of the predicted 95 % region: >= p within 4 binomial standard errors while the
-    // expansion is accurate (k <= 20); later the r = 3 truncation (the std is a few per cent
-    // low by knot 60, see the propagation test) costs a few points of coverage.
+    // Coverage of the predicted region {(z - zbar)^T Sigma^-1 (z - zbar) <= s}, counted here
+    // again (the Mahalanobis distance of each realization; a direction without spread, as at
+    // knot 1 where the heading is still exact, has no weight) at s and at both ends of the
+    // estimator's interval for s.
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> predicted(
+        prediction.covariance[k].topLeftCorner(2, 2));
+    long inside = 0, insideLower = 0, insideUpper = 0;
+    for (const auto& r : runs) {
+      const Eigen::Vector2d e = predicted.eigenvectors().transpose() *
+                                (r.states.col(k).head(2) - prediction.mean[k].head(2));
+      double d2 = 0.0;
+      for (int a = 0; a < 2; ++a)
+        if (predicted.eigenvalues()[a] > 1e-10 * predicted.eigenvalues()[1])
+          d2 += e[a] * e[a] / predicted.eigenvalues()[a];
+      inside += d2 <= prediction.scaling[k];
+      insideLower += d2 <= sLower[k];
+      insideUpper += d2 <= sUpper[k];
+    }
+    EXPECT_NEAR(st.coverage[k], static_cast<double>(inside) / R, 1.5 / R) << k;
+    // p is a coverage the realizations allow: inside the binomial interval of the coverage at
+    // s's upper end from above, of the one at its lower end from below. Where the expansion is
+    // accurate (k <= 20: the spread within the empirical std's own error) that must hold; later
+    // the r = 3 truncation leaves the predicted spread short (the propagation test), and the
+    // coverage may fall below p only where the predicted lambda_max is below the empirical one.
+    const bool pAllowed = clopperPearson(insideUpper, R).upper >= 0.95 &&
+                          clopperPearson(insideLower, R).lower <= 0.95;
     if (k <= 20) {
-      EXPECT_GT(st.coverage[k], 0.95 - 4 * std::sqrt(0.95 * 0.05 / R)) << k;
-    } else {
-      EXPECT_GT(st.coverage[k], 0.90) << k;
+      EXPECT_TRUE(pAllowed) << "knot " << k << ": coverage " << st.coverage[k];
+    } else if (clopperPearson(insideUpper, R).upper < 0.95) {
+      const double empirical =
+          Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(st.covariance[k].topLeftCorner(2, 2))
+              .eigenvalues()[1];
+      EXPECT_LT(predicted.eigenvalues()[1], empirical)
+          << "knot " << k << ": coverage " << st.coverage[k];
     }
   }
   int inside30 = 0, anyKnot = 0;
