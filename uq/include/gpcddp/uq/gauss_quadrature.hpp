@@ -30,8 +30,8 @@ struct QuadratureRule {
 /// nodes near the ends and tiny weights keep their relative accuracy: tested against 50-digit
 /// references up to n = 10000 at ~1e-13 relative in the weights and 1e-15 in the nodes
 /// (absolute below 1e-3). Initial guesses come from marching the roots with the polynomials'
-/// differential equation (eigenvalues of J for n < 65). O(n^2) time, O(n) memory: 18-60 ms at
-/// n = 10000. See docs/algorithms.md ("Gauss rules at any n").
+/// differential equation (eigenvalues of J for n < 65). O(n^2) time, O(n) memory (timings in
+/// docs/performance.md). See docs/algorithms.md ("Gauss rules at any n").
 /// Throws std::invalid_argument unless n >= 1, and std::runtime_error, naming the family and n,
 /// where a rule cannot be computed in double precision (parameters near the double range, e.g.
 /// alpha = 1e300); the result is never non-finite.
