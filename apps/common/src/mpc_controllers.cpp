@@ -47,7 +47,7 @@ GpcMpcController::GpcMpcController(const ExperimentSpec& spec, std::uint64_t see
                                    std::vector<CyclePrediction>* cycles,
                                    const ddp::SolverResult* initialPlan,
                                    const ddp::ConfidenceScaling* germs)
-    : spec_(spec),
+    : RecedingHorizonInstance(spec, seed, realization),
       system_(makeGpcSystem(spec, hasNoise(spec))),
       problem_(spec, system_, spec.predictionHorizon, spec.mpcSolver, seed, germs),
       // Reset: mean := measurement, higher coefficients := 0 (or the measurement-noise terms).
@@ -58,9 +58,7 @@ GpcMpcController::GpcMpcController(const ExperimentSpec& spec, std::uint64_t see
           },
           initialControls(spec, spec.predictionHorizon), safeControls(spec, spec.predictionHorizon),
           spec.recedingHorizonOptions(), initialPlan),
-      cycles_(cycles),
-      seed_(seed),
-      realization_(realization) {}
+      cycles_(cycles) {}
 
 double GpcMpcController::control(int k, const VectorXd& x, VectorXd& u) {
   const auto start = std::chrono::steady_clock::now();
@@ -117,9 +115,7 @@ ddp::OptimalControlProblem makeDeterministicProblem(const ExperimentSpec& spec, 
 DeterministicMpcController::DeterministicMpcController(const ExperimentSpec& spec,
                                                        std::uint64_t seed, int realization,
                                                        const ddp::SolverResult* initialPlan)
-    : spec_(spec),
-      seed_(seed),
-      realization_(realization),
+    : RecedingHorizonInstance(spec, seed, realization),
       cost_(makeDeterministicCost(spec)),
       controller_(makeDeterministicProblem(spec, spec.predictionHorizon, cost_), spec.mpcSolver,
                   mpc::identityReset(), initialControls(spec, spec.predictionHorizon),

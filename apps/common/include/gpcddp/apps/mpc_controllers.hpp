@@ -31,7 +31,26 @@ struct CyclePrediction {
   int outcome = 0;       ///< mpc::CycleOutcome: what was applied (its prediction is the one above)
 };
 
-class GpcMpcController final : public montecarlo::ControllerInstance {
+/// What both controllers report of their mpc::RecedingHorizonController, and where they measure
+/// (the realization's measurement-noise streams).
+class RecedingHorizonInstance : public montecarlo::ControllerInstance {
+ public:
+  int status() const override { return loop().status(); }
+  int cycleOutcome() const override { return static_cast<int>(loop().outcome()); }
+  /// The solve of the last control() call (iterations, timing breakdown, ...).
+  const ddp::SolverResult& lastResult() const { return loop().lastResult(); }
+
+ protected:
+  RecedingHorizonInstance(const ExperimentSpec& spec, std::uint64_t seed, int realization)
+      : spec_(spec), seed_(seed), realization_(realization) {}
+  virtual const mpc::RecedingHorizonController& loop() const = 0;
+  const ExperimentSpec& spec_;
+  std::uint64_t seed_;
+  int realization_;
+  double progress_ = 0.0;  // along the guide path
+};
+
+class GpcMpcController final : public RecedingHorizonInstance {
  public:
   /// cycles: if set, each cycle's prediction is appended there.
   /// initialPlan (optional): a solve made from x0 before the loop started; the first solve is
@@ -43,41 +62,27 @@ class GpcMpcController final : public montecarlo::ControllerInstance {
                    const ddp::SolverResult* initialPlan = nullptr,
                    const ddp::ConfidenceScaling* germs = nullptr);
   double control(int k, const VectorXd& x, VectorXd& u) override;
-  int status() const override { return controller_.status(); }
-  int cycleOutcome() const override { return static_cast<int>(controller_.outcome()); }
-  /// The solve of the last control() call (iterations, timing breakdown, ...).
-  const ddp::SolverResult& lastResult() const { return controller_.lastResult(); }
 
  private:
-  const ExperimentSpec& spec_;
+  const mpc::RecedingHorizonController& loop() const override { return controller_; }
   std::shared_ptr<ddp::GpcSystem> system_;
   GpcProblem problem_;
   mpc::RecedingHorizonController controller_;
   std::vector<CyclePrediction>* cycles_;
-  std::uint64_t seed_;
-  int realization_;
-  double progress_ = 0.0;  // along the guide path
 };
 
-class DeterministicMpcController final : public montecarlo::ControllerInstance {
+class DeterministicMpcController final : public RecedingHorizonInstance {
  public:
   /// seed, realization: select the measurement-noise streams (the ones the gPC MPC controller
   /// of the same realization uses); initialPlan as for GpcMpcController.
   DeterministicMpcController(const ExperimentSpec& spec, std::uint64_t seed, int realization,
                              const ddp::SolverResult* initialPlan = nullptr);
   double control(int k, const VectorXd& x, VectorXd& u) override;
-  int status() const override { return controller_.status(); }
-  int cycleOutcome() const override { return static_cast<int>(controller_.outcome()); }
-  /// The solve of the last control() call.
-  const ddp::SolverResult& lastResult() const { return controller_.lastResult(); }
 
  private:
-  const ExperimentSpec& spec_;
-  std::uint64_t seed_;
-  int realization_;
+  const mpc::RecedingHorizonController& loop() const override { return controller_; }
   std::shared_ptr<ddp::QuadraticTrackingCost> cost_;
   mpc::RecedingHorizonController controller_;
-  double progress_ = 0.0;
 };
 
 /// Factories over realizations (each realization gets its own controller and solver).
