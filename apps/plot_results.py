@@ -6,6 +6,8 @@ Planar models (the robot's Figure 2, the car):
                        <prefix>_c_gpc_mpc_cycles.png  <prefix>_d_mpc_cddp.png
 3-D models (the quadrotor's Figure 3):
                        <prefix>_a_gpc_cddp.png  <prefix>_b_gpc_mpc_cddp.png
+Any model with a gPC CDDP plan:
+                       <prefix>_e_sobol.png (the position's total Sobol' indices over time)
 
 usage: plot_results.py RESULT.h5 [--out-prefix PREFIX] [--max-realizations K]
 """
@@ -166,6 +168,32 @@ def quadrotor_figures(f, prefix, k_max):
     return out
 
 
+def text(v):
+    return v.decode() if isinstance(v, bytes) else str(v)
+
+
+def sobol_figure(f, prefix):
+    """Total Sobol' indices of the plan's position coordinates per knot, one line per germ."""
+    if "gpc_cddp/plan/sobol_total" not in f:
+        return []
+    total = f["gpc_cddp/plan/sobol_total"][:]
+    germs = [text(g) for g in f["gpc_cddp/plan/sobol_germs"][:]]
+    names = [text(n) for n in f["scenario/state_names"][:]]
+    P = positions(f)
+    t = np.arange(total.shape[0]) * f["scenario"].attrs["dt"]
+    fig, axes = plt.subplots(1, len(P), figsize=(4 * len(P), 3.4), sharey=True)
+    for ax, i in zip(np.atleast_1d(axes), P):
+        for a, germ in enumerate(germs):
+            ax.plot(t, total[:, i, a], lw=1.5, label=germ)
+        ax.set_title(f"{names[i]}: total Sobol' indices (gPC CDDP plan)", fontsize=9)
+        ax.set_xlabel("t [s]")
+        ax.set_ylim(-0.02, 1.02)
+        ax.grid(alpha=0.3)
+    np.atleast_1d(axes)[0].set_ylabel("share of the variance")
+    np.atleast_1d(axes)[0].legend(fontsize=8)
+    return [save(fig, prefix + "_e_sobol.png")]
+
+
 def save(fig, path):
     fig.tight_layout()
     tmp = path + ".partial.png"
@@ -197,6 +225,7 @@ def main():
     planar = len(positions(f)) == 2
     files = planar_figures(f, prefix, args.max_realizations) if planar else \
         quadrotor_figures(f, prefix, args.max_realizations)
+    files += sobol_figure(f, prefix)
     for p in files:
         print("wrote", p)
     return 0

@@ -8,4 +8,5 @@ gpcddp_add_module(uq
     src/tensor_quadrature.cpp
     src/galerkin_projection.cpp
     src/moments.cpp
+    src/sobol_indices.cpp
   PUBLIC_DEPS Eigen3::Eigen Boost::headers)

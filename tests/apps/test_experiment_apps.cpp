@@ -467,6 +467,42 @@ TEST(ExperimentApps, RobotReproducesThePapersStoryAtThreeSeeds) {
     EXPECT_EQ(r.shape("/gpc_mpc_cddp/cycles/outcome"), (std::vector<std::size_t>{60}));
     EXPECT_EQ(r.shape("/gpc_cddp/plan/coeffs"), (std::vector<std::size_t>{61, 3, 10}));
     EXPECT_EQ(r.shape("/basis/multi_indices"), (std::vector<std::size_t>{10, 3}));
+    // Sobol' indices [knot, state, germ] as their definition gives them from the file's own
+    // coefficients, multi-indices and norms: variance shares of the terms in germ a alone
+    // (first) and of all terms involving germ a (total).
+    EXPECT_EQ(r.shape("/gpc_cddp/plan/sobol_total"), (std::vector<std::size_t>{61, 3, 3}));
+    EXPECT_EQ(r.shape("/gpc_mpc_cddp/cycles/sobol_total"),
+              (std::vector<std::size_t>{60, 11, 3, 3}));
+    EXPECT_EQ(r.readStrings("/gpc_cddp/plan/sobol_germs"),
+              (std::vector<std::string>{"d", "r_R", "r_L"}));
+    {
+      const auto coeffs = r.readFlat("/gpc_cddp/plan/coeffs");
+      const auto first = r.readFlat("/gpc_cddp/plan/sobol_first");
+      const auto total = r.readFlat("/gpc_cddp/plan/sobol_total");
+      const auto mi = r.readIntegers("/basis/multi_indices");
+      const Eigen::VectorXd norms = r.readVector("/basis/norms");
+      for (int k : {1, 20, 60})
+        for (int i = 0; i < 3; ++i) {
+          double var = 0.0, f[3] = {0, 0, 0}, t[3] = {0, 0, 0};
+          for (int j = 1; j < 10; ++j) {
+            const double part = std::pow(coeffs[(k * 3 + i) * 10 + j], 2) * norms[j];
+            var += part;
+            int active = 0;
+            for (int a = 0; a < 3; ++a) active += mi[j * 3 + a] != 0;
+            for (int a = 0; a < 3; ++a)
+              if (mi[j * 3 + a] != 0) {
+                t[a] += part;
+                if (active == 1) f[a] += part;
+              }
+          }
+          for (int a = 0; a < 3; ++a) {
+            EXPECT_NEAR(first[(k * 3 + i) * 3 + a], var > 0 ? f[a] / var : 0.0, 1e-12);
+            EXPECT_NEAR(total[(k * 3 + i) * 3 + a], var > 0 ? t[a] / var : 0.0, 1e-12);
+          }
+        }
+      // Knot 0 is deterministic: no germ moves it.
+      for (int i = 0; i < 9; ++i) EXPECT_EQ(total[i], 0.0);
+    }
     // The gPC validity report, and s(p) by Monte Carlo (the default) with its interval and the
     // chi2inv reference beside it (rank 1 at knot 1, where only the heading has spread yet).
     EXPECT_EQ(r.shape("/gpc_cddp/plan/truncation_indicator"), (std::vector<std::size_t>{61, 3}));

@@ -116,3 +116,86 @@ TEST(GpcPropagation, RobotMomentsAgreeWithBruteForceMonteCarloAndImproveWithDegr
   EXPECT_GT(std::sqrt(mc.cov[kSteps](0, 0)), 0.05);
   EXPECT_LT(stdError[2], 0.10);
 }
+
+// Sobol' indices of the gPC from its coefficients against the Saltelli (first-order) and
+// Jansen (total) Monte Carlo estimators on the true model, at knot 30 of the same controls: at
+// r = 6 within four of the estimators' standard errors plus twice the truncation estimate
+// |S(r = 6) - S(r = 5)|, for both position coordinates; the interaction of the tread with the
+// wheel radii (the total index of d in y) converges from below as r grows.
+TEST(GpcPropagation, RobotSobolIndicesAgreeWithMonteCarloEstimatorsOfTheTrueModel) {
+  constexpr int kKnot = 30, kBase = 20000, d = 3;
+  const RandomVariable p = RandomVariable::normalFromVariance(0.2, 1.5e-3);
+  const auto robot = std::make_shared<WheeledRobot>(0.02);
+  auto indicesAtDegree = [&](int r) {
+    const auto system = std::make_shared<GpcSystem>(robot, std::vector<RandomVariable>(3, p),
+                                                    std::vector<UncertainInitialState>{},
+                                                    GpcSettings{r, std::vector<int>(3, 10)});
+    const GpcDynamics f(system);
+    auto data = f.createData();
+    Eigen::VectorXd X = system->initialCoefficients(Eigen::Vector3d::Zero());
+    for (int k = 0; k < kKnot; ++k) {
+      f.calc(*data, X, control(k));
+      X = data->xNext;
+    }
+    return system->sobolIndices(X);
+  };
+  const gpcddp::uq::SobolIndices r3 = indicesAtDegree(3), r5 = indicesAtDegree(5),
+                                 gpcIndices = indicesAtDegree(6);
+
+  auto position = [&](const Eigen::Vector3d& zeta) {
+    Eigen::VectorXd x = Eigen::Vector3d::Zero(), next(3);
+    for (int k = 0; k < kKnot; ++k) {
+      robot->calc(x, control(k), zeta, next);
+      x = next;
+    }
+    return Eigen::Vector2d(x[0], x[1]);
+  };
+  std::mt19937_64 engine(7);
+  std::vector<Eigen::Vector3d> A(kBase), B(kBase);
+  for (int i = 0; i < kBase; ++i)
+    for (int a = 0; a < d; ++a) {
+      A[i][a] = p.sample(engine);
+      B[i][a] = p.sample(engine);
+    }
+  std::vector<Eigen::Vector2d> fA(kBase), fB(kBase);
+  for (int i = 0; i < kBase; ++i) {
+    fA[i] = position(A[i]);
+    fB[i] = position(B[i]);
+  }
+  for (int out = 0; out < 2; ++out) {
+    double mean = 0.0, var = 0.0;
+    for (int i = 0; i < kBase; ++i) mean += (fA[i][out] + fB[i][out]) / (2.0 * kBase);
+    for (int i = 0; i < kBase; ++i)
+      var += (std::pow(fA[i][out] - mean, 2) + std::pow(fB[i][out] - mean, 2)) / (2.0 * kBase);
+    for (int a = 0; a < d; ++a) {
+      // AB_a: A with column a from B.
+      double s1 = 0.0, s1sq = 0.0, st = 0.0, stsq = 0.0;
+      for (int i = 0; i < kBase; ++i) {
+        Eigen::Vector3d mixed = A[i];
+        mixed[a] = B[i][a];
+        const double fAB = position(mixed)[out];
+        const double first = fB[i][out] * (fAB - fA[i][out]);
+        const double total = 0.5 * std::pow(fA[i][out] - fAB, 2);
+        s1 += first;
+        s1sq += first * first;
+        st += total;
+        stsq += total * total;
+      }
+      s1 /= kBase;
+      st /= kBase;
+      const double seFirst = std::sqrt((s1sq / kBase - s1 * s1) / kBase) / var;
+      const double seTotal = std::sqrt((stsq / kBase - st * st) / kBase) / var;
+      const double truncFirst = std::abs(gpcIndices.first(out, a) - r5.first(out, a));
+      const double truncTotal = std::abs(gpcIndices.total(out, a) - r5.total(out, a));
+      EXPECT_NEAR(gpcIndices.first(out, a), s1 / var, 4 * seFirst + 2 * truncFirst)
+          << "first, output " << out << ", germ " << a << " (se " << seFirst << ")";
+      EXPECT_NEAR(gpcIndices.total(out, a), st / var, 4 * seTotal + 2 * truncTotal)
+          << "total, output " << out << ", germ " << a << " (se " << seTotal << ")";
+      if (out == 1 && a == 0)
+        EXPECT_LT(std::abs(gpcIndices.total(1, 0) - st / var), std::abs(r3.total(1, 0) - st / var));
+    }
+  }
+  // Not a trivial split: no germ alone nor no germ at all for the along-track coordinate.
+  EXPECT_GT(gpcIndices.total.row(0).minCoeff(), 0.05);
+  EXPECT_LT(gpcIndices.total.row(0).maxCoeff(), 0.95);
+}

@@ -271,6 +271,26 @@ void ExperimentWriter::finish(const ExperimentResult& res, bool replaceExisting)
           g + "/plan/s_p_gaussian", "units",
           "1 (the Gaussian reference: chi2inv(p, rank of the position covariance), 0 without "
           "spread; = s_p with scaling.source gaussian)");
+      // Sobol' indices per knot, state and germ dimension (the germs: /plan attr sobol_germs).
+      const auto d = static_cast<std::size_t>(sys.germDimension());
+      std::vector<double> first, total;
+      for (int k = 0; k <= N; ++k) {
+        const uq::SobolIndices si = sys.sobolIndices(p.states.col(k));
+        for (int i = 0; i < n; ++i)
+          for (std::size_t a = 0; a < d; ++a) {
+            first.push_back(si.first(i, static_cast<Eigen::Index>(a)));
+            total.push_back(si.total(i, static_cast<Eigen::Index>(a)));
+          }
+      }
+      const std::vector<std::size_t> sobolShape = {static_cast<std::size_t>(N + 1),
+                                                   static_cast<std::size_t>(n), d};
+      w.writeArray(g + "/plan/sobol_first", sobolShape, first.data());
+      w.writeArray(g + "/plan/sobol_total", sobolShape, total.data());
+      w.writeStrings(g + "/plan/sobol_germs", sys.germNames());
+      for (const char* name : {"/plan/sobol_first", "/plan/sobol_total"})
+        w.setAttribute(g + name, "units",
+                       "1 (share of the state's variance; [knot, state, germ], germs in "
+                       "/gpc_cddp/plan/sobol_germs; 0 without spread)");
       w.writeMatrix(g + "/plan/truncation_indicator", truncationIndicator(sys, p.states));
       w.setAttribute(g + "/plan/truncation_indicator", "units",
                      "1 (per knot and state: share of the variance in the degree-r terms)");
@@ -312,6 +332,17 @@ void ExperimentWriter::finish(const ExperimentResult& res, bool replaceExisting)
                    {cycles, h1, static_cast<std::size_t>(n), static_cast<std::size_t>(n)},
                    cov.data());
       w.writeMatrix(g + "/cycles/s_p", scaling);
+      std::vector<double> sobol;
+      for (const auto& c : mo.cycles)
+        for (const auto& t : c.sobolTotal)
+          for (Eigen::Index i = 0; i < t.rows(); ++i)
+            for (Eigen::Index a = 0; a < t.cols(); ++a) sobol.push_back(t(i, a));
+      const auto germs = static_cast<std::size_t>(mo.cycles[0].sobolTotal.front().cols());
+      w.writeArray(g + "/cycles/sobol_total",
+                   {cycles, h1, static_cast<std::size_t>(n), germs}, sobol.data());
+      w.setAttribute(g + "/cycles/sobol_total", "units",
+                     "1 (share of the state's variance; [cycle, knot, state, germ]; the germs "
+                     "the parameters', then the measurement noise's; 0 without spread)");
       w.setAttribute(g + "/cycles/mean", "units", "per state: /scenario/state_units");
       w.setAttribute(g + "/cycles/cov", "units", "(i, j): state_units[i] * state_units[j]");
       w.setAttribute(g + "/cycles/s_p", "units", "1 (squared radius in standard deviations)");

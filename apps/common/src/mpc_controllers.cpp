@@ -74,6 +74,7 @@ double GpcMpcController::control(int k, const VectorXd& x, VectorXd& u) {
     for (Eigen::Index j = 0; j < states.cols(); ++j) {
       c.mean.col(j) = system_->mean(states.col(j));
       c.covariance.push_back(system_->covariance(states.col(j)));
+      c.sobolTotal.push_back(system_->sobolIndices(states.col(j)).total);
     }
     c.scaling = spec_.obstacles.empty() ? VectorXd::Zero(states.cols())
                                         : problem_.constraints()->scalingPerKnot();

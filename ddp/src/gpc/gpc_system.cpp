@@ -106,6 +106,18 @@ Eigen::VectorXd GpcSystem::mean(const Eigen::Ref<const Eigen::VectorXd>& X) cons
   return coefficients(X).col(0);
 }
 
+uq::SobolIndices GpcSystem::sobolIndices(const Eigen::Ref<const Eigen::VectorXd>& X) const {
+  return uq::sobolIndices(coefficients(X), basis_);
+}
+
+std::vector<std::string> GpcSystem::germNames() const {
+  std::vector<std::string> names = model_->parameterNames();
+  const std::vector<std::string> states = model_->stateNames();
+  for (const UncertainInitialState& s : initialStates_)
+    names.push_back("x0:" + states[static_cast<std::size_t>(s.stateIndex)]);
+  return names;
+}
+
 Eigen::MatrixXd GpcSystem::covariance(const Eigen::Ref<const Eigen::VectorXd>& X) const {
   return uq::expansionCovariance(coefficients(X), basis_.norms());
 }

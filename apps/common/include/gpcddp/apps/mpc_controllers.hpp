@@ -27,6 +27,7 @@ struct CyclePrediction {
   MatrixXd mean;
   std::vector<MatrixXd> covariance;
   VectorXd scaling;
+  std::vector<MatrixXd> sobolTotal;  ///< H+1 matrices n x d: total Sobol' indices per state, germ
   int solverStatus = 0;  ///< ddp::SolverStatus of the cycle's solve
   int outcome = 0;       ///< mpc::CycleOutcome: what was applied (its prediction is the one above)
 };

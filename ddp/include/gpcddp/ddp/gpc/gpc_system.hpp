@@ -12,12 +12,14 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "gpcddp/ddp/parametric_model.hpp"
 #include "gpcddp/uq/galerkin_projection.hpp"
 #include "gpcddp/uq/polynomial_basis.hpp"
 #include "gpcddp/uq/random_variable.hpp"
+#include "gpcddp/uq/sobol_indices.hpp"
 #include "gpcddp/uq/tensor_quadrature.hpp"
 
 namespace gpcddp::ddp {
@@ -99,6 +101,12 @@ class GpcSystem {
   /// Covariance of the selected states only.
   Eigen::MatrixXd covariance(const Eigen::Ref<const Eigen::VectorXd>& X,
                              const std::vector<int>& states) const;
+  /// Sobol' indices of every state in every germ dimension at X (uq/sobol_indices.hpp): first
+  /// and total, n x d each, the germs in germNames()' order; 0 for a state without spread.
+  uq::SobolIndices sobolIndices(const Eigen::Ref<const Eigen::VectorXd>& X) const;
+  /// The germ dimensions' names: the model's parameter names, then "x0:<state name>" for each
+  /// uncertain initial state (an MPC's measurement noise among them).
+  std::vector<std::string> germNames() const;
   /// The state realization x(xi) = C Phi(xi).
   Eigen::VectorXd stateAt(const Eigen::Ref<const Eigen::VectorXd>& X,
                           const Eigen::Ref<const Eigen::VectorXd>& germ) const;
