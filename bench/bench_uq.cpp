@@ -1,8 +1,10 @@
 // uq benchmarks: Gauss rule generation (small and large n) and multivariate basis evaluation.
 #include <benchmark/benchmark.h>
 
+#include "gpcddp/uq/galerkin_projection.hpp"
 #include "gpcddp/uq/gauss_quadrature.hpp"
 #include "gpcddp/uq/polynomial_basis.hpp"
+#include "gpcddp/uq/sparse_quadrature.hpp"
 
 using namespace gpcddp::uq;
 
@@ -53,5 +55,29 @@ static void BM_BasisEvaluate(benchmark::State& state) {
   state.counters["K+1"] = basis.size();
 }
 BENCHMARK(BM_BasisEvaluate)->Args({2, 3})->Args({4, 6});
+
+// Building the Galerkin projector (the basis tabulated at every node) for d = 10 Hermite germs,
+// r = 3 (286 terms): the tensor rule of 3 points per dimension (59049 nodes; 4 points would be
+// 10^6 nodes and 4.6 GB for the two tables) against the Smolyak grid of level 4 (exact to degree
+// 7).
+static void BM_ProjectorSetupD10(benchmark::State& state) {
+  const std::vector<PolynomialFamily> families(10, PolynomialFamily::hermite());
+  const PolynomialBasis basis(families, 3);
+  const bool sparse = state.range(0) == 1;
+  for (auto _ : state) {
+    if (sparse) {
+      const SparseQuadrature grid(families, 4, SparseSequence::Gauss);
+      const GalerkinProjector projector(basis, grid);
+      benchmark::DoNotOptimize(projector.projector().data());
+      state.counters["nodes"] = grid.size();
+    } else {
+      const TensorQuadrature grid(families, 3);
+      const GalerkinProjector projector(basis, grid);
+      benchmark::DoNotOptimize(projector.projector().data());
+      state.counters["nodes"] = grid.size();
+    }
+  }
+}
+BENCHMARK(BM_ProjectorSetupD10)->Arg(0)->Arg(1)->ArgName("sparse")->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

@@ -6,6 +6,7 @@ gpcddp_add_module(uq
     src/multi_index_set.cpp
     src/polynomial_basis.cpp
     src/tensor_quadrature.cpp
+    src/sparse_quadrature.cpp
     src/galerkin_projection.cpp
     src/moments.cpp
     src/sobol_indices.cpp

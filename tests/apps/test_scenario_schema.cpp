@@ -10,7 +10,9 @@
 #include <nlohmann/json.hpp>
 #include <tuple>
 
+#include "gpcddp/apps/gpc_planner.hpp"
 #include "gpcddp/apps/scenario.hpp"
+#include "gpcddp/uq/sparse_quadrature.hpp"
 
 namespace {
 
@@ -270,6 +272,64 @@ TEST(ScenarioSchema, ResolvedScenarioRereadsToTheSameExperiment) {
     EXPECT_EQ(a.deterministicGuidePath != nullptr, b.deterministicGuidePath != nullptr);
     EXPECT_EQ(original.seed, reread.seed);
     EXPECT_EQ(original.realizations, reread.realizations);
+  }
+}
+}  // namespace
+
+namespace {
+// quadrature: the Smolyak grid is read, its level checked against the order, the tensor rule's
+// key refused beside it, and the resolved scenario keeps it; the system built from it uses it.
+TEST(ScenarioSchema, SparseGridQuadratureIsReadCheckedAndResolved) {
+  const std::string text = edited("wheeled_robot.json", [](json& j) {
+    j.erase("quadrature_points");
+    j["quadrature"] = {{"rule", "smolyak"}, {"level", 4}};
+  });
+  const auto sc = parseScenario(text, "", "test");
+  EXPECT_EQ(sc.spec.quadratureRule, gpcddp::ddp::QuadratureKind::Smolyak);
+  EXPECT_EQ(sc.spec.sparseLevel, 4);
+  EXPECT_TRUE(sc.spec.sparseNested);
+  const std::string resolved = gpcddp::apps::resolvedScenarioJson(sc);
+  EXPECT_EQ(gpcddp::apps::resolvedScenarioJson(parseScenario(resolved, "", "resolved")), resolved);
+  EXPECT_NE(resolved.find("\"smolyak\""), std::string::npos);
+  const auto system = gpcddp::apps::makeGpcSystem(sc.spec, false);
+  EXPECT_EQ(system->quadrature().size(),
+            gpcddp::uq::SparseQuadrature(system->basis().families(), 4).size());
+  EXPECT_EQ(system->pointsPerDimension(), (std::vector<int>{4, 4, 4}));
+  const struct {
+    std::function<void(json&)> edit;
+    std::string expected;
+  } cases[] = {
+      {[](json& j) {
+         j["quadrature"] = {{"rule", "smolyak"}};
+       },
+       "'quadrature_points' applies to the tensor rule"},
+      {[](json& j) {
+         j.erase("quadrature_points");
+         j["quadrature"] = {{"rule", "smolyak"}, {"level", 2}};
+       },
+       "'quadrature.level' = 2 must be at least order + 1 = 3"},
+      {[](json& j) {
+         j.erase("quadrature_points");
+         j["quadrature"] = {{"rule", "smolyak"}, {"level", 13}};
+       },
+       "'quadrature.level'"},
+      {[](json& j) {
+         j["quadrature"] = {{"rule", "tensor"}, {"level", 3}};
+       },
+       "level and nested apply to rule smolyak only"},
+      {[](json& j) {
+         j["quadrature"] = {{"rule", "sparse"}};
+       },
+       "allowed tensor, smolyak"},
+      {[](json& j) {
+         j.erase("quadrature_points");
+         j["quadrature"] = {{"rule", "smolyak"}, {"nested", 1}};
+       },
+       "'quadrature.nested' must be true or false"},
+  };
+  for (const auto& c : cases) {
+    const std::string message = refusal(edited("wheeled_robot.json", c.edit));
+    EXPECT_NE(message.find(c.expected), std::string::npos) << c.expected << " | " << message;
   }
 }
 }  // namespace

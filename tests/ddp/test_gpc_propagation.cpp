@@ -49,11 +49,18 @@ Moments monteCarlo(const WheeledRobot& robot, const RandomVariable& p) {
   return m;
 }
 
-Moments gpc(int degree, int points) {
+// The gPC moments of degree r on the tensor rule of `points` per dimension, or (sparseLevel > 0)
+// on the Smolyak grid of that level.
+Moments gpc(int degree, int points, int sparseLevel = 0) {
   const RandomVariable p = RandomVariable::normalFromVariance(0.2, 1.5e-3);
-  const auto system = std::make_shared<GpcSystem>(
-      std::make_shared<WheeledRobot>(0.02), std::vector<RandomVariable>(3, p),
-      std::vector<UncertainInitialState>{}, GpcSettings{degree, std::vector<int>(3, points)});
+  GpcSettings settings{degree, std::vector<int>(3, points)};
+  if (sparseLevel > 0) {
+    settings.quadrature = QuadratureKind::Smolyak;
+    settings.sparseLevel = sparseLevel;
+  }
+  const auto system = std::make_shared<GpcSystem>(std::make_shared<WheeledRobot>(0.02),
+                                                  std::vector<RandomVariable>(3, p),
+                                                  std::vector<UncertainInitialState>{}, settings);
   const GpcDynamics f(system);
   auto data = f.createData();
   Eigen::VectorXd X = system->initialCoefficients(Eigen::Vector3d::Zero());
@@ -198,4 +205,31 @@ TEST(GpcPropagation, RobotSobolIndicesAgreeWithMonteCarloEstimatorsOfTheTrueMode
   // Not a trivial split: no germ alone nor no germ at all for the along-track coordinate.
   EXPECT_GT(gpcIndices.total.row(0).minCoeff(), 0.05);
   EXPECT_LT(gpcIndices.total.row(0).maxCoeff(), 0.95);
+}
+
+// The robot's r = 2 propagation over 60 knots on Smolyak grids against the 8-point tensor rule
+// (512 nodes): the position spread's error falls with the level, to within 1.5 % at L = 7. At
+// three germs the tensor rule is the better buy (3 points per dimension, 27 nodes: 4 %; the
+// level-3 grid, exact to the same total degree 5 with 25 nodes, is 60 % off by knot 60: the
+// nonlinear dynamics alias into the basis through the products a total-degree rule leaves out);
+// sparse grids pay from about six germs on (docs/algorithms.md).
+TEST(GpcPropagation, SparseGridMomentsConvergeToTheTensorRule) {
+  const Moments ref = gpc(2, 8);
+  auto worst = [&](const Moments& g) {
+    double e = 0.0;
+    for (int k = 1; k <= kSteps; ++k)
+      for (int i = 0; i < 2; ++i)
+        e = std::max(e, std::abs(std::sqrt(g.cov[k](i, i) / ref.cov[k](i, i)) - 1.0));
+    return e;
+  };
+  const double e3 = worst(gpc(2, 0, 3)), e5 = worst(gpc(2, 0, 5)), e7 = worst(gpc(2, 0, 7));
+  EXPECT_GT(e3, e5);
+  EXPECT_GT(e5, e7);
+  EXPECT_LT(e7, 0.015);
+  // The means agree far better than the spreads.
+  const Moments g7 = gpc(2, 0, 7);
+  for (int k = 1; k <= kSteps; ++k)
+    EXPECT_LT((g7.mean[k] - ref.mean[k]).head(2).norm(),
+              0.05 * std::sqrt(ref.cov[k].trace()) + 1e-12)
+        << k;
 }

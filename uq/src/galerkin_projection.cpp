@@ -4,7 +4,7 @@
 
 namespace gpcddp::uq {
 
-GalerkinProjector::GalerkinProjector(const PolynomialBasis& basis, const TensorQuadrature& rule)
+GalerkinProjector::GalerkinProjector(const PolynomialBasis& basis, const QuadratureGrid& rule)
     : nodes_(rule.nodes()), weights_(rule.weights()) {
   if (rule.dimension() != basis.dimension())
     throw std::invalid_argument("GalerkinProjector: rule and basis differ in dimension");
@@ -25,7 +25,7 @@ Eigen::MatrixXd GalerkinProjector::project(const Eigen::Ref<const Eigen::MatrixX
 }
 
 Eigen::MatrixXd project(const VectorFunction& f, int outputSize, const PolynomialBasis& basis,
-                        const TensorQuadrature& rule) {
+                        const QuadratureGrid& rule) {
   const GalerkinProjector projector(basis, rule);
   Eigen::MatrixXd values(outputSize, rule.size());
   for (int q = 0; q < rule.size(); ++q) f(rule.nodes().col(q), values.col(q));

@@ -7,6 +7,7 @@ namespace gpcddp::uq {
 TensorQuadrature::TensorQuadrature(const std::vector<PolynomialFamily>& families,
                                    const std::vector<int>& points)
     : points_(points) {
+  description_ = "tensor-product Gauss (Golub-Welsch), per-dimension points in quadrature_points";
   if (families.empty() || families.size() != points.size())
     throw std::invalid_argument("TensorQuadrature: need one point count per family (d >= 1)");
   const int d = static_cast<int>(families.size());

@@ -178,11 +178,12 @@ void ExperimentWriter::finish(const ExperimentResult& res, bool replaceExisting)
     families += f.name();
   }
   w.setAttribute("/basis", "families", families);
-  const auto& perDimension = sys.quadrature().pointsPerDimension();
-  w.setAttribute("/basis", "quadrature_points",
-                 std::vector<std::int64_t>(perDimension.begin(), perDimension.end()));
-  w.setAttribute("/basis", "quadrature_rule",
-                 "tensor-product Gauss (Golub-Welsch), per-dimension points in quadrature_points");
+  // Tensor rule: the Gauss points per dimension; sparse grid: its largest 1-D rule's.
+  const std::vector<int>& points = sys.pointsPerDimension();
+  const std::vector<std::int64_t> perDimension(points.begin(), points.end());
+  w.setAttribute("/basis", "quadrature_points", perDimension);
+  w.setAttribute("/basis", "quadrature_rule", sys.quadrature().description());
+  w.setAttribute("/basis", "quadrature_nodes", static_cast<std::int64_t>(sys.quadrature().size()));
 
   for (const MethodOutcome& mo : res.methods) {
     const std::string g = "/" + mo.name;
@@ -306,8 +307,7 @@ void ExperimentWriter::finish(const ExperimentResult& res, bool replaceExisting)
       w.setAttribute(g + "/plan", "relative_stationarity", p.relativeStationarity);
       w.setAttribute(g + "/plan", "status", p.status);
       w.setAttribute(g + "/plan", "max_violation", p.maxViolation);
-      w.setAttribute(g + "/plan", "quadrature_points",
-                     std::vector<std::int64_t>(perDimension.begin(), perDimension.end()));
+      w.setAttribute(g + "/plan", "quadrature_points", perDimension);
     }
     if (!mo.cycles.empty()) {
       const std::size_t cycles = mo.cycles.size(),
@@ -338,8 +338,8 @@ void ExperimentWriter::finish(const ExperimentResult& res, bool replaceExisting)
           for (Eigen::Index i = 0; i < t.rows(); ++i)
             for (Eigen::Index a = 0; a < t.cols(); ++a) sobol.push_back(t(i, a));
       const auto germs = static_cast<std::size_t>(mo.cycles[0].sobolTotal.front().cols());
-      w.writeArray(g + "/cycles/sobol_total",
-                   {cycles, h1, static_cast<std::size_t>(n), germs}, sobol.data());
+      w.writeArray(g + "/cycles/sobol_total", {cycles, h1, static_cast<std::size_t>(n), germs},
+                   sobol.data());
       w.setAttribute(g + "/cycles/sobol_total", "units",
                      "1 (share of the state's variance; [cycle, knot, state, germ]; the germs "
                      "the parameters', then the measurement noise's; 0 without spread)");

@@ -23,8 +23,12 @@ std::shared_ptr<ddp::GpcSystem> makeGpcSystem(const ExperimentSpec& spec,
                                         : points.back());
       }
   }
-  return std::make_shared<ddp::GpcSystem>(spec.model, spec.parameters, initial,
-                                          ddp::GpcSettings{spec.degree, points});
+  ddp::GpcSettings settings{spec.degree, points};
+  settings.quadrature = spec.quadratureRule;
+  settings.sparseLevel = spec.sparseLevel;
+  settings.sparseSequence =
+      spec.sparseNested ? uq::SparseSequence::Nested : uq::SparseSequence::Gauss;
+  return std::make_shared<ddp::GpcSystem>(spec.model, spec.parameters, initial, settings);
 }
 
 std::shared_ptr<ddp::ConfidenceScaling> makeScaling(const ExperimentSpec& spec,

@@ -1,5 +1,7 @@
 #include "gpcddp/apps/resource_estimate.hpp"
 
+#include "gpcddp/uq/sparse_quadrature.hpp"
+
 #include <cmath>
 #include <cstdio>
 
@@ -33,11 +35,23 @@ ResourceEstimate estimateResources(const apps::ExperimentSpec& spec, int threads
   e.terms = static_cast<long>(binomial(e.germs + spec.degree, spec.degree));
   e.expandedSize = n * e.terms;
   e.nodes = 1.0;
-  for (int q : spec.quadraturePoints) e.nodes *= q;
-  // Each noisy state's germ gets the points of the last parameter, as in apps::makeGpcSystem.
-  const int noisePoints = spec.quadraturePoints.empty() ? ddp::GpcSettings::kDefaultQuadraturePoints
-                                                        : spec.quadraturePoints.back();
-  for (long i = 0; i < noisy; ++i) e.nodes *= noisePoints;
+  if (spec.quadratureRule == ddp::QuadratureKind::Smolyak) {
+    // The grid itself: cheap to build next to what it is used for.
+    std::vector<uq::PolynomialFamily> families;
+    for (const auto& p : spec.parameters) families.push_back(p.family());
+    for (long i = 0; i < noisy; ++i) families.push_back(uq::PolynomialFamily::hermite());
+    e.nodes = uq::SparseQuadrature(
+                  families, spec.sparseLevel,
+                  spec.sparseNested ? uq::SparseSequence::Nested : uq::SparseSequence::Gauss)
+                  .size();
+  } else {
+    for (int q : spec.quadraturePoints) e.nodes *= q;
+    // Each noisy state's germ gets the points of the last parameter, as in apps::makeGpcSystem.
+    const int noisePoints = spec.quadraturePoints.empty()
+                                ? ddp::GpcSettings::kDefaultQuadraturePoints
+                                : spec.quadraturePoints.back();
+    for (long i = 0; i < noisy; ++i) e.nodes *= noisePoints;
+  }
   const double ne = static_cast<double>(e.expandedSize);
   const double rows = static_cast<double>(spec.obstacles.size() + 2 * spec.stateBounds.size());
   // Per knot: the Jacobians, value-function, cost and constraint Hessians and the solver's

@@ -249,6 +249,33 @@ void parseParameters(const Reader& in, const json& root, const ddp::ParametricMo
   // A rule of q points per germ is exact to degree 2q - 1: the Galerkin projection of degree r
   // needs q >= r + 1 (fewer points make the basis singular on the rule: with 1 point and r = 2 a
   // plan "converged" to a heading mean of 6e4 rad).
+  if (in.has(root, "quadrature")) {
+    const json& qd = root["quadrature"];
+    in.onlyKeys(qd, "quadrature", {"rule", "level", "nested"});
+    if (in.choice(qd, "rule", "quadrature.rule", {"tensor", "smolyak"}) == 1) {
+      if (in.has(root, "quadrature_points"))
+        in.fail("quadrature_points", "applies to the tensor rule: quadrature.rule is smolyak");
+      s.quadratureRule = ddp::QuadratureKind::Smolyak;
+      // A level-L grid is exact to total degree 2L - 1: the projection of degree r needs L > r.
+      s.sparseLevel = in.has(qd, "level")
+                          ? static_cast<int>(in.integer(qd, "level", "quadrature.level", 1, 12))
+                          : s.degree + 1;
+      if (s.sparseLevel <= s.degree)
+        in.fail("quadrature.level",
+                "= " + std::to_string(s.sparseLevel) +
+                    " must be at least order + 1 = " + std::to_string(s.degree + 1));
+      if (in.has(qd, "nested")) {
+        if (!qd["nested"].is_boolean()) in.fail("quadrature.nested", "must be true or false");
+        s.sparseNested = qd["nested"].get<bool>();
+      }
+      // The largest 1-D rule per germ: L Gauss points, or Clenshaw-Curtis inside [-1, 1].
+      s.quadraturePoints.assign(static_cast<std::size_t>(germs), s.sparseLevel);
+      checkParameterDomains(in, model, s);
+      return;
+    }
+    if (in.has(qd, "level") || in.has(qd, "nested"))
+      in.fail("quadrature", "level and nested apply to rule smolyak only");
+  }
   if (in.has(root, "quadrature_points")) {
     const int q = in.integer(root, "quadrature_points", "quadrature_points", 1, 40);
     if (q <= s.degree)
@@ -531,6 +558,7 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
                "H",
                "order",
                "quadrature_points",
+               "quadrature",
                "p",
                "x0",
                "x_goal",
@@ -718,8 +746,13 @@ std::string resolvedScenarioJson(const Scenario& sc) {
   j["N"] = s.horizon;
   j["H"] = s.predictionHorizon;
   j["order"] = s.degree;
-  j["quadrature_points"] = s.quadraturePoints.empty() ? ddp::GpcSettings::kDefaultQuadraturePoints
-                                                      : s.quadraturePoints.front();
+  if (s.quadratureRule == ddp::QuadratureKind::Smolyak) {
+    j["quadrature"] = {{"rule", "smolyak"}, {"level", s.sparseLevel}, {"nested", s.sparseNested}};
+  } else {
+    j["quadrature"] = {{"rule", "tensor"}};
+    j["quadrature_points"] = s.quadraturePoints.empty() ? ddp::GpcSettings::kDefaultQuadraturePoints
+                                                        : s.quadraturePoints.front();
+  }
   j["p"] = s.probability;
   j["x0"] = array(s.x0);
   j["x_goal"] = array(s.goal);

@@ -27,6 +27,23 @@ std::vector<int> pointsFor(const GpcSettings& settings, int dimension) {
   return settings.quadraturePoints;
 }
 
+// The projection's rule; points: the Gauss points per dimension (of the largest 1-D rule).
+uq::QuadratureGrid makeQuadrature(const std::vector<uq::PolynomialFamily>& families,
+                                  const GpcSettings& settings, std::vector<int>& points) {
+  if (settings.quadrature == QuadratureKind::Smolyak) {
+    if (settings.sparseLevel < 0)
+      throw std::invalid_argument("GpcSystem: sparse level must be >= 0 (0: degree + 1)");
+    const uq::SparseQuadrature grid(
+        families, settings.sparseLevel > 0 ? settings.sparseLevel : settings.degree + 1,
+        settings.sparseSequence);
+    points.clear();
+    for (int k = 0; k < grid.dimension(); ++k) points.push_back(grid.largestRulePoints(k));
+    return grid;
+  }
+  points = pointsFor(settings, static_cast<int>(families.size()));
+  return uq::TensorQuadrature(families, points);
+}
+
 const std::shared_ptr<const ParametricModel>& checked(
     const std::shared_ptr<const ParametricModel>& m,
     const std::vector<uq::RandomVariable>& params) {
@@ -48,9 +65,7 @@ GpcSystem::GpcSystem(std::shared_ptr<const ParametricModel> model,
       initialStates_(std::move(initialStates)),
       settings_(std::move(settings)),
       basis_(germFamilies(parameters_, initialStates_), settings_.degree),
-      quadrature_(
-          germFamilies(parameters_, initialStates_),
-          pointsFor(settings_, static_cast<int>(parameters_.size() + initialStates_.size()))),
+      quadrature_(makeQuadrature(germFamilies(parameters_, initialStates_), settings_, points_)),
       projector_(basis_, quadrature_) {
   std::set<int> seen;
   for (const auto& s : initialStates_) {

@@ -12,7 +12,7 @@ namespace gpcddp::uq {
 /// The basis tabulated on a quadrature rule, reused by every projection on that rule.
 class GalerkinProjector {
  public:
-  GalerkinProjector(const PolynomialBasis& basis, const TensorQuadrature& rule);
+  GalerkinProjector(const PolynomialBasis& basis, const QuadratureGrid& rule);
 
   int basisSize() const { return static_cast<int>(phi_.cols()); }
   int nodeCount() const { return static_cast<int>(phi_.rows()); }
@@ -35,10 +35,10 @@ class GalerkinProjector {
 
 /// F: xi (size d) -> out (size outputSize). Returns outputSize x (K+1) coefficients; row i holds
 /// the expansion of component i.
-using VectorFunction =
-    std::function<void(const Eigen::Ref<const Eigen::VectorXd>& xi, Eigen::Ref<Eigen::VectorXd> out)>;
+using VectorFunction = std::function<void(const Eigen::Ref<const Eigen::VectorXd>& xi,
+                                          Eigen::Ref<Eigen::VectorXd> out)>;
 Eigen::MatrixXd project(const VectorFunction& f, int outputSize, const PolynomialBasis& basis,
-                        const TensorQuadrature& rule);
+                        const QuadratureGrid& rule);
 
 /// Value of the expansion at xi: coefficients (n x (K+1)) times Phi(xi).
 Eigen::VectorXd evaluateExpansion(const Eigen::Ref<const Eigen::MatrixXd>& coefficients,

@@ -47,11 +47,16 @@ struct ExperimentSpec {
   std::shared_ptr<const ddp::ParametricModel> model;
   std::vector<uq::RandomVariable> parameters;  ///< true-parameter distributions
   double dt = 0.02;
-  int horizon = 60;                   ///< N
-  int predictionHorizon = 10;         ///< H
-  int degree = 2;                     ///< r
-  std::vector<int> quadraturePoints;  ///< per germ dimension
-  double probability = 0.95;          ///< p
+  int horizon = 60;            ///< N
+  int predictionHorizon = 10;  ///< H
+  int degree = 2;              ///< r
+  /// Per germ dimension: the tensor rule's Gauss points, or the sparse grid's largest 1-D rule
+  /// (its level L for Gauss rules), which the parameter-domain check and estimates use.
+  std::vector<int> quadraturePoints;
+  ddp::QuadratureKind quadratureRule = ddp::QuadratureKind::Tensor;
+  int sparseLevel = 0;        ///< the Smolyak level L (quadratureRule Smolyak)
+  bool sparseNested = true;   ///< Clenshaw-Curtis for Legendre germs in the sparse grid
+  double probability = 0.95;  ///< p
   VectorXd x0, goal;
   std::vector<int> positions;  ///< state indices of the position
   /// The position coordinates of a state x (its entries at `positions`).

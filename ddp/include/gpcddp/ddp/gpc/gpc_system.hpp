@@ -20,6 +20,7 @@
 #include "gpcddp/uq/polynomial_basis.hpp"
 #include "gpcddp/uq/random_variable.hpp"
 #include "gpcddp/uq/sobol_indices.hpp"
+#include "gpcddp/uq/sparse_quadrature.hpp"
 #include "gpcddp/uq/tensor_quadrature.hpp"
 
 namespace gpcddp::ddp {
@@ -29,10 +30,20 @@ struct UncertainInitialState {
   uq::RandomVariable variable;
 };
 
+/// The quadrature of the Galerkin projection: the tensor-product Gauss rule (the paper's), or a
+/// Smolyak sparse grid (uq/sparse_quadrature.hpp), far fewer nodes for many germs.
+enum class QuadratureKind { Tensor, Smolyak };
+
 struct GpcSettings {
   int degree = 2;  ///< total degree r
-  /// Gauss points per germ dimension (empty: defaultQuadraturePoints in every dimension).
+  /// Gauss points per germ dimension of the tensor rule (empty: defaultQuadraturePoints in
+  /// every dimension).
   std::vector<int> quadraturePoints;
+  QuadratureKind quadrature = QuadratureKind::Tensor;
+  /// The sparse grid's level L (exact to total degree 2L - 1); 0: degree + 1, the least that
+  /// projects a degree-r expansion exactly for polynomial dynamics.
+  int sparseLevel = 0;
+  uq::SparseSequence sparseSequence = uq::SparseSequence::Nested;
   /// Default chosen by the convergence study in the README (robot position std at knot 60).
   static constexpr int kDefaultQuadraturePoints = 5;
 };
@@ -66,7 +77,11 @@ class GpcSystem {
   const std::vector<uq::RandomVariable>& parameters() const { return parameters_; }
   const std::vector<UncertainInitialState>& initialStates() const { return initialStates_; }
   const uq::PolynomialBasis& basis() const { return basis_; }
-  const uq::TensorQuadrature& quadrature() const { return quadrature_; }
+  /// The projection's nodes and weights (tensor or sparse, per the settings).
+  const uq::QuadratureGrid& quadrature() const { return quadrature_; }
+  /// Gauss points per germ dimension of the tensor rule, or of the sparse grid's largest 1-D
+  /// rule in that dimension (its nodes reach farthest).
+  const std::vector<int>& pointsPerDimension() const { return points_; }
   const uq::GalerkinProjector& projector() const { return projector_; }
   const GpcSettings& settings() const { return settings_; }
 
@@ -117,7 +132,8 @@ class GpcSystem {
   std::vector<UncertainInitialState> initialStates_;
   GpcSettings settings_;
   uq::PolynomialBasis basis_;
-  uq::TensorQuadrature quadrature_;
+  std::vector<int> points_;
+  uq::QuadratureGrid quadrature_;
   uq::GalerkinProjector projector_;
   Eigen::MatrixXd parameterNodes_;
 };

@@ -1,0 +1,98 @@
+// Smolyak sparse grids against exact moments: every monomial of total degree <= 2L - 1 in mixed
+// families (Hermite: (a - 1)!!, Legendre: 1 / (a + 1), Jacobi and Laguerre: a 40-point Gauss
+// rule), the Clenshaw-Curtis rule against its exactness, the known node counts of nested grids,
+// and the robot's Galerkin propagation on a sparse grid against the tensor rule.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+
+#include "gpcddp/uq/uq.hpp"
+
+namespace {
+
+using namespace gpcddp::uq;
+
+// E[xi^a] of a family's density, by a Gauss rule far beyond the degree (exact to rounding).
+double moment(const PolynomialFamily& f, int a) {
+  const QuadratureRule r = gaussQuadrature(f, 40);
+  double m = 0.0;
+  for (Eigen::Index i = 0; i < r.size(); ++i) m += r.weights[i] * std::pow(r.nodes[i], a);
+  return m;
+}
+
+// Visits every exponent vector of total degree <= p in d dimensions.
+void forEachMonomial(int d, int p, const std::function<void(const std::vector<int>&)>& visit) {
+  std::vector<int> a(static_cast<std::size_t>(d), 0);
+  std::function<void(int, int)> rec = [&](int k, int left) {
+    if (k == d) {
+      visit(a);
+      return;
+    }
+    for (int e = 0; e <= left; ++e) {
+      a[static_cast<std::size_t>(k)] = e;
+      rec(k + 1, left - e);
+    }
+    a[static_cast<std::size_t>(k)] = 0;
+  };
+  rec(0, p);
+}
+
+TEST(SparseQuadrature, IntegratesEveryPolynomialOfTotalDegreeTwoLMinusOne) {
+  const std::vector<PolynomialFamily> families = {
+      PolynomialFamily::hermite(), PolynomialFamily::legendre(), PolynomialFamily::jacobi(1, 2),
+      PolynomialFamily::laguerre(0.5)};
+  for (SparseSequence seq : {SparseSequence::Gauss, SparseSequence::Nested})
+    for (int L = 1; L <= 4; ++L) {
+      const SparseQuadrature grid(families, L, seq);
+      EXPECT_NEAR(grid.weights().sum(), 1.0, 1e-13);
+      forEachMonomial(4, grid.exactDegree(), [&](const std::vector<int>& a) {
+        double exact = 1.0, sum = 0.0;
+        for (int k = 0; k < 4; ++k) exact *= moment(families[k], a[k]);
+        for (int q = 0; q < grid.size(); ++q) {
+          double v = grid.weights()[q];
+          for (int k = 0; k < 4; ++k) v *= std::pow(grid.nodes()(k, q), a[k]);
+          sum += v;
+        }
+        EXPECT_NEAR(sum, exact, 1e-11 * std::max(1.0, std::abs(exact)))
+            << "L " << L << " monomial " << a[0] << a[1] << a[2] << a[3];
+      });
+    }
+}
+
+TEST(SparseQuadrature, ClenshawCurtisIsExactToItsDegreeAndNested) {
+  for (int n : {1, 3, 5, 9, 17, 33}) {
+    const QuadratureRule r = clenshawCurtis(n);
+    EXPECT_NEAR(r.weights.sum(), 1.0, 1e-15);
+    const int exact = n % 2 == 1 ? n : n - 1;
+    for (int a = 0; a <= exact; ++a) {
+      double s = 0.0;
+      for (int i = 0; i < n; ++i) s += r.weights[i] * std::pow(r.nodes[i], a);
+      EXPECT_NEAR(s, a % 2 == 0 ? 1.0 / (a + 1) : 0.0, 1e-14) << "n " << n << " degree " << a;
+    }
+    if (n > 1) {
+      // Every node of the rule before it, bit for bit.
+      const QuadratureRule coarse = clenshawCurtis((n - 1) / 2 + 1);
+      for (Eigen::Index i = 0; i < coarse.size(); ++i) EXPECT_EQ(coarse.nodes[i], r.nodes[2 * i]);
+    }
+  }
+  EXPECT_THROW(clenshawCurtis(0), std::invalid_argument);
+}
+
+TEST(SparseQuadrature, NestedGridsHaveTheKnownNodeCounts) {
+  // Clenshaw-Curtis Smolyak grids: 1, 5, 13, 29, 65 nodes in 2-D; 1, 7, 25, 69 in 3-D, less the
+  // 3-D centre at L = 2, whose weight cancels exactly (-2 * 1 + 3 * 2/3 = 0) and is dropped.
+  const std::vector<PolynomialFamily> two(2, PolynomialFamily::legendre()),
+      three(3, PolynomialFamily::legendre());
+  const int counts2[] = {1, 5, 13, 29, 65}, counts3[] = {1, 6, 25, 69};
+  for (int L = 1; L <= 5; ++L) EXPECT_EQ(SparseQuadrature(two, L).size(), counts2[L - 1]) << L;
+  for (int L = 1; L <= 4; ++L) EXPECT_EQ(SparseQuadrature(three, L).size(), counts3[L - 1]) << L;
+  // And far fewer than the tensor rule of as many points per dimension at d = 10.
+  const std::vector<PolynomialFamily> ten(10, PolynomialFamily::hermite());
+  const SparseQuadrature sparse(ten, 4);  // exact to degree 7, enough for r = 3
+  EXPECT_LT(sparse.size(), 10000);
+  EXPECT_EQ(sparse.largestRulePoints(0), 4);
+  EXPECT_THROW(SparseQuadrature(ten, 0), std::invalid_argument);
+}
+
+}  // namespace
