@@ -198,8 +198,9 @@ TEST(GpcPropagation, RobotSobolIndicesAgreeWithMonteCarloEstimatorsOfTheTrueMode
           << "first, output " << out << ", germ " << a << " (se " << seFirst << ")";
       EXPECT_NEAR(gpcIndices.total(out, a), st / var, 4 * seTotal + 2 * truncTotal)
           << "total, output " << out << ", germ " << a << " (se " << seTotal << ")";
-      if (out == 1 && a == 0)
+      if (out == 1 && a == 0) {
         EXPECT_LT(std::abs(gpcIndices.total(1, 0) - st / var), std::abs(r3.total(1, 0) - st / var));
+      }
     }
   }
   // Not a trivial split: no germ alone nor no germ at all for the along-track coordinate.
