@@ -58,7 +58,22 @@ const MatrixXd& checkedControls(const MatrixXd& controls, const ddp::OptimalCont
                                 std::to_string(p.horizon) + " (controls x horizon), is " +
                                 std::to_string(controls.rows()) + " x " +
                                 std::to_string(controls.cols()));
+  if (!controls.allFinite())
+    throw std::invalid_argument(std::string("RecedingHorizonController: ") + what +
+                                " has a non-finite entry");
   return controls;
+}
+
+// The safe candidate is applied as it is: it must lie within the control bounds.
+const MatrixXd& checkedSafe(const MatrixXd& safe, const ddp::OptimalControlProblem& p) {
+  checkedControls(safe, p, "safeControls");
+  for (Eigen::Index i = 0; i < safe.rows(); ++i)
+    if (safe.row(i).minCoeff() < p.controlLower[i] || safe.row(i).maxCoeff() > p.controlUpper[i])
+      throw std::invalid_argument("RecedingHorizonController: safeControls row " +
+                                  std::to_string(i) + " leaves the control bounds [" +
+                                  std::to_string(p.controlLower[i]) + ", " +
+                                  std::to_string(p.controlUpper[i]) + "]");
+  return safe;
 }
 }  // namespace
 
@@ -75,13 +90,15 @@ RecedingHorizonController::RecedingHorizonController(
             solver_.problem().constraintRows()),
       selector_(solver_.problem().stateSize(), solver_.problem().controlSize(),
                 solver_.problem().horizon),
-      safe_(checkedControls(safeControls, solver_.problem(), "safeControls")),
+      safe_(checkedSafe(safeControls, solver_.problem())),
       initial_(VectorXd::Zero(solver_.problem().stateSize())),
       u_(VectorXd::Zero(solver_.problem().controlSize())),
       warmFromPlan_(initialPlan != nullptr) {
   if (!reset_) throw std::invalid_argument("RecedingHorizonController: no reset policy");
-  if (cycle_.firstMaxIterations < 1)
-    throw std::invalid_argument("RecedingHorizonController: firstMaxIterations must be >= 1");
+  if (cycle_.firstMaxIterations < 1 || regularMaxIterations_ < 1)
+    throw std::invalid_argument(
+        "RecedingHorizonController: firstMaxIterations and the solver's maxIterations must be >= "
+        "1 (a cycle without iterations would apply its warm start unsolved)");
   if (initialPlan) {
     checkedControls(initialPlan->controls, solver_.problem(), "initialPlan's controls");
     warm_.takeMultipliers(*initialPlan);

@@ -136,6 +136,28 @@ TEST(RecedingHorizonController, RefusesControlsOfTheWrongShapeAndANullReset) {
   EXPECT_THROW(make(MatrixXd::Zero(2, kH), MatrixXd::Zero(3, kH), mpc::identityReset()),
                std::invalid_argument);
   EXPECT_THROW(make(MatrixXd::Zero(2, kH), MatrixXd::Zero(2, kH), nullptr), std::invalid_argument);
+  // Non-finite controls, a safe control outside the bounds, no iterations.
+  MatrixXd nan = MatrixXd::Zero(2, kH);
+  nan(1, 3) = std::nan("");
+  EXPECT_THROW(make(nan, MatrixXd::Zero(2, kH), mpc::identityReset()), std::invalid_argument);
+  {
+    ddp::OptimalControlProblem bounded = lqProblem(A, B, Q, R);
+    bounded.controlLower = VectorXd::Constant(2, -1.0);
+    bounded.controlUpper = VectorXd::Constant(2, 1.0);
+    try {
+      mpc::RecedingHorizonController c(bounded, ddp::SolverOptions{}, mpc::identityReset(),
+                                       MatrixXd::Zero(2, kH), MatrixXd::Constant(2, kH, -5.0));
+      FAIL() << "a safe control outside the bounds was accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("leaves the control bounds"), std::string::npos)
+          << e.what();
+    }
+  }
+  ddp::SolverOptions none;
+  none.maxIterations = 0;
+  EXPECT_THROW(mpc::RecedingHorizonController(lqProblem(A, B, Q, R), none, mpc::identityReset(),
+                                              MatrixXd::Zero(2, kH), MatrixXd::Zero(2, kH)),
+               std::invalid_argument);
   // A reset that gives a state of another size is refused at the cycle.
   mpc::RecedingHorizonController c(
       lqProblem(A, B, Q, R), ddp::SolverOptions{},

@@ -21,7 +21,8 @@ namespace {}  // namespace
 std::optional<ExperimentOptions> parseExperimentOptions(int argc, const char* const* argv,
                                                         const std::string& model,
                                                         const std::string& defaultConfig) {
-  CLI::App app{"gpcddp: the paper's " + model + " experiment (gPC CDDP, gPC MPC CDDP, MPC CDDP)"};
+  CLI::App app{"gpcddp: the " + model +
+               " experiment (gPC CDDP, gPC MPC CDDP, MPC CDDP) from a scenario file"};
   ExperimentOptions o;
   std::string method = "all";
   o.config = defaultConfig;
@@ -51,6 +52,8 @@ std::optional<ExperimentOptions> parseExperimentOptions(int argc, const char* co
     while (start <= method.size()) {
       const std::size_t comma = std::min(method.find(',', start), method.size());
       const std::string name = method.substr(start, comma - start);
+      if (name == "all")
+        throw UsageError("--method all stands alone: not in a list with other methods");
       if (std::find(allMethods().begin(), allMethods().end(), name) == allMethods().end())
         throw UsageError("--method '" + name +
                          "' is unknown: allowed all, or a comma-separated list of gpc_cddp, "
@@ -67,6 +70,9 @@ std::optional<ExperimentOptions> parseExperimentOptions(int argc, const char* co
   if (app.count("--seed") && o.seed < 0) throw UsageError("--seed must be >= 0");
   if (app.count("--threads") && o.threads < 1)
     throw UsageError("--threads " + std::to_string(o.threads) + " is out of range: must be >= 1");
+  // The default output directory is made on first use (a fresh clone has none); a directory
+  // given with --out must exist.
+  if (!app.count("--out")) std::filesystem::create_directories("results");
   requireWritableOutput("--out", o.out);
   if (!o.overwrite && pathExists(o.out))
     throw UsageError("--out '" + o.out + "' exists: pass --overwrite to replace it");

@@ -223,8 +223,10 @@ void parseParameters(const Reader& in, const json& root, const ddp::ParametricMo
       double std = 0;
       if (in.has(p, "variance"))
         std = std::sqrt(in.number(p, "variance", path + ".variance", 0.0, 1e300));
-      else
+      else if (in.has(p, "std"))
         std = in.number(p, "std", path + ".std", 0.0, 1e300);
+      else
+        in.fail(path, "is normal: give 'variance' or 'std'");
       s.parameters.push_back(uq::RandomVariable::normal(mean, std));
     } else if (dist == "uniform") {
       in.onlyKeys(p, path, {"name", "distribution", "low", "high", "mean", "delta"});
@@ -602,6 +604,18 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
     in.fail("dt", std::string("is refused by the model: ") + e.what());
   }
   if (!model) in.fail("model", "'" + s.modelName + "': its factory returned no model");
+  // The names and units go into the file beside the data: one per entry, as the model declares.
+  const auto declared = [&](const char* what, std::size_t count, int size) {
+    if (static_cast<int>(count) != size)
+      in.fail("model", "'" + s.modelName + "' declares " + std::to_string(count) + " " + what +
+                           " for " + std::to_string(size));
+  };
+  declared("state names", model->stateNames().size(), model->stateSize());
+  declared("state units", model->stateUnits().size(), model->stateSize());
+  declared("control names", model->controlNames().size(), model->controlSize());
+  declared("control units", model->controlUnits().size(), model->controlSize());
+  declared("parameter names", model->parameterNames().size(), model->parameterSize());
+  declared("parameter units", model->parameterUnits().size(), model->parameterSize());
   for (int a : entry->positions)
     if (a >= model->stateSize())
       in.fail("model", "'" + s.modelName + "': position index " + std::to_string(a) +

@@ -82,7 +82,8 @@ class RecedingHorizonController {
   /// safeControls (m x H): the plan selection's safe candidate (e.g. standing still, hovering).
   /// initialPlan (optional): a solve made from the first state before the loop started; the
   /// first cycle starts from its controls and multipliers, on the regular budget.
-  /// Throws std::invalid_argument for a null reset or controls not m x H.
+  /// Throws std::invalid_argument for a null reset, controls not m x H or not finite, safe
+  /// controls outside the problem's bounds, or an iteration budget below 1.
   RecedingHorizonController(ddp::OptimalControlProblem problem, const ddp::SolverOptions& options,
                             ResetPolicy reset, const MatrixXd& initialControls,
                             const MatrixXd& safeControls, const RecedingHorizonOptions& cycle = {},

@@ -1,5 +1,6 @@
 #pragma once
-// The command line shared by the experiment programs (wheeled_robot, quadrotor):
+// The command line shared by the experiment programs (wheeled_robot, quadrotor, car, and any
+// program over a registered model):
 //   --config FILE  --method all|M[,M...] (M: gpc_cddp, gpc_mpc_cddp, mpc_cddp)  --realizations R
 //   --seed S
 //   --threads T  --out FILE.h5  [--overwrite]
@@ -30,7 +31,7 @@ std::optional<ExperimentOptions> parseExperimentOptions(int argc, const char* co
                                                         const std::string& model,
                                                         const std::string& defaultConfig);
 
-/// Runs the experiment program for `model` ("wheeled_robot" or "quadrotor"); returns the exit code.
+/// Runs the experiment program for `model` (a registered model's name); returns the exit code.
 int experimentMain(int argc, char** argv, const std::string& model,
                    const std::string& defaultConfig);
 

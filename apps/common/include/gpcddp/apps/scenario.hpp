@@ -20,7 +20,7 @@ struct Scenario {
   std::filesystem::path source;
 };
 
-/// Reads and validates a scenario file; expectedModel ("wheeled_robot" / "quadrotor") must match
+/// Reads and validates a scenario file; expectedModel (a registered model's name) must match
 /// its "model" field (empty: any model).
 Scenario readScenario(const std::filesystem::path& path, const std::string& expectedModel);
 /// The same from JSON text (for tests and fuzzing); `origin` names it in messages.
