@@ -98,6 +98,20 @@ TEST(ModelRegistry, RefusesDuplicatesAndMalformedEntries) {
   EXPECT_EQ(findModel("quadrotor")->positions, (std::vector<int>{0, 1, 2}));
 }
 
+// A model whose state names are one short of its states (the file would label 3 of 4 columns).
+class ShortNames final : public gpcddp::ddp::ParametricModel {
+ public:
+  int stateSize() const override { return 4; }
+  int controlSize() const override { return 2; }
+  int parameterSize() const override { return 2; }
+  std::vector<std::string> parameterNames() const override { return {"m", "b"}; }
+  std::vector<std::string> stateNames() const override { return {"x", "y", "theta"}; }
+  void calc(const gpcddp::ddp::ConstVectorRef& x, const gpcddp::ddp::ConstVectorRef&,
+            const gpcddp::ddp::ConstVectorRef&, gpcddp::ddp::VectorRef xNext) const override {
+    xNext = x;
+  }
+};
+
 TEST(ModelRegistry, ScenarioNamesTheRegisteredModels) {
   registerCar();
   std::ifstream in(GPCDDP_DATA_DIR "/car.json");
@@ -120,6 +134,16 @@ TEST(ModelRegistry, ScenarioNamesTheRegisteredModels) {
   registerModel(wide);
   text.replace(text.find("\"model\": \"boat\""), 15, "\"model\": \"car_wide\"");
   EXPECT_THROW(gpcddp::apps::parseScenario(text, "", "test"), gpcddp::apps::UsageError);
+  registerModel(
+      {"car_short_names", [](double) { return std::make_shared<const ShortNames>(); }, {0, 1}});
+  text.replace(text.find("\"model\": \"car_wide\""), 19, "\"model\": \"car_short_names\"");
+  try {
+    gpcddp::apps::parseScenario(text, "", "test");
+    FAIL() << "a model with 3 state names for 4 states was accepted";
+  } catch (const gpcddp::apps::UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("declares 3 state names for 4"), std::string::npos)
+        << e.what();
+  }
 }
 
 // gPC CDDP over N from data/car.json: the plan converges, meets its chance constraints, its
