@@ -1,10 +1,15 @@
 // uq benchmarks: Gauss rule generation (small and large n) and multivariate basis evaluation.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "gpcddp/uq/galerkin_projection.hpp"
 #include "gpcddp/uq/gauss_quadrature.hpp"
 #include "gpcddp/uq/polynomial_basis.hpp"
+#include "gpcddp/uq/sobol_indices.hpp"
 #include "gpcddp/uq/sparse_quadrature.hpp"
+#include "gpcddp/uq/tensor_quadrature.hpp"
 
 using namespace gpcddp::uq;
 
@@ -79,5 +84,52 @@ static void BM_ProjectorSetupD10(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_ProjectorSetupD10)->Arg(0)->Arg(1)->ArgName("sparse")->Unit(benchmark::kMillisecond);
+
+// The Ishigami function (a = 7, b = 0.1, uniform on [-pi, pi]^3) projected on the total-degree
+// Legendre basis of degree r with the tensor Gauss rule of r + 2 points per dimension: rule,
+// tabulation, the function at every node and the projection (bench/compare_openturns_scipy.py
+// runs the same task in OpenTURNS).
+static void BM_ProjectIshigami(benchmark::State& state) {
+  const int r = static_cast<int>(state.range(0));
+  const std::vector<PolynomialFamily> families(3, PolynomialFamily::legendre());
+  Eigen::MatrixXd last;
+  for (auto _ : state) {
+    const PolynomialBasis basis(families, r);
+    const TensorQuadrature rule(families, r + 2);
+    const Eigen::MatrixXd c = project(
+        [](const Eigen::Ref<const Eigen::VectorXd>& xi, Eigen::Ref<Eigen::VectorXd> out) {
+          const double x1 = M_PI * xi[0], x2 = M_PI * xi[1], x3 = M_PI * xi[2];
+          const double s2 = std::sin(x2);
+          out[0] = std::sin(x1) + 7.0 * s2 * s2 + 0.1 * x3 * x3 * x3 * x3 * std::sin(x1);
+        },
+        1, basis, rule);
+    benchmark::DoNotOptimize(c.data());
+    last = c;
+  }
+  // The Sobol' indices of the expansion against the closed form: the largest deviation.
+  const double pi = M_PI, v1 = 0.5 * std::pow(1.0 + 0.1 * std::pow(pi, 4) / 5.0, 2), v2 = 49.0 / 8;
+  const double v13 = 0.01 * std::pow(pi, 8) * (1.0 / 18 - 1.0 / 50), v = v1 + v2 + v13;
+  const SobolIndices si = sobolIndices(last, PolynomialBasis(families, r));
+  const double first[3] = {v1 / v, v2 / v, 0.0}, total[3] = {(v1 + v13) / v, v2 / v, v13 / v};
+  double err = 0.0;
+  for (int a = 0; a < 3; ++a)
+    err = std::max({err, std::abs(si.first(0, a) - first[a]), std::abs(si.total(0, a) - total[a])});
+  state.counters["sobol_error"] = err;
+  state.counters["terms"] = last.cols();
+}
+BENCHMARK(BM_ProjectIshigami)->Arg(8)->Arg(12)->Unit(benchmark::kMicrosecond);
+
+// First-order and total Sobol' indices from the coefficients of that expansion.
+static void BM_SobolFromCoefficients(benchmark::State& state) {
+  const int r = static_cast<int>(state.range(0));
+  const std::vector<PolynomialFamily> families(3, PolynomialFamily::legendre());
+  const PolynomialBasis basis(families, r);
+  const Eigen::MatrixXd c = Eigen::MatrixXd::Ones(1, basis.size());
+  for (auto _ : state) {
+    const SobolIndices s = sobolIndices(c, basis);
+    benchmark::DoNotOptimize(s.total.data());
+  }
+}
+BENCHMARK(BM_SobolFromCoefficients)->Arg(8)->Arg(12)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();
