@@ -10,4 +10,5 @@ gpcddp_add_module(uq
     src/galerkin_projection.cpp
     src/moments.cpp
     src/sobol_indices.cpp
+    src/stieltjes.cpp
   PUBLIC_DEPS Eigen3::Eigen Boost::headers)

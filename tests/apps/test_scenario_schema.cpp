@@ -333,3 +333,78 @@ TEST(ScenarioSchema, SparseGridQuadratureIsReadCheckedAndResolved) {
   }
 }
 }  // namespace
+
+namespace {
+// Distributions beyond normal and uniform: read, their families chosen (Askey where it applies,
+// Stieltjes otherwise), resolved to the same experiment, and their mistakes named.
+TEST(ScenarioSchema, EveryDistributionIsReadResolvedAndChecked) {
+  const std::string text = edited("wheeled_robot.json", [](json& j) {
+    j["parameters"][0] = {
+        {"name", "d"}, {"distribution", "lognormal"}, {"mu", -1.609}, {"sigma", 0.05}};
+    j["parameters"][1] = {{"name", "r_R"},
+                          {"distribution", "triangular"},
+                          {"low", 0.18},
+                          {"mode", 0.2},
+                          {"high", 0.23}};
+    j["parameters"][2] = {{"name", "r_L"}, {"distribution", "beta"},
+                          {"a", 2.0},      {"b", 3.0},
+                          {"low", 0.18},   {"high", 0.22}};
+  });
+  const auto sc = parseScenario(text, "", "test");
+  using gpcddp::uq::FamilyKind;
+  EXPECT_EQ(sc.spec.parameters[0].family().kind(), FamilyKind::Discretized);
+  EXPECT_EQ(sc.spec.parameters[1].family().kind(), FamilyKind::Discretized);
+  EXPECT_EQ(sc.spec.parameters[2].family().kind(), FamilyKind::Jacobi);
+  EXPECT_NEAR(sc.spec.parameters[0].mean(), std::exp(-1.609 + 0.5 * 0.05 * 0.05), 1e-14);
+  EXPECT_NEAR(sc.spec.parameters[1].mean(), (0.18 + 0.2 + 0.23) / 3, 1e-15);
+  const std::string resolved = gpcddp::apps::resolvedScenarioJson(sc);
+  const auto reread = parseScenario(resolved, "", "resolved");
+  EXPECT_EQ(gpcddp::apps::resolvedScenarioJson(reread), resolved);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(reread.spec.parameters[i].mean(), sc.spec.parameters[i].mean()) << i;
+    EXPECT_EQ(reread.spec.parameters[i].variance(), sc.spec.parameters[i].variance()) << i;
+  }
+  const struct {
+    std::function<void(json&)> edit;
+    std::string expected;
+  } cases[] = {
+      {[](json& j) {
+         j["parameters"][0] = {
+             {"name", "d"}, {"distribution", "lognormal"}, {"mu", -1.6}, {"sigma", 3}};
+       },
+       "'parameters[0]' (lognormal): lognormal sigma = 3 is out of range: must be in (0, 2]"},
+      {[](json& j) {
+         j["parameters"][0] = {{"name", "d"}, {"distribution", "truncated_normal"},
+                               {"mean", 0.2}, {"std", 0.1},
+                               {"low", -1.0}, {"high", 1.0}};
+       },
+       "the model needs 1e-09 < d"},
+      {[](json& j) {
+         j["parameters"][0] = {{"name", "d"},
+                               {"distribution", "triangular"},
+                               {"low", 0.3},
+                               {"mode", 0.2},
+                               {"high", 0.4}};
+       },
+       "triangular mode = 0.2 is out of range: must be in [low, high]"},
+      {[](json& j) {
+         j["parameters"][0] = {
+             {"name", "d"}, {"distribution", "empirical"}, {"samples", {0.2, 0.2}}};
+       },
+       "needs at least 2 distinct finite samples"},
+      {[](json& j) {
+         j["parameters"][0] = {{"name", "d"}, {"distribution", "cauchy"}};
+       },
+       "allowed normal, uniform, lognormal, truncated_normal, triangular, weibull, beta, gamma, "
+       "empirical"},
+      {[](json& j) {
+         j["parameters"][0] = {{"name", "d"}, {"distribution", "weibull"}, {"shape", 2}};
+       },
+       "'parameters[0].scale' is missing"},
+  };
+  for (const auto& c : cases) {
+    const std::string message = refusal(edited("wheeled_robot.json", c.edit));
+    EXPECT_NE(message.find(c.expected), std::string::npos) << c.expected << " | " << message;
+  }
+}
+}  // namespace

@@ -3,6 +3,8 @@
 // moment exactness against the densities' exact moments.
 #include <gtest/gtest.h>
 
+#include <stdexcept>
+
 #include <boost/math/special_functions/beta.hpp>
 #include <boost/math/special_functions/binomial.hpp>
 #include <boost/math/special_functions/factorials.hpp>
@@ -34,6 +36,8 @@ struct ReferencePolynomial {
 ReferencePolynomial referenceFor(const PolynomialFamily& f) {
   const Real a = f.alpha(), b = f.beta();
   switch (f.kind()) {
+    case FamilyKind::Discretized:
+      throw std::logic_error("the references cover the Askey families");
     case FamilyKind::Hermite:  // He_n(x) = 2^(-n/2) H_n(x/sqrt2), He_n' = n He_{n-1}
       return {[](int n, const Real& x) {
                 return pow(Real(2), -Real(n) / 2) * bm::hermite(n, x / sqrt(Real(2)));
@@ -57,9 +61,12 @@ ReferencePolynomial referenceFor(const PolynomialFamily& f) {
 }
 
 // Classical weight of node x for the family's *probability* density.
-Real referenceWeight(const PolynomialFamily& f, const ReferencePolynomial& p, int n, const Real& x) {
+Real referenceWeight(const PolynomialFamily& f, const ReferencePolynomial& p, int n,
+                     const Real& x) {
   const Real a = f.alpha(), b = f.beta();
   switch (f.kind()) {
+    case FamilyKind::Discretized:
+      throw std::logic_error("the references cover the Askey families");
     case FamilyKind::Hermite: {
       const Real he = p.value(n - 1, x);
       return bm::factorial<Real>(n) / (Real(n) * n * he * he);
@@ -87,13 +94,16 @@ Real referenceWeight(const PolynomialFamily& f, const ReferencePolynomial& p, in
 Real exactMoment(const PolynomialFamily& f, int k) {
   const Real a = f.alpha(), b = f.beta();
   switch (f.kind()) {
+    case FamilyKind::Discretized:
+      throw std::logic_error("the references cover the Askey families");
     case FamilyKind::Hermite: {
       if (k % 2) return 0;
       Real m = 1;
       for (int i = k - 1; i > 0; i -= 2) m *= i;
       return m;
     }
-    case FamilyKind::Legendre: return k % 2 ? Real(0) : Real(1) / (k + 1);
+    case FamilyKind::Legendre:
+      return k % 2 ? Real(0) : Real(1) / (k + 1);
     case FamilyKind::Laguerre: {
       Real m = 1;
       for (int i = 1; i <= k; ++i) m *= a + i;
@@ -104,8 +114,7 @@ Real exactMoment(const PolynomialFamily& f, int k) {
       Real sum = 0, tj = 1;  // tj = E[t^j]
       for (int j = 0; j <= k; ++j) {
         if (j > 0) tj *= (p + j - 1) / (p + q + j - 1);
-        sum += bm::binomial_coefficient<Real>(k, j) * pow(Real(2), j) *
-               ((k - j) % 2 ? -1 : 1) * tj;
+        sum += bm::binomial_coefficient<Real>(k, j) * pow(Real(2), j) * ((k - j) % 2 ? -1 : 1) * tj;
       }
       return sum;
     }

@@ -8,6 +8,8 @@
 // where the nodes crowd, the bulk, and the last representable weights of the tails.
 #include <gtest/gtest.h>
 
+#include <stdexcept>
+
 #include <algorithm>
 #include <boost/multiprecision/cpp_bin_float.hpp>
 #include <cmath>
@@ -41,6 +43,8 @@ Recurrence recurrenceOf(const PolynomialFamily& f, int n) {
   for (int k = 0; k <= n; ++k) {
     const Real K = k;
     switch (f.kind()) {
+      case FamilyKind::Discretized:
+        throw std::logic_error("the references cover the Askey families");
       case FamilyKind::Hermite:
       case FamilyKind::Legendre:
         r.a[k] = 0;
@@ -58,6 +62,8 @@ Recurrence recurrenceOf(const PolynomialFamily& f, int n) {
     const Real K = k;
     Real b;
     switch (f.kind()) {
+      case FamilyKind::Discretized:
+        throw std::logic_error("the references cover the Askey families");
       case FamilyKind::Hermite:
         b = K;
         break;
@@ -193,6 +199,8 @@ double exactMoment(const PolynomialFamily& f, int k) {
   const Real a = f.alpha(), b = f.beta();
   Real m = 0;
   switch (f.kind()) {
+    case FamilyKind::Discretized:
+      throw std::logic_error("the references cover the Askey families");
     case FamilyKind::Hermite:
       m = k % 2 ? 0 : 1;
       for (int i = k - 1; i > 0; i -= 2) m *= i;

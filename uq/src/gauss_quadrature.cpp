@@ -771,6 +771,41 @@ QuadratureRule gaussQuadrature(const PolynomialFamily& family, int n) {
     rule.weights = Eigen::VectorXd::Ones(1);
     return rule;
   }
+  if (family.kind() == FamilyKind::Discretized) {
+    // Golub-Welsch on the tabulated Jacobi matrix: nodes its eigenvalues, weights the squared
+    // first components of its eigenvectors (the table is short: n <= maxDegree() + 1).
+    if (n > family.maxDegree() + 1)
+      throw std::invalid_argument("gaussQuadrature: order " + std::to_string(n) +
+                                  " beyond the discretized family's table (at most " +
+                                  std::to_string(family.maxDegree() + 1) + " points)");
+    Eigen::VectorXd diag(n), sub(n - 1);
+    for (int k = 0; k < n; ++k) diag[k] = family.monicDiagonal(k);
+    for (int k = 1; k < n; ++k) sub[k - 1] = std::sqrt(family.monicOffDiagonalSquared(k));
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig;
+    eig.computeFromTridiagonal(diag, sub, Eigen::ComputeEigenvectors);
+    if (eig.info() != Eigen::Success) notComputable(family, n, "the eigen-solver did not converge");
+    rule.nodes = eig.eigenvalues();
+    // Christoffel numbers 1 / sum_k q_k(x)^2 of the orthonormal polynomials at each node: each
+    // weight to its own relative accuracy (the squared eigenvector components carry the
+    // solver's absolute error, which a tail weight amplified into E[x^19] by 1e-11).
+    rule.weights.resize(n);
+    for (int i = 0; i < n; ++i) {
+      const double x = rule.nodes[i];
+      double previous = 0.0, current = 1.0, sum = 1.0;
+      for (int k = 0; k + 1 < n; ++k) {
+        const double next =
+            ((x - diag[k]) * current - (k > 0 ? sub[k - 1] : 0.0) * previous) / sub[k];
+        previous = current;
+        current = next;
+        sum += current * current;
+      }
+      rule.weights[i] = 1.0 / sum;
+    }
+    rule.weights /= rule.weights.sum();
+    if (!rule.nodes.allFinite() || !rule.weights.allFinite())
+      notComputable(family, n, "a node or weight is not finite");
+    return rule;
+  }
 
   std::vector<double> x, logW;  // ascending nodes and log-weights of the whole rule
   const auto compute = [&](const Core& c, std::vector<double>& cx, std::vector<double>& cw) {
@@ -778,6 +813,8 @@ QuadratureRule gaussQuadrature(const PolynomialFamily& family, int n) {
       notComputable(family, n, "a node did not converge (Newton on the recurrence)");
   };
   switch (family.kind()) {
+    case FamilyKind::Discretized:
+      break;  // returned above
     case FamilyKind::Hermite: {
       // x = +-sqrt(2 t), t the nodes of the m-point Laguerre rule of alpha = -1/2 (n = 2m) or
       // +1/2 (n = 2m + 1). Even g(x) = h(x^2 / 2): E[g] = E_Gamma(1/2)[h], so w(+-x) = W / 2;

@@ -111,7 +111,12 @@ class Reader {
   long long integer64(const json& obj, const std::string& key, const std::string& path,
                       long long lo, long long hi) const {
     const json& v = at(obj, key, path);
-    const std::string interval = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+    // Appended piece by piece: GCC 12 misreads the chained operator+ here (-Wrestrict).
+    std::string interval = "[";
+    interval += std::to_string(lo);
+    interval += ", ";
+    interval += std::to_string(hi);
+    interval += "]";
     if (!v.is_number_integer()) fail(path, "must be an integer in " + interval);
     const auto range = "is out of range: allowed " + interval;
     // Above the signed 64-bit range nlohmann stores an unsigned: compare it as one.
@@ -178,7 +183,15 @@ void checkParameterDomains(const Reader& in, const ddp::ParametricModel& model,
     const bool normal = v.distribution() == uq::Distribution::Normal;
     // A uniform's nodes lie inside its support [low, high]; a normal's outermost node is at
     // mean +- x_max std, beyond the bulk for more than about 12 points.
+    const bool uniform = v.distribution() == uq::Distribution::Uniform;
     double lo = v.parameterA(), hi = v.parameterB();
+    if (!normal && !uniform) {
+      // Every other distribution: its quadrature nodes and its bulk (all but 1e-6 of its mass).
+      const uq::QuadratureRule rule =
+          uq::gaussQuadrature(v.family(), s.quadraturePoints[static_cast<std::size_t>(i)]);
+      lo = std::min(v.quantile(5e-7), v.toPhysical(rule.nodes.minCoeff()));
+      hi = std::max(v.quantile(1.0 - 5e-7), v.toPhysical(rule.nodes.maxCoeff()));
+    }
     if (normal) {
       const uq::QuadratureRule rule =
           uq::gaussQuadrature(v.family(), s.quadraturePoints[static_cast<std::size_t>(i)]);
@@ -190,8 +203,9 @@ void checkParameterDomains(const Reader& in, const ddp::ParametricModel& model,
       const std::string name = names[static_cast<std::size_t>(i)];
       in.fail("parameters[" + std::to_string(i) + "]",
               "(" + name + ") reaches " + name + " = " + str(domain.contains(lo) ? hi : lo) +
-                  (normal ? " (its quadrature nodes or mean +- 4.89 std)"
-                          : " (its support or quadrature nodes)") +
+                  (normal    ? " (its quadrature nodes or mean +- 4.89 std)"
+                   : uniform ? " (its support or quadrature nodes)"
+                             : " (its quadrature nodes or the quantiles 5e-7, 1 - 5e-7)") +
                   ": the model needs " + str(domain.lower) + " < " + name + " < " +
                   str(domain.upper));
     }
@@ -244,7 +258,54 @@ void parseParameters(const Reader& in, const json& root, const ddp::ParametricMo
       }
       s.parameters.push_back(uq::RandomVariable::uniform(low, high));
     } else {
-      in.fail(path + ".distribution", "is '" + dist + "': allowed normal, uniform");
+      // The other distributions: their defining numbers, the library's constructor checks the
+      // ranges (its message names the number and the range).
+      const auto number = [&](const char* key, double lo = -1e300, double hi = 1e300) {
+        return in.number(p, key, path + "." + key, lo, hi);
+      };
+      try {
+        if (dist == "lognormal") {
+          in.onlyKeys(p, path, {"name", "distribution", "mu", "sigma"});
+          s.parameters.push_back(uq::RandomVariable::lognormal(number("mu"), number("sigma")));
+        } else if (dist == "truncated_normal") {
+          in.onlyKeys(p, path, {"name", "distribution", "mean", "std", "low", "high"});
+          s.parameters.push_back(uq::RandomVariable::truncatedNormal(
+              number("mean"), number("std"), number("low"), number("high")));
+        } else if (dist == "triangular") {
+          in.onlyKeys(p, path, {"name", "distribution", "low", "mode", "high"});
+          s.parameters.push_back(
+              uq::RandomVariable::triangular(number("low"), number("mode"), number("high")));
+        } else if (dist == "weibull") {
+          in.onlyKeys(p, path, {"name", "distribution", "shape", "scale"});
+          s.parameters.push_back(uq::RandomVariable::weibull(number("shape"), number("scale")));
+        } else if (dist == "beta") {
+          in.onlyKeys(p, path, {"name", "distribution", "a", "b", "low", "high"});
+          s.parameters.push_back(
+              uq::RandomVariable::beta(number("a"), number("b"), number("low"), number("high")));
+        } else if (dist == "gamma") {
+          in.onlyKeys(p, path, {"name", "distribution", "shape", "scale"});
+          s.parameters.push_back(uq::RandomVariable::gamma(number("shape"), number("scale")));
+        } else if (dist == "empirical") {
+          in.onlyKeys(p, path, {"name", "distribution", "samples"});
+          const json& values = p.contains("samples") ? p["samples"] : json();
+          if (!values.is_array() || values.size() < 2 || values.size() > 1000000)
+            in.fail(path + ".samples", "must be an array of 2 .. 10^6 numbers");
+          std::vector<double> samples;
+          for (std::size_t k = 0; k < values.size(); ++k) {
+            if (!values[k].is_number())
+              in.fail(path + ".samples[" + std::to_string(k) + "]", "must be a number");
+            samples.push_back(values[k].get<double>());
+          }
+          s.parameters.push_back(uq::RandomVariable::empirical(std::move(samples)));
+        } else {
+          in.fail(path + ".distribution",
+                  "is '" + dist +
+                      "': allowed normal, uniform, lognormal, truncated_normal, triangular, "
+                      "weibull, beta, gamma, empirical");
+        }
+      } catch (const std::invalid_argument& e) {
+        in.fail(path, std::string("(") + dist + "): " + e.what());
+      }
     }
   }
   const int germs = dp;
@@ -774,12 +835,48 @@ std::string resolvedScenarioJson(const Scenario& sc) {
   for (std::size_t i = 0; i < s.parameters.size(); ++i) {
     const uq::RandomVariable& v = s.parameters[i];
     json p{{"name", paramNames[i]}, {"distribution", v.distributionName()}};
-    if (v.distribution() == uq::Distribution::Normal) {
-      p["mean"] = v.parameterA();
-      p["std"] = v.parameterB();
-    } else {
-      p["low"] = v.parameterA();
-      p["high"] = v.parameterB();
+    const std::vector<double>& d = v.definition();
+    switch (v.distribution()) {
+      case uq::Distribution::Normal:
+        p["mean"] = v.parameterA();
+        p["std"] = v.parameterB();
+        break;
+      case uq::Distribution::Uniform:
+        p["low"] = v.parameterA();
+        p["high"] = v.parameterB();
+        break;
+      case uq::Distribution::Beta:
+        p["a"] = v.shapeA();
+        p["b"] = v.shapeB();
+        p["low"] = v.parameterA();
+        p["high"] = v.parameterB();
+        break;
+      case uq::Distribution::Gamma:
+        p["shape"] = v.parameterA();
+        p["scale"] = v.parameterB();
+        break;
+      case uq::Distribution::Lognormal:
+        p["mu"] = d[0];
+        p["sigma"] = d[1];
+        break;
+      case uq::Distribution::TruncatedNormal:
+        p["mean"] = d[0];
+        p["std"] = d[1];
+        p["low"] = d[2];
+        p["high"] = d[3];
+        break;
+      case uq::Distribution::Triangular:
+        p["low"] = d[0];
+        p["mode"] = d[1];
+        p["high"] = d[2];
+        break;
+      case uq::Distribution::Weibull:
+        p["shape"] = d[0];
+        p["scale"] = d[1];
+        break;
+      case uq::Distribution::Empirical:
+        p["samples"] = d;
+        break;
     }
     params.push_back(p);
   }

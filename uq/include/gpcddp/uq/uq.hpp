@@ -9,4 +9,5 @@
 #include "gpcddp/uq/random_variable.hpp"
 #include "gpcddp/uq/sobol_indices.hpp"
 #include "gpcddp/uq/sparse_quadrature.hpp"
+#include "gpcddp/uq/stieltjes.hpp"
 #include "gpcddp/uq/tensor_quadrature.hpp"
