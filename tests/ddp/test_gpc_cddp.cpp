@@ -60,7 +60,7 @@ TEST(GpcCddp, QuadrotorWithUniformLiftAndDragMeetsChanceConstraints) {
   const int N = 25;  // the paper's MPC horizon H: the problem each gPC MPC CDDP cycle solves
   auto constraints = std::make_shared<GpcChanceConstraints>(
       system, std::vector<int>{0, 1, 2},
-      std::vector<BallObstacle>{{Eigen::Vector3d(2.6, -2.5, 2.6), 0.3}}, 0.95,
+      std::vector<BallObstacle>{{(VectorXd(3) << 2.6, -2.5, 2.6).finished(), 0.3}}, 0.95,
       std::make_shared<GaussianScaling>());
   VectorXd wRun = VectorXd::Zero(12), wEnd = VectorXd::Constant(12, 100.0);
   wRun.head(3).setConstant(1.0);
