@@ -287,7 +287,7 @@ TEST(ScenarioSchema, SparseGridQuadratureIsReadCheckedAndResolved) {
   const auto sc = parseScenario(text, "", "test");
   EXPECT_EQ(sc.spec.quadratureRule, gpcddp::ddp::QuadratureKind::Smolyak);
   EXPECT_EQ(sc.spec.sparseLevel, 4);
-  EXPECT_TRUE(sc.spec.sparseNested);
+  EXPECT_FALSE(sc.spec.sparseNested);  // Gauss rules by default: nested ones grow faster
   const std::string resolved = gpcddp::apps::resolvedScenarioJson(sc);
   EXPECT_EQ(gpcddp::apps::resolvedScenarioJson(parseScenario(resolved, "", "resolved")), resolved);
   EXPECT_NE(resolved.find("\"smolyak\""), std::string::npos);
@@ -307,7 +307,7 @@ TEST(ScenarioSchema, SparseGridQuadratureIsReadCheckedAndResolved) {
          j.erase("quadrature_points");
          j["quadrature"] = {{"rule", "smolyak"}, {"level", 2}};
        },
-       "'quadrature.level' = 2 must be at least order + 1 = 3"},
+       "'quadrature.level' = 2 is out of range: allowed [3, 12]"},
       {[](json& j) {
          j.erase("quadrature_points");
          j["quadrature"] = {{"rule", "smolyak"}, {"level", 13}};
@@ -392,6 +392,17 @@ TEST(ScenarioSchema, EveryDistributionIsReadResolvedAndChecked) {
              {"name", "d"}, {"distribution", "empirical"}, {"samples", {0.2, 0.2}}};
        },
        "needs at least 2 distinct finite samples"},
+      {[](json& j) {
+         j["parameters"][0] = {{"name", "d"}, {"distribution", "empirical"},
+                               {"samples", {0.19, 0.21, 0.19}}};
+       },
+       "(empirical) supports Gauss rules of at most 2 points (its distinct values): "
+       "quadrature_points 3 needs 3"},
+      {[](json& j) {
+         j["parameters"][0] = {{"name", "d"}, {"distribution", "gamma"}, {"shape", 1e12},
+                               {"scale", 2e-13}};
+       },
+       "'parameters[0].shape' = 1e+12 is out of range"},
       {[](json& j) {
          j["parameters"][0] = {{"name", "d"}, {"distribution", "cauchy"}};
        },

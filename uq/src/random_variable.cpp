@@ -130,7 +130,9 @@ RandomVariable RandomVariable::fromMeasure(Distribution d, const Eigen::VectorXd
   const double m = x.dot(w) / total;
   const double s = std::sqrt((x.array() - m).square().matrix().dot(w) / total);
   if (!(s > 0.0) || !std::isfinite(s) || !std::isfinite(m))
-    throw std::invalid_argument("random variable: the distribution has no finite spread");
+    throw std::invalid_argument(
+        "its mean or standard deviation is not finite in double, or it has no spread (numbers "
+        "too large or too small)");
   const Eigen::VectorXd xi = (x.array() - m) / s;
   const int terms = static_cast<int>(std::min<Eigen::Index>(kDiscretizedDegree + 1, x.size()));
   const PolynomialFamily family = PolynomialFamily::discretized(

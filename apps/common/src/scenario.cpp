@@ -185,12 +185,27 @@ void checkParameterDomains(const Reader& in, const ddp::ParametricModel& model,
     // mean +- x_max std, beyond the bulk for more than about 12 points.
     const bool uniform = v.distribution() == uq::Distribution::Uniform;
     double lo = v.parameterA(), hi = v.parameterB();
+    const int points = s.quadraturePoints[static_cast<std::size_t>(i)];
+    const std::string field = "parameters[" + std::to_string(i) + "]";
+    const std::string rule = s.quadratureRule == ddp::QuadratureKind::Smolyak
+                                 ? "quadrature.level " + std::to_string(s.sparseLevel)
+                                 : "quadrature_points " + std::to_string(points);
+    // A Discretized family has polynomials up to its table's degree: an empirical sample of k
+    // distinct values carries rules of at most k points.
+    if (points - 1 > v.family().maxDegree())
+      in.fail(field, "(" + v.distributionName() + ") supports Gauss rules of at most " +
+                         std::to_string(v.family().maxDegree() + 1) + " points (its distinct values): " +
+                         rule + " needs " + std::to_string(points));
     if (!normal && !uniform) {
       // Every other distribution: its quadrature nodes and its bulk (all but 1e-6 of its mass).
-      const uq::QuadratureRule rule =
-          uq::gaussQuadrature(v.family(), s.quadraturePoints[static_cast<std::size_t>(i)]);
-      lo = std::min(v.quantile(5e-7), v.toPhysical(rule.nodes.minCoeff()));
-      hi = std::max(v.quantile(1.0 - 5e-7), v.toPhysical(rule.nodes.maxCoeff()));
+      try {
+        const uq::QuadratureRule nodes = uq::gaussQuadrature(v.family(), points);
+        lo = std::min(v.quantile(5e-7), v.toPhysical(nodes.nodes.minCoeff()));
+        hi = std::max(v.quantile(1.0 - 5e-7), v.toPhysical(nodes.nodes.maxCoeff()));
+      } catch (const std::exception& e) {
+        in.fail(field, "(" + v.distributionName() + "): its quadrature nodes or quantiles cannot "
+                       "be computed (" + e.what() + ")");
+      }
     }
     if (normal) {
       const uq::QuadratureRule rule =
@@ -203,9 +218,10 @@ void checkParameterDomains(const Reader& in, const ddp::ParametricModel& model,
       const std::string name = names[static_cast<std::size_t>(i)];
       in.fail("parameters[" + std::to_string(i) + "]",
               "(" + name + ") reaches " + name + " = " + str(domain.contains(lo) ? hi : lo) +
-                  (normal    ? " (its quadrature nodes or mean +- 4.89 std)"
-                   : uniform ? " (its support or quadrature nodes)"
-                             : " (its quadrature nodes or the quantiles 5e-7, 1 - 5e-7)") +
+                  (normal    ? " (its quadrature nodes or mean +- 4.89 std"
+                   : uniform ? " (its support or quadrature nodes"
+                             : " (its quadrature nodes or the quantiles 5e-7, 1 - 5e-7") +
+                  ", with " + rule + ")" +
                   ": the model needs " + str(domain.lower) + " < " + name + " < " +
                   str(domain.upper));
     }
@@ -284,7 +300,9 @@ void parseParameters(const Reader& in, const json& root, const ddp::ParametricMo
               uq::RandomVariable::beta(number("a"), number("b"), number("low"), number("high")));
         } else if (dist == "gamma") {
           in.onlyKeys(p, path, {"name", "distribution", "shape", "scale"});
-          s.parameters.push_back(uq::RandomVariable::gamma(number("shape"), number("scale")));
+          // Beyond a shape of 10^4 a gamma is a normal to 1e-2 and its quantiles cost seconds.
+          s.parameters.push_back(
+              uq::RandomVariable::gamma(number("shape", 0.0, 1e4), number("scale")));
         } else if (dist == "empirical") {
           in.onlyKeys(p, path, {"name", "distribution", "samples"});
           const json& values = p.contains("samples") ? p["samples"] : json();
@@ -305,6 +323,8 @@ void parseParameters(const Reader& in, const json& root, const ddp::ParametricMo
         }
       } catch (const std::invalid_argument& e) {
         in.fail(path, std::string("(") + dist + "): " + e.what());
+      } catch (const std::exception& e) {
+        in.fail(path, std::string("(") + dist + "): cannot be computed in double: " + e.what());
       }
     }
   }
@@ -321,7 +341,7 @@ void parseParameters(const Reader& in, const json& root, const ddp::ParametricMo
       s.quadratureRule = ddp::QuadratureKind::Smolyak;
       // A level-L grid is exact to total degree 2L - 1: the projection of degree r needs L > r.
       s.sparseLevel = in.has(qd, "level")
-                          ? static_cast<int>(in.integer(qd, "level", "quadrature.level", 1, 12))
+                          ? static_cast<int>(in.integer(qd, "level", "quadrature.level", s.degree + 1, 12))
                           : s.degree + 1;
       if (s.sparseLevel <= s.degree)
         in.fail("quadrature.level",

@@ -55,7 +55,7 @@ struct ExperimentSpec {
   std::vector<int> quadraturePoints;
   ddp::QuadratureKind quadratureRule = ddp::QuadratureKind::Tensor;
   int sparseLevel = 0;        ///< the Smolyak level L (quadratureRule Smolyak)
-  bool sparseNested = true;   ///< Clenshaw-Curtis for Legendre germs in the sparse grid
+  bool sparseNested = false;  ///< Clenshaw-Curtis for Legendre germs in the sparse grid
   double probability = 0.95;  ///< p
   VectorXd x0, goal;
   std::vector<int> positions;  ///< state indices of the position
