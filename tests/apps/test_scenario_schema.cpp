@@ -393,14 +393,14 @@ TEST(ScenarioSchema, EveryDistributionIsReadResolvedAndChecked) {
        },
        "needs at least 2 distinct finite samples"},
       {[](json& j) {
-         j["parameters"][0] = {{"name", "d"}, {"distribution", "empirical"},
-                               {"samples", {0.19, 0.21, 0.19}}};
+         j["parameters"][0] = {
+             {"name", "d"}, {"distribution", "empirical"}, {"samples", {0.19, 0.21, 0.19}}};
        },
        "(empirical) supports Gauss rules of at most 2 points (its distinct values): "
        "quadrature_points 3 needs 3"},
       {[](json& j) {
-         j["parameters"][0] = {{"name", "d"}, {"distribution", "gamma"}, {"shape", 1e12},
-                               {"scale", 2e-13}};
+         j["parameters"][0] = {
+             {"name", "d"}, {"distribution", "gamma"}, {"shape", 1e12}, {"scale", 2e-13}};
        },
        "'parameters[0].shape' = 1e+12 is out of range"},
       {[](json& j) {

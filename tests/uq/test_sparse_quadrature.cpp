@@ -85,8 +85,10 @@ TEST(SparseQuadrature, NestedGridsHaveTheKnownNodeCounts) {
   const std::vector<PolynomialFamily> two(2, PolynomialFamily::legendre()),
       three(3, PolynomialFamily::legendre());
   const int counts2[] = {1, 5, 13, 29, 65}, counts3[] = {1, 6, 25, 69};
-  for (int L = 1; L <= 5; ++L) EXPECT_EQ(SparseQuadrature(two, L).size(), counts2[L - 1]) << L;
-  for (int L = 1; L <= 4; ++L) EXPECT_EQ(SparseQuadrature(three, L).size(), counts3[L - 1]) << L;
+  for (int L = 1; L <= 5; ++L)
+    EXPECT_EQ(SparseQuadrature(two, L, SparseSequence::Nested).size(), counts2[L - 1]) << L;
+  for (int L = 1; L <= 4; ++L)
+    EXPECT_EQ(SparseQuadrature(three, L, SparseSequence::Nested).size(), counts3[L - 1]) << L;
   // And far fewer than the tensor rule of as many points per dimension at d = 10.
   const std::vector<PolynomialFamily> ten(10, PolynomialFamily::hermite());
   const SparseQuadrature sparse(ten, 4);  // exact to degree 7, enough for r = 3

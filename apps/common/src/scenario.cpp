@@ -194,8 +194,9 @@ void checkParameterDomains(const Reader& in, const ddp::ParametricModel& model,
     // distinct values carries rules of at most k points.
     if (points - 1 > v.family().maxDegree())
       in.fail(field, "(" + v.distributionName() + ") supports Gauss rules of at most " +
-                         std::to_string(v.family().maxDegree() + 1) + " points (its distinct values): " +
-                         rule + " needs " + std::to_string(points));
+                         std::to_string(v.family().maxDegree() + 1) +
+                         " points (its distinct values): " + rule + " needs " +
+                         std::to_string(points));
     if (!normal && !uniform) {
       // Every other distribution: its quadrature nodes and its bulk (all but 1e-6 of its mass).
       try {
@@ -203,8 +204,10 @@ void checkParameterDomains(const Reader& in, const ddp::ParametricModel& model,
         lo = std::min(v.quantile(5e-7), v.toPhysical(nodes.nodes.minCoeff()));
         hi = std::max(v.quantile(1.0 - 5e-7), v.toPhysical(nodes.nodes.maxCoeff()));
       } catch (const std::exception& e) {
-        in.fail(field, "(" + v.distributionName() + "): its quadrature nodes or quantiles cannot "
-                       "be computed (" + e.what() + ")");
+        in.fail(field, "(" + v.distributionName() +
+                           "): its quadrature nodes or quantiles cannot "
+                           "be computed (" +
+                           e.what() + ")");
       }
     }
     if (normal) {
@@ -221,9 +224,8 @@ void checkParameterDomains(const Reader& in, const ddp::ParametricModel& model,
                   (normal    ? " (its quadrature nodes or mean +- 4.89 std"
                    : uniform ? " (its support or quadrature nodes"
                              : " (its quadrature nodes or the quantiles 5e-7, 1 - 5e-7") +
-                  ", with " + rule + ")" +
-                  ": the model needs " + str(domain.lower) + " < " + name + " < " +
-                  str(domain.upper));
+                  ", with " + rule + ")" + ": the model needs " + str(domain.lower) + " < " + name +
+                  " < " + str(domain.upper));
     }
   }
 }
@@ -340,9 +342,10 @@ void parseParameters(const Reader& in, const json& root, const ddp::ParametricMo
         in.fail("quadrature_points", "applies to the tensor rule: quadrature.rule is smolyak");
       s.quadratureRule = ddp::QuadratureKind::Smolyak;
       // A level-L grid is exact to total degree 2L - 1: the projection of degree r needs L > r.
-      s.sparseLevel = in.has(qd, "level")
-                          ? static_cast<int>(in.integer(qd, "level", "quadrature.level", s.degree + 1, 12))
-                          : s.degree + 1;
+      s.sparseLevel =
+          in.has(qd, "level")
+              ? static_cast<int>(in.integer(qd, "level", "quadrature.level", s.degree + 1, 12))
+              : s.degree + 1;
       if (s.sparseLevel <= s.degree)
         in.fail("quadrature.level",
                 "= " + std::to_string(s.sparseLevel) +

@@ -22,8 +22,9 @@ namespace gpcddp::uq {
 
 /// The 1-D rule sequence of a sparse grid.
 enum class SparseSequence {
-  Gauss,   ///< Gauss rules of l points, every family (not nested)
-  Nested,  ///< Clenshaw-Curtis for Legendre germs (nested), Gauss for the other families
+  Gauss,   ///< Gauss rules of l points, every family (not nested; the default)
+  Nested,  ///< Clenshaw-Curtis for Legendre germs (nested, 2^(l-1) + 1 points: more nodes from
+           ///< level 5 on), Gauss for the other families
 };
 
 /// The Clenshaw-Curtis rule of n points for the uniform density on [-1, 1] (weights summing to
@@ -36,7 +37,7 @@ class SparseQuadrature : public QuadratureGrid {
   /// level L >= 1 (at most 12; the grid at most 5e7 nodes). Throws std::invalid_argument
   /// otherwise or for an empty family list.
   SparseQuadrature(const std::vector<PolynomialFamily>& families, int level,
-                   SparseSequence sequence = SparseSequence::Nested);
+                   SparseSequence sequence = SparseSequence::Gauss);
 
   int level() const { return level_; }
   /// Total degree integrated exactly: 2L - 1.
