@@ -121,7 +121,8 @@ void setTimingCounters(benchmark::State& state, const ddp::SolverTiming& t, int 
 void BM_GpcMpcClosedLoop(benchmark::State& state, const std::string& model) {
   const apps::Scenario& sc = scenario(model);
   const apps::ExperimentSpec& spec = sc.spec;
-  const montecarlo::SimulationSetup setup{spec.model, spec.parameters, spec.x0, spec.horizon};
+  const montecarlo::SimulationSetup setup{spec.model, spec.parameters, spec.x0, spec.horizon,
+                                         spec.initialStates};
   StepLog log;
   log.horizon = spec.predictionHorizon;
   RecordingPolicy policy(spec, sc.seed, log);
@@ -146,7 +147,7 @@ void BM_GpcMpcClosedLoop(benchmark::State& state, const std::string& model) {
   if (stealBefore >= 0.0 && stealAfter >= 0.0)
     state.counters["steal_ms"] = 1e3 * (stealAfter - stealBefore);  // all CPUs, whole run
   std::vector<double> iterations(log.iterations.begin(), log.iterations.end());
-  const auto system = apps::makeGpcSystem(spec, false);
+  const auto system = apps::makeGpcSystem(spec, apps::GermSet::RecedingHorizon);
   state.counters["expanded_state"] = system->expandedSize();
   state.counters["H"] = spec.predictionHorizon;
   state.counters["plan_before_start_ms"] = 1e3 * policy.planBeforeStartTime();
@@ -185,7 +186,7 @@ BENCHMARK_CAPTURE(BM_GpcMpcClosedLoop, quadrotor, std::string("quadrotor"))
 void BM_GpcCddpOpenLoop(benchmark::State& state, const std::string& model, bool fromHover) {
   const apps::Scenario& sc = scenario(model);
   const apps::ExperimentSpec& spec = sc.spec;
-  const auto system = apps::makeGpcSystem(spec, false);
+  const auto system = apps::makeGpcSystem(spec, apps::GermSet::OpenLoop);
   apps::GpcPlanner planner(spec, system, spec.horizon, spec.openLoopSolver, sc.seed);
   const Eigen::VectorXd X0 = system->initialCoefficients(spec.x0);
   const Eigen::MatrixXd U0 = fromHover
@@ -230,7 +231,7 @@ void BM_GpcIterationScaling(benchmark::State& state) {
   options.maxIterations = 15;
   options.stationarityTolerance = 1e-15;  // spend the whole budget
   options.innerToleranceInit = 1e-12;
-  const auto system = apps::makeGpcSystem(spec, false);
+  const auto system = apps::makeGpcSystem(spec, apps::GermSet::RecedingHorizon);
   apps::GpcPlanner planner(spec, system, horizon, options, 1);
   const Eigen::VectorXd X0 = system->initialCoefficients(spec.x0);
   const Eigen::MatrixXd U0 = Eigen::MatrixXd::Constant(2, horizon, 5.0);

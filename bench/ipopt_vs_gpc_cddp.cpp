@@ -77,7 +77,7 @@ int run(int argc, char** argv) {
         "scaling.source: must be \"gaussian\" for this comparison (a Monte Carlo s(p) changes "
         "with the trajectory, so IPOPT would see a moving NLP)");
 
-  const auto system = apps::makeGpcSystem(spec, false);
+  const auto system = apps::makeGpcSystem(spec, apps::GermSet::OpenLoop);
   apps::GpcPlanner planner(spec, system, spec.horizon, spec.openLoopSolver, scenario.seed);
   const ddp::OptimalControlProblem& problem = planner.solver().problem();
   const Eigen::VectorXd X0 = system->initialCoefficients(spec.x0);

@@ -96,7 +96,7 @@ int run(int argc, char** argv) {
   const apps::Scenario scenario = apps::readScenario(config, "");
   apps::ExperimentSpec spec = scenario.spec;
   if (gaussNewton) spec.openLoopSolver.secondOrderDynamics = false;
-  const auto system = apps::makeGpcSystem(spec, false);
+  const auto system = apps::makeGpcSystem(spec, apps::GermSet::OpenLoop);
   apps::GpcPlanner planner(spec, system, spec.horizon, spec.openLoopSolver, scenario.seed);
   const Eigen::VectorXd X0 = system->initialCoefficients(spec.x0);
 

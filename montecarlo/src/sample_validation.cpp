@@ -6,6 +6,7 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "gpcddp/montecarlo/random_stream.hpp"
 #include "gpcddp/montecarlo/validation_accumulator.hpp"
@@ -62,8 +63,29 @@ std::vector<ddp::ParameterDomain> domainsOf(const ddp::ParametricModel& model) {
 }
 }  // namespace
 
+VectorXd sampleInitialState(const SimulationSetup& setup, std::uint64_t seed, int realization) {
+  VectorXd x = setup.x0;
+  if (setup.initialStates.empty()) return x;
+  RandomStream stream(seed, static_cast<std::uint64_t>(realization), StreamPurpose::InitialStates);
+  for (const ddp::UncertainInitialState& s : setup.initialStates) {
+    if (s.stateIndex < 0 || s.stateIndex >= x.size())
+      throw std::invalid_argument("sampleInitialState: state index " +
+                                  std::to_string(s.stateIndex) + " out of range 0.." +
+                                  std::to_string(x.size() - 1));
+    x[s.stateIndex] += s.variable.sample(stream);
+  }
+  return x;
+}
+
 Realization simulateRealization(const SimulationSetup& setup, const Policy& policy, int realization,
                                 const VectorXd& parameters) {
+  return simulateRealization(setup, policy, realization, parameters, setup.x0);
+}
+
+Realization simulateRealization(const SimulationSetup& setup, const Policy& policy, int realization,
+                                const VectorXd& parameters, const VectorXd& initialState) {
+  if (initialState.size() != setup.model->stateSize())
+    throw std::invalid_argument("simulateRealization: the initial state has the wrong size");
   const int n = setup.model->stateSize(), m = setup.model->controlSize(), N = setup.horizon;
   Realization r;
   r.parameters = parameters;
@@ -71,9 +93,9 @@ Realization simulateRealization(const SimulationSetup& setup, const Policy& poli
   r.controls = MatrixXd::Zero(m, N);
   r.solveTime = VectorXd::Zero(N);
   r.cycleOutcome = Eigen::VectorXi::Zero(N);
-  r.states.col(0) = setup.x0;
+  r.states.col(0) = initialState;
   auto controller = policy.start(realization);
-  VectorXd x = setup.x0, u(m), next(n);
+  VectorXd x = initialState, u(m), next(n);
   for (int k = 0; k < N; ++k) {
     r.solveTime[k] = controller->control(k, x, u);
     r.cycleOutcome[k] = controller->cycleOutcome();
@@ -114,7 +136,8 @@ std::vector<Realization> simulateRange(const SimulationSetup& setup, const Polic
   auto run = [&](int i) {
     int redraws = 0;
     const VectorXd zeta = sampleParameters(setup.parameters, seed, first + i, domains, &redraws);
-    out[static_cast<std::size_t>(i)] = simulateRealization(setup, policy, first + i, zeta);
+    out[static_cast<std::size_t>(i)] = simulateRealization(
+        setup, policy, first + i, zeta, sampleInitialState(setup, seed, first + i));
     out[static_cast<std::size_t>(i)].parameterRedraws = redraws;
     if (onDone) onDone();
   };

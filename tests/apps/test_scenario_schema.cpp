@@ -291,7 +291,7 @@ TEST(ScenarioSchema, SparseGridQuadratureIsReadCheckedAndResolved) {
   const std::string resolved = gpcddp::apps::resolvedScenarioJson(sc);
   EXPECT_EQ(gpcddp::apps::resolvedScenarioJson(parseScenario(resolved, "", "resolved")), resolved);
   EXPECT_NE(resolved.find("\"smolyak\""), std::string::npos);
-  const auto system = gpcddp::apps::makeGpcSystem(sc.spec, false);
+  const auto system = gpcddp::apps::makeGpcSystem(sc.spec, gpcddp::apps::GermSet::OpenLoop);
   EXPECT_EQ(system->quadrature().size(),
             gpcddp::uq::SparseQuadrature(system->basis().families(), 4).size());
   EXPECT_EQ(system->pointsPerDimension(), (std::vector<int>{4, 4, 4}));

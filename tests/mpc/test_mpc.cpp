@@ -66,7 +66,7 @@ TEST(RecedingHorizon, FirstCycleMatchesAnIndependentGpcCddpSolveAndResetsTheSpre
   const VectorXd x = vec({0.1, -0.05, 0.2});
   controller.control(0, x, u);
   // The same problem solved directly.
-  auto system = apps::makeGpcSystem(spec, false);
+  auto system = apps::makeGpcSystem(spec, apps::GermSet::RecedingHorizon);
   apps::GpcPlanner planner(spec, system, spec.predictionHorizon, spec.mpcSolver, 5);
   planner.solver().options().maxIterations = spec.mpcFirstMaxIterations;
   const ddp::SolverResult& r =

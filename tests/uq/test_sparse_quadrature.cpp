@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <algorithm>
 #include <functional>
+#include <set>
 
 #include "gpcddp/uq/uq.hpp"
 
@@ -95,6 +97,86 @@ TEST(SparseQuadrature, NestedGridsHaveTheKnownNodeCounts) {
   EXPECT_LT(sparse.size(), 10000);
   EXPECT_EQ(sparse.largestRulePoints(0), 4);
   EXPECT_THROW(SparseQuadrature(ten, 0), std::invalid_argument);
+}
+
+TEST(GenzKeister, RulesAreExactToTheirDegreeAndNoFurther) {
+  for (int i = 0; i < kGenzKeisterRules; ++i) {
+    const QuadratureRule& r = genzKeister(i);
+    ASSERT_EQ(r.size(), genzKeisterPoints(i));
+    const int degree = genzKeisterDegree(i);
+    double mu = 1.0;  // E[x^a] = (a - 1)!! for even a
+    for (int a = 0; a <= degree + 1; a += 2) {
+      double s = 0.0;
+      for (Eigen::Index j = 0; j < r.size(); ++j) s += r.weights[j] * std::pow(r.nodes[j], a);
+      if (a <= degree)
+        EXPECT_NEAR(s, mu, 4e-15 * mu) << "rule " << i << " moment " << a;
+      else  // the degree is sharp: the next even moment is off
+        EXPECT_GT(std::abs(s - mu), 1e-8 * mu) << "rule " << i << " moment " << a;
+      mu *= a + 1;
+    }
+    for (Eigen::Index j = 0; j < r.size(); ++j) {  // symmetric, odd moments vanish
+      EXPECT_EQ(r.nodes[j], -r.nodes[r.size() - 1 - j]);
+      EXPECT_DOUBLE_EQ(r.weights[j], r.weights[r.size() - 1 - j]);
+    }
+    if (i > 0) {  // every node of the rule before, bit for bit
+      const QuadratureRule& coarse = genzKeister(i - 1);
+      for (Eigen::Index j = 0; j < coarse.size(); ++j)
+        EXPECT_NE(std::find(r.nodes.data(), r.nodes.data() + r.size(), coarse.nodes[j]),
+                  r.nodes.data() + r.size())
+            << "rule " << i << " lacks node " << coarse.nodes[j];
+    }
+  }
+  // Published nodes (Genz and Keister 1996; there for exp(-x^2), i.e. these / sqrt(2)).
+  const QuadratureRule& nine = genzKeister(2);
+  EXPECT_NEAR(nine.nodes[8] / std::sqrt(2.0), 2.9592107790638380, 1e-15);
+  EXPECT_NEAR(nine.nodes[7] / std::sqrt(2.0), 2.0232301911005157, 1e-15);
+  EXPECT_NEAR(nine.nodes[6] / std::sqrt(2.0), 1.2247448713915890, 1e-15);
+  EXPECT_NEAR(nine.nodes[5] / std::sqrt(2.0), 0.5240335474869576, 1e-15);
+  // The 3-point rule is the Gauss rule.
+  const QuadratureRule gauss3 = gaussQuadrature(PolynomialFamily::hermite(), 3);
+  for (int j = 0; j < 3; ++j) {
+    EXPECT_NEAR(genzKeister(1).nodes[j], gauss3.nodes[j], 1e-15);
+    EXPECT_NEAR(genzKeister(1).weights[j], gauss3.weights[j], 1e-15);
+  }
+  EXPECT_THROW(genzKeister(5), std::invalid_argument);
+  EXPECT_THROW(genzKeisterPoints(-1), std::invalid_argument);
+}
+
+TEST(GenzKeister, NestedHermiteGridsShareNodesAcrossLevels) {
+  // The sequence is the smallest rule exact to degree 2l - 1: 1, 3, 3, 9, 9, 9, 9, 9, 19, ...
+  const int points[] = {1, 3, 3, 9, 9, 9, 9, 9, 19, 19, 19, 19};
+  for (int l = 1; l <= 12; ++l) {
+    const QuadratureRule r = sparseRule(PolynomialFamily::hermite(), l, SparseSequence::Nested);
+    EXPECT_EQ(r.size(), points[l - 1]) << l;
+    EXPECT_EQ(SparseQuadrature({PolynomialFamily::hermite()}, l, SparseSequence::Nested).size(),
+              points[l - 1])
+        << l;
+  }
+  // In 2-D the grid's nodes are the union of its tensor products' nodes (nested: no node of a
+  // product is new to the larger products), counted here by brute force.
+  const std::vector<PolynomialFamily> two(2, PolynomialFamily::hermite());
+  for (int L = 1; L <= 9; ++L) {
+    std::set<std::pair<double, double>> all;
+    for (int l1 = 1; l1 <= L; ++l1)
+      for (int l2 = 1; l1 + l2 <= L + 1; ++l2) {
+        const QuadratureRule a = sparseRule(two[0], l1, SparseSequence::Nested),
+                             b = sparseRule(two[1], l2, SparseSequence::Nested);
+        for (Eigen::Index i = 0; i < a.size(); ++i)
+          for (Eigen::Index j = 0; j < b.size(); ++j) all.insert({a.nodes[i], b.nodes[j]});
+      }
+    const SparseQuadrature grid(two, L, SparseSequence::Nested);
+    // Nodes whose weights cancel are dropped: at most the union.
+    EXPECT_LE(grid.size(), static_cast<int>(all.size())) << L;
+    EXPECT_GE(grid.size(), static_cast<int>(all.size()) - 4) << L;
+    for (int q = 0; q < grid.size(); ++q)
+      EXPECT_EQ(all.count({grid.nodes()(0, q), grid.nodes()(1, q)}), 1u) << L;
+  }
+  // Fewer nodes than the Gauss sequence at the same exactness in 6 germs from level 4 on.
+  const std::vector<PolynomialFamily> six(6, PolynomialFamily::hermite());
+  for (int L = 4; L <= 6; ++L)
+    EXPECT_LT(SparseQuadrature(six, L, SparseSequence::Nested).size(),
+              SparseQuadrature(six, L, SparseSequence::Gauss).size())
+        << L;
 }
 
 }  // namespace

@@ -4,7 +4,8 @@
 
 namespace gpcddp::uq {
 namespace {
-void checkSizes(const Eigen::Ref<const Eigen::MatrixXd>& c, const Eigen::Ref<const Eigen::VectorXd>& g) {
+void checkSizes(const Eigen::Ref<const Eigen::MatrixXd>& c,
+                const Eigen::Ref<const Eigen::VectorXd>& g) {
   if (c.cols() != g.size() || c.cols() < 1)
     throw std::invalid_argument("expansion moments: coefficient columns != number of norms");
 }
@@ -29,7 +30,8 @@ Eigen::MatrixXd expansionCovariance(const Eigen::Ref<const Eigen::MatrixXd>& coe
   const auto higher = coefficients.rightCols(k);
   Eigen::MatrixXd cov = higher * norms.tail(k).asDiagonal() * higher.transpose();
   // Exactly symmetric (fused multiply-adds can make the two triangles differ in the last bit).
-  cov.triangularView<Eigen::StrictlyUpper>() = cov.transpose().triangularView<Eigen::StrictlyUpper>();
+  cov.triangularView<Eigen::StrictlyUpper>() =
+      cov.transpose().triangularView<Eigen::StrictlyUpper>();
   return cov;
 }
 

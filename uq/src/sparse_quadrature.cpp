@@ -7,6 +7,7 @@
 #include <string>
 
 #include "gpcddp/uq/gauss_quadrature.hpp"
+#include "gpcddp/uq/genz_keister.hpp"
 
 namespace gpcddp::uq {
 
@@ -45,8 +46,19 @@ QuadratureRule clenshawCurtis(int n) {
 
 namespace {
 
-int pointsAt(int level, bool nested) {
-  return nested && level > 1 ? (1 << (level - 1)) + 1 : level;
+constexpr int kMaxLevel = 12;
+
+void checkLevel(int level, const char* who) {
+  if (level < 1 || level > kMaxLevel)
+    throw std::invalid_argument(std::string(who) + ": level " + std::to_string(level) +
+                                " out of range 1.." + std::to_string(kMaxLevel));
+}
+
+// The smallest Genz-Keister rule exact to degree 2l - 1.
+int genzKeisterIndex(int level) {
+  int i = 0;
+  while (genzKeisterDegree(i) < 2 * level - 1) ++i;
+  return i;
 }
 
 double binomial(int n, int k) {
@@ -57,24 +69,36 @@ double binomial(int n, int k) {
 
 }  // namespace
 
+QuadratureRule sparseRule(const PolynomialFamily& family, int level, SparseSequence sequence) {
+  checkLevel(level, "sparseRule");
+  if (sequence == SparseSequence::Nested) {
+    if (family.kind() == FamilyKind::Legendre)
+      return clenshawCurtis(sparseRulePoints(family, level, sequence));
+    if (family.kind() == FamilyKind::Hermite) return genzKeister(genzKeisterIndex(level));
+  }
+  return gaussQuadrature(family, level);
+}
+
+int sparseRulePoints(const PolynomialFamily& family, int level, SparseSequence sequence) {
+  checkLevel(level, "sparseRulePoints");
+  if (sequence == SparseSequence::Nested) {
+    if (family.kind() == FamilyKind::Legendre) return level == 1 ? 1 : (1 << (level - 1)) + 1;
+    if (family.kind() == FamilyKind::Hermite) return genzKeisterPoints(genzKeisterIndex(level));
+  }
+  return level;
+}
+
 SparseQuadrature::SparseQuadrature(const std::vector<PolynomialFamily>& families, int level,
                                    SparseSequence sequence)
     : level_(level) {
   if (families.empty()) throw std::invalid_argument("SparseQuadrature: no germ dimension");
-  if (level < 1 || level > 12)
-    throw std::invalid_argument("SparseQuadrature: level " + std::to_string(level) +
-                                " out of range 1..12");
+  checkLevel(level, "SparseQuadrature");
   const int d = static_cast<int>(families.size()), q = level + d - 1;
-  std::vector<bool> nested(families.size());
-  for (int k = 0; k < d; ++k)
-    nested[k] = sequence == SparseSequence::Nested && families[k].kind() == FamilyKind::Legendre;
   // The 1-D rules of every level used.
   std::vector<std::vector<QuadratureRule>> rules(families.size());
   for (int k = 0; k < d; ++k) {
-    largest_.push_back(pointsAt(level, nested[k]));
-    for (int l = 1; l <= level; ++l)
-      rules[k].push_back(nested[k] ? clenshawCurtis(pointsAt(l, true))
-                                   : gaussQuadrature(families[k], l));
+    for (int l = 1; l <= level; ++l) rules[k].push_back(sparseRule(families[k], l, sequence));
+    largest_.push_back(static_cast<int>(rules[k].back().size()));
   }
   // Sum the tensor products of the combination technique into merged nodes.
   struct Merged {
@@ -136,7 +160,8 @@ SparseQuadrature::SparseQuadrature(const std::vector<PolynomialFamily>& families
   weights_.conservativeResize(i);
   description_ =
       std::string("Smolyak sparse grid of level ") + std::to_string(level) +
-      (sequence == SparseSequence::Nested ? " (Clenshaw-Curtis for Legendre germs, Gauss otherwise)"
+      (sequence == SparseSequence::Nested ? " (Clenshaw-Curtis for Legendre germs, Genz-Keister "
+                                            "for Hermite germs, Gauss otherwise)"
                                           : " (Gauss rules)");
 }
 

@@ -1,5 +1,7 @@
 #include "gpcddp/apps/gpc_planner.hpp"
 
+#include <algorithm>
+
 #include "gpcddp/ddp/gpc/gpc_cost.hpp"
 #include "gpcddp/ddp/gpc/gpc_dynamics.hpp"
 #include "gpcddp/ddp/gpc/state_bound_chance_constraint.hpp"
@@ -8,11 +10,16 @@
 
 namespace gpcddp::apps {
 
-std::shared_ptr<ddp::GpcSystem> makeGpcSystem(const ExperimentSpec& spec,
-                                              bool withMeasurementNoise) {
+std::shared_ptr<ddp::GpcSystem> makeGpcSystem(const ExperimentSpec& spec, GermSet germs) {
   std::vector<ddp::UncertainInitialState> initial;
-  std::vector<int> points = spec.quadraturePoints;
-  if (withMeasurementNoise) {
+  const std::size_t dp = spec.parameters.size();
+  std::vector<int> points(spec.quadraturePoints.begin(),
+                          spec.quadraturePoints.begin() + static_cast<std::ptrdiff_t>(std::min(
+                                                              dp, spec.quadraturePoints.size())));
+  if (germs == GermSet::OpenLoop) {
+    initial = spec.initialStates;
+    points = spec.quadraturePoints;  // one entry per parameter and uncertain initial state
+  } else {
     for (Eigen::Index i = 0; i < spec.measurementNoiseStd.size(); ++i)
       if (spec.measurementNoiseStd[i] > 0.0) {
         // The state given the measurement: measured value + noise std * xi (a reset sets the mean

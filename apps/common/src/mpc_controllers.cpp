@@ -48,7 +48,7 @@ GpcMpcController::GpcMpcController(const ExperimentSpec& spec, std::uint64_t see
                                    const ddp::SolverResult* initialPlan,
                                    const ddp::ConfidenceScaling* germs)
     : RecedingHorizonInstance(spec, seed, realization),
-      system_(makeGpcSystem(spec, hasNoise(spec))),
+      system_(makeGpcSystem(spec, GermSet::RecedingHorizon)),
       problem_(spec, system_, spec.predictionHorizon, spec.mpcSolver, seed, germs),
       // Reset: mean := measurement, higher coefficients := 0 (or the measurement-noise terms).
       controller_(
@@ -137,7 +137,7 @@ double DeterministicMpcController::control(int k, const VectorXd& x, VectorXd& u
 GpcMpcPolicy::GpcMpcPolicy(const ExperimentSpec& spec, std::uint64_t seed,
                            std::vector<CyclePrediction>* cyclesOfFirst)
     : spec_(spec), seed_(seed), cycles_(cyclesOfFirst) {
-  const auto system = makeGpcSystem(spec, hasNoise(spec));
+  const auto system = makeGpcSystem(spec, GermSet::RecedingHorizon);
   if (!spec.obstacles.empty() && spec.scaling == ScalingSource::MonteCarlo)
     germs_ = makeScaling(spec, *system, spec.mpcSolver, seed);
   if (!spec.mpcPlanBeforeStart) return;

@@ -2,6 +2,7 @@
 
 #include "gpcddp/uq/sparse_quadrature.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -31,26 +32,37 @@ ResourceEstimate estimateResources(const apps::ExperimentSpec& spec, int threads
   long noisy = 0;
   for (Eigen::Index i = 0; i < spec.measurementNoiseStd.size(); ++i)
     noisy += spec.measurementNoiseStd[i] > 0.0;
-  e.germs = static_cast<long>(spec.quadraturePoints.size()) + noisy;
+  // The larger of the open-loop plan's system (parameters and uncertain initial states) and a
+  // receding-horizon cycle's (parameters and noisy states), as apps::makeGpcSystem builds them.
+  const long dp = static_cast<long>(spec.parameters.size());
+  const long initial = static_cast<long>(spec.initialStates.size());
+  const bool openLoopLarger = initial >= noisy;
+  e.germs = dp + std::max(initial, noisy);
   e.terms = static_cast<long>(binomial(e.germs + spec.degree, spec.degree));
   e.expandedSize = n * e.terms;
   e.nodes = 1.0;
+  // Each noisy state's germ gets the points of the last parameter, as in apps::makeGpcSystem.
+  const int noisePoints = dp == 0 ? ddp::GpcSettings::kDefaultQuadraturePoints
+                                  : spec.quadraturePoints[static_cast<std::size_t>(dp - 1)];
   if (spec.quadratureRule == ddp::QuadratureKind::Smolyak) {
     // The grid itself: cheap to build next to what it is used for.
     std::vector<uq::PolynomialFamily> families;
     for (const auto& p : spec.parameters) families.push_back(p.family());
-    for (long i = 0; i < noisy; ++i) families.push_back(uq::PolynomialFamily::hermite());
+    if (openLoopLarger)
+      for (const auto& x : spec.initialStates) families.push_back(x.variable.family());
+    else
+      for (long i = 0; i < noisy; ++i) families.push_back(uq::PolynomialFamily::hermite());
     e.nodes = uq::SparseQuadrature(
                   families, spec.sparseLevel,
                   spec.sparseNested ? uq::SparseSequence::Nested : uq::SparseSequence::Gauss)
                   .size();
   } else {
-    for (int q : spec.quadraturePoints) e.nodes *= q;
-    // Each noisy state's germ gets the points of the last parameter, as in apps::makeGpcSystem.
-    const int noisePoints = spec.quadraturePoints.empty()
-                                ? ddp::GpcSettings::kDefaultQuadraturePoints
-                                : spec.quadraturePoints.back();
-    for (long i = 0; i < noisy; ++i) e.nodes *= noisePoints;
+    for (long i = 0; i < dp; ++i) e.nodes *= spec.quadraturePoints[static_cast<std::size_t>(i)];
+    if (openLoopLarger)
+      for (std::size_t i = static_cast<std::size_t>(dp); i < spec.quadraturePoints.size(); ++i)
+        e.nodes *= spec.quadraturePoints[i];
+    else
+      for (long i = 0; i < noisy; ++i) e.nodes *= noisePoints;
   }
   const double ne = static_cast<double>(e.expandedSize);
   const double rows = static_cast<double>(spec.obstacles.size() + 2 * spec.stateBounds.size());

@@ -56,15 +56,18 @@ class Reader {
   // typo would otherwise be ignored and its default used) is named with the nearest valid one.
   void onlyKeys(const json& obj, const std::string& path,
                 std::initializer_list<const char*> allowed) const {
+    onlyKeys(obj, path, std::vector<std::string>(allowed.begin(), allowed.end()));
+  }
+  void onlyKeys(const json& obj, const std::string& path,
+                const std::vector<std::string>& allowed) const {
     if (!obj.is_object()) fail(path, "must be an object");
     for (auto it = obj.begin(); it != obj.end(); ++it) {
       const std::string& key = it.key();
-      if (std::any_of(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; }))
-        continue;
+      if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
       std::string nearest, list;
       std::size_t best = std::numeric_limits<std::size_t>::max();
-      for (const char* a : allowed) {
-        list += (list.empty() ? "" : ", ") + std::string(a);
+      for (const std::string& a : allowed) {
+        list += (list.empty() ? "" : ", ") + a;
         const std::size_t d = editDistance(key, a);
         if (d < best) best = d, nearest = a;
       }
@@ -197,10 +200,18 @@ void checkParameterDomains(const Reader& in, const ddp::ParametricModel& model,
                          std::to_string(v.family().maxDegree() + 1) +
                          " points (its distinct values): " + rule + " needs " +
                          std::to_string(points));
+    // The 1-D rule whose nodes reach farthest: the tensor rule's, or the sparse grid's top level.
+    auto farthestRule = [&] {
+      return s.quadratureRule == ddp::QuadratureKind::Smolyak
+                 ? uq::sparseRule(
+                       v.family(), s.sparseLevel,
+                       s.sparseNested ? uq::SparseSequence::Nested : uq::SparseSequence::Gauss)
+                 : uq::gaussQuadrature(v.family(), points);
+    };
     if (!normal && !uniform) {
       // Every other distribution: its quadrature nodes and its bulk (all but 1e-6 of its mass).
       try {
-        const uq::QuadratureRule nodes = uq::gaussQuadrature(v.family(), points);
+        const uq::QuadratureRule nodes = farthestRule();
         lo = std::min(v.quantile(5e-7), v.toPhysical(nodes.nodes.minCoeff()));
         hi = std::max(v.quantile(1.0 - 5e-7), v.toPhysical(nodes.nodes.maxCoeff()));
       } catch (const std::exception& e) {
@@ -211,8 +222,7 @@ void checkParameterDomains(const Reader& in, const ddp::ParametricModel& model,
       }
     }
     if (normal) {
-      const uq::QuadratureRule rule =
-          uq::gaussQuadrature(v.family(), s.quadraturePoints[static_cast<std::size_t>(i)]);
+      const uq::QuadratureRule rule = farthestRule();
       const double reach = std::max(kBulkStd, rule.nodes.cwiseAbs().maxCoeff()) * v.parameterB();
       lo = v.parameterA() - reach;
       hi = v.parameterA() + reach;
@@ -226,6 +236,112 @@ void checkParameterDomains(const Reader& in, const ddp::ParametricModel& model,
                              : " (its quadrature nodes or the quantiles 5e-7, 1 - 5e-7") +
                   ", with " + rule + ")" + ": the model needs " + str(domain.lower) + " < " + name +
                   " < " + str(domain.upper));
+    }
+  }
+  // An uncertain initial state's family (an empirical sample's) must carry its rule too.
+  const std::size_t dp = s.parameters.size();
+  for (std::size_t i = 0; i < s.initialStates.size(); ++i) {
+    const uq::RandomVariable& v = s.initialStates[i].variable;
+    const int points = s.quadraturePoints[dp + i];
+    if (points - 1 > v.family().maxDegree())
+      in.fail("initial_state_uncertainty[" + std::to_string(i) + "]",
+              "(" + v.distributionName() + ") supports Gauss rules of at most " +
+                  std::to_string(v.family().maxDegree() + 1) + " points (its distinct values): " +
+                  (s.quadratureRule == ddp::QuadratureKind::Smolyak
+                       ? "quadrature.level " + std::to_string(s.sparseLevel)
+                       : "quadrature_points " + std::to_string(points)) +
+                  " needs " + std::to_string(points));
+  }
+}
+
+// The distribution of a parameter or an initial-state offset: the object p at `path`, which may
+// hold `own` keys (its name or state) besides the distribution's.
+uq::RandomVariable readDistribution(const Reader& in, const json& p, const std::string& path,
+                                    const std::string& own) {
+  const auto keys = [&](std::vector<std::string> list) {
+    list.insert(list.begin(), own);
+    return list;
+  };
+  const std::string dist = in.text(p, "distribution", path + ".distribution");
+  if (dist == "normal") {
+    in.onlyKeys(p, path, keys({"distribution", "mean", "variance", "std"}));
+    if (in.has(p, "variance") && in.has(p, "std"))
+      in.fail(path, "gives both 'variance' and 'std': give one");
+    const double mean = in.number(p, "mean", path + ".mean", -1e300, 1e300);
+    double std = 0;
+    if (in.has(p, "variance"))
+      std = std::sqrt(in.number(p, "variance", path + ".variance", 0.0, 1e300));
+    else if (in.has(p, "std"))
+      std = in.number(p, "std", path + ".std", 0.0, 1e300);
+    else
+      in.fail(path, "is normal: give 'variance' or 'std'");
+    return uq::RandomVariable::normal(mean, std);
+  } else if (dist == "uniform") {
+    in.onlyKeys(p, path, keys({"distribution", "low", "high", "mean", "delta"}));
+    if ((in.has(p, "mean") || in.has(p, "delta")) && (in.has(p, "low") || in.has(p, "high")))
+      in.fail(path, "mixes 'mean'/'delta' with 'low'/'high': give one pair");
+    double low, high;
+    if (in.has(p, "delta") || in.has(p, "mean")) {
+      const double mean = in.number(p, "mean", path + ".mean", -1e300, 1e300);
+      const double delta = in.number(p, "delta", path + ".delta", 0.0, 1e300);
+      low = mean - delta;
+      high = mean + delta;
+    } else {
+      low = in.number(p, "low", path + ".low", -1e300, 1e300);
+      high = in.number(p, "high", path + ".high", low, 1e300);
+    }
+    return uq::RandomVariable::uniform(low, high);
+  } else {
+    // The other distributions: their defining numbers, the library's constructor checks the
+    // ranges (its message names the number and the range).
+    const auto number = [&](const char* key, double lo = -1e300, double hi = 1e300) {
+      return in.number(p, key, path + "." + key, lo, hi);
+    };
+    try {
+      if (dist == "lognormal") {
+        in.onlyKeys(p, path, keys({"distribution", "mu", "sigma"}));
+        return uq::RandomVariable::lognormal(number("mu"), number("sigma"));
+      } else if (dist == "truncated_normal") {
+        in.onlyKeys(p, path, keys({"distribution", "mean", "std", "low", "high"}));
+        return uq::RandomVariable::truncatedNormal(number("mean"), number("std"), number("low"),
+                                                   number("high"));
+      } else if (dist == "triangular") {
+        in.onlyKeys(p, path, keys({"distribution", "low", "mode", "high"}));
+        return uq::RandomVariable::triangular(number("low"), number("mode"), number("high"));
+      } else if (dist == "weibull") {
+        in.onlyKeys(p, path, keys({"distribution", "shape", "scale"}));
+        return uq::RandomVariable::weibull(number("shape"), number("scale"));
+      } else if (dist == "beta") {
+        in.onlyKeys(p, path, keys({"distribution", "a", "b", "low", "high"}));
+        return uq::RandomVariable::beta(number("a"), number("b"), number("low"), number("high"));
+      } else if (dist == "gamma") {
+        in.onlyKeys(p, path, keys({"distribution", "shape", "scale"}));
+        // Beyond a shape of 10^4 a gamma is a normal to 1e-2 and its quantiles cost seconds.
+        return uq::RandomVariable::gamma(number("shape", 0.0, 1e4), number("scale"));
+      } else if (dist == "empirical") {
+        in.onlyKeys(p, path, keys({"distribution", "samples"}));
+        const json& values = p.contains("samples") ? p["samples"] : json();
+        if (!values.is_array() || values.size() < 2 || values.size() > 1000000)
+          in.fail(path + ".samples", "must be an array of 2 .. 10^6 numbers");
+        std::vector<double> samples;
+        for (std::size_t k = 0; k < values.size(); ++k) {
+          if (!values[k].is_number())
+            in.fail(path + ".samples[" + std::to_string(k) + "]", "must be a number");
+          samples.push_back(values[k].get<double>());
+        }
+        return uq::RandomVariable::empirical(std::move(samples));
+      } else {
+        in.fail(path + ".distribution",
+                "is '" + dist +
+                    "': allowed normal, uniform, lognormal, truncated_normal, triangular, "
+                    "weibull, beta, gamma, empirical");
+      }
+    } catch (const UsageError&) {
+      throw;  // a field's own message
+    } catch (const std::invalid_argument& e) {
+      in.fail(path, std::string("(") + dist + "): " + e.what());
+    } catch (const std::exception& e) {
+      in.fail(path, std::string("(") + dist + "): cannot be computed in double: " + e.what());
     }
   }
 }
@@ -246,91 +362,35 @@ void parseParameters(const Reader& in, const json& root, const ddp::ParametricMo
     if (name != names[static_cast<std::size_t>(i)])
       in.fail(path + ".name",
               "is '" + name + "', expected '" + names[static_cast<std::size_t>(i)] + "'");
-    const std::string dist = in.text(p, "distribution", path + ".distribution");
-    if (dist == "normal") {
-      in.onlyKeys(p, path, {"name", "distribution", "mean", "variance", "std"});
-      if (in.has(p, "variance") && in.has(p, "std"))
-        in.fail(path, "gives both 'variance' and 'std': give one");
-      const double mean = in.number(p, "mean", path + ".mean", -1e300, 1e300);
-      double std = 0;
-      if (in.has(p, "variance"))
-        std = std::sqrt(in.number(p, "variance", path + ".variance", 0.0, 1e300));
-      else if (in.has(p, "std"))
-        std = in.number(p, "std", path + ".std", 0.0, 1e300);
-      else
-        in.fail(path, "is normal: give 'variance' or 'std'");
-      s.parameters.push_back(uq::RandomVariable::normal(mean, std));
-    } else if (dist == "uniform") {
-      in.onlyKeys(p, path, {"name", "distribution", "low", "high", "mean", "delta"});
-      if ((in.has(p, "mean") || in.has(p, "delta")) && (in.has(p, "low") || in.has(p, "high")))
-        in.fail(path, "mixes 'mean'/'delta' with 'low'/'high': give one pair");
-      double low, high;
-      if (in.has(p, "delta") || in.has(p, "mean")) {
-        const double mean = in.number(p, "mean", path + ".mean", -1e300, 1e300);
-        const double delta = in.number(p, "delta", path + ".delta", 0.0, 1e300);
-        low = mean - delta;
-        high = mean + delta;
-      } else {
-        low = in.number(p, "low", path + ".low", -1e300, 1e300);
-        high = in.number(p, "high", path + ".high", low, 1e300);
-      }
-      s.parameters.push_back(uq::RandomVariable::uniform(low, high));
-    } else {
-      // The other distributions: their defining numbers, the library's constructor checks the
-      // ranges (its message names the number and the range).
-      const auto number = [&](const char* key, double lo = -1e300, double hi = 1e300) {
-        return in.number(p, key, path + "." + key, lo, hi);
-      };
-      try {
-        if (dist == "lognormal") {
-          in.onlyKeys(p, path, {"name", "distribution", "mu", "sigma"});
-          s.parameters.push_back(uq::RandomVariable::lognormal(number("mu"), number("sigma")));
-        } else if (dist == "truncated_normal") {
-          in.onlyKeys(p, path, {"name", "distribution", "mean", "std", "low", "high"});
-          s.parameters.push_back(uq::RandomVariable::truncatedNormal(
-              number("mean"), number("std"), number("low"), number("high")));
-        } else if (dist == "triangular") {
-          in.onlyKeys(p, path, {"name", "distribution", "low", "mode", "high"});
-          s.parameters.push_back(
-              uq::RandomVariable::triangular(number("low"), number("mode"), number("high")));
-        } else if (dist == "weibull") {
-          in.onlyKeys(p, path, {"name", "distribution", "shape", "scale"});
-          s.parameters.push_back(uq::RandomVariable::weibull(number("shape"), number("scale")));
-        } else if (dist == "beta") {
-          in.onlyKeys(p, path, {"name", "distribution", "a", "b", "low", "high"});
-          s.parameters.push_back(
-              uq::RandomVariable::beta(number("a"), number("b"), number("low"), number("high")));
-        } else if (dist == "gamma") {
-          in.onlyKeys(p, path, {"name", "distribution", "shape", "scale"});
-          // Beyond a shape of 10^4 a gamma is a normal to 1e-2 and its quantiles cost seconds.
-          s.parameters.push_back(
-              uq::RandomVariable::gamma(number("shape", 0.0, 1e4), number("scale")));
-        } else if (dist == "empirical") {
-          in.onlyKeys(p, path, {"name", "distribution", "samples"});
-          const json& values = p.contains("samples") ? p["samples"] : json();
-          if (!values.is_array() || values.size() < 2 || values.size() > 1000000)
-            in.fail(path + ".samples", "must be an array of 2 .. 10^6 numbers");
-          std::vector<double> samples;
-          for (std::size_t k = 0; k < values.size(); ++k) {
-            if (!values[k].is_number())
-              in.fail(path + ".samples[" + std::to_string(k) + "]", "must be a number");
-            samples.push_back(values[k].get<double>());
-          }
-          s.parameters.push_back(uq::RandomVariable::empirical(std::move(samples)));
-        } else {
-          in.fail(path + ".distribution",
-                  "is '" + dist +
-                      "': allowed normal, uniform, lognormal, truncated_normal, triangular, "
-                      "weibull, beta, gamma, empirical");
-        }
-      } catch (const std::invalid_argument& e) {
-        in.fail(path, std::string("(") + dist + "): " + e.what());
-      } catch (const std::exception& e) {
-        in.fail(path, std::string("(") + dist + "): cannot be computed in double: " + e.what());
-      }
+    s.parameters.push_back(readDistribution(in, p, path, "name"));
+  }
+  // Uncertain initial states: offsets added to x0, one germ each after the parameters'.
+  if (in.has(root, "initial_state_uncertainty")) {
+    const json& list = root["initial_state_uncertainty"];
+    const auto stateNames = model.stateNames();
+    if (!list.is_array())
+      in.fail("initial_state_uncertainty", "must be an array of {state, distribution, ...}");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string path = "initial_state_uncertainty[" + std::to_string(i) + "]";
+      const json& p = list[i];
+      if (!p.is_object()) in.fail(path, "must be an object");
+      const std::string name = in.text(p, "state", path + ".state");
+      const auto it = std::find(stateNames.begin(), stateNames.end(), name);
+      if (it == stateNames.end())
+        in.fail(path + ".state", "is '" + name + "': allowed " + allowedList(stateNames));
+      const int index = static_cast<int>(it - stateNames.begin());
+      for (const ddp::UncertainInitialState& other : s.initialStates)
+        if (other.stateIndex == index) in.fail(path + ".state", "'" + name + "' is given twice");
+      uq::RandomVariable offset = readDistribution(in, p, path, "state");
+      // An offset is in the state's units, added to x0: it must stay within the state range.
+      const double reach =
+          std::max(std::abs(offset.quantile(5e-7)), std::abs(offset.quantile(1 - 5e-7)));
+      if (!(reach <= kMaxState))
+        in.fail(path, "reaches |offset| = " + str(reach) + ": allowed up to " + str(kMaxState));
+      s.initialStates.push_back({index, std::move(offset)});
     }
   }
-  const int germs = dp;
+  const int germs = dp + static_cast<int>(s.initialStates.size());
   // A rule of q points per germ is exact to degree 2q - 1: the Galerkin projection of degree r
   // needs q >= r + 1 (fewer points make the basis singular on the rule: with 1 point and r = 2 a
   // plan "converged" to a heading mean of 6e4 rad).
@@ -354,8 +414,14 @@ void parseParameters(const Reader& in, const json& root, const ddp::ParametricMo
         if (!qd["nested"].is_boolean()) in.fail("quadrature.nested", "must be true or false");
         s.sparseNested = qd["nested"].get<bool>();
       }
-      // The largest 1-D rule per germ: L Gauss points, or Clenshaw-Curtis inside [-1, 1].
-      s.quadraturePoints.assign(static_cast<std::size_t>(germs), s.sparseLevel);
+      // The largest 1-D rule per germ: L Gauss points, or the nested rule's points.
+      s.quadraturePoints.clear();
+      const auto sequence = s.sparseNested ? uq::SparseSequence::Nested : uq::SparseSequence::Gauss;
+      for (const uq::RandomVariable& v : s.parameters)
+        s.quadraturePoints.push_back(uq::sparseRulePoints(v.family(), s.sparseLevel, sequence));
+      for (const ddp::UncertainInitialState& x : s.initialStates)
+        s.quadraturePoints.push_back(
+            uq::sparseRulePoints(x.variable.family(), s.sparseLevel, sequence));
       checkParameterDomains(in, model, s);
       return;
     }
@@ -649,6 +715,7 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
                "x0",
                "x_goal",
                "parameters",
+               "initial_state_uncertainty",
                "obstacles",
                "state_bounds",
                "cost",
@@ -834,6 +901,55 @@ const char* scalingSourceName(apps::ScalingSource source) {
   return source == apps::ScalingSource::MonteCarlo ? "monte_carlo" : "gaussian";
 }
 
+// A distribution's defining numbers under the keys the reader takes.
+json distributionJson(const uq::RandomVariable& v) {
+  json p{{"distribution", v.distributionName()}};
+  const std::vector<double>& d = v.definition();
+  switch (v.distribution()) {
+    case uq::Distribution::Normal:
+      p["mean"] = v.parameterA();
+      p["std"] = v.parameterB();
+      break;
+    case uq::Distribution::Uniform:
+      p["low"] = v.parameterA();
+      p["high"] = v.parameterB();
+      break;
+    case uq::Distribution::Beta:
+      p["a"] = v.shapeA();
+      p["b"] = v.shapeB();
+      p["low"] = v.parameterA();
+      p["high"] = v.parameterB();
+      break;
+    case uq::Distribution::Gamma:
+      p["shape"] = v.parameterA();
+      p["scale"] = v.parameterB();
+      break;
+    case uq::Distribution::Lognormal:
+      p["mu"] = d[0];
+      p["sigma"] = d[1];
+      break;
+    case uq::Distribution::TruncatedNormal:
+      p["mean"] = d[0];
+      p["std"] = d[1];
+      p["low"] = d[2];
+      p["high"] = d[3];
+      break;
+    case uq::Distribution::Triangular:
+      p["low"] = d[0];
+      p["mode"] = d[1];
+      p["high"] = d[2];
+      break;
+    case uq::Distribution::Weibull:
+      p["shape"] = d[0];
+      p["scale"] = d[1];
+      break;
+    case uq::Distribution::Empirical:
+      p["samples"] = d;
+      break;
+  }
+  return p;
+}
+
 std::string resolvedScenarioJson(const Scenario& sc) {
   const apps::ExperimentSpec& s = sc.spec;
   const auto paramNames = s.model->parameterNames();
@@ -857,53 +973,18 @@ std::string resolvedScenarioJson(const Scenario& sc) {
   json params = json::array();
   for (std::size_t i = 0; i < s.parameters.size(); ++i) {
     const uq::RandomVariable& v = s.parameters[i];
-    json p{{"name", paramNames[i]}, {"distribution", v.distributionName()}};
-    const std::vector<double>& d = v.definition();
-    switch (v.distribution()) {
-      case uq::Distribution::Normal:
-        p["mean"] = v.parameterA();
-        p["std"] = v.parameterB();
-        break;
-      case uq::Distribution::Uniform:
-        p["low"] = v.parameterA();
-        p["high"] = v.parameterB();
-        break;
-      case uq::Distribution::Beta:
-        p["a"] = v.shapeA();
-        p["b"] = v.shapeB();
-        p["low"] = v.parameterA();
-        p["high"] = v.parameterB();
-        break;
-      case uq::Distribution::Gamma:
-        p["shape"] = v.parameterA();
-        p["scale"] = v.parameterB();
-        break;
-      case uq::Distribution::Lognormal:
-        p["mu"] = d[0];
-        p["sigma"] = d[1];
-        break;
-      case uq::Distribution::TruncatedNormal:
-        p["mean"] = d[0];
-        p["std"] = d[1];
-        p["low"] = d[2];
-        p["high"] = d[3];
-        break;
-      case uq::Distribution::Triangular:
-        p["low"] = d[0];
-        p["mode"] = d[1];
-        p["high"] = d[2];
-        break;
-      case uq::Distribution::Weibull:
-        p["shape"] = d[0];
-        p["scale"] = d[1];
-        break;
-      case uq::Distribution::Empirical:
-        p["samples"] = d;
-        break;
-    }
+    json p = distributionJson(v);
+    p["name"] = paramNames[i];
     params.push_back(p);
   }
   j["parameters"] = params;
+  json initial = json::array();
+  for (const ddp::UncertainInitialState& x : s.initialStates) {
+    json o = distributionJson(x.variable);
+    o["state"] = stateNames[static_cast<std::size_t>(x.stateIndex)];
+    initial.push_back(o);
+  }
+  j["initial_state_uncertainty"] = initial;
   json obstacles = json::array();
   for (const auto& o : s.obstacles)
     obstacles.push_back({{"center", array(o.center)}, {"radius", o.radius}});

@@ -28,7 +28,8 @@ enum class StreamPurpose : std::uint64_t {
   Noise = 3,
   Perturbations = 4,  ///< of initial controls (apps/tools/solver_convergence)
   Layouts = 5,        ///< of generated scenario layouts (apps layout generator)
-  Scrambles = 6       ///< of randomized quasi-Monte Carlo point sets (ScrambledSobol)
+  Scrambles = 6,      ///< of randomized quasi-Monte Carlo point sets (ScrambledSobol)
+  InitialStates = 7   ///< of realizations' uncertain initial states (sampleInitialState)
 };
 inline constexpr std::uint64_t kStreamPurposes = 8;
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "gpcddp/ddp/parametric_model.hpp"
+#include "gpcddp/ddp/uncertain_initial_state.hpp"
 #include "gpcddp/montecarlo/clopper_pearson.hpp"
 #include "gpcddp/uq/random_variable.hpp"
 
@@ -52,6 +53,9 @@ struct SimulationSetup {
   std::vector<uq::RandomVariable> parameters;  ///< one per model parameter
   VectorXd x0;
   int horizon = 0;  ///< N
+  /// Uncertain initial states: realization r starts at x0 plus its own draws of these offsets
+  /// (sampleInitialState); empty: every realization starts at x0.
+  std::vector<ddp::UncertainInitialState> initialStates = {};
 };
 
 /// Realization status codes (the /M/realizations/status dataset).
@@ -77,9 +81,17 @@ VectorXd sampleParameters(const std::vector<uq::RandomVariable>& parameters, std
                           int realization, const std::vector<ddp::ParameterDomain>& domains = {},
                           int* redraws = nullptr);
 
-/// Simulates one realization with the given true parameters.
+/// The initial state of realization r for a run with seed S: x0 plus a draw of each uncertain
+/// initial state's offset, from a stream of its own (StreamPurpose::InitialStates), so that the
+/// parameter draws do not change when initial states are made uncertain.
+VectorXd sampleInitialState(const SimulationSetup& setup, std::uint64_t seed, int realization);
+
+/// Simulates one realization with the given true parameters from x0 (initialState: from that
+/// state instead, e.g. sampleInitialState's).
 Realization simulateRealization(const SimulationSetup& setup, const Policy& policy, int realization,
                                 const VectorXd& parameters);
+Realization simulateRealization(const SimulationSetup& setup, const Policy& policy, int realization,
+                                const VectorXd& parameters, const VectorXd& initialState);
 
 /// onDone (optional, thread-safe) runs after each realization, e.g. for a progress bar.
 /// R realizations, in parallel when `parallel`; bitwise identical for any thread count.

@@ -4,8 +4,11 @@
 //   A(L, d) = sum_{max(d, q - d + 1) <= |l| <= q} (-1)^(q - |l|) C(d - 1, q - |l|) U_l1 x ... x
 //   U_ld, q = L + d - 1, levels l_k >= 1,
 // with a 1-D rule sequence U_l per dimension exact to degree 2l - 1: the Gauss rule of l points
-// (any family), or, nested, Clenshaw-Curtis for the uniform density (Legendre germs: 1 point at
-// level 1, 2^(l-1) + 1 after, each containing the previous one's nodes, so the grid shares them).
+// (any family), or, nested, where a family has nested rules (each containing the previous one's
+// nodes, so the grid shares them): Clenshaw-Curtis for the uniform density (Legendre germs: 1
+// point at level 1, 2^(l-1) + 1 after) and Genz-Keister for the normal (Hermite germs: the
+// smallest of the 1-, 3-, 9-, 19-point rules exact to degree 2l - 1, so levels 2-3 share 3
+// points, 4-8 share 9 and 9-12 share 19; a level that repeats its rule adds no node).
 // A(L, d) integrates every polynomial of total degree <= 2L - 1 exactly; a gPC projection of
 // degree r needs 2r, i.e. L >= r + 1 (the default). Nodes repeated across the tensor products
 // are merged (their weights added; a node whose contributions cancel to rounding is dropped).
@@ -24,8 +27,14 @@ namespace gpcddp::uq {
 enum class SparseSequence {
   Gauss,   ///< Gauss rules of l points, every family (not nested; the default)
   Nested,  ///< Clenshaw-Curtis for Legendre germs (nested, 2^(l-1) + 1 points: more nodes from
-           ///< level 5 on), Gauss for the other families
+           ///< level 5 on), Genz-Keister for Hermite germs, Gauss for the other families
 };
+
+/// The 1-D rule of level l >= 1 of the sequence for a family (see above): exact to degree 2l - 1.
+/// Throws std::invalid_argument for l < 1 or l > 12.
+QuadratureRule sparseRule(const PolynomialFamily& family, int level, SparseSequence sequence);
+/// Its number of points (without building it).
+int sparseRulePoints(const PolynomialFamily& family, int level, SparseSequence sequence);
 
 /// The Clenshaw-Curtis rule of n points for the uniform density on [-1, 1] (weights summing to
 /// 1; nodes cos(pi j / (n - 1)) ascending; n = 1: the midpoint). Exact to degree n - 1 (n for
@@ -42,7 +51,8 @@ class SparseQuadrature : public QuadratureGrid {
   int level() const { return level_; }
   /// Total degree integrated exactly: 2L - 1.
   int exactDegree() const { return 2 * level_ - 1; }
-  /// The number of points of the largest 1-D rule of dimension k (its nodes reach farthest).
+  /// The number of points of the largest 1-D rule of dimension k (its nodes reach farthest:
+  /// sparseRule(family, level, sequence) is that rule).
   int largestRulePoints(int k) const { return largest_[static_cast<std::size_t>(k)]; }
 
  private:

@@ -46,12 +46,17 @@ struct ExperimentSpec {
   std::string modelName;  ///< "wheeled_robot" or "quadrotor"
   std::shared_ptr<const ddp::ParametricModel> model;
   std::vector<uq::RandomVariable> parameters;  ///< true-parameter distributions
+  /// Uncertain initial states (offsets added to x0): germs of the open-loop plan's gPC system
+  /// after the parameters', drawn per realization; a receding-horizon cycle measures the state
+  /// instead (its spread is measurement noise only).
+  std::vector<ddp::UncertainInitialState> initialStates;
   double dt = 0.02;
   int horizon = 60;            ///< N
   int predictionHorizon = 10;  ///< H
   int degree = 2;              ///< r
-  /// Per germ dimension: the tensor rule's Gauss points, or the sparse grid's largest 1-D rule
-  /// (its level L for Gauss rules), which the parameter-domain check and estimates use.
+  /// Per germ dimension (parameters, then initialStates): the tensor rule's Gauss points, or the
+  /// sparse grid's largest 1-D rule (its level L for Gauss rules), which the parameter-domain
+  /// check and estimates use.
   std::vector<int> quadraturePoints;
   ddp::QuadratureKind quadratureRule = ddp::QuadratureKind::Tensor;
   int sparseLevel = 0;        ///< the Smolyak level L (quadratureRule Smolyak)

@@ -12,10 +12,17 @@
 
 namespace gpcddp::apps {
 
-/// The gPC system of an experiment; measurement noise (if any) adds one Normal initial-state germ
-/// per noisy state so that a reset can carry the measurement covariance.
-std::shared_ptr<ddp::GpcSystem> makeGpcSystem(const ExperimentSpec& spec,
-                                              bool withMeasurementNoise);
+/// Which initial-state germs a gPC system carries besides the parameters'.
+enum class GermSet {
+  /// The spec's uncertain initial states: a plan made before the run, from x0.
+  OpenLoop,
+  /// One Normal germ per state with measurement noise (none without), so that a reset to the
+  /// measured state carries the measurement covariance: a receding-horizon cycle.
+  RecedingHorizon
+};
+
+/// The gPC system of an experiment, with the germs of `germs` after the parameters'.
+std::shared_ptr<ddp::GpcSystem> makeGpcSystem(const ExperimentSpec& spec, GermSet germs);
 
 /// The s(p) source named by the spec (one per planner: it carries its reuse history); a Monte
 /// Carlo one reuses neighbour knots only for solves that refresh once (receding horizon).

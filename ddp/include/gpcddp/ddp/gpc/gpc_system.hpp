@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "gpcddp/ddp/parametric_model.hpp"
+#include "gpcddp/ddp/uncertain_initial_state.hpp"
 #include "gpcddp/uq/galerkin_projection.hpp"
 #include "gpcddp/uq/polynomial_basis.hpp"
 #include "gpcddp/uq/random_variable.hpp"
@@ -24,11 +25,6 @@
 #include "gpcddp/uq/tensor_quadrature.hpp"
 
 namespace gpcddp::ddp {
-
-struct UncertainInitialState {
-  int stateIndex;
-  uq::RandomVariable variable;
-};
 
 /// The quadrature of the Galerkin projection: the tensor-product Gauss rule (the paper's), or a
 /// Smolyak sparse grid (uq/sparse_quadrature.hpp), far fewer nodes for many germs.
