@@ -7,7 +7,7 @@ gpcddp_add_module(uq
     src/polynomial_basis.cpp
     src/tensor_quadrature.cpp
     src/sparse_quadrature.cpp
-    src/genz_keister.cpp
+    src/nested_rules.cpp
     src/galerkin_projection.cpp
     src/moments.cpp
     src/sobol_indices.cpp

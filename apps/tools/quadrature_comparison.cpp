@@ -1,12 +1,13 @@
 // quadrature_comparison: the tensor rule against Smolyak sparse grids on a scenario, side by side
 // in time and accuracy. Solves the scenario's open-loop gPC CDDP plan once (with its own rule:
 // the reference controls), then for each rule of --rules:
-//   nodes, the gPC system's setup (basis, grid, projector) and one propagation of the plan's
-//   controls with Jacobians (the dynamics' share of a DDP iteration), and the error of the
-//   propagated position spread sqrt(trace Sigma_pos) against a Monte Carlo of the true model
-//   under the same controls (--samples realizations: their parameters and initial states drawn
-//   as in the experiment), at the last knot and the largest over the knots;
-//   with --solve, the rule's own plan: solve time and iterations.
+//   nodes, the sum of the weights' magnitudes (1 for positive weights: how much the rule can
+//   amplify the integrand's error), the gPC system's setup (basis, grid, projector) and one
+//   propagation of the plan's controls with Jacobians (the dynamics' share of a DDP iteration), and
+//   the error of the propagated position spread sqrt(trace Sigma_pos) against a Monte Carlo of the
+//   true model under the same controls (--samples realizations: their parameters and initial states
+//   drawn as in the experiment), at the last knot and the largest over the knots; with --solve, the
+//   rule's own plan: solve time and iterations.
 // A rule is tensor:Q (Q Gauss points per germ), smolyak:L (Gauss rules) or nested:L (Genz-Keister
 // for normal germs, Clenshaw-Curtis for uniform ones).
 //
@@ -83,8 +84,8 @@ apps::ExperimentSpec withRule(apps::ExperimentSpec spec, const Rule& rule) {
     spec.sparseLevel = 0;
   } else {
     spec.sparseLevel = rule.value;
-    spec.sparseNested = rule.nested;
-    const auto sequence = rule.nested ? uq::SparseSequence::Nested : uq::SparseSequence::Gauss;
+    spec.sparseSequence = rule.nested ? uq::SparseSequence::Nested : uq::SparseSequence::Gauss;
+    const auto sequence = spec.sparseSequence;
     spec.quadraturePoints.clear();
     for (const auto& v : spec.parameters)
       spec.quadraturePoints.push_back(uq::sparseRulePoints(v.family(), rule.value, sequence));
@@ -244,8 +245,9 @@ int run(int argc, char** argv) {
                   false};
   const Propagation tensorReference = propagate(withRule(spec, fine), controls);
   std::printf(
-      "| rule | nodes | setup [ms] | propagation [ms] | vs Monte Carlo: knot %d | largest | vs "
-      "tensor:%d: knot %d | largest |%s\n|---|---|---|---|---|---|---|---|%s\n",
+      "| rule | nodes | sum \\|w\\| | setup [ms] | propagation [ms] | vs Monte Carlo: knot %d | "
+      "largest | vs "
+      "tensor:%d: knot %d | largest |%s\n|---|---|---|---|---|---|---|---|---|%s\n",
       N, finePoints, N, solve ? " own plan [s] | iterations | status |" : "",
       solve ? "---|---|---|" : "");
   for (const Rule& rule : rules) {
@@ -253,8 +255,9 @@ int run(int argc, char** argv) {
     const Propagation p = propagate(variant, controls);
     const auto [last, worst] = relativeErrors(p.spread, reference);
     const auto [lastQ, worstQ] = relativeErrors(p.spread, tensorReference.spread);
-    std::printf("| %s | %d | %.1f | %.1f | %.2e | %.2e | %.1e | %.1e |", rule.text.c_str(), p.nodes,
-                1e3 * p.setup, 1e3 * p.seconds, last, worst, lastQ, worstQ);
+    std::printf("| %s | %d | %.1f | %.1f | %.1f | %.2e | %.2e | %.1e | %.1e |", rule.text.c_str(),
+                p.nodes, p.system->quadrature().weights().cwiseAbs().sum(), 1e3 * p.setup,
+                1e3 * p.seconds, last, worst, lastQ, worstQ);
     const auto& sys = p.system;
     if (solve) {
       apps::GpcPlanner own(variant, sys, spec.horizon, spec.openLoopSolver,

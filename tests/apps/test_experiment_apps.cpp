@@ -541,6 +541,61 @@ TEST(ExperimentApps, RobotReproducesThePapersStoryAtThreeSeeds) {
   EXPECT_GT(det.lower, static_cast<double>(gpcCollided) / pooled);
 }
 
+// The robot with an uncertain initial pose (d = 6, nested sparse grid), pooled over three seeds
+// (R = 40 each): gPC MPC CDDP reaches and keeps the collision rate below 1 - p, the deterministic
+// MPC collides clearly more often (measured at R = 1000, seeds 1-4: reach 0.95-0.96 and at most
+// 0.2 % collisions against 22-25 %); every realization starts at its own draw of the pose.
+TEST(ExperimentApps, RobotWithAnUncertainPoseKeepsItsChanceConstraints) {
+  long reached = 0, gpcCollided = 0, detCollided = 0, pooled = 0;
+  for (int seed : {1, 2, 3}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const fs::path out = scratch() / ("pose" + std::to_string(seed) + ".h5");
+    fs::remove(out);
+    const auto o =
+        runApp(kRobot,
+               "--config " + (kData / "wheeled_robot_uncertain_pose.json").string() +
+                   " --realizations 40 --seed " + std::to_string(seed) + " --out " + out.string(),
+               scratch());
+    ASSERT_EQ(o.status, 0) << o.stderrText;
+    const H5Reader r(out);
+    EXPECT_EQ(r.readStringAttribute("/gpc_cddp/plan", "status"), "converged");
+    EXPECT_EQ(r.readStrings("/gpc_cddp/plan/sobol_germs"),
+              (std::vector<std::string>{"d", "r_R", "r_L", "x0:x", "x0:y", "x0:theta"}));
+    EXPECT_EQ(r.readStrings("/scenario/initial_state_names"),
+              (std::vector<std::string>{"x", "y", "theta"}));
+    // The plan starts with the pose's covariance; the cycles with none (the state is measured).
+    const auto planCov = r.readFlat("/gpc_cddp/plan/cov");
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(planCov[4 * i], 0.0025, 1e-15);
+    const auto cycleCov = r.readFlat("/gpc_mpc_cddp/cycles/cov");
+    for (int i = 0; i < 9; ++i) EXPECT_EQ(cycleCov[i], 0.0);
+    EXPECT_EQ(r.shape("/gpc_mpc_cddp/cycles/sobol_total"),
+              (std::vector<std::size_t>{60, 11, 3, 3}));
+    // Every method's realization i starts at the same draw of x0 + offset, and they differ.
+    const auto open = r.readFlat("/gpc_cddp/realizations/x");  // R x 61 x 3
+    for (const char* m : {"gpc_mpc_cddp", "mpc_cddp"}) {
+      const auto x = r.readFlat(std::string("/") + m + "/realizations/x");
+      for (int i = 0; i < 40; ++i)
+        for (int a = 0; a < 3; ++a) EXPECT_EQ(x[i * 61 * 3 + a], open[i * 61 * 3 + a]) << m;
+    }
+    double largest = 0.0;
+    for (int i = 0; i < 40; ++i) largest = std::max(largest, std::abs(open[i * 61 * 3]));
+    EXPECT_GT(largest, 0.02);  // x0 = 0: the realizations' own offsets
+    const double gpcReach = r.readDoubleAttribute("/gpc_mpc_cddp/summary", "reach_rate");
+    reached += std::lround(40 * gpcReach);
+    gpcCollided +=
+        std::lround(40 * r.readDoubleAttribute("/gpc_mpc_cddp/summary", "collision_prob"));
+    detCollided += std::lround(40 * r.readDoubleAttribute("/mpc_cddp/summary", "collision_prob"));
+    pooled += 40;
+    const gpcddp::ddp::WheeledRobot robot(0.02);
+    expectRealizationsReproducible(r, "gpc_mpc_cddp", robot);
+    fs::remove(out);
+  }
+  using gpcddp::montecarlo::clopperPearson;
+  EXPECT_GT(clopperPearson(reached, pooled).lower, 0.85);
+  EXPECT_LT(clopperPearson(gpcCollided, pooled).upper, 0.05);
+  EXPECT_GT(clopperPearson(detCollided, pooled).lower, 0.05);
+}
+
 TEST(ExperimentApps, StressLayoutsKeepThePerKnotCollisionBound) {
   // The stress suite's small version: 3 generated layouts (an obstacle across the straight line
   // in each) x R = 20, at three realization seeds; gPC MPC CDDP keeps every knot's collision

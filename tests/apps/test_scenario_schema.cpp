@@ -44,6 +44,7 @@ std::string edited(const std::string& file, const std::function<void(json&)>& ed
 TEST(ScenarioSchema, DataFilesParse) {
   EXPECT_EQ(refusal(dataFile("wheeled_robot.json")), "");
   EXPECT_EQ(refusal(dataFile("quadrotor.json")), "");
+  EXPECT_EQ(refusal(dataFile("wheeled_robot_uncertain_pose.json")), "");
 }
 
 TEST(ScenarioSchema, UnknownKeysAreNamedWithTheNearestValidOne) {
@@ -287,14 +288,16 @@ TEST(ScenarioSchema, SparseGridQuadratureIsReadCheckedAndResolved) {
   const auto sc = parseScenario(text, "", "test");
   EXPECT_EQ(sc.spec.quadratureRule, gpcddp::ddp::QuadratureKind::Smolyak);
   EXPECT_EQ(sc.spec.sparseLevel, 4);
-  EXPECT_FALSE(sc.spec.sparseNested);  // Gauss rules by default: nested ones grow faster
+  // Nested rules by default (Genz-Keister for the robot's normal parameters).
+  EXPECT_EQ(sc.spec.sparseSequence, gpcddp::uq::SparseSequence::Nested);
   const std::string resolved = gpcddp::apps::resolvedScenarioJson(sc);
   EXPECT_EQ(gpcddp::apps::resolvedScenarioJson(parseScenario(resolved, "", "resolved")), resolved);
   EXPECT_NE(resolved.find("\"smolyak\""), std::string::npos);
   const auto system = gpcddp::apps::makeGpcSystem(sc.spec, gpcddp::apps::GermSet::OpenLoop);
   EXPECT_EQ(system->quadrature().size(),
             gpcddp::uq::SparseQuadrature(system->basis().families(), 4).size());
-  EXPECT_EQ(system->pointsPerDimension(), (std::vector<int>{4, 4, 4}));
+  // Level 4 needs degree 7: the 9-point Genz-Keister rule.
+  EXPECT_EQ(system->pointsPerDimension(), (std::vector<int>{9, 9, 9}));
   const struct {
     std::function<void(json&)> edit;
     std::string expected;
@@ -316,16 +319,21 @@ TEST(ScenarioSchema, SparseGridQuadratureIsReadCheckedAndResolved) {
       {[](json& j) {
          j["quadrature"] = {{"rule", "tensor"}, {"level", 3}};
        },
-       "level and nested apply to rule smolyak only"},
+       "level and sequence apply to rule smolyak only"},
       {[](json& j) {
          j["quadrature"] = {{"rule", "sparse"}};
        },
        "allowed tensor, smolyak"},
       {[](json& j) {
          j.erase("quadrature_points");
-         j["quadrature"] = {{"rule", "smolyak"}, {"nested", 1}};
+         j["quadrature"] = {{"rule", "smolyak"}, {"nested", true}};
        },
-       "'quadrature.nested' must be true or false"},
+       "'quadrature.nested' is replaced by quadrature.sequence"},
+      {[](json& j) {
+         j.erase("quadrature_points");
+         j["quadrature"] = {{"rule", "smolyak"}, {"sequence", "patterson"}};
+       },
+       "allowed nested, gauss, clenshaw_curtis"},
   };
   for (const auto& c : cases) {
     const std::string message = refusal(edited("wheeled_robot.json", c.edit));

@@ -4,8 +4,8 @@
 // and the robot's Galerkin propagation on a sparse grid against the tensor rule.
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <functional>
 #include <set>
 
@@ -44,7 +44,8 @@ TEST(SparseQuadrature, IntegratesEveryPolynomialOfTotalDegreeTwoLMinusOne) {
   const std::vector<PolynomialFamily> families = {
       PolynomialFamily::hermite(), PolynomialFamily::legendre(), PolynomialFamily::jacobi(1, 2),
       PolynomialFamily::laguerre(0.5)};
-  for (SparseSequence seq : {SparseSequence::Gauss, SparseSequence::Nested})
+  for (SparseSequence seq :
+       {SparseSequence::Gauss, SparseSequence::Nested, SparseSequence::ClenshawCurtis})
     for (int L = 1; L <= 4; ++L) {
       const SparseQuadrature grid(families, L, seq);
       EXPECT_NEAR(grid.weights().sum(), 1.0, 1e-13);
@@ -88,44 +89,63 @@ TEST(SparseQuadrature, NestedGridsHaveTheKnownNodeCounts) {
       three(3, PolynomialFamily::legendre());
   const int counts2[] = {1, 5, 13, 29, 65}, counts3[] = {1, 6, 25, 69};
   for (int L = 1; L <= 5; ++L)
-    EXPECT_EQ(SparseQuadrature(two, L, SparseSequence::Nested).size(), counts2[L - 1]) << L;
+    EXPECT_EQ(SparseQuadrature(two, L, SparseSequence::ClenshawCurtis).size(), counts2[L - 1]) << L;
   for (int L = 1; L <= 4; ++L)
-    EXPECT_EQ(SparseQuadrature(three, L, SparseSequence::Nested).size(), counts3[L - 1]) << L;
+    EXPECT_EQ(SparseQuadrature(three, L, SparseSequence::ClenshawCurtis).size(), counts3[L - 1])
+        << L;
   // And far fewer than the tensor rule of as many points per dimension at d = 10.
   const std::vector<PolynomialFamily> ten(10, PolynomialFamily::hermite());
-  const SparseQuadrature sparse(ten, 4);  // exact to degree 7, enough for r = 3
+  const SparseQuadrature sparse(ten, 4, SparseSequence::Gauss);  // exact to degree 7: r = 3
   EXPECT_LT(sparse.size(), 10000);
   EXPECT_EQ(sparse.largestRulePoints(0), 4);
+  const SparseQuadrature nested(ten, 4);  // Genz-Keister: 1, 3, 3, 9 points, fewer nodes
+  EXPECT_LT(nested.size(), sparse.size());
+  EXPECT_EQ(nested.largestRulePoints(0), 9);
   EXPECT_THROW(SparseQuadrature(ten, 0), std::invalid_argument);
 }
 
-TEST(GenzKeister, RulesAreExactToTheirDegreeAndNoFurther) {
-  for (int i = 0; i < kGenzKeisterRules; ++i) {
-    const QuadratureRule& r = genzKeister(i);
-    ASSERT_EQ(r.size(), genzKeisterPoints(i));
-    const int degree = genzKeisterDegree(i);
-    double mu = 1.0;  // E[x^a] = (a - 1)!! for even a
-    for (int a = 0; a <= degree + 1; a += 2) {
+// A nested sequence against its density's moments: exact to the stated degree and no further
+// (rules below `sharp`: beyond, the next moment's error is below rounding), symmetric, and each
+// rule holding the nodes of the one before, bit for bit.
+void expectNestedSequence(const char* name, const QuadratureRule& (*rule)(int), int (*points)(int),
+                          int (*degree)(int), const std::function<double(int)>& evenMoment,
+                          int sharp) {
+  for (int i = 0; i < kNestedRules; ++i) {
+    const QuadratureRule& r = rule(i);
+    ASSERT_EQ(r.size(), points(i)) << name;
+    for (int a = 0; a <= degree(i) + 1; a += 2) {
+      const double mu = evenMoment(a);
       double s = 0.0;
       for (Eigen::Index j = 0; j < r.size(); ++j) s += r.weights[j] * std::pow(r.nodes[j], a);
-      if (a <= degree)
-        EXPECT_NEAR(s, mu, 4e-15 * mu) << "rule " << i << " moment " << a;
-      else  // the degree is sharp: the next even moment is off
-        EXPECT_GT(std::abs(s - mu), 1e-8 * mu) << "rule " << i << " moment " << a;
-      mu *= a + 1;
+      if (a <= degree(i)) {
+        EXPECT_NEAR(s, mu, 4e-15 * mu) << name << " rule " << i << " moment " << a;
+      } else if (i < sharp) {  // the degree is sharp: the next even moment is off
+        EXPECT_GT(std::abs(s - mu), 1e-8 * mu) << name << " rule " << i << " moment " << a;
+      }
     }
-    for (Eigen::Index j = 0; j < r.size(); ++j) {  // symmetric, odd moments vanish
-      EXPECT_EQ(r.nodes[j], -r.nodes[r.size() - 1 - j]);
-      EXPECT_DOUBLE_EQ(r.weights[j], r.weights[r.size() - 1 - j]);
+    for (Eigen::Index j = 0; j < r.size(); ++j) {  // symmetric: odd moments vanish
+      EXPECT_EQ(r.nodes[j], -r.nodes[r.size() - 1 - j]) << name;
+      EXPECT_DOUBLE_EQ(r.weights[j], r.weights[r.size() - 1 - j]) << name;
     }
-    if (i > 0) {  // every node of the rule before, bit for bit
-      const QuadratureRule& coarse = genzKeister(i - 1);
+    if (i > 0) {
+      const QuadratureRule& coarse = rule(i - 1);
       for (Eigen::Index j = 0; j < coarse.size(); ++j)
         EXPECT_NE(std::find(r.nodes.data(), r.nodes.data() + r.size(), coarse.nodes[j]),
                   r.nodes.data() + r.size())
-            << "rule " << i << " lacks node " << coarse.nodes[j];
+            << name << " rule " << i << " lacks node " << coarse.nodes[j];
     }
   }
+}
+
+TEST(NestedRules, GenzKeisterRulesAreExactToTheirDegreeAndNested) {
+  expectNestedSequence(
+      "Genz-Keister", genzKeister, genzKeisterPoints, genzKeisterDegree,
+      [](int a) {  // (a - 1)!!
+        double m = 1.0;
+        for (int t = a - 1; t > 1; t -= 2) m *= t;
+        return m;
+      },
+      kNestedRules);
   // Published nodes (Genz and Keister 1996; there for exp(-x^2), i.e. these / sqrt(2)).
   const QuadratureRule& nine = genzKeister(2);
   EXPECT_NEAR(nine.nodes[8] / std::sqrt(2.0), 2.9592107790638380, 1e-15);
@@ -140,9 +160,33 @@ TEST(GenzKeister, RulesAreExactToTheirDegreeAndNoFurther) {
   }
   EXPECT_THROW(genzKeister(5), std::invalid_argument);
   EXPECT_THROW(genzKeisterPoints(-1), std::invalid_argument);
+  // Legendre germs of the nested sequence take Gauss-Patterson rules: 1, 3, 3, 7, 7, 7, 15, ...
+  const int legendre[] = {1, 3, 3, 7, 7, 7, 15, 15, 15, 15, 15, 15};
+  for (int l = 1; l <= 12; ++l)
+    EXPECT_EQ(sparseRule(PolynomialFamily::legendre(), l, SparseSequence::Nested).size(),
+              legendre[l - 1])
+        << l;
 }
 
-TEST(GenzKeister, NestedHermiteGridsShareNodesAcrossLevels) {
+TEST(NestedRules, GaussPattersonRulesAreExactToTheirDegreeNestedAndPositive) {
+  expectNestedSequence(
+      "Gauss-Patterson", gaussPatterson, gaussPattersonPoints, gaussPattersonDegree,
+      [](int a) { return 1.0 / (a + 1); },
+      4);  // the 31-point rule's error on x^48 is 1e-17
+  for (int i = 0; i < kNestedRules; ++i) {
+    EXPECT_GT(gaussPatterson(i).weights.minCoeff(), 0.0) << i;
+    EXPECT_LT(gaussPatterson(i).nodes.cwiseAbs().maxCoeff(), 1.0) << i;
+  }
+  // The 3-point rule is the Gauss rule; the 7-point rule's new nodes are Kronrod's (for n = 3 the
+  // Gauss-Kronrod and Gauss-Patterson extensions coincide), e.g. 0.9604912687080203 (published).
+  const QuadratureRule gauss3 = gaussQuadrature(PolynomialFamily::legendre(), 3);
+  for (int j = 0; j < 3; ++j) EXPECT_NEAR(gaussPatterson(1).nodes[j], gauss3.nodes[j], 1e-15);
+  EXPECT_NEAR(gaussPatterson(2).nodes[6], 0.9604912687080203, 1e-15);
+  EXPECT_NEAR(gaussPatterson(2).nodes[4], 0.4342437493468026, 1e-15);
+  EXPECT_THROW(gaussPatterson(5), std::invalid_argument);
+}
+
+TEST(NestedRules, NestedHermiteGridsShareNodesAcrossLevels) {
   // The sequence is the smallest rule exact to degree 2l - 1: 1, 3, 3, 9, 9, 9, 9, 9, 19, ...
   const int points[] = {1, 3, 3, 9, 9, 9, 9, 9, 19, 19, 19, 19};
   for (int l = 1; l <= 12; ++l) {

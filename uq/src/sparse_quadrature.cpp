@@ -7,7 +7,7 @@
 #include <string>
 
 #include "gpcddp/uq/gauss_quadrature.hpp"
-#include "gpcddp/uq/genz_keister.hpp"
+#include "gpcddp/uq/nested_rules.hpp"
 
 namespace gpcddp::uq {
 
@@ -54,10 +54,10 @@ void checkLevel(int level, const char* who) {
                                 " out of range 1.." + std::to_string(kMaxLevel));
 }
 
-// The smallest Genz-Keister rule exact to degree 2l - 1.
-int genzKeisterIndex(int level) {
+// The smallest rule of a nested sequence (degrees: the i-th rule's) exact to degree 2l - 1.
+int nestedIndex(int level, int (*degree)(int)) {
   int i = 0;
-  while (genzKeisterDegree(i) < 2 * level - 1) ++i;
+  while (degree(i) < 2 * level - 1) ++i;
   return i;
 }
 
@@ -71,19 +71,26 @@ double binomial(int n, int k) {
 
 QuadratureRule sparseRule(const PolynomialFamily& family, int level, SparseSequence sequence) {
   checkLevel(level, "sparseRule");
-  if (sequence == SparseSequence::Nested) {
+  if (sequence != SparseSequence::Gauss) {
+    if (family.kind() == FamilyKind::Hermite)
+      return genzKeister(nestedIndex(level, genzKeisterDegree));
     if (family.kind() == FamilyKind::Legendre)
-      return clenshawCurtis(sparseRulePoints(family, level, sequence));
-    if (family.kind() == FamilyKind::Hermite) return genzKeister(genzKeisterIndex(level));
+      return sequence == SparseSequence::Nested
+                 ? gaussPatterson(nestedIndex(level, gaussPattersonDegree))
+                 : clenshawCurtis(sparseRulePoints(family, level, sequence));
   }
   return gaussQuadrature(family, level);
 }
 
 int sparseRulePoints(const PolynomialFamily& family, int level, SparseSequence sequence) {
   checkLevel(level, "sparseRulePoints");
-  if (sequence == SparseSequence::Nested) {
-    if (family.kind() == FamilyKind::Legendre) return level == 1 ? 1 : (1 << (level - 1)) + 1;
-    if (family.kind() == FamilyKind::Hermite) return genzKeisterPoints(genzKeisterIndex(level));
+  if (sequence != SparseSequence::Gauss) {
+    if (family.kind() == FamilyKind::Hermite)
+      return genzKeisterPoints(nestedIndex(level, genzKeisterDegree));
+    if (family.kind() == FamilyKind::Legendre)
+      return sequence == SparseSequence::Nested
+                 ? gaussPattersonPoints(nestedIndex(level, gaussPattersonDegree))
+                 : (level == 1 ? 1 : (1 << (level - 1)) + 1);
   }
   return level;
 }
@@ -158,11 +165,14 @@ SparseQuadrature::SparseQuadrature(const std::vector<PolynomialFamily>& families
   }
   nodes_.conservativeResize(d, i);
   weights_.conservativeResize(i);
-  description_ =
-      std::string("Smolyak sparse grid of level ") + std::to_string(level) +
-      (sequence == SparseSequence::Nested ? " (Clenshaw-Curtis for Legendre germs, Genz-Keister "
-                                            "for Hermite germs, Gauss otherwise)"
-                                          : " (Gauss rules)");
+  description_ = std::string("Smolyak sparse grid of level ") + std::to_string(level) +
+                 (sequence == SparseSequence::Nested
+                      ? " (Genz-Keister for Hermite germs, Gauss-Patterson for Legendre germs, "
+                        "Gauss otherwise)"
+                  : sequence == SparseSequence::ClenshawCurtis
+                      ? " (Clenshaw-Curtis for Legendre germs, Genz-Keister for Hermite germs, "
+                        "Gauss otherwise)"
+                      : " (Gauss rules)");
 }
 
 }  // namespace gpcddp::uq

@@ -84,7 +84,7 @@ ExperimentResult runExperiment(const Scenario& scenario, const std::vector<std::
   out.seed = seed;
   out.system = apps::makeGpcSystem(spec, apps::GermSet::OpenLoop);
   const montecarlo::SimulationSetup setup{spec.model, spec.parameters, spec.x0, spec.horizon,
-                                         spec.initialStates};
+                                          spec.initialStates};
   const int knots = spec.horizon + 1;
 
   // Simulates the realizations of one method chunk by chunk; `adjust` (optional) edits each

@@ -108,6 +108,24 @@ ExperimentWriter::ExperimentWriter(const std::string& path, const Scenario& scen
   w.writeVector("/scenario/param_a", pa);
   w.writeVector("/scenario/param_b", pb);
   w.setAttribute("/scenario/param_a", "units", "per parameter: /scenario/param_units");
+  // Uncertain initial states (germs after the parameters'): x(0) = x0 + offset.
+  if (!spec.initialStates.empty()) {
+    std::vector<std::string> names, offsetDist;
+    Eigen::VectorXd xa(static_cast<Eigen::Index>(spec.initialStates.size())), xb(xa.size());
+    for (std::size_t i = 0; i < spec.initialStates.size(); ++i) {
+      const ddp::UncertainInitialState& x = spec.initialStates[i];
+      names.push_back(stateNames[static_cast<std::size_t>(x.stateIndex)]);
+      offsetDist.push_back(x.variable.distributionName());
+      xa[static_cast<Eigen::Index>(i)] = x.variable.parameterA();
+      xb[static_cast<Eigen::Index>(i)] = x.variable.parameterB();
+    }
+    w.writeStrings("/scenario/initial_state_names", names);
+    w.writeStrings("/scenario/initial_state_distribution", offsetDist);
+    w.writeVector("/scenario/initial_state_a", xa);
+    w.writeVector("/scenario/initial_state_b", xb);
+    w.setAttribute("/scenario/initial_state_a", "units",
+                   "the state's (/scenario/state_units); an offset added to /scenario/x0");
+  }
   w.setAttribute("/scenario/param_b", "units", "per parameter: /scenario/param_units");
 }
 

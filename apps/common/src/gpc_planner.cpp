@@ -33,8 +33,7 @@ std::shared_ptr<ddp::GpcSystem> makeGpcSystem(const ExperimentSpec& spec, GermSe
   ddp::GpcSettings settings{spec.degree, points};
   settings.quadrature = spec.quadratureRule;
   settings.sparseLevel = spec.sparseLevel;
-  settings.sparseSequence =
-      spec.sparseNested ? uq::SparseSequence::Nested : uq::SparseSequence::Gauss;
+  settings.sparseSequence = spec.sparseSequence;
   return std::make_shared<ddp::GpcSystem>(spec.model, spec.parameters, initial, settings);
 }
 

@@ -52,10 +52,7 @@ ResourceEstimate estimateResources(const apps::ExperimentSpec& spec, int threads
       for (const auto& x : spec.initialStates) families.push_back(x.variable.family());
     else
       for (long i = 0; i < noisy; ++i) families.push_back(uq::PolynomialFamily::hermite());
-    e.nodes = uq::SparseQuadrature(
-                  families, spec.sparseLevel,
-                  spec.sparseNested ? uq::SparseSequence::Nested : uq::SparseSequence::Gauss)
-                  .size();
+    e.nodes = uq::SparseQuadrature(families, spec.sparseLevel, spec.sparseSequence).size();
   } else {
     for (long i = 0; i < dp; ++i) e.nodes *= spec.quadraturePoints[static_cast<std::size_t>(i)];
     if (openLoopLarger)

@@ -203,9 +203,7 @@ void checkParameterDomains(const Reader& in, const ddp::ParametricModel& model,
     // The 1-D rule whose nodes reach farthest: the tensor rule's, or the sparse grid's top level.
     auto farthestRule = [&] {
       return s.quadratureRule == ddp::QuadratureKind::Smolyak
-                 ? uq::sparseRule(
-                       v.family(), s.sparseLevel,
-                       s.sparseNested ? uq::SparseSequence::Nested : uq::SparseSequence::Gauss)
+                 ? uq::sparseRule(v.family(), s.sparseLevel, s.sparseSequence)
                  : uq::gaussQuadrature(v.family(), points);
     };
     if (!normal && !uniform) {
@@ -396,7 +394,7 @@ void parseParameters(const Reader& in, const json& root, const ddp::ParametricMo
   // plan "converged" to a heading mean of 6e4 rad).
   if (in.has(root, "quadrature")) {
     const json& qd = root["quadrature"];
-    in.onlyKeys(qd, "quadrature", {"rule", "level", "nested"});
+    in.onlyKeys(qd, "quadrature", {"rule", "level", "sequence", "nested"});
     if (in.choice(qd, "rule", "quadrature.rule", {"tensor", "smolyak"}) == 1) {
       if (in.has(root, "quadrature_points"))
         in.fail("quadrature_points", "applies to the tensor rule: quadrature.rule is smolyak");
@@ -410,13 +408,16 @@ void parseParameters(const Reader& in, const json& root, const ddp::ParametricMo
         in.fail("quadrature.level",
                 "= " + std::to_string(s.sparseLevel) +
                     " must be at least order + 1 = " + std::to_string(s.degree + 1));
-      if (in.has(qd, "nested")) {
-        if (!qd["nested"].is_boolean()) in.fail("quadrature.nested", "must be true or false");
-        s.sparseNested = qd["nested"].get<bool>();
-      }
+      if (in.has(qd, "nested"))
+        in.fail("quadrature.nested",
+                "is replaced by quadrature.sequence: nested (the default: Genz-Keister and "
+                "Gauss-Patterson rules), gauss or clenshaw_curtis");
+      if (in.has(qd, "sequence"))
+        s.sparseSequence = static_cast<uq::SparseSequence>(in.choice(
+            qd, "sequence", "quadrature.sequence", {"nested", "gauss", "clenshaw_curtis"}));
       // The largest 1-D rule per germ: L Gauss points, or the nested rule's points.
       s.quadraturePoints.clear();
-      const auto sequence = s.sparseNested ? uq::SparseSequence::Nested : uq::SparseSequence::Gauss;
+      const auto sequence = s.sparseSequence;
       for (const uq::RandomVariable& v : s.parameters)
         s.quadraturePoints.push_back(uq::sparseRulePoints(v.family(), s.sparseLevel, sequence));
       for (const ddp::UncertainInitialState& x : s.initialStates)
@@ -425,8 +426,8 @@ void parseParameters(const Reader& in, const json& root, const ddp::ParametricMo
       checkParameterDomains(in, model, s);
       return;
     }
-    if (in.has(qd, "level") || in.has(qd, "nested"))
-      in.fail("quadrature", "level and nested apply to rule smolyak only");
+    if (in.has(qd, "level") || in.has(qd, "sequence") || in.has(qd, "nested"))
+      in.fail("quadrature", "level and sequence apply to rule smolyak only");
   }
   if (in.has(root, "quadrature_points")) {
     const int q = in.integer(root, "quadrature_points", "quadrature_points", 1, 40);
@@ -961,7 +962,10 @@ std::string resolvedScenarioJson(const Scenario& sc) {
   j["H"] = s.predictionHorizon;
   j["order"] = s.degree;
   if (s.quadratureRule == ddp::QuadratureKind::Smolyak) {
-    j["quadrature"] = {{"rule", "smolyak"}, {"level", s.sparseLevel}, {"nested", s.sparseNested}};
+    const char* sequences[] = {"nested", "gauss", "clenshaw_curtis"};
+    j["quadrature"] = {{"rule", "smolyak"},
+                       {"level", s.sparseLevel},
+                       {"sequence", sequences[static_cast<int>(s.sparseSequence)]}};
   } else {
     j["quadrature"] = {{"rule", "tensor"}};
     j["quadrature_points"] = s.quadraturePoints.empty() ? ddp::GpcSettings::kDefaultQuadraturePoints

@@ -3,12 +3,14 @@
 // 1998), by the combination technique:
 //   A(L, d) = sum_{max(d, q - d + 1) <= |l| <= q} (-1)^(q - |l|) C(d - 1, q - |l|) U_l1 x ... x
 //   U_ld, q = L + d - 1, levels l_k >= 1,
-// with a 1-D rule sequence U_l per dimension exact to degree 2l - 1: the Gauss rule of l points
-// (any family), or, nested, where a family has nested rules (each containing the previous one's
-// nodes, so the grid shares them): Clenshaw-Curtis for the uniform density (Legendre germs: 1
-// point at level 1, 2^(l-1) + 1 after) and Genz-Keister for the normal (Hermite germs: the
-// smallest of the 1-, 3-, 9-, 19-point rules exact to degree 2l - 1, so levels 2-3 share 3
-// points, 4-8 share 9 and 9-12 share 19; a level that repeats its rule adds no node).
+// with a 1-D rule sequence U_l per dimension exact to degree 2l - 1 (SparseSequence): nested
+// rules where the family has them (each containing the previous one's nodes, so the grid shares
+// them; uq/nested_rules.hpp), Genz-Keister for the normal (Hermite germs) and Gauss-Patterson
+// for the uniform density (Legendre germs), at each level the smallest rule exact to degree
+// 2l - 1 (1, 3, 3, 9, 9, 9, 9, 9, 19, ... points for Hermite; 1, 3, 3, 7, 7, 7, 15, ... for
+// Legendre; a level that repeats its rule adds no node); or Gauss rules of l points; or
+// Clenshaw-Curtis rules for Legendre germs (2^(l-1) + 1 points). Families without nested rules
+// use Gauss rules of l points in every sequence.
 // A(L, d) integrates every polynomial of total degree <= 2L - 1 exactly; a gPC projection of
 // degree r needs 2r, i.e. L >= r + 1 (the default). Nodes repeated across the tensor products
 // are merged (their weights added; a node whose contributions cancel to rounding is dropped).
@@ -25,9 +27,11 @@ namespace gpcddp::uq {
 
 /// The 1-D rule sequence of a sparse grid.
 enum class SparseSequence {
-  Gauss,   ///< Gauss rules of l points, every family (not nested; the default)
-  Nested,  ///< Clenshaw-Curtis for Legendre germs (nested, 2^(l-1) + 1 points: more nodes from
-           ///< level 5 on), Genz-Keister for Hermite germs, Gauss for the other families
+  Nested,          ///< Genz-Keister (Hermite), Gauss-Patterson (Legendre), Gauss otherwise: the
+                   ///< default (fewer nodes and, on the robot, far smaller errors than Gauss)
+  Gauss,           ///< Gauss rules of l points, every family (not nested)
+  ClenshawCurtis,  ///< Clenshaw-Curtis for Legendre germs (nested, 2^(l-1) + 1 points: many more
+                   ///< nodes from level 5 on), Genz-Keister for Hermite, Gauss otherwise
 };
 
 /// The 1-D rule of level l >= 1 of the sequence for a family (see above): exact to degree 2l - 1.
@@ -46,7 +50,7 @@ class SparseQuadrature : public QuadratureGrid {
   /// level L >= 1 (at most 12; the grid at most 5e7 nodes). Throws std::invalid_argument
   /// otherwise or for an empty family list.
   SparseQuadrature(const std::vector<PolynomialFamily>& families, int level,
-                   SparseSequence sequence = SparseSequence::Gauss);
+                   SparseSequence sequence = SparseSequence::Nested);
 
   int level() const { return level_; }
   /// Total degree integrated exactly: 2L - 1.

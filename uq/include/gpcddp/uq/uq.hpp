@@ -8,7 +8,7 @@
 #include "gpcddp/uq/polynomial_family.hpp"
 #include "gpcddp/uq/random_variable.hpp"
 #include "gpcddp/uq/sobol_indices.hpp"
-#include "gpcddp/uq/genz_keister.hpp"
+#include "gpcddp/uq/nested_rules.hpp"
 #include "gpcddp/uq/sparse_quadrature.hpp"
 #include "gpcddp/uq/stieltjes.hpp"
 #include "gpcddp/uq/tensor_quadrature.hpp"

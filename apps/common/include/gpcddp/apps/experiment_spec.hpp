@@ -60,7 +60,8 @@ struct ExperimentSpec {
   std::vector<int> quadraturePoints;
   ddp::QuadratureKind quadratureRule = ddp::QuadratureKind::Tensor;
   int sparseLevel = 0;        ///< the Smolyak level L (quadratureRule Smolyak)
-  bool sparseNested = false;  ///< Clenshaw-Curtis for Legendre germs in the sparse grid
+  /// The sparse grid's 1-D rules (nested Genz-Keister / Gauss-Patterson by default).
+  uq::SparseSequence sparseSequence = uq::SparseSequence::Nested;
   double probability = 0.95;  ///< p
   VectorXd x0, goal;
   std::vector<int> positions;  ///< state indices of the position

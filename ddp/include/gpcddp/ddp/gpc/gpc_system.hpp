@@ -39,7 +39,7 @@ struct GpcSettings {
   /// The sparse grid's level L (exact to total degree 2L - 1); 0: degree + 1, the least that
   /// projects a degree-r expansion exactly for polynomial dynamics.
   int sparseLevel = 0;
-  uq::SparseSequence sparseSequence = uq::SparseSequence::Gauss;
+  uq::SparseSequence sparseSequence = uq::SparseSequence::Nested;
   /// Default chosen by the convergence study in the README (robot position std at knot 60).
   static constexpr int kDefaultQuadraturePoints = 5;
 };

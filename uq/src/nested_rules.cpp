@@ -1,8 +1,9 @@
-#include "gpcddp/uq/genz_keister.hpp"
+#include "gpcddp/uq/nested_rules.hpp"
 
 #include <algorithm>
 #include <array>
 #include <boost/multiprecision/cpp_bin_float.hpp>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -14,13 +15,17 @@ namespace {
 using Real = boost::multiprecision::number<boost::multiprecision::cpp_bin_float<150>>;
 using Polynomial = std::vector<Real>;  // coefficient t multiplies x^t
 
-constexpr std::array<int, kGenzKeisterRules> kPoints = {1, 3, 9, 19, 35};
-constexpr std::array<int, kGenzKeisterRules> kDegrees = {1, 5, 15, 29, 51};
+using Rules = std::array<QuadratureRule, kNestedRules>;
+
+constexpr std::array<int, kNestedRules> kGenzKeisterPoints = {1, 3, 9, 19, 35};
+constexpr std::array<int, kNestedRules> kGenzKeisterDegrees = {1, 5, 15, 29, 51};
+constexpr std::array<int, kNestedRules> kGaussPattersonPoints = {1, 3, 7, 15, 31};
+constexpr std::array<int, kNestedRules> kGaussPattersonDegrees = {1, 5, 11, 23, 47};
 
 void checkIndex(int i, const char* who) {
-  if (i < 0 || i >= kGenzKeisterRules)
+  if (i < 0 || i >= kNestedRules)
     throw std::invalid_argument(std::string(who) + ": rule " + std::to_string(i) +
-                                " out of range 0.." + std::to_string(kGenzKeisterRules - 1));
+                                " out of range 0.." + std::to_string(kNestedRules - 1));
 }
 
 // E[x^t] of the standard normal: (t - 1)!! for even t, 0 for odd t.
@@ -30,6 +35,19 @@ std::vector<Real> normalMoments(int count) {
   for (int t = 2; t < count; t += 2) mu[t] = mu[t - 2] * (t - 1);
   return mu;
 }
+
+// E[x^t] of the uniform density on [-1, 1]: 1 / (t + 1) for even t, 0 for odd t.
+std::vector<Real> uniformMoments(int count) {
+  std::vector<Real> mu(static_cast<std::size_t>(count), Real(0));
+  for (int t = 0; t < count; t += 2) mu[t] = Real(1) / (t + 1);
+  return mu;
+}
+
+// Where the positive roots of an extension are searched: up to `reach`, in steps of `step`
+// (less than the closest two nodes' distance).
+struct Scan {
+  double reach, step;
+};
 
 Real expectation(const Polynomial& p, const std::vector<Real>& mu, int shift = 0) {
   Real sum = 0;
@@ -84,7 +102,7 @@ std::vector<Real> solve(std::vector<std::vector<Real>> A, std::vector<Real> b) {
 // j < k. q is even (the nodes are symmetric), so its positive roots are bracketed by a scan and
 // polished by bracketed Newton steps.
 std::vector<Real> pattersonExtension(const std::vector<Real>& nodes, int k,
-                                     const std::vector<Real>& mu) {
+                                     const std::vector<Real>& mu, Scan scan) {
   const Polynomial w = nodePolynomial(nodes);
   std::vector<std::vector<Real>> A(static_cast<std::size_t>(k), std::vector<Real>(k));
   std::vector<Real> b(static_cast<std::size_t>(k));
@@ -96,10 +114,10 @@ std::vector<Real> pattersonExtension(const std::vector<Real>& nodes, int k,
   q.push_back(Real(1));
   std::vector<Real> added;
   Real value, slope, previous, unused;
-  const double step = 1.0 / 256;  // the rules' nodes lie at least 0.1 apart, within |x| < 10
   evaluate(q, Real(0), previous, unused);
-  for (int s = 1; s <= 12 * 256; ++s) {
-    Real lo = Real(step * (s - 1)), hi = Real(step * s);
+  const int steps = static_cast<int>(std::ceil(scan.reach / scan.step));
+  for (int s = 1; s <= steps; ++s) {
+    Real lo = Real(scan.step * (s - 1)), hi = Real(scan.step * s);
     evaluate(q, hi, value, slope);
     if ((value < 0) == (previous < 0)) {
       previous = value;
@@ -126,7 +144,7 @@ std::vector<Real> pattersonExtension(const std::vector<Real>& nodes, int k,
     added.push_back(-x);
   }
   if (static_cast<int>(added.size()) != k)
-    throw std::logic_error("genzKeister: the extension by " + std::to_string(k) + " nodes has " +
+    throw std::logic_error("nested rules: the extension by " + std::to_string(k) + " nodes has " +
                            std::to_string(added.size()) + " real roots");
   return added;
 }
@@ -148,13 +166,14 @@ std::vector<Real> interpolatoryWeights(const std::vector<Real>& nodes,
   return weights;
 }
 
-std::array<QuadratureRule, kGenzKeisterRules> buildRules() {
-  const std::vector<Real> mu = normalMoments(160);
-  std::array<QuadratureRule, kGenzKeisterRules> rules;
+Rules buildRules(const std::vector<Real>& mu, const std::array<int, kNestedRules>& points,
+                 Scan scan) {
+  Rules rules;
   std::vector<Real> nodes{Real(0)};
-  for (int i = 0; i < kGenzKeisterRules; ++i) {
+  for (int i = 0; i < kNestedRules; ++i) {
     if (i > 0) {
-      const std::vector<Real> added = pattersonExtension(nodes, kPoints[i] - kPoints[i - 1], mu);
+      const std::vector<Real> added =
+          pattersonExtension(nodes, points[i] - points[i - 1], mu, scan);
       nodes.insert(nodes.end(), added.begin(), added.end());
     }
     std::sort(nodes.begin(), nodes.end());
@@ -174,17 +193,36 @@ std::array<QuadratureRule, kGenzKeisterRules> buildRules() {
 
 int genzKeisterPoints(int i) {
   checkIndex(i, "genzKeisterPoints");
-  return kPoints[static_cast<std::size_t>(i)];
+  return kGenzKeisterPoints[static_cast<std::size_t>(i)];
 }
 
 int genzKeisterDegree(int i) {
   checkIndex(i, "genzKeisterDegree");
-  return kDegrees[static_cast<std::size_t>(i)];
+  return kGenzKeisterDegrees[static_cast<std::size_t>(i)];
 }
 
 const QuadratureRule& genzKeister(int i) {
   checkIndex(i, "genzKeister");
-  static const std::array<QuadratureRule, kGenzKeisterRules> rules = buildRules();
+  // The nodes lie at least 0.1 apart within |x| < 10.
+  static const Rules rules = buildRules(normalMoments(160), kGenzKeisterPoints, {12.0, 1.0 / 256});
+  return rules[static_cast<std::size_t>(i)];
+}
+
+int gaussPattersonPoints(int i) {
+  checkIndex(i, "gaussPattersonPoints");
+  return kGaussPattersonPoints[static_cast<std::size_t>(i)];
+}
+
+int gaussPattersonDegree(int i) {
+  checkIndex(i, "gaussPattersonDegree");
+  return kGaussPattersonDegrees[static_cast<std::size_t>(i)];
+}
+
+const QuadratureRule& gaussPatterson(int i) {
+  checkIndex(i, "gaussPatterson");
+  // The 31-point rule's outermost nodes lie about 3e-3 apart, inside (-1, 1).
+  static const Rules rules =
+      buildRules(uniformMoments(160), kGaussPattersonPoints, {1.0, 1.0 / 8192});
   return rules[static_cast<std::size_t>(i)];
 }
 
