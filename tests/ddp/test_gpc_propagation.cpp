@@ -50,13 +50,15 @@ Moments monteCarlo(const WheeledRobot& robot, const RandomVariable& p) {
 }
 
 // The gPC moments of degree r on the tensor rule of `points` per dimension, or (sparseLevel > 0)
-// on the Smolyak grid of that level.
-Moments gpc(int degree, int points, int sparseLevel = 0) {
+// on the Smolyak grid of that level and rule sequence.
+Moments gpc(int degree, int points, int sparseLevel = 0,
+            gpcddp::uq::SparseSequence sequence = gpcddp::uq::SparseSequence::Nested) {
   const RandomVariable p = RandomVariable::normalFromVariance(0.2, 1.5e-3);
   GpcSettings settings{degree, std::vector<int>(3, points)};
   if (sparseLevel > 0) {
     settings.quadrature = QuadratureKind::Smolyak;
     settings.sparseLevel = sparseLevel;
+    settings.sparseSequence = sequence;
   }
   const auto system = std::make_shared<GpcSystem>(std::make_shared<WheeledRobot>(0.02),
                                                   std::vector<RandomVariable>(3, p),
@@ -209,11 +211,12 @@ TEST(GpcPropagation, RobotSobolIndicesAgreeWithMonteCarloEstimatorsOfTheTrueMode
 }
 
 // The robot's r = 2 propagation over 60 knots on Smolyak grids against the 8-point tensor rule
-// (512 nodes): the position spread's error falls with the level, to within 1.5 % at L = 7. At
-// three germs the tensor rule is the better buy (3 points per dimension, 27 nodes: 4 %; the
-// level-3 grid, exact to the same total degree 5 with 25 nodes, is 60 % off by knot 60: the
-// nonlinear dynamics alias into the basis through the products a total-degree rule leaves out);
-// sparse grids pay from about six germs on (docs/algorithms.md).
+// (512 nodes): the position spread's error falls with the level. The nested (Genz-Keister)
+// grids are far closer than Gauss grids of the same level (measured, levels 3-8: 10 %, 5.4 %,
+// 0.8 %, 0.2 %, 0.1 %, 0.01 % against 62 %, 17 %, 2.6 %, 1.8 %, 1.0 %, 0.2 %): Gauss grids'
+// weights are large and of both signs (their sum of magnitudes is 61 at d = 6, level 3, against
+// 3.7 nested), so the nonlinear dynamics' aliasing is amplified. The 3-point tensor rule (27
+// nodes): 3.9 %.
 TEST(GpcPropagation, SparseGridMomentsConvergeToTheTensorRule) {
   const Moments ref = gpc(2, 8);
   auto worst = [&](const Moments& g) {
@@ -223,10 +226,14 @@ TEST(GpcPropagation, SparseGridMomentsConvergeToTheTensorRule) {
         e = std::max(e, std::abs(std::sqrt(g.cov[k](i, i) / ref.cov[k](i, i)) - 1.0));
     return e;
   };
+  using gpcddp::uq::SparseSequence;
   const double e3 = worst(gpc(2, 0, 3)), e5 = worst(gpc(2, 0, 5)), e7 = worst(gpc(2, 0, 7));
   EXPECT_GT(e3, e5);
   EXPECT_GT(e5, e7);
-  EXPECT_LT(e7, 0.015);
+  EXPECT_LT(e7, 0.002);
+  for (int L = 3; L <= 7; L += 2)
+    EXPECT_LT(worst(gpc(2, 0, L)), 0.5 * worst(gpc(2, 0, L, SparseSequence::Gauss))) << L;
+  EXPECT_LT(worst(gpc(2, 0, 7, SparseSequence::Gauss)), 0.015);
   // The means agree far better than the spreads.
   const Moments g7 = gpc(2, 0, 7);
   for (int k = 1; k <= kSteps; ++k)
