@@ -8,6 +8,7 @@
 #include "gpcddp/uq/gauss_quadrature.hpp"
 #include "gpcddp/uq/polynomial_basis.hpp"
 #include "gpcddp/uq/sobol_indices.hpp"
+#include "gpcddp/uq/nested_rules.hpp"
 #include "gpcddp/uq/sparse_quadrature.hpp"
 #include "gpcddp/uq/tensor_quadrature.hpp"
 
@@ -64,14 +65,16 @@ BENCHMARK(BM_BasisEvaluate)->Args({2, 3})->Args({4, 6});
 // Building the Galerkin projector (the basis tabulated at every node) for d = 10 Hermite germs,
 // r = 3 (286 terms): the tensor rule of 3 points per dimension (59049 nodes; 4 points would be
 // 10^6 nodes and 4.6 GB for the two tables) against the Smolyak grid of level 4 (exact to degree
-// 7).
+// 7) on Gauss rules (1) and on the nested Genz-Keister rules (2).
 static void BM_ProjectorSetupD10(benchmark::State& state) {
   const std::vector<PolynomialFamily> families(10, PolynomialFamily::hermite());
   const PolynomialBasis basis(families, 3);
-  const bool sparse = state.range(0) == 1;
+  const long kind = state.range(0);
+  genzKeister(0);  // the rules are computed once per process, not per grid
   for (auto _ : state) {
-    if (sparse) {
-      const SparseQuadrature grid(families, 4, SparseSequence::Gauss);
+    if (kind > 0) {
+      const SparseQuadrature grid(families, 4,
+                                  kind == 1 ? SparseSequence::Gauss : SparseSequence::Nested);
       const GalerkinProjector projector(basis, grid);
       benchmark::DoNotOptimize(projector.projector().data());
       state.counters["nodes"] = grid.size();
@@ -83,7 +86,12 @@ static void BM_ProjectorSetupD10(benchmark::State& state) {
     }
   }
 }
-BENCHMARK(BM_ProjectorSetupD10)->Arg(0)->Arg(1)->ArgName("sparse")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ProjectorSetupD10)
+    ->Arg(0)
+    ->Arg(1)
+    ->Arg(2)
+    ->ArgName("sparse")
+    ->Unit(benchmark::kMillisecond);
 
 // The Ishigami function (a = 7, b = 0.1, uniform on [-pi, pi]^3) projected on the total-degree
 // Legendre basis of degree r with the tensor Gauss rule of r + 2 points per dimension: rule,
