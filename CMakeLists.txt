@@ -73,6 +73,14 @@ endif()
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
+# Realizations distributed over MPI ranks (OpenMPI from Debian): on when MPI is found. The
+# programs then also run under mpirun / srun; started alone they never touch MPI.
+find_package(MPI COMPONENTS CXX QUIET)
+option(GPCDDP_WITH_MPI "Distribute campaigns over MPI ranks (needs MPI)" ${MPI_CXX_FOUND})
+if(GPCDDP_WITH_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "GPCDDP_WITH_MPI needs an MPI library (Debian: libopenmpi-dev openmpi-bin)")
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED)
 find_package(Boost 1.74 REQUIRED)

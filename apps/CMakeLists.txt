@@ -17,12 +17,18 @@ target_compile_definitions(gpcddp_build_info PRIVATE GPCDDP_VERSION="${PROJECT_V
 add_library(gpcddp_experiment common/src/model_registry.cpp common/src/gpc_planner.cpp
             common/src/mpc_controllers.cpp common/src/scenario.cpp common/src/experiment.cpp common/src/experiment_writer.cpp
             common/src/experiment_cli.cpp common/src/resource_estimate.cpp
-            common/src/progress_bar.cpp common/src/stop_signals.cpp common/src/layout_generator.cpp)
+            common/src/progress_bar.cpp common/src/stop_signals.cpp common/src/layout_generator.cpp
+            common/src/campaign_ranks.cpp)
 add_library(gpcddp::experiment ALIAS gpcddp_experiment)
 target_link_libraries(gpcddp_experiment PUBLIC gpcddp::mpc gpcddp::montecarlo gpcddp::h5io gpcddp::app_common
                       gpcddp_build_info
                       PUBLIC nlohmann_json::nlohmann_json
                       PRIVATE CLI11::CLI11 gpcddp_warnings)
+
+if(GPCDDP_WITH_MPI)
+  target_link_libraries(gpcddp_experiment PUBLIC gpcddp::montecarlo_mpi)
+  target_compile_definitions(gpcddp_experiment PUBLIC GPCDDP_HAVE_MPI=1)
+endif()
 
 if(GPCDDP_BUILD_FUZZERS)
   target_compile_options(gpcddp_app_common PRIVATE -fsanitize=fuzzer-no-link)

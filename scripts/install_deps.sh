@@ -11,6 +11,7 @@ packages=(
   libhdf5-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   nlohmann-json3-dev libcli11-dev
+  libopenmpi-dev openmpi-bin
   python3-h5py python3-matplotlib python3-scipy python3-numpy
 )
 for extra in "$@"; do

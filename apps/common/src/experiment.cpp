@@ -75,7 +75,11 @@ const std::vector<std::string>& allMethods() {
 
 ExperimentResult runExperiment(const Scenario& scenario, const std::vector<std::string>& methods,
                                int realizations, std::uint64_t seed, bool progress,
-                               const std::atomic<int>* stop, RealizationSink* sink) {
+                               const std::atomic<int>* stop, RealizationSink* sink,
+                               montecarlo::RealizationScheduler* scheduler) {
+  montecarlo::LocalScheduler local(kRealizationChunk);
+  if (!scheduler) scheduler = &local;
+  const bool owner = scheduler->ownsResults();
   const auto start = Clock::now();
   const apps::ExperimentSpec& spec = scenario.spec;
   ExperimentResult out;
@@ -93,7 +97,7 @@ ExperimentResult runExperiment(const Scenario& scenario, const std::vector<std::
                        const montecarlo::Prediction* prediction,
                        const std::function<void(montecarlo::Realization&)>& adjust) {
     std::unique_ptr<ProgressBar> bar;
-    if (progress) bar = std::make_unique<ProgressBar>(m.name, realizations);
+    if (progress && owner) bar = std::make_unique<ProgressBar>(m.name, realizations);
     auto tick = [&] {
       if (stop && stop->load() != 0) throw Interrupted("interrupted");  // unwinds the TBB loop
       if (bar) bar->advance();
@@ -102,13 +106,14 @@ ExperimentResult runExperiment(const Scenario& scenario, const std::vector<std::
                                                  prediction);
     montecarlo::RunningMedian solveTimes;
     int reached = 0, finite = 0;
-    if (sink) sink->beginMethod(m.name);
+    if (sink && owner) sink->beginMethod(m.name);
     Eigen::MatrixXd collisions;
     Eigen::VectorXd row(knots);
-    for (int first = 0; first < realizations; first += kRealizationChunk) {
-      const int count = std::min(kRealizationChunk, realizations - first);
-      std::vector<montecarlo::Realization> chunk =
-          montecarlo::simulateRange(setup, policy, first, count, seed, true, tick);
+    auto simulate = [&](int first, int count) {
+      return montecarlo::simulateRange(setup, policy, first, count, seed, true, tick);
+    };
+    auto consume = [&](int first, std::vector<montecarlo::Realization>& chunk) {
+      const int count = static_cast<int>(chunk.size());
       collisions.resize(count, knots);
       for (int i = 0; i < count; ++i) {
         montecarlo::Realization& r = chunk[static_cast<std::size_t>(i)];
@@ -134,6 +139,13 @@ ExperimentResult runExperiment(const Scenario& scenario, const std::vector<std::
           for (Eigen::Index k = 0; k < r.solveTime.size(); ++k) solveTimes.add(r.solveTime[k]);
       }
       if (sink) sink->append(m.name, first, chunk, collisions);
+    };
+    try {
+      scheduler->run(realizations, simulate, consume, [&](int n) {
+        if (bar) bar->advance(n);
+      });
+    } catch (const montecarlo::StoppedByRank& e) {
+      throw Interrupted(e.what());  // another MPI rank was stopped: as a signal here
     }
     if (bar) bar->finish();
     m.statistics = statistics.statistics();

@@ -10,6 +10,7 @@
 #include <iostream>
 #include <memory>
 
+#include "gpcddp/apps/campaign_ranks.hpp"
 #include "gpcddp/apps/experiment.hpp"
 #include "gpcddp/apps/experiment_writer.hpp"
 #include "gpcddp/apps/resource_estimate.hpp"
@@ -81,7 +82,8 @@ std::optional<ExperimentOptions> parseExperimentOptions(int argc, const char* co
 
 namespace {
 
-int run(int argc, char** argv, const std::string& model, const std::string& defaultConfig) {
+int run(int argc, char** argv, const std::string& model, const std::string& defaultConfig,
+        const CampaignRanks& ranks) {
   const std::optional<ExperimentOptions> parsed =
       parseExperimentOptions(argc, argv, model, defaultConfig);
   if (!parsed) return 0;
@@ -97,11 +99,21 @@ int run(int argc, char** argv, const std::string& model, const std::string& defa
   if (o.threads > 0)
     limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
                                                   static_cast<std::size_t>(o.threads));
-  const std::atomic<int>& stop = installStopSignals();
-  ExperimentWriter writer(o.out, scenario, realizations, seed);
-  const ExperimentResult result =
-      runExperiment(scenario, methods, realizations, seed, true, &stop, &writer);
-  writer.finish(result, o.overwrite);
+  std::atomic<int>& stop = installStopSignals();
+  // Rank 0 writes (under a temporary name until finished); every rank simulates.
+  std::unique_ptr<ExperimentWriter> writer;
+  if (ranks.owner())
+    writer = std::make_unique<ExperimentWriter>(o.out, scenario, realizations, seed);
+  const auto scheduler = ranks.scheduler(realizations, &stop);
+  const ExperimentResult result = runExperiment(
+      scenario, methods, realizations, seed, ranks.owner(), &stop, writer.get(), scheduler.get());
+  if (const int signal = ranks.agreedStop(stop.load()); signal != 0) {
+    int expected = 0;
+    stop.compare_exchange_strong(expected, signal);
+    throw Interrupted("interrupted");
+  }
+  if (!writer) return 0;
+  writer->finish(result, o.overwrite);
   std::cout << summaryTable(result) << "wrote " << printable(o.out) << "\n";
   return 0;
 }
@@ -110,14 +122,20 @@ int run(int argc, char** argv, const std::string& model, const std::string& defa
 
 int experimentMain(int argc, char** argv, const std::string& model,
                    const std::string& defaultConfig) {
+  std::unique_ptr<CampaignRanks> ranks;
   return runGuarded(model, [&] {
+    ranks = std::make_unique<CampaignRanks>(&argc, &argv);
     try {
-      return run(argc, argv, model, defaultConfig);
+      return run(argc, argv, model, defaultConfig, *ranks);
     } catch (const Interrupted&) {
       const int signal = installStopSignals().load();
-      std::cerr << model << ": interrupted (" << stopSignalName(signal)
-                << "): stopped, no output written\n";
+      if (ranks->owner())
+        std::cerr << model << ": interrupted (" << stopSignalName(signal)
+                  << "): stopped, no output written\n";
       return 128 + signal;
+    } catch (const UsageError&) {
+      if (ranks->owner()) throw;
+      return kUsageExitCode;  // every rank finds the same: rank 0 says it
     }
   });
 }

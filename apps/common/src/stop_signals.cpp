@@ -14,7 +14,7 @@ extern "C" void onStopSignal(int signal) {
 
 }  // namespace
 
-const std::atomic<int>& installStopSignals() {
+std::atomic<int>& installStopSignals() {
   for (int s : {SIGINT, SIGTERM, SIGHUP, SIGQUIT}) std::signal(s, onStopSignal);
   return stopSignal;
 }

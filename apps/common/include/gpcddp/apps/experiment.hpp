@@ -21,6 +21,7 @@
 #include "gpcddp/apps/mpc_controllers.hpp"
 #include "gpcddp/apps/scenario.hpp"
 #include "gpcddp/ddp/gpc/gpc_system.hpp"
+#include "gpcddp/montecarlo/realization_scheduler.hpp"
 #include "gpcddp/montecarlo/sample_validation.hpp"
 
 namespace gpcddp::apps {
@@ -93,11 +94,14 @@ class Interrupted : public std::runtime_error {
 /// Runs the methods (names from allMethods()). progress: draw progress bars on a terminal.
 /// stop (optional) is polled after every realization; when non-zero, Interrupted is thrown.
 /// sink (optional) receives the realizations as they are done (ExperimentWriter streams them
-/// to HDF5).
+/// to HDF5). scheduler (optional; default: this process, chunks of kRealizationChunk) decides
+/// where realizations are simulated (montecarlo::MpiScheduler: over MPI ranks); where it does
+/// not own the results (MPI ranks other than 0) the statistics and the sink stay empty.
 ExperimentResult runExperiment(const Scenario& scenario, const std::vector<std::string>& methods,
                                int realizations, std::uint64_t seed, bool progress,
                                const std::atomic<int>* stop = nullptr,
-                               RealizationSink* sink = nullptr);
+                               RealizationSink* sink = nullptr,
+                               montecarlo::RealizationScheduler* scheduler = nullptr);
 
 /// Per knot: the Clopper-Pearson 95 % interval of the plan's p-region coverage by the
 /// realizations ((N+1) x 2; 0 x 2 without coverage or without a finite realization).

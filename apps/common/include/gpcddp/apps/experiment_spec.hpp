@@ -59,7 +59,7 @@ struct ExperimentSpec {
   /// check and estimates use.
   std::vector<int> quadraturePoints;
   ddp::QuadratureKind quadratureRule = ddp::QuadratureKind::Tensor;
-  int sparseLevel = 0;        ///< the Smolyak level L (quadratureRule Smolyak)
+  int sparseLevel = 0;  ///< the Smolyak level L (quadratureRule Smolyak)
   /// The sparse grid's 1-D rules (nested Genz-Keister / Gauss-Patterson by default).
   uq::SparseSequence sparseSequence = uq::SparseSequence::Nested;
   double probability = 0.95;  ///< p

@@ -28,8 +28,8 @@ struct CyclePrediction {
   std::vector<MatrixXd> covariance;
   VectorXd scaling;
   std::vector<MatrixXd> sobolTotal;  ///< H+1 matrices n x d: total Sobol' indices per state, germ
-  int solverStatus = 0;  ///< ddp::SolverStatus of the cycle's solve
-  int outcome = 0;       ///< mpc::CycleOutcome: what was applied (its prediction is the one above)
+  int solverStatus = 0;              ///< ddp::SolverStatus of the cycle's solve
+  int outcome = 0;  ///< mpc::CycleOutcome: what was applied (its prediction is the one above)
 };
 
 /// What both controllers report of their mpc::RecedingHorizonController, and where they measure

@@ -9,8 +9,8 @@
 namespace gpcddp::apps {
 
 /// Installs the handlers (idempotent) and returns the flag they set: 0 until a signal arrived,
-/// then its number.
-const std::atomic<int>& installStopSignals();
+/// then its number (also set, through the reference, when another MPI rank was stopped).
+std::atomic<int>& installStopSignals();
 
 /// The name of a stop signal ("SIGTERM", ...).
 const char* stopSignalName(int signal);

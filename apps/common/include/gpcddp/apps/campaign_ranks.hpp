@@ -1,0 +1,40 @@
+#pragma once
+// The processes of a program run: one, or the MPI ranks of mpirun / srun when built with
+// GPCDDP_WITH_MPI (montecarlo/mpi_scheduler.hpp). Rank 0 owns the results: it writes the output
+// file and prints; every rank simulates realizations.
+
+#include <atomic>
+#include <memory>
+
+#include "gpcddp/montecarlo/realization_scheduler.hpp"
+
+namespace gpcddp::montecarlo {
+class MpiSession;
+}
+
+namespace gpcddp::apps {
+
+class CampaignRanks {
+ public:
+  /// Joins MPI when launched by an MPI launcher (and built with MPI); call first in main.
+  CampaignRanks(int* argc, char*** argv);
+  ~CampaignRanks();
+  CampaignRanks(const CampaignRanks&) = delete;
+  CampaignRanks& operator=(const CampaignRanks&) = delete;
+
+  int rank() const;
+  int size() const;
+  bool owner() const { return rank() == 0; }
+  /// The scheduler of a campaign of R realizations over the ranks; null for one process (the
+  /// default LocalScheduler of runExperiment). stop: the process's stop flag.
+  std::unique_ptr<montecarlo::RealizationScheduler> scheduler(int realizations,
+                                                              std::atomic<int>* stop) const;
+  /// The largest stop flag over the ranks (every rank calls it): a signal that reached any rank
+  /// after its last realization still stops them all before the output is written.
+  int agreedStop(int local) const;
+
+ private:
+  std::unique_ptr<montecarlo::MpiSession> session_;
+};
+
+}  // namespace gpcddp::apps
