@@ -12,7 +12,7 @@ scripts/install_deps.sh --sanitize
 build_dir=${GPCDDP_SANITIZE_DIR:-build-sanitize}
 CC=clang CXX=clang++ cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO= -DGPCDDP_SANITIZE=ON -DGPCDDP_BUILD_FUZZERS=ON \
-  -DGPCDDP_BUILD_BENCHMARKS=OFF -DCMAKE_UNITY_BUILD=ON -DCMAKE_UNITY_BUILD_BATCH_SIZE=4 >/dev/null
+  -DGPCDDP_BUILD_BENCHMARKS=OFF -DGPCDDP_WITH_MPI=OFF -DCMAKE_UNITY_BUILD=ON -DCMAKE_UNITY_BUILD_BATCH_SIZE=4 >/dev/null
 cmake --build "$build_dir" -j "${GPCDDP_JOBS:-$(nproc)}"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:halt_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1

@@ -44,6 +44,7 @@ if(GPCDDP_BUILD_APPS)
   add_dependencies(test_apps_io uq_quadrature)
 
   gpcddp_add_test(test_experiment_apps SOURCES apps/test_experiment_apps.cpp
+                  apps/test_mpi_campaigns.cpp
                   LIBS gpcddp::ddp gpcddp::montecarlo gpcddp::h5io nlohmann_json::nlohmann_json
                   COST 100)
   target_compile_definitions(test_experiment_apps PRIVATE
@@ -52,6 +53,9 @@ if(GPCDDP_BUILD_APPS)
     GPCDDP_SCENARIO_SWEEP_PATH="$<TARGET_FILE:scenario_sweep>"
     GPCDDP_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
   add_dependencies(test_experiment_apps wheeled_robot quadrotor scenario_sweep)
+  if(GPCDDP_WITH_MPI)
+    target_compile_definitions(test_experiment_apps PRIVATE GPCDDP_MPIRUN="${MPIEXEC_EXECUTABLE}")
+  endif()
 
   gpcddp_add_test(test_own_model SOURCES apps/test_own_model_car.cpp
                   LIBS gpcddp::experiment COST 20)

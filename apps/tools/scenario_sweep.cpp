@@ -21,6 +21,7 @@
 #include <sstream>
 
 #include "gpcddp/apps/build_info.hpp"
+#include "gpcddp/apps/campaign_ranks.hpp"
 #include "gpcddp/apps/experiment.hpp"
 #include "gpcddp/apps/layout_generator.hpp"
 #include "gpcddp/apps/resource_estimate.hpp"
@@ -81,7 +82,7 @@ fs::path layoutFile(const std::string& dir, int index) {
   return fs::path(dir) / ("layout_" + std::to_string(index) + ".json");
 }
 
-int run(int argc, char** argv) {
+int run(int argc, char** argv, const apps::CampaignRanks& ranks) {
   CLI::App app{"Stress suite: all three methods on seeded robot layouts with blocked paths"};
   std::string config = GPCDDP_DATA_DIR "/wheeled_robot.json", out = "results/scenario_sweep.h5",
               saveLayouts;
@@ -141,7 +142,34 @@ int run(int argc, char** argv) {
   if (threads > 0)
     limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
                                                   static_cast<std::size_t>(threads));
-  const std::atomic<int>& stop = apps::installStopSignals();
+  std::atomic<int>& stop = apps::installStopSignals();
+  // Over MPI every rank simulates the same campaigns in the same order; rank 0 writes.
+  const auto scheduler = ranks.scheduler(realizations, &stop);
+  auto layoutScenario = [&](int i) {
+    nlohmann::json layout =
+        apps::generateLayout(templateJson, static_cast<std::uint64_t>(layoutSeed), i);
+    // The sweep's R and seed, so that the layout file alone reruns this row.
+    layout["realizations"] = realizations;
+    layout["seed"] = realizationSeed;
+    return layout.dump(2);
+  };
+  auto agreeOnStop = [&] {
+    if (const int signal = ranks.agreedStop(stop.load()); signal != 0) {
+      int expected = 0;
+      stop.compare_exchange_strong(expected, signal);
+      throw apps::Interrupted("interrupted");
+    }
+  };
+  if (!ranks.owner()) {
+    for (int i = 0; i < layouts; ++i) {
+      const apps::Scenario scenario =
+          apps::parseScenario(layoutScenario(i), "wheeled_robot", "layout " + std::to_string(i));
+      apps::runExperiment(scenario, apps::allMethods(), realizations, realizationSeed, false, &stop,
+                          nullptr, scheduler.get());
+    }
+    agreeOnStop();
+    return 0;
+  }
   io::H5Writer w(out);
   w.createGroup("/sweep");
   apps::writeBuildAttributes(w, "scenario_sweep");
@@ -156,18 +184,13 @@ int run(int argc, char** argv) {
   std::printf("%-6s %-13s %7s %22s %24s %7s\n", "layout", "method", "reach",
               "max knot coll. [95% CI]", "trajectory coll. [95% CI]", "issues");
   for (int i = 0; i < layouts; ++i) {
-    nlohmann::json layout =
-        apps::generateLayout(templateJson, static_cast<std::uint64_t>(layoutSeed), i);
-    // The sweep's R and seed, so that the layout file alone reruns this row.
-    layout["realizations"] = realizations;
-    layout["seed"] = realizationSeed;
-    const std::string text = layout.dump(2);
+    const std::string text = layoutScenario(i);
     configs.push_back(text);
     const apps::Scenario scenario =
         apps::parseScenario(text, "wheeled_robot", "layout " + std::to_string(i));
     TrajectorySink sink;
-    const apps::ExperimentResult result =
-        apps::runExperiment(scenario, methods, realizations, realizationSeed, false, &stop, &sink);
+    const apps::ExperimentResult result = apps::runExperiment(
+        scenario, methods, realizations, realizationSeed, false, &stop, &sink, scheduler.get());
     const std::string g = "/layouts/" + std::to_string(i);
     w.createGroup(g);
     w.setAttribute(g, "config", text);
@@ -226,6 +249,7 @@ int run(int argc, char** argv) {
     w.writeIntegerMatrix(g + "/cycle_outcome_counts", outcomes);
     w.setAttribute(g + "/cycle_outcome_counts", "units", "cycles");
   }
+  agreeOnStop();
   w.commit(overwrite);
   // Only a finished sweep leaves layout files, each written whole under a temporary name.
   if (!saveLayouts.empty())
@@ -260,14 +284,20 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::unique_ptr<gpcddp::apps::CampaignRanks> ranks;
   return gpcddp::apps::runGuarded("scenario_sweep", [&] {
+    ranks = std::make_unique<gpcddp::apps::CampaignRanks>(&argc, &argv);
     try {
-      return run(argc, argv);
+      return run(argc, argv, *ranks);
     } catch (const gpcddp::apps::Interrupted&) {
       const int signal = gpcddp::apps::installStopSignals().load();
-      std::cerr << "scenario_sweep: interrupted (" << gpcddp::apps::stopSignalName(signal)
-                << "): stopped, no output written\n";
+      if (ranks->owner())
+        std::cerr << "scenario_sweep: interrupted (" << gpcddp::apps::stopSignalName(signal)
+                  << "): stopped, no output written\n";
       return 128 + signal;
+    } catch (const gpcddp::apps::UsageError&) {
+      if (ranks->owner()) throw;
+      return gpcddp::apps::kUsageExitCode;  // every rank finds the same: rank 0 says it
     }
   });
 }
