@@ -55,7 +55,8 @@ target_link_libraries(solver_convergence PRIVATE gpcddp::experiment CLI11::CLI11
 install(TARGETS solver_convergence RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 add_executable(quadrature_comparison tools/quadrature_comparison.cpp)
-target_link_libraries(quadrature_comparison PRIVATE gpcddp::experiment CLI11::CLI11 gpcddp_warnings)
+target_link_libraries(quadrature_comparison PRIVATE gpcddp::experiment nlohmann_json::nlohmann_json
+                      CLI11::CLI11 gpcddp_warnings)
 target_compile_definitions(quadrature_comparison PRIVATE GPCDDP_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 
 add_executable(scenario_sweep tools/scenario_sweep.cpp)

@@ -8,12 +8,15 @@
 //   true model under the same controls (--samples realizations: their parameters and initial states
 //   drawn as in the experiment), at the last knot and the largest over the knots; with --solve, the
 //   rule's own plan: solve time and iterations.
-// A rule is tensor:Q (Q Gauss points per germ), smolyak:L (Gauss rules) or nested:L (Genz-Keister
-// for normal germs, Clenshaw-Curtis for uniform ones).
+// A rule is tensor:Q (Q Gauss points per germ), nested:L (also smolyak:L: the sparse grid of level
+// L on Genz-Keister / Gauss-Patterson rules, a scenario's default), gauss:L (on Gauss rules) or
+// clenshaw_curtis:L; each is read as a scenario with that quadrature would be (its parameter
+// nodes must stay in the model's domain) and refused above the programs' memory and time limits
+// unless --force. Built-in models only (the wheeled robot, the quadrotor).
 //
 //   quadrature_comparison [--config data/wheeled_robot_uncertain_pose.json]
-//       [--rules tensor:3,tensor:4,smolyak:3,smolyak:4,nested:3,nested:4] [--samples 200000]
-//       [--seed 1] [--solve]
+//       [--rules tensor:3,tensor:4,gauss:3,gauss:4,nested:3,nested:4] [--samples 200000]
+//       [--seed 1] [--solve] [--force]
 
 #include <CLI/CLI.hpp>
 #include <chrono>
@@ -22,12 +25,17 @@
 #include <string>
 #include <vector>
 
+#include <fstream>
+#include <nlohmann/json.hpp>
+
 #include "gpcddp/apps/gpc_planner.hpp"
 #include "gpcddp/apps/mpc_controllers.hpp"
+#include "gpcddp/apps/resource_estimate.hpp"
 #include "gpcddp/apps/scenario.hpp"
 #include "gpcddp/apps/usage_error.hpp"
 #include "gpcddp/ddp/gpc/gpc_dynamics.hpp"
 #include "gpcddp/montecarlo/sample_validation.hpp"
+#include "gpcddp/uq/nested_rules.hpp"
 
 namespace {
 
@@ -40,16 +48,18 @@ double since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
+// A rule of --rules: tensor:Q, or a sparse grid of level L on a rule sequence (nested:L, also
+// written smolyak:L as in scenario files, gauss:L, clenshaw_curtis:L).
 struct Rule {
   std::string text;
-  ddp::QuadratureKind kind;
-  int value;  // points (tensor) or level (smolyak)
-  bool nested;
+  std::string kind;  // tensor, nested, gauss, clenshaw_curtis
+  int value;         // points (tensor) or level
 };
 
-Rule parseRule(const std::string& text, int degree) {
+Rule parseRule(const std::string& text) {
   const auto colon = text.find(':');
-  const std::string kind = text.substr(0, colon);
+  std::string kind = text.substr(0, colon);
+  if (kind == "smolyak") kind = "nested";
   int value = 0;
   try {
     if (colon == std::string::npos) throw std::invalid_argument("no number");
@@ -58,42 +68,32 @@ Rule parseRule(const std::string& text, int degree) {
     if (used != text.size() - colon - 1) throw std::invalid_argument("trailing text");
   } catch (const std::exception&) {
     throw apps::UsageError("--rules: '" + text +
-                           "' is not tensor:Q, smolyak:L or nested:L with a whole number");
+                           "' is not tensor:Q, nested:L (or smolyak:L), gauss:L or "
+                           "clenshaw_curtis:L with a whole number");
   }
-  if (kind == "tensor") {
-    if (value <= degree || value > 12)
-      throw apps::UsageError("--rules: '" + text + "': Q must be in order + 1 = " +
-                             std::to_string(degree + 1) + " .. 12");
-    return {text, ddp::QuadratureKind::Tensor, value, false};
-  }
-  if (kind == "smolyak" || kind == "nested") {
-    if (value <= degree || value > 12)
-      throw apps::UsageError("--rules: '" + text + "': L must be in order + 1 = " +
-                             std::to_string(degree + 1) + " .. 12");
-    return {text, ddp::QuadratureKind::Smolyak, value, kind == "nested"};
-  }
-  throw apps::UsageError("--rules: '" + text +
-                         "' is unknown: allowed tensor:Q, smolyak:L, nested:L");
+  if (kind != "tensor" && kind != "nested" && kind != "gauss" && kind != "clenshaw_curtis")
+    throw apps::UsageError("--rules: '" + text +
+                           "' is unknown: allowed tensor:Q, nested:L (or smolyak:L), gauss:L, "
+                           "clenshaw_curtis:L");
+  return {text, kind, value};
 }
 
-apps::ExperimentSpec withRule(apps::ExperimentSpec spec, const Rule& rule) {
-  spec.quadratureRule = rule.kind;
-  const std::size_t germs = spec.parameters.size() + spec.initialStates.size();
-  if (rule.kind == ddp::QuadratureKind::Tensor) {
-    spec.quadraturePoints.assign(germs, rule.value);
-    spec.sparseLevel = 0;
-  } else {
-    spec.sparseLevel = rule.value;
-    spec.sparseSequence = rule.nested ? uq::SparseSequence::Nested : uq::SparseSequence::Gauss;
-    const auto sequence = spec.sparseSequence;
-    spec.quadraturePoints.clear();
-    for (const auto& v : spec.parameters)
-      spec.quadraturePoints.push_back(uq::sparseRulePoints(v.family(), rule.value, sequence));
-    for (const auto& x : spec.initialStates)
-      spec.quadraturePoints.push_back(
-          uq::sparseRulePoints(x.variable.family(), rule.value, sequence));
-  }
-  return spec;
+// The scenario with a rule, read as a scenario file is: the reader checks the points or level
+// against the order and every parameter's nodes against its domain (message: --rules 'R': ...).
+apps::ExperimentSpec withRule(const nlohmann::json& scenario, const Rule& rule) {
+  nlohmann::json j = scenario;
+  j.erase("quadrature");
+  j.erase("quadrature_points");
+  if (rule.kind == "tensor")
+    j["quadrature_points"] = rule.value;
+  else
+    j["quadrature"] = {{"rule", "smolyak"}, {"level", rule.value}, {"sequence", rule.kind}};
+  return apps::parseScenario(j.dump(), "", "--rules '" + rule.text + "'").spec;
+}
+
+// Whether a rule's planner fits the programs' memory limit.
+bool fitsMemory(const apps::ExperimentSpec& spec) {
+  return apps::estimateResources(spec, 1).memoryBytes <= apps::kMemoryLimitBytes;
 }
 
 // sqrt(trace) of the position covariance per knot.
@@ -195,28 +195,78 @@ std::pair<double, double> relativeErrors(const VectorXd& a, const VectorXd& b) {
 int run(int argc, char** argv) {
   CLI::App app{"Tensor rule against sparse grids on a scenario: time and accuracy"};
   std::string config = std::string(GPCDDP_DATA_DIR) + "/wheeled_robot_uncertain_pose.json";
-  std::string rulesText = "tensor:3,tensor:4,smolyak:3,smolyak:4,nested:3,nested:4";
+  std::string rulesText = "tensor:3,tensor:4,gauss:3,gauss:4,nested:3,nested:4";
   long samples = 200000;
   long seed = 1;
-  bool solve = false;
-  app.add_option("--config", config, "scenario file (JSON)");
-  app.add_option("--rules", rulesText, "comma-separated tensor:Q, smolyak:L, nested:L");
+  bool solve = false, force = false;
+  app.add_option("--config", config, "scenario file (JSON) of a built-in model")
+      ->capture_default_str();
+  app.add_option("--rules", rulesText,
+                 "comma-separated tensor:Q (Q Gauss points per germ), nested:L (the sparse grid "
+                 "of level L on Genz-Keister / Gauss-Patterson rules, as a scenario's smolyak; "
+                 "also smolyak:L), gauss:L (on Gauss rules), clenshaw_curtis:L")
+      ->capture_default_str();
   app.add_option("--samples", samples, "Monte Carlo realizations of the reference (1000..10^7)")
       ->check(apps::decimalIntegerCheck);
   app.add_option("--seed", seed, "random seed S >= 0")->check(apps::decimalIntegerCheck);
   app.add_flag("--solve", solve, "also solve each rule's own plan (time, iterations)");
+  app.add_flag("--force", force,
+               "run even where a rule's memory or time estimate is above its limit "
+               "(docs/testing.md)");
   if (!apps::parseCommandLine(app, argc, argv)) return 0;
   if (samples < 1000 || samples > 10000000)
     throw apps::UsageError("--samples must be in 1000..10^7");
   if (seed < 0) throw apps::UsageError("--seed must be >= 0");
   const apps::Scenario scenario = apps::readScenario(config, "");
   const apps::ExperimentSpec& spec = scenario.spec;
+  nlohmann::json scenarioJson;
+  {
+    std::ifstream in(config);
+    scenarioJson = nlohmann::json::parse(in);  // readScenario has checked it
+  }
+  // Every rule is checked (and its cost estimated) before anything runs.
   std::vector<Rule> rules;
+  std::vector<apps::ExperimentSpec> variants;
   for (std::size_t start = 0; start <= rulesText.size();) {
     const std::size_t comma = std::min(rulesText.find(',', start), rulesText.size());
-    rules.push_back(parseRule(rulesText.substr(start, comma - start), spec.degree));
+    rules.push_back(parseRule(rulesText.substr(start, comma - start)));
+    variants.push_back(withRule(scenarioJson, rules.back()));
+    // Propagating needs the planner's memory; solving (--solve) also its time per iteration.
+    if (!force && !fitsMemory(variants.back()))
+      throw apps::UsageError(
+          "--rules '" + rules.back().text + "': its gPC system needs about " +
+          std::to_string(static_cast<long>(apps::estimateResources(variants.back(), 1).memoryBytes /
+                                           (1 << 20))) +
+          " MiB, above the limit of " +
+          std::to_string(static_cast<long>(apps::kMemoryLimitBytes / (1 << 20))) +
+          " MiB; pass --force to run it anyway");
+    if (solve) {
+      try {
+        apps::requireAffordable(variants.back(), 1, force, {"gpc_cddp"});
+      } catch (const apps::UsageError& e) {
+        throw apps::UsageError("--rules '" + rules.back().text + "' with --solve: " + e.what());
+      }
+    }
     start = comma + 1;
   }
+  // The quadrature's own error: against the tensor rule of order + 4 points per germ (fewer,
+  // down to order + 2, where that needs more than 2e5 nodes or, without --force, the memory
+  // limit; none fits: no such column).
+  int finePoints = 0;
+  apps::ExperimentSpec fineSpec;
+  for (int q = spec.degree + 4; q >= spec.degree + 2 && finePoints == 0; --q) {
+    const int germs = static_cast<int>(spec.parameters.size() + spec.initialStates.size());
+    if (std::pow(q, germs) > 2e5) continue;
+    try {
+      fineSpec = withRule(scenarioJson, Rule{"tensor:" + std::to_string(q), "tensor", q});
+    } catch (const apps::UsageError&) {
+      continue;  // its nodes leave a parameter's domain
+    }
+    if (force || fitsMemory(fineSpec)) finePoints = q;
+  }
+  // The nested rules are computed once per process: not in the first grid's setup time.
+  uq::genzKeister(0);
+  uq::gaussPatterson(0);
 
   // The reference controls: the plan under the scenario's own rule.
   const auto system = apps::makeGpcSystem(spec, apps::GermSet::OpenLoop);
@@ -236,28 +286,29 @@ int run(int argc, char** argv) {
       config.c_str(), system->germDimension(), spec.degree,
       system->quadrature().description().c_str(), ddp::toString(plan.status).c_str(),
       plan.iterations, samples, N, reference[N], standardError[N]);
-  // The quadrature's own error: against the tensor rule of order + 4 points per germ (fewer,
-  // down to order + 2, where that would exceed 2e5 nodes).
-  const int germs = system->germDimension();
-  int finePoints = spec.degree + 4;
-  while (finePoints > spec.degree + 2 && std::pow(finePoints, germs) > 2e5) --finePoints;
-  const Rule fine{"tensor:" + std::to_string(finePoints), ddp::QuadratureKind::Tensor, finePoints,
-                  false};
-  const Propagation tensorReference = propagate(withRule(spec, fine), controls);
+  Propagation tensorReference;
+  if (finePoints > 0) tensorReference = propagate(fineSpec, controls);
+  const std::string fineName =
+      finePoints > 0 ? "tensor:" + std::to_string(finePoints) : std::string("a fine tensor rule");
   std::printf(
       "| rule | nodes | sum \\|w\\| | setup [ms] | propagation [ms] | vs Monte Carlo: knot %d | "
-      "largest | vs "
-      "tensor:%d: knot %d | largest |%s\n|---|---|---|---|---|---|---|---|---|%s\n",
-      N, finePoints, N, solve ? " own plan [s] | iterations | status |" : "",
+      "largest | vs %s: knot %d | largest |%s\n|---|---|---|---|---|---|---|---|---|%s\n",
+      N, fineName.c_str(), N, solve ? " own plan [s] | iterations | status |" : "",
       solve ? "---|---|---|" : "");
-  for (const Rule& rule : rules) {
-    const apps::ExperimentSpec variant = withRule(spec, rule);
+  for (std::size_t r = 0; r < rules.size(); ++r) {
+    const Rule& rule = rules[r];
+    const apps::ExperimentSpec& variant = variants[r];
     const Propagation p = propagate(variant, controls);
     const auto [last, worst] = relativeErrors(p.spread, reference);
-    const auto [lastQ, worstQ] = relativeErrors(p.spread, tensorReference.spread);
-    std::printf("| %s | %d | %.1f | %.1f | %.1f | %.2e | %.2e | %.1e | %.1e |", rule.text.c_str(),
-                p.nodes, p.system->quadrature().weights().cwiseAbs().sum(), 1e3 * p.setup,
-                1e3 * p.seconds, last, worst, lastQ, worstQ);
+    std::printf("| %s | %d | %.1f | %.1f | %.1f | %.2e | %.2e |", rule.text.c_str(), p.nodes,
+                p.system->quadrature().weights().cwiseAbs().sum(), 1e3 * p.setup, 1e3 * p.seconds,
+                last, worst);
+    if (finePoints > 0) {
+      const auto [lastQ, worstQ] = relativeErrors(p.spread, tensorReference.spread);
+      std::printf(" %.1e | %.1e |", lastQ, worstQ);
+    } else {
+      std::printf(" - | - |");  // no tensor rule fits the memory limit
+    }
     const auto& sys = p.system;
     if (solve) {
       apps::GpcPlanner own(variant, sys, spec.horizon, spec.openLoopSolver,
@@ -273,8 +324,9 @@ int run(int argc, char** argv) {
   std::printf(
       "\nerrors: |sqrt(trace Sigma_pos) / reference - 1|; against Monte Carlo they include the "
       "truncation to order %d (Monte Carlo's relative standard error at knot %d: %.1e), against "
-      "the tensor rule of %d points per germ only the quadrature's\n",
-      spec.degree, N, standardError[N] / reference[N], finePoints);
+      "%s only the quadrature's%s\n",
+      spec.degree, N, standardError[N] / reference[N], fineName.c_str(),
+      finePoints > 0 ? "" : " (none of order + 2 .. order + 4 points fits the memory limit)");
   return 0;
 }
 

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <chrono>
 #include <condition_variable>
-#include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <map>
@@ -271,8 +270,6 @@ struct MpiScheduler::Coordinator {
       }
       const int source = status.MPI_SOURCE;
       const int tag = status.MPI_TAG;
-      if (std::getenv("GPCDDP_MPI_TRACE"))
-        std::fprintf(stderr, "run %d: from %d kind %d tag %d\n", run, source, kind, tag);
       if (kind == kRequest) {
         int sentSoFar = 0;
         MPI_Recv(&sentSoFar, 1, MPI_INT, source, tag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);

@@ -53,23 +53,42 @@ TEST(ResourceEstimate, SizesFollowTheirClosedForms) {
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   gpcddp::apps::ExperimentSpec spec = gpcddp::apps::parseScenario(text, "", "test").spec;
   auto e = gpcddp::apps::estimateResources(spec, 2);
-  EXPECT_EQ(e.germs, 3);
-  EXPECT_EQ(e.terms, 10);
-  EXPECT_EQ(e.expandedSize, 30);
-  EXPECT_EQ(e.nodes, 27.0);
-  const double perKnot = e.memoryBytes / (spec.horizon + 1 + 2 * (spec.predictionHorizon + 1));
-  spec.horizon *= 10;
+  EXPECT_EQ(e.openLoop.germs, 3);
+  EXPECT_EQ(e.openLoop.terms, 10);
+  EXPECT_EQ(e.openLoop.expandedSize, 30);
+  EXPECT_EQ(e.openLoop.nodes, 27.0);
+  EXPECT_EQ(e.recedingHorizon.nodes, 27.0);
+  // Memory is affine in N (per-knot workspaces plus the dynamics' fixed tables of
+  // 2 (K+1)^2 Q doubles per planner: the open loop's and one per thread).
+  const int N = spec.horizon;
+  spec.horizon = 2 * N;
+  const auto twice = gpcddp::apps::estimateResources(spec, 2);
+  spec.horizon = 10 * N;
   const auto longer = gpcddp::apps::estimateResources(spec, 2);
   EXPECT_NEAR(longer.openLoopSecondsPerIteration, 10 * e.openLoopSecondsPerIteration,
               1e-12 * longer.openLoopSecondsPerIteration);
-  EXPECT_NEAR(longer.memoryBytes / (spec.horizon + 1 + 2 * (spec.predictionHorizon + 1)), perKnot,
-              1e-9 * perKnot);
+  EXPECT_NEAR(longer.memoryBytes - e.memoryBytes, 9 * (twice.memoryBytes - e.memoryBytes),
+              1e-9 * longer.memoryBytes);
+  EXPECT_GE(e.memoryBytes, 3 * 16.0 * 10 * 10 * 27);
+  spec.horizon = N;
   spec.measurementNoiseStd = Eigen::VectorXd::Zero(3);
   spec.measurementNoiseStd[1] = 0.01;
   e = gpcddp::apps::estimateResources(spec, 2);
-  EXPECT_EQ(e.germs, 4);
-  EXPECT_EQ(e.terms, 15);
-  EXPECT_EQ(e.nodes, 81.0);
+  EXPECT_EQ(e.recedingHorizon.germs, 4);
+  EXPECT_EQ(e.recedingHorizon.terms, 15);
+  EXPECT_EQ(e.recedingHorizon.nodes, 81.0);
+  EXPECT_EQ(e.openLoop.germs, 3);  // the plan starts from x0: no noise germ
   // The default scenarios are far below every limit.
   EXPECT_NO_THROW(gpcddp::apps::requireAffordable(spec, 2, false));
+  // Uncertain initial states are the plan's germs, not a cycle's (it measures the state).
+  spec.measurementNoiseStd.setZero();
+  spec.initialStates = {{0, gpcddp::uq::RandomVariable::normal(0, 0.05)},
+                        {2, gpcddp::uq::RandomVariable::normal(0, 0.05)}};
+  spec.quadraturePoints.assign(5, 3);
+  e = gpcddp::apps::estimateResources(spec, 2);
+  EXPECT_EQ(e.openLoop.germs, 5);
+  EXPECT_EQ(e.openLoop.terms, 21);  // C(7, 2)
+  EXPECT_EQ(e.openLoop.nodes, 243.0);
+  EXPECT_EQ(e.recedingHorizon.germs, 3);
+  EXPECT_EQ(e.recedingHorizon.nodes, 27.0);
 }

@@ -12,6 +12,7 @@
 
 #include "gpcddp/apps/gpc_planner.hpp"
 #include "gpcddp/apps/mpc_controllers.hpp"
+#include "gpcddp/apps/resource_estimate.hpp"
 #include "gpcddp/apps/scenario.hpp"
 #include "gpcddp/apps/usage_error.hpp"
 #include "gpcddp/ddp/gpc/gpc_dynamics.hpp"
@@ -204,6 +205,23 @@ TEST(UncertainInitialState, PoseScenarioSpreadConvergesToMonteCarloWithTheOrder)
   EXPECT_LT(tensor2, 0.15);
 }
 
+// The run-time estimate sizes each system by its own germs: the quadrotor with an uncertain
+// roll is a 3-germ plan, but its receding horizon measures the roll (2 germs, as without it).
+TEST(UncertainInitialState, ResourceEstimateCountsThePlansGermsOnly) {
+  std::ifstream in(kData / "quadrotor.json");
+  json j = json::parse(in);
+  const apps::ExperimentSpec plain = parse(j).spec;
+  j["initial_state_uncertainty"] = {
+      {{"state", "phi"}, {"distribution", "normal"}, {"mean", 0.0}, {"std", 0.05}}};
+  const apps::ExperimentSpec spec = parse(j).spec;
+  const apps::ResourceEstimate e = apps::estimateResources(spec, 2),
+                               before = apps::estimateResources(plain, 2);
+  EXPECT_EQ(e.openLoop.germs, before.openLoop.germs + 1);
+  EXPECT_EQ(e.recedingHorizon.germs, before.recedingHorizon.germs);
+  EXPECT_EQ(e.mpcSecondsPerStep, before.mpcSecondsPerStep);
+  EXPECT_NO_THROW(apps::requireAffordable(spec, 2, false));
+}
+
 TEST(UncertainInitialState, PlansCarryThePoseSpreadAndCyclesMeasureIt) {
   json j = poseScenario();
   j["measurement_noise_std"] = {0.0, 0.01, 0.0};
@@ -248,7 +266,24 @@ TEST(UncertainInitialState, ScenarioSectionIsCheckedAndRoundTrips) {
     EXPECT_NE(message.find(words), std::string::npos) << message;
   };
   refused([](json& j) { j["initial_state_uncertainty"][0]["state"] = "z"; },
-          "initial_state_uncertainty[0].state", "allowed x, y, theta");
+          "initial_state_uncertainty[0].state", "is 'z': allowed x, y, theta");
+  refused([](json& j) { j["initial_state_uncertainty"][0]["std"] = 0.0; },
+          "initial_state_uncertainty[0]", "no spread");
+  // The mean start is checked like x0: outside every (grown) obstacle, inside every bound.
+  refused(
+      [](json& j) {
+        j["initial_state_uncertainty"][0] = {
+            {"state", "x"}, {"distribution", "uniform"}, {"low", 0.8}, {"high", 1.0}};
+        j["initial_state_uncertainty"][1] = {
+            {"state", "y"}, {"distribution", "uniform"}, {"low", 2.0}, {"high", 2.2}};
+      },
+      "obstacles[0]", "contains the mean start");
+  refused(
+      [](json& j) {
+        j["state_bounds"] = {{{"state", "theta"}, {"lower", -1.0}, {"upper", 1.0}}};
+        j["initial_state_uncertainty"][2]["mean"] = 1.1;
+      },
+      "state_bounds[0]", "excludes the start x0 + the mean of initial_state_uncertainty");
   refused([](json& j) { j["initial_state_uncertainty"][1]["state"] = "x"; },
           "initial_state_uncertainty[1].state", "twice");
   refused([](json& j) { j["initial_state_uncertainty"][0]["std"] = -1.0; },

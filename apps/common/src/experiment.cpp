@@ -163,6 +163,10 @@ ExperimentResult runExperiment(const Scenario& scenario, const std::vector<std::
     if (name == "gpc_cddp") {
       // One full-horizon gPC CDDP plan, applied open loop to every realization.
       apps::GpcPlanner planner(spec, out.system, spec.horizon, spec.openLoopSolver, seed);
+      // A stop signal ends the plan's solve too (it can take a minute), between iterations.
+      planner.solver().setCallback([stop](const ddp::IterationInfo&) {
+        if (stop && stop->load() != 0) throw Interrupted("interrupted");
+      });
       const ddp::SolverResult& r = planner.solve(out.system->initialCoefficients(spec.x0),
                                                  apps::initialControls(spec, spec.horizon));
       m.hasPlan = true;

@@ -92,7 +92,8 @@ int run(int argc, char** argv, const std::string& model, const std::string& defa
   const Scenario scenario = readScenario(o.config, model);
   const int realizations = o.realizations > 0 ? o.realizations : scenario.realizations;
   requireAffordable(scenario.spec,
-                    o.threads > 0 ? o.threads : tbb::this_task_arena::max_concurrency(), o.force);
+                    o.threads > 0 ? o.threads : tbb::this_task_arena::max_concurrency(), o.force,
+                    methods);
   const std::uint64_t seed = o.seed >= 0 ? static_cast<std::uint64_t>(o.seed) : scenario.seed;
 
   std::unique_ptr<tbb::global_control> limit;

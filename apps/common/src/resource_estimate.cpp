@@ -26,50 +26,77 @@ std::string format(const char* pattern, double value) {
 
 }  // namespace
 
-ResourceEstimate estimateResources(const apps::ExperimentSpec& spec, int threads) {
-  ResourceEstimate e;
-  const long n = spec.model->stateSize(), m = spec.model->controlSize();
-  long noisy = 0;
-  for (Eigen::Index i = 0; i < spec.measurementNoiseStd.size(); ++i)
-    noisy += spec.measurementNoiseStd[i] > 0.0;
-  // The larger of the open-loop plan's system (parameters and uncertain initial states) and a
-  // receding-horizon cycle's (parameters and noisy states), as apps::makeGpcSystem builds them.
-  const long dp = static_cast<long>(spec.parameters.size());
-  const long initial = static_cast<long>(spec.initialStates.size());
-  const bool openLoopLarger = initial >= noisy;
-  e.germs = dp + std::max(initial, noisy);
-  e.terms = static_cast<long>(binomial(e.germs + spec.degree, spec.degree));
-  e.expandedSize = n * e.terms;
-  e.nodes = 1.0;
-  // Each noisy state's germ gets the points of the last parameter, as in apps::makeGpcSystem.
-  const int noisePoints = dp == 0 ? ddp::GpcSettings::kDefaultQuadraturePoints
-                                  : spec.quadraturePoints[static_cast<std::size_t>(dp - 1)];
+namespace {
+
+// Germs, terms, expanded state and nodes of a gPC system with the parameters' germs and the given
+// extra Normal/other germs, as apps::makeGpcSystem builds it.
+SystemSize systemSize(const apps::ExperimentSpec& spec,
+                      const std::vector<uq::PolynomialFamily>& extraFamilies,
+                      const std::vector<int>& extraPoints) {
+  SystemSize z;
+  const long n = spec.model->stateSize();
+  z.germs = static_cast<long>(spec.parameters.size() + extraFamilies.size());
+  z.terms = static_cast<long>(binomial(z.germs + spec.degree, spec.degree));
+  z.expandedSize = n * z.terms;
+  z.nodes = 1.0;
   if (spec.quadratureRule == ddp::QuadratureKind::Smolyak) {
     // The grid itself: cheap to build next to what it is used for.
     std::vector<uq::PolynomialFamily> families;
     for (const auto& p : spec.parameters) families.push_back(p.family());
-    if (openLoopLarger)
-      for (const auto& x : spec.initialStates) families.push_back(x.variable.family());
-    else
-      for (long i = 0; i < noisy; ++i) families.push_back(uq::PolynomialFamily::hermite());
-    e.nodes = uq::SparseQuadrature(families, spec.sparseLevel, spec.sparseSequence).size();
+    families.insert(families.end(), extraFamilies.begin(), extraFamilies.end());
+    z.nodes = uq::SparseQuadrature(families, spec.sparseLevel, spec.sparseSequence).size();
   } else {
-    for (long i = 0; i < dp; ++i) e.nodes *= spec.quadraturePoints[static_cast<std::size_t>(i)];
-    if (openLoopLarger)
-      for (std::size_t i = static_cast<std::size_t>(dp); i < spec.quadraturePoints.size(); ++i)
-        e.nodes *= spec.quadraturePoints[i];
-    else
-      for (long i = 0; i < noisy; ++i) e.nodes *= noisePoints;
+    for (std::size_t i = 0; i < spec.parameters.size(); ++i) z.nodes *= spec.quadraturePoints[i];
+    for (int q : extraPoints) z.nodes *= q;
   }
-  const double ne = static_cast<double>(e.expandedSize);
+  return z;
+}
+
+}  // namespace
+
+ResourceEstimate estimateResources(const apps::ExperimentSpec& spec, int threads) {
+  ResourceEstimate e;
+  const long n = spec.model->stateSize(), m = spec.model->controlSize();
+  const std::size_t dp = spec.parameters.size();
+  // The open-loop plan's system: the parameters and the uncertain initial states.
+  std::vector<uq::PolynomialFamily> initialFamilies;
+  std::vector<int> initialPoints;
+  for (std::size_t i = 0; i < spec.initialStates.size(); ++i) {
+    initialFamilies.push_back(spec.initialStates[i].variable.family());
+    initialPoints.push_back(spec.quadraturePoints[dp + i]);
+  }
+  e.openLoop = systemSize(spec, initialFamilies, initialPoints);
+  // A receding-horizon cycle's: the parameters and one germ per noisy state (the points of the
+  // last parameter, as in apps::makeGpcSystem).
+  const int noisePoints =
+      dp == 0 ? ddp::GpcSettings::kDefaultQuadraturePoints : spec.quadraturePoints[dp - 1];
+  std::vector<uq::PolynomialFamily> noiseFamilies;
+  std::vector<int> noiseLevels;
+  for (Eigen::Index i = 0; i < spec.measurementNoiseStd.size(); ++i)
+    if (spec.measurementNoiseStd[i] > 0.0) {
+      noiseFamilies.push_back(uq::PolynomialFamily::hermite());
+      noiseLevels.push_back(noisePoints);
+    }
+  e.recedingHorizon = systemSize(spec, noiseFamilies, noiseLevels);
   const double rows = static_cast<double>(spec.obstacles.size() + 2 * spec.stateBounds.size());
   // Per knot: the Jacobians, value-function, cost and constraint Hessians and the solver's
   // copies (about 10 n_e^2, measured: 76 KB per knot for the robot's n_e = 30), the gains and the
   // constraint Jacobians, and the model's values and Jacobians at every node.
-  const double knotDoubles = 10.0 * ne * ne + 3.0 * ne * static_cast<double>(m) + 4.0 * rows * ne +
-                             e.nodes * static_cast<double>(n * (n + m + 2));
-  const double knots = spec.horizon + 1.0 + threads * (spec.predictionHorizon + 1.0);
-  e.memoryBytes = 8.0 * knotDoubles * knots;
+  auto knotDoubles = [&](const SystemSize& z) {
+    const double ne = static_cast<double>(z.expandedSize);
+    return 10.0 * ne * ne + 3.0 * ne * static_cast<double>(m) + 4.0 * rows * ne +
+           z.nodes * static_cast<double>(n * (n + m + 2));
+  };
+  // Each planner's gPC dynamics also tabulate two (K+1)^2 x Q products of the basis at the nodes
+  // (measured: 13 GB for d = 6, r = 3 on the 7-point tensor rule); the open-loop planner and one
+  // per thread's receding horizon.
+  auto tables = [](const SystemSize& z) {
+    return 2.0 * static_cast<double>(z.terms) * static_cast<double>(z.terms) * z.nodes;
+  };
+  e.memoryBytes = 8.0 * (knotDoubles(e.openLoop) * (spec.horizon + 1.0) + tables(e.openLoop) +
+                         (knotDoubles(e.recedingHorizon) * (spec.predictionHorizon + 1.0) +
+                          tables(e.recedingHorizon)) *
+                             threads);
   // Per knot and iteration: the dense backward pass (n_e^3) and the projections at every node.
   // The Monte Carlo s(p) (if chosen) evaluates every germ sample's position at every knot
   // (measured: 10^7 samples made the robot's MPC steps 0.4-1 s).
@@ -77,44 +104,57 @@ ResourceEstimate estimateResources(const apps::ExperimentSpec& spec, int threads
   const double scaling = spec.scaling == apps::ScalingSource::MonteCarlo
                              ? static_cast<double>(spec.scalingOptions.samples) * positions
                              : 0.0;
-  const double knotOperations = ne * ne * ne +
-                                e.nodes * static_cast<double>(n * (n + m)) * e.terms +
-                                rows * ne * ne + scaling;
-  e.openLoopSecondsPerIteration = spec.horizon * knotOperations / kNominalOperationsPerSecond;
-  e.mpcSecondsPerStep = spec.predictionHorizon * knotOperations * spec.mpcSolver.maxIterations /
-                        kNominalOperationsPerSecond;
+  auto knotOperations = [&](const SystemSize& z) {
+    const double ne = static_cast<double>(z.expandedSize);
+    return ne * ne * ne + z.nodes * static_cast<double>(n * (n + m)) * z.terms + rows * ne * ne +
+           scaling;
+  };
+  e.openLoopSecondsPerIteration =
+      spec.horizon * knotOperations(e.openLoop) / kNominalOperationsPerSecond;
+  e.mpcSecondsPerStep = spec.predictionHorizon * knotOperations(e.recedingHorizon) *
+                        spec.mpcSolver.maxIterations / kNominalOperationsPerSecond;
   return e;
 }
 
-void requireAffordable(const apps::ExperimentSpec& spec, int threads, bool force) {
+void requireAffordable(const apps::ExperimentSpec& spec, int threads, bool force,
+                       const std::vector<std::string>& methods) {
   if (force) return;
   const ResourceEstimate e = estimateResources(spec, threads);
-  const std::string sizes =
-      " (N = " + std::to_string(spec.horizon) + ", H = " + std::to_string(spec.predictionHorizon) +
-      ", order = " + std::to_string(spec.degree) + ", " + std::to_string(e.germs) + " germs, " +
-      std::to_string(spec.obstacles.size()) + " obstacles, " + std::to_string(threads) +
-      " threads: " + std::to_string(e.terms) + " terms, " + format("%.0f", e.nodes) +
-      " quadrature nodes, expanded state " + std::to_string(e.expandedSize) + ")";
+  auto sizes = [&](const SystemSize& z, const char* which) {
+    return std::string(" (") + which + ": N = " + std::to_string(spec.horizon) +
+           ", H = " + std::to_string(spec.predictionHorizon) +
+           ", order = " + std::to_string(spec.degree) + ", " + std::to_string(z.germs) +
+           " germs, " + std::to_string(spec.obstacles.size()) + " obstacles, " +
+           std::to_string(threads) + " threads: " + std::to_string(z.terms) + " terms, " +
+           format("%.0f", z.nodes) + " quadrature nodes, expanded state " +
+           std::to_string(z.expandedSize) + ")";
+  };
+  const bool anyMpc =
+      methods.empty() || std::any_of(methods.begin(), methods.end(),
+                                     [](const std::string& m) { return m != "gpc_cddp"; });
+  const bool openLoop =
+      methods.empty() || std::find(methods.begin(), methods.end(), "gpc_cddp") != methods.end();
   const std::string hint = "; pass --force to run it anyway";
   if (e.memoryBytes > kMemoryLimitBytes)
     throw UsageError(
-        "N, H, order, quadrature_points, the uncertain parameters and noisy states "
-        "(measurement_noise_std), the obstacles and --threads need about " +
-        format("%.2f", e.memoryBytes / (1024.0 * 1024 * 1024)) + " GiB" + sizes +
-        ", above the limit of " + format("%.0f", kMemoryLimitBytes / (1024.0 * 1024 * 1024)) +
-        " GiB" + hint);
-  if (e.openLoopSecondsPerIteration > kOpenLoopIterationLimitSeconds)
+        "N, H, order, quadrature_points, the uncertain parameters, initial states "
+        "(initial_state_uncertainty) and noisy states (measurement_noise_std), the obstacles "
+        "and --threads need about " +
+        format("%.2f", e.memoryBytes / (1024.0 * 1024 * 1024)) + " GiB" +
+        sizes(e.openLoop, "open loop") + ", above the limit of " +
+        format("%.0f", kMemoryLimitBytes / (1024.0 * 1024 * 1024)) + " GiB" + hint);
+  if (openLoop && e.openLoopSecondsPerIteration > kOpenLoopIterationLimitSeconds)
     throw UsageError(
-        "N, order, quadrature_points, the germs, the obstacles and scaling make "
-        "one open-loop iteration about " +
-        format("%.3g", e.openLoopSecondsPerIteration) + " s" + sizes + ", above the limit of " +
-        format("%g", kOpenLoopIterationLimitSeconds) + " s" + hint);
-  if (e.mpcSecondsPerStep > kMpcStepLimitSeconds)
+        "N, order, quadrature_points, the germs (parameters and initial_state_uncertainty), "
+        "the obstacles and scaling make one open-loop iteration about " +
+        format("%.3g", e.openLoopSecondsPerIteration) + " s" + sizes(e.openLoop, "open loop") +
+        ", above the limit of " + format("%g", kOpenLoopIterationLimitSeconds) + " s" + hint);
+  if (anyMpc && e.mpcSecondsPerStep > kMpcStepLimitSeconds)
     throw UsageError(
-        "H, order, quadrature_points, the germs, the obstacles, scaling and "
-        "solver.mpc_max_iterations make one MPC step about " +
-        format("%.3g", e.mpcSecondsPerStep) + " s" + sizes + ", above the limit of " +
-        format("%g", kMpcStepLimitSeconds) + " s" + hint);
+        "H, order, quadrature_points, the germs (parameters and measurement_noise_std), the "
+        "obstacles, scaling and solver.mpc_max_iterations make one MPC step about " +
+        format("%.3g", e.mpcSecondsPerStep) + " s" + sizes(e.recedingHorizon, "receding horizon") +
+        ", above the limit of " + format("%g", kMpcStepLimitSeconds) + " s" + hint);
 }
 
 }  // namespace gpcddp::apps

@@ -375,11 +375,13 @@ void parseParameters(const Reader& in, const json& root, const ddp::ParametricMo
       const std::string name = in.text(p, "state", path + ".state");
       const auto it = std::find(stateNames.begin(), stateNames.end(), name);
       if (it == stateNames.end())
-        in.fail(path + ".state", "is '" + name + "': allowed " + allowedList(stateNames));
+        in.fail(path + ".state", "is '" + name + "': " + allowedList(stateNames));
       const int index = static_cast<int>(it - stateNames.begin());
       for (const ddp::UncertainInitialState& other : s.initialStates)
         if (other.stateIndex == index) in.fail(path + ".state", "'" + name + "' is given twice");
       uq::RandomVariable offset = readDistribution(in, p, path, "state");
+      if (!(offset.variance() > 0.0))
+        in.fail(path, "has no spread (variance 0): an offset known exactly belongs in x0");
       // An offset is in the state's units, added to x0: it must stay within the state range.
       const double reach =
           std::max(std::abs(offset.quantile(5e-7)), std::abs(offset.quantile(1 - 5e-7)));
@@ -481,8 +483,13 @@ void parseStateBounds(const Reader& in, const json& root, const ddp::ParametricM
       if (!(bound.upper > bound.lower))
         in.fail(path + ".upper", "= " + str(bound.upper) + " must be greater than " + path +
                                      ".lower = " + str(bound.lower));
-      if (s.x0[bound.state] < bound.lower || s.x0[bound.state] > bound.upper)
-        in.fail(path, "excludes the start x0 (" + name + " = " + str(s.x0[bound.state]) + ")");
+      const double start = s.meanInitialState()[bound.state];
+      if (start < bound.lower || start > bound.upper)
+        in.fail(path, "excludes the start x0" +
+                          std::string(s.initialStates.empty()
+                                          ? ""
+                                          : " + the mean of initial_state_uncertainty") +
+                          " (" + name + " = " + str(start) + ")");
       for (std::size_t c = 0; c < s.stateBounds.size(); ++c)
         if (s.stateBounds[c].state == bound.state)
           in.fail(path + ".state", "'" + name + "' is bounded twice (also state_bounds[" +
@@ -795,13 +802,17 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
               "must be wider than twice the solver's constraint tolerance " + str(tolerance) +
                   " (upper - lower > " + str(2.0 * tolerance) + ")");
   // ... and grow the obstacles by it: start and goal must stay outside the grown spheres too.
-  const Eigen::VectorXd start = s.positionOf(s.x0), goal = s.positionOf(s.goal);
+  // With uncertain initial states, the mean start (draws inside an obstacle count as collisions).
+  const Eigen::VectorXd start = s.positionOf(s.meanInitialState()), goal = s.positionOf(s.goal);
+  const std::string startName = s.initialStates.empty()
+                                    ? "the start x0"
+                                    : "the mean start x0 + the mean of initial_state_uncertainty";
   for (std::size_t o = 0; o < s.obstacles.size(); ++o) {
     const double grown = s.obstacles[o].radius + tolerance;
     const std::string path = "obstacles[" + std::to_string(o) + "]";
     if ((start - s.obstacles[o].center).norm() <= grown)
       in.fail(path, "grown by the solver's constraint tolerance " + str(tolerance) + " (radius " +
-                        str(grown) + ") contains the start x0");
+                        str(grown) + ") contains " + startName);
     if ((goal - s.obstacles[o].center).norm() <= grown)
       in.fail(path, "grown by the solver's constraint tolerance " + str(tolerance) + " (radius " +
                         str(grown) + ") contains the goal x_goal");

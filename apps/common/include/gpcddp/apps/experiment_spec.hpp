@@ -50,6 +50,12 @@ struct ExperimentSpec {
   /// after the parameters', drawn per realization; a receding-horizon cycle measures the state
   /// instead (its spread is measurement noise only).
   std::vector<ddp::UncertainInitialState> initialStates;
+  /// x0 plus the offsets' means: where the realizations start on average.
+  VectorXd meanInitialState() const {
+    VectorXd x = x0;
+    for (const auto& s : initialStates) x[s.stateIndex] += s.variable.mean();
+    return x;
+  }
   double dt = 0.02;
   int horizon = 60;            ///< N
   int predictionHorizon = 10;  ///< H

@@ -7,16 +7,23 @@
 // docs/testing.md (Reliability) for the limits.
 
 #include <string>
+#include <vector>
 
 #include "gpcddp/apps/experiment_spec.hpp"
 
 namespace gpcddp::apps {
 
-struct ResourceEstimate {
-  long germs = 0;          ///< d: uncertain parameters (+ measurement-noise germs)
+/// The sizes of one gPC system.
+struct SystemSize {
+  long germs = 0;          ///< d
   long terms = 0;          ///< K + 1 = C(d + r, r)
   long expandedSize = 0;   ///< n (K + 1)
-  double nodes = 0.0;      ///< quadrature nodes, prod of the points per germ
+  double nodes = 0.0;      ///< quadrature nodes
+};
+
+struct ResourceEstimate {
+  SystemSize openLoop;         ///< the plan's: parameters and uncertain initial states
+  SystemSize recedingHorizon;  ///< a cycle's: parameters and noisy states
   double memoryBytes = 0;  ///< solver workspaces of the open loop and of `threads` MPC loops
   double openLoopSecondsPerIteration = 0;  ///< gPC CDDP over N, one DDP iteration
   double mpcSecondsPerStep = 0;            ///< one receding-horizon cycle at its full budget
@@ -31,7 +38,9 @@ inline constexpr double kNominalOperationsPerSecond = 1e9;
 ResourceEstimate estimateResources(const apps::ExperimentSpec& spec, int threads);
 
 /// Throws UsageError naming the fields that drive an estimate above its limit, with the
-/// estimate and the limit, unless `force`.
-void requireAffordable(const apps::ExperimentSpec& spec, int threads, bool force);
+/// estimate and the limit, unless `force`. methods (empty: all) select the limits that apply:
+/// the open-loop iteration for gpc_cddp, the MPC step for the receding-horizon methods.
+void requireAffordable(const apps::ExperimentSpec& spec, int threads, bool force,
+                       const std::vector<std::string>& methods = {});
 
 }  // namespace gpcddp::apps
