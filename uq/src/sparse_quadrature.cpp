@@ -69,30 +69,57 @@ double binomial(int n, int k) {
 
 }  // namespace
 
-QuadratureRule sparseRule(const PolynomialFamily& family, int level, SparseSequence sequence) {
-  checkLevel(level, "sparseRule");
+namespace {
+
+// Which 1-D rule a level of a sequence takes for a family, and its index or size.
+struct LevelRule {
+  enum Kind { Gauss, GenzKeister, GaussPatterson, ClenshawCurtis } kind;
+  int index;  // Genz-Keister / Gauss-Patterson rule index, or the points (Gauss, Clenshaw-Curtis)
+};
+
+LevelRule levelRule(const PolynomialFamily& family, int level, SparseSequence sequence) {
   if (sequence != SparseSequence::Gauss) {
     if (family.kind() == FamilyKind::Hermite)
-      return genzKeister(nestedIndex(level, genzKeisterDegree));
+      return {LevelRule::GenzKeister, nestedIndex(level, genzKeisterDegree)};
     if (family.kind() == FamilyKind::Legendre)
       return sequence == SparseSequence::Nested
-                 ? gaussPatterson(nestedIndex(level, gaussPattersonDegree))
-                 : clenshawCurtis(sparseRulePoints(family, level, sequence));
+                 ? LevelRule{LevelRule::GaussPatterson, nestedIndex(level, gaussPattersonDegree)}
+                 : LevelRule{LevelRule::ClenshawCurtis, level == 1 ? 1 : (1 << (level - 1)) + 1};
   }
-  return gaussQuadrature(family, level);
+  return {LevelRule::Gauss, level};
+}
+
+}  // namespace
+
+QuadratureRule sparseRule(const PolynomialFamily& family, int level, SparseSequence sequence) {
+  checkLevel(level, "sparseRule");
+  const LevelRule r = levelRule(family, level, sequence);
+  switch (r.kind) {
+    case LevelRule::GenzKeister:
+      return genzKeister(r.index);
+    case LevelRule::GaussPatterson:
+      return gaussPatterson(r.index);
+    case LevelRule::ClenshawCurtis:
+      return clenshawCurtis(r.index);
+    case LevelRule::Gauss:
+      break;
+  }
+  return gaussQuadrature(family, r.index);
 }
 
 int sparseRulePoints(const PolynomialFamily& family, int level, SparseSequence sequence) {
   checkLevel(level, "sparseRulePoints");
-  if (sequence != SparseSequence::Gauss) {
-    if (family.kind() == FamilyKind::Hermite)
-      return genzKeisterPoints(nestedIndex(level, genzKeisterDegree));
-    if (family.kind() == FamilyKind::Legendre)
-      return sequence == SparseSequence::Nested
-                 ? gaussPattersonPoints(nestedIndex(level, gaussPattersonDegree))
-                 : (level == 1 ? 1 : (1 << (level - 1)) + 1);
+  const LevelRule r = levelRule(family, level, sequence);
+  switch (r.kind) {
+    case LevelRule::GenzKeister:
+      return genzKeisterPoints(r.index);
+    case LevelRule::GaussPatterson:
+      return gaussPattersonPoints(r.index);
+    case LevelRule::ClenshawCurtis:
+    case LevelRule::Gauss:
+      break;
   }
-  return level;
+  return r.index;
 }
 
 SparseQuadrature::SparseQuadrature(const std::vector<PolynomialFamily>& families, int level,
