@@ -20,9 +20,9 @@ using gpcddp::testing::runApp;
 namespace {
 
 #ifdef GPCDDP_MPIRUN
-const std::string kRobot = GPCDDP_WHEELED_ROBOT_PATH;
+const std::string kMpiRobot = GPCDDP_WHEELED_ROBOT_PATH;
 
-fs::path scratch() {
+fs::path mpiScratch() {
   return gpcddp::testing::scratchDirectory("gpcddp_mpi_tests");
 }
 
@@ -34,13 +34,13 @@ std::string mpirun(int ranks) {
 
 TEST(MpiCampaigns, AnyRankCountWritesTheOneProcessDatasets) {
   const std::string args = " --realizations 30 --seed 5 --threads 1 --overwrite --out ";
-  const fs::path one = scratch() / "one.h5";
-  ASSERT_EQ(runApp(kRobot, args + one.string(), scratch()).status, 0);
+  const fs::path one = mpiScratch() / "one.h5";
+  ASSERT_EQ(runApp(kMpiRobot, args + one.string(), mpiScratch()).status, 0);
   const H5Reader reference(one);
   for (int ranks : {2, 3}) {
     SCOPED_TRACE(std::to_string(ranks) + " ranks");
-    const fs::path out = scratch() / ("ranks" + std::to_string(ranks) + ".h5");
-    const auto o = runApp(mpirun(ranks) + " " + kRobot, args + out.string(), scratch());
+    const fs::path out = mpiScratch() / ("ranks" + std::to_string(ranks) + ".h5");
+    const auto o = runApp(mpirun(ranks) + " " + kMpiRobot, args + out.string(), mpiScratch());
     ASSERT_EQ(o.status, 0) << o.stderrText;
     // One summary, from rank 0.
     EXPECT_EQ(o.stdoutText.find("gpc_mpc_cddp"), o.stdoutText.rfind("gpc_mpc_cddp"));
@@ -73,15 +73,15 @@ TEST(MpiCampaigns, AnyRankCountWritesTheOneProcessDatasets) {
 // waits: the outcome of mpirun.
 gpcddp::testing::AppOutcome signalOneRank(const fs::path& out, const std::string& signal,
                                           int rank) {
-  const fs::path script = scratch() / ("signal-" + std::to_string(::getpid()) + ".sh");
-  std::ofstream(script) << mpirun(2) << " " << kRobot
+  const fs::path script = mpiScratch() / ("signal-" + std::to_string(::getpid()) + ".sh");
+  std::ofstream(script) << mpirun(2) << " " << kMpiRobot
                         << " --realizations 2000 --seed 1 --threads 1 --out " << out.string()
                         << " &\njob=$!\nsleep 4\n"
                         << "for p in $(pgrep -f -- '--out " << out.string() << "'); do\n"
                         << "  if tr '\\0' '\\n' < /proc/$p/environ 2>/dev/null | "
                         << "grep -qx OMPI_COMM_WORLD_RANK=" << rank << "; then kill -" << signal
                         << " $p; fi\ndone\nwait $job\n";
-  const auto outcome = runApp("sh " + script.string(), "", scratch());
+  const auto outcome = runApp("sh " + script.string(), "", mpiScratch());
   fs::remove(script);
   return outcome;
 }
@@ -89,7 +89,7 @@ gpcddp::testing::AppOutcome signalOneRank(const fs::path& out, const std::string
 TEST(MpiCampaigns, ASignalToOneRankStopsAllWithNoFile) {
   for (int rank : {1, 0}) {
     SCOPED_TRACE("SIGTERM to rank " + std::to_string(rank));
-    const fs::path out = scratch() / ("term" + std::to_string(rank) + ".h5");
+    const fs::path out = mpiScratch() / ("term" + std::to_string(rank) + ".h5");
     fs::remove(out);
     const auto o = signalOneRank(out, "TERM", rank);
     EXPECT_EQ(o.status, 128 + 15) << o.stderrText;
@@ -97,7 +97,7 @@ TEST(MpiCampaigns, ASignalToOneRankStopsAllWithNoFile) {
               std::string::npos)
         << o.stderrText;
     EXPECT_FALSE(fs::exists(out));
-    for (const auto& entry : fs::directory_iterator(scratch()))  // nor a temporary one
+    for (const auto& entry : fs::directory_iterator(mpiScratch()))  // nor a temporary one
       EXPECT_EQ(entry.path().filename().string().find(out.filename().string() + ".partial"),
                 std::string::npos)
           << entry.path();
@@ -105,13 +105,13 @@ TEST(MpiCampaigns, ASignalToOneRankStopsAllWithNoFile) {
 }
 
 TEST(MpiCampaigns, ARankKilledMidRunLeavesNoFileUnderTheFinalName) {
-  const fs::path out = scratch() / "killed.h5";
+  const fs::path out = mpiScratch() / "killed.h5";
   fs::remove(out);
   const auto o = signalOneRank(out, "KILL", 1);
   EXPECT_NE(o.status, 0);
   EXPECT_FALSE(fs::exists(out));
   // A temporary file may remain where rank 0 had no time to remove it.
-  for (const auto& entry : fs::directory_iterator(scratch()))
+  for (const auto& entry : fs::directory_iterator(mpiScratch()))
     if (entry.path().filename().string().rfind("killed.h5.partial", 0) == 0)
       fs::remove(entry.path());
 }

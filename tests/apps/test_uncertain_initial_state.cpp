@@ -26,20 +26,20 @@ using Eigen::MatrixXd;
 using Eigen::VectorXd;
 using nlohmann::json;
 
-const std::filesystem::path kData = GPCDDP_DATA_DIR;
+const std::filesystem::path kPoseData = GPCDDP_DATA_DIR;
 
 json poseScenario() {
-  std::ifstream in(kData / "wheeled_robot_uncertain_pose.json");
+  std::ifstream in(kPoseData / "wheeled_robot_uncertain_pose.json");
   return json::parse(in);
 }
 
-apps::Scenario parse(const json& j) {
+apps::Scenario parsePose(const json& j) {
   return apps::parseScenario(j.dump(), "", "test.json");
 }
 
-std::string refusal(const json& j) {
+std::string poseRefusal(const json& j) {
   try {
-    parse(j);
+    parsePose(j);
   } catch (const apps::UsageError& e) {
     return e.what();
   }
@@ -152,7 +152,7 @@ TEST(UncertainInitialState, GaussianPoseSpreadMatchesTheClosedForm) {
 // order 2 (measured: 8 % on the nested grid, 11 % on the tensor rule by knot 60) and falls with
 // the order; at order 4 the nested grid's 709 nodes are within 0.6 %.
 TEST(UncertainInitialState, PoseScenarioSpreadConvergesToMonteCarloWithTheOrder) {
-  const apps::Scenario base = parse(poseScenario());
+  const apps::Scenario base = parsePose(poseScenario());
   const apps::ExperimentSpec& spec = base.spec;
   ASSERT_EQ(spec.initialStates.size(), 3u);
   const int N = spec.horizon;
@@ -179,7 +179,7 @@ TEST(UncertainInitialState, PoseScenarioSpreadConvergesToMonteCarloWithTheOrder)
     j["order"] = order;
     j.erase("quadrature");
     for (auto it = quadrature.begin(); it != quadrature.end(); ++it) j[it.key()] = it.value();
-    const auto system = apps::makeGpcSystem(parse(j).spec, apps::GermSet::OpenLoop);
+    const auto system = apps::makeGpcSystem(parsePose(j).spec, apps::GermSet::OpenLoop);
     const ddp::GpcDynamics f(system);
     auto data = f.createData();
     VectorXd X = system->initialCoefficients(spec.x0);
@@ -208,12 +208,12 @@ TEST(UncertainInitialState, PoseScenarioSpreadConvergesToMonteCarloWithTheOrder)
 // The run-time estimate sizes each system by its own germs: the quadrotor with an uncertain
 // roll is a 3-germ plan, but its receding horizon measures the roll (2 germs, as without it).
 TEST(UncertainInitialState, ResourceEstimateCountsThePlansGermsOnly) {
-  std::ifstream in(kData / "quadrotor.json");
+  std::ifstream in(kPoseData / "quadrotor.json");
   json j = json::parse(in);
-  const apps::ExperimentSpec plain = parse(j).spec;
+  const apps::ExperimentSpec plain = parsePose(j).spec;
   j["initial_state_uncertainty"] = {
       {{"state", "phi"}, {"distribution", "normal"}, {"mean", 0.0}, {"std", 0.05}}};
-  const apps::ExperimentSpec spec = parse(j).spec;
+  const apps::ExperimentSpec spec = parsePose(j).spec;
   const apps::ResourceEstimate e = apps::estimateResources(spec, 2),
                                before = apps::estimateResources(plain, 2);
   EXPECT_EQ(e.openLoop.germs, before.openLoop.germs + 1);
@@ -225,7 +225,7 @@ TEST(UncertainInitialState, ResourceEstimateCountsThePlansGermsOnly) {
 TEST(UncertainInitialState, PlansCarryThePoseSpreadAndCyclesMeasureIt) {
   json j = poseScenario();
   j["measurement_noise_std"] = {0.0, 0.01, 0.0};
-  const apps::ExperimentSpec spec = parse(j).spec;
+  const apps::ExperimentSpec spec = parsePose(j).spec;
   const auto plan = apps::makeGpcSystem(spec, apps::GermSet::OpenLoop);
   EXPECT_EQ(plan->germNames(),
             (std::vector<std::string>{"d", "r_R", "r_L", "x0:x", "x0:y", "x0:theta"}));
@@ -241,12 +241,12 @@ TEST(UncertainInitialState, PlansCarryThePoseSpreadAndCyclesMeasureIt) {
 }
 
 TEST(UncertainInitialState, ScenarioSectionIsCheckedAndRoundTrips) {
-  const apps::Scenario sc = parse(poseScenario());
+  const apps::Scenario sc = parsePose(poseScenario());
   ASSERT_EQ(sc.spec.initialStates.size(), 3u);
   EXPECT_EQ(sc.spec.initialStates[2].stateIndex, 2);
   EXPECT_EQ(sc.spec.quadraturePoints, std::vector<int>(6, 3));  // level 3: 3-point GK rules
   // The resolved scenario reads back to the same uncertainty.
-  const apps::Scenario again = parse(json::parse(apps::resolvedScenarioJson(sc)));
+  const apps::Scenario again = parsePose(json::parse(apps::resolvedScenarioJson(sc)));
   ASSERT_EQ(again.spec.initialStates.size(), 3u);
   for (std::size_t i = 0; i < 3; ++i) {
     EXPECT_EQ(again.spec.initialStates[i].stateIndex, sc.spec.initialStates[i].stateIndex);
@@ -255,13 +255,13 @@ TEST(UncertainInitialState, ScenarioSectionIsCheckedAndRoundTrips) {
   // Nested sparse grids place Genz-Keister nodes: the largest rule's points per germ.
   json nested = poseScenario();
   nested["quadrature"] = {{"rule", "smolyak"}, {"level", 4}};
-  EXPECT_EQ(parse(nested).spec.quadraturePoints, std::vector<int>(6, 9));
+  EXPECT_EQ(parsePose(nested).spec.quadraturePoints, std::vector<int>(6, 9));
 
   auto refused = [&](const std::function<void(json&)>& edit, const std::string& field,
                      const std::string& words) {
     json j = poseScenario();
     edit(j);
-    const std::string message = refusal(j);
+    const std::string message = poseRefusal(j);
     EXPECT_NE(message.find(field), std::string::npos) << message;
     EXPECT_NE(message.find(words), std::string::npos) << message;
   };
@@ -309,9 +309,9 @@ TEST(UncertainInitialState, ScenarioSectionIsCheckedAndRoundTrips) {
   // at level 9 the 19-point Genz-Keister rule reaches 6.36 std, past the wheel base's domain.
   json far = poseScenario();
   far["quadrature"] = {{"rule", "smolyak"}, {"level", 9}, {"sequence", "gauss"}};
-  EXPECT_EQ(refusal(far), "");
+  EXPECT_EQ(poseRefusal(far), "");
   far["quadrature"]["sequence"] = "nested";
-  const std::string message = refusal(far);
+  const std::string message = poseRefusal(far);
   EXPECT_NE(message.find("parameters[0]"), std::string::npos) << message;
   EXPECT_NE(message.find("quadrature.level 9"), std::string::npos) << message;
 }

@@ -1,5 +1,10 @@
 #include "gpcddp/apps/campaign_ranks.hpp"
 
+#include <cstdlib>
+#include <string>
+
+#include "gpcddp/apps/usage_error.hpp"
+
 #ifdef GPCDDP_HAVE_MPI
 #include "gpcddp/montecarlo/mpi_scheduler.hpp"
 #endif
@@ -7,26 +12,41 @@
 namespace gpcddp::apps {
 
 #ifdef GPCDDP_HAVE_MPI
+struct CampaignRanks::Session {
+  Session(int* argc, char*** argv) : mpi(argc, argv) {}
+  montecarlo::MpiSession mpi;
+};
+
 CampaignRanks::CampaignRanks(int* argc, char*** argv)
-    : session_(std::make_unique<montecarlo::MpiSession>(argc, argv)) {}
+    : session_(std::make_unique<Session>(argc, argv)) {}
 CampaignRanks::~CampaignRanks() = default;
 int CampaignRanks::rank() const {
-  return session_->rank();
+  return session_->mpi.rank();
 }
 int CampaignRanks::size() const {
-  return session_->size();
+  return session_->mpi.size();
 }
 std::unique_ptr<montecarlo::RealizationScheduler> CampaignRanks::scheduler(
     int realizations, std::atomic<int>* stop) const {
-  if (session_->size() <= 1) return nullptr;
+  if (session_->mpi.size() <= 1) return nullptr;
   return std::make_unique<montecarlo::MpiScheduler>(
-      *session_, montecarlo::MpiScheduler::unitFor(realizations, session_->size()), stop);
+      session_->mpi, montecarlo::MpiScheduler::unitFor(realizations, session_->mpi.size()), stop);
 }
 int CampaignRanks::agreedStop(int local) const {
-  return session_->maxOverRanks(local);
+  return session_->mpi.maxOverRanks(local);
 }
 #else
-CampaignRanks::CampaignRanks(int*, char***) {}
+struct CampaignRanks::Session {};
+
+// Several copies of a program built without MPI would each run the whole campaign and write the
+// same file: refused.
+CampaignRanks::CampaignRanks(int*, char***) {
+  for (const char* size : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"})
+    if (const char* v = std::getenv(size); v != nullptr && std::atoi(v) > 1)
+      throw UsageError(std::string("started as one of ") + v +
+                       " MPI ranks, but built without MPI (GPCDDP_WITH_MPI=OFF): run it alone, "
+                       "or build with MPI");
+}
 CampaignRanks::~CampaignRanks() = default;
 int CampaignRanks::rank() const {
   return 0;

@@ -8,10 +8,6 @@
 
 #include "gpcddp/montecarlo/realization_scheduler.hpp"
 
-namespace gpcddp::montecarlo {
-class MpiSession;
-}
-
 namespace gpcddp::apps {
 
 class CampaignRanks {
@@ -34,7 +30,8 @@ class CampaignRanks {
   int agreedStop(int local) const;
 
  private:
-  std::unique_ptr<montecarlo::MpiSession> session_;
+  struct Session;  // the MPI session where built with MPI (campaign_ranks.cpp)
+  std::unique_ptr<Session> session_;
 };
 
 }  // namespace gpcddp::apps
