@@ -169,7 +169,7 @@ TEST(ExperimentApps, BadInputExitsTwoNamingTheFieldAndWritesNothing) {
       {"quadrature points <= order", "at least order + 1",
        [](json& j) { j["quadrature_points"] = 2; }},
       // Values in range that would exhaust the machine: the fields, the estimate and --force.
-      {"N = 100000", "GiB (N = 100000", [](json& j) { j["N"] = 100000; }},
+      {"N = 100000", "GiB (open loop: N = 100000", [](json& j) { j["N"] = 100000; }},
       {"order 6", "one MPC step about",
        [](json& j) {
          j["order"] = 6;
