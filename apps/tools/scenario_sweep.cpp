@@ -285,7 +285,8 @@ int run(int argc, char** argv, const apps::CampaignRanks& ranks) {
 
 int main(int argc, char** argv) {
   std::unique_ptr<gpcddp::apps::CampaignRanks> ranks;
-  return gpcddp::apps::runGuarded("scenario_sweep", [&] {
+  std::string rankError;  // a usage error found on a rank other than 0
+  const int status = gpcddp::apps::runGuarded("scenario_sweep", [&] {
     ranks = std::make_unique<gpcddp::apps::CampaignRanks>(&argc, &argv);
     try {
       return run(argc, argv, *ranks);
@@ -295,9 +296,14 @@ int main(int argc, char** argv) {
         std::cerr << "scenario_sweep: interrupted (" << gpcddp::apps::stopSignalName(signal)
                   << "): stopped, no output written\n";
       return 128 + signal;
-    } catch (const gpcddp::apps::UsageError&) {
+    } catch (const gpcddp::apps::UsageError& e) {
       if (ranks->owner()) throw;
-      return gpcddp::apps::kUsageExitCode;  // every rank finds the same: rank 0 says it
+      rankError = "scenario_sweep: error (rank " + std::to_string(ranks->rank()) +
+                  "): " + gpcddp::apps::printable(e.what());
+      return gpcddp::apps::kUsageExitCode;
     }
   });
+  // A rank leaving with a failure must not leave the others waiting for it.
+  if (status != 0 && ranks) ranks->abandon(status, rankError);
+  return status;
 }

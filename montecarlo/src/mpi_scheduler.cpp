@@ -144,6 +144,10 @@ int MpiSession::maxOverRanks(int value) const {
   return result;
 }
 
+void MpiSession::abortAll(int code) const {
+  if (active_) MPI_Abort(MPI_COMM_WORLD, code);
+}
+
 int MpiScheduler::unitFor(int realizations, int ranks) {
   const int perRank = (realizations + 8 * std::max(ranks, 1) - 1) / (8 * std::max(ranks, 1));
   return std::clamp(perRank, 1, 32);
@@ -245,7 +249,16 @@ struct MpiScheduler::Coordinator {
     // every result it sent has arrived: messages of different tags may be taken out of order.
     std::vector<int> claimed(static_cast<std::size_t>(workers) + 1, 0), received(claimed.size(), 0);
     std::vector<bool> told(claimed.size(), false);
+    // After a stop, workers get a few seconds to check in: one that left the campaign (stopped
+    // before it, or gone) would otherwise be waited for forever.
+    std::chrono::steady_clock::time_point stoppedAt{};
     auto running = [&] {
+      if (abortSignal.load() >= 0) {
+        if (stoppedAt == std::chrono::steady_clock::time_point{})
+          stoppedAt = std::chrono::steady_clock::now();
+        else if (std::chrono::steady_clock::now() - stoppedAt > std::chrono::seconds(5))
+          return false;
+      }
       for (std::size_t w = 1; w < told.size(); ++w)
         if (!told[w] || (abortSignal.load() < 0 && received[w] < claimed[w])) return true;
       return false;
@@ -402,6 +415,8 @@ void MpiScheduler::runOwner(int realizations, const SimulateChunk& simulate,
     throw;
   }
   server.join();
+  // A stop that came after the last unit still reached workers (as their answer): stop here too.
+  if (c.abortSignal.load() >= 0) stopped();
 }
 
 }  // namespace gpcddp::montecarlo

@@ -1,7 +1,10 @@
 #include "gpcddp/apps/campaign_ranks.hpp"
 
+#include <chrono>
 #include <cstdlib>
+#include <iostream>
 #include <string>
+#include <thread>
 
 #include "gpcddp/apps/usage_error.hpp"
 
@@ -35,6 +38,14 @@ std::unique_ptr<montecarlo::RealizationScheduler> CampaignRanks::scheduler(
 int CampaignRanks::agreedStop(int local) const {
   return session_->mpi.maxOverRanks(local);
 }
+void CampaignRanks::abandon(int status, const std::string& message) const {
+  if (session_->mpi.size() <= 1) return;
+  if (session_->mpi.rank() != 0) {
+    std::this_thread::sleep_for(std::chrono::seconds(3));
+    if (!message.empty()) std::cerr << message << "\n";
+  }
+  session_->mpi.abortAll(status);
+}
 #else
 struct CampaignRanks::Session {};
 
@@ -61,6 +72,7 @@ std::unique_ptr<montecarlo::RealizationScheduler> CampaignRanks::scheduler(
 int CampaignRanks::agreedStop(int local) const {
   return local;
 }
+void CampaignRanks::abandon(int, const std::string&) const {}
 #endif
 
 }  // namespace gpcddp::apps

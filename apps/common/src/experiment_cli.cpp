@@ -124,7 +124,8 @@ int run(int argc, char** argv, const std::string& model, const std::string& defa
 int experimentMain(int argc, char** argv, const std::string& model,
                    const std::string& defaultConfig) {
   std::unique_ptr<CampaignRanks> ranks;
-  return runGuarded(model, [&] {
+  std::string rankError;  // a usage error found on a rank other than 0
+  const int status = runGuarded(model, [&] {
     ranks = std::make_unique<CampaignRanks>(&argc, &argv);
     try {
       return run(argc, argv, model, defaultConfig, *ranks);
@@ -134,11 +135,18 @@ int experimentMain(int argc, char** argv, const std::string& model,
         std::cerr << model << ": interrupted (" << stopSignalName(signal)
                   << "): stopped, no output written\n";
       return 128 + signal;
-    } catch (const UsageError&) {
+    } catch (const UsageError& e) {
       if (ranks->owner()) throw;
-      return kUsageExitCode;  // every rank finds the same: rank 0 says it
+      // Every rank usually finds the same, and rank 0 says it; said here only if this rank
+      // alone found it (then rank 0 is still running when abandon() gets to it).
+      rankError =
+          model + ": error (rank " + std::to_string(ranks->rank()) + "): " + printable(e.what());
+      return kUsageExitCode;
     }
   });
+  // A rank leaving with a failure must not leave the others waiting for it.
+  if (status != 0 && ranks) ranks->abandon(status, rankError);
+  return status;
 }
 
 }  // namespace gpcddp::apps

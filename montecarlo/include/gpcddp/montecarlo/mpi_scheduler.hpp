@@ -41,6 +41,9 @@ class MpiSession {
   int size() const { return size_; }  ///< 1 without MPI
   /// The largest of every rank's value (a collective call; the value itself without MPI).
   int maxOverRanks(int value) const;
+  /// Ends every rank's process with `code` (MPI_Abort): for a rank that leaves while the others
+  /// may still wait for it. Does not return when MPI is active.
+  void abortAll(int code) const;
 
  private:
   bool active_ = false, initializedHere_ = false;

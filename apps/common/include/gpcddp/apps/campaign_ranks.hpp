@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <memory>
+#include <string>
 
 #include "gpcddp/montecarlo/realization_scheduler.hpp"
 
@@ -28,6 +29,11 @@ class CampaignRanks {
   /// The largest stop flag over the ranks (every rank calls it): a signal that reached any rank
   /// after its last realization still stops them all before the output is written.
   int agreedStop(int local) const;
+  /// For a rank that ends with a non-zero status while others may still wait for it (a stop or an
+  /// error outside a campaign's coordinated stop): with several ranks, ends the job with that
+  /// status (MPI_Abort; ranks other than 0 first wait 3 s, so that rank 0 can remove its
+  /// temporary file in a coordinated stop, then print `message` if not empty). One process: no-op.
+  void abandon(int status, const std::string& message = {}) const;
 
  private:
   struct Session;  // the MPI session where built with MPI (campaign_ranks.cpp)
