@@ -10,31 +10,37 @@
 
 namespace gpcddp::apps {
 
-std::shared_ptr<ddp::GpcSystem> makeGpcSystem(const ExperimentSpec& spec, GermSet germs) {
-  std::vector<ddp::UncertainInitialState> initial;
-  const std::size_t dp = spec.parameters.size();
-  std::vector<int> points(spec.quadraturePoints.begin(),
-                          spec.quadraturePoints.begin() + static_cast<std::ptrdiff_t>(std::min(
-                                                              dp, spec.quadraturePoints.size())));
+GermLayout germLayout(const ExperimentSpec& spec, GermSet germs) {
+  GermLayout g;
   if (germs == GermSet::OpenLoop) {
-    initial = spec.initialStates;
-    points = spec.quadraturePoints;  // one entry per parameter and uncertain initial state
-  } else {
-    for (Eigen::Index i = 0; i < spec.measurementNoiseStd.size(); ++i)
-      if (spec.measurementNoiseStd[i] > 0.0) {
-        // The state given the measurement: measured value + noise std * xi (a reset sets the mean
-        // from the measurement, see initialCoefficients).
-        initial.push_back(
-            {static_cast<int>(i), uq::RandomVariable::normal(0.0, spec.measurementNoiseStd[i])});
-        points.push_back(points.empty() ? ddp::GpcSettings::kDefaultQuadraturePoints
-                                        : points.back());
-      }
+    g.initialStates = spec.initialStates;
+    g.points = spec.quadraturePoints;  // one entry per parameter and uncertain initial state
+    return g;
   }
-  ddp::GpcSettings settings{spec.degree, points};
+  // The parameters' points (a spec built in code may leave them empty: the defaults).
+  const std::size_t dp = std::min(spec.parameters.size(), spec.quadraturePoints.size());
+  g.points.assign(spec.quadraturePoints.begin(),
+                  spec.quadraturePoints.begin() + static_cast<std::ptrdiff_t>(dp));
+  for (Eigen::Index i = 0; i < spec.measurementNoiseStd.size(); ++i)
+    if (spec.measurementNoiseStd[i] > 0.0) {
+      // The state given the measurement: measured value + noise std * xi (a reset sets the mean
+      // from the measurement, see initialCoefficients).
+      g.initialStates.push_back(
+          {static_cast<int>(i), uq::RandomVariable::normal(0.0, spec.measurementNoiseStd[i])});
+      g.points.push_back(g.points.empty() ? ddp::GpcSettings::kDefaultQuadraturePoints
+                                          : g.points.back());
+    }
+  return g;
+}
+
+std::shared_ptr<ddp::GpcSystem> makeGpcSystem(const ExperimentSpec& spec, GermSet germs) {
+  GermLayout g = germLayout(spec, germs);
+  ddp::GpcSettings settings{spec.degree, std::move(g.points)};
   settings.quadrature = spec.quadratureRule;
   settings.sparseLevel = spec.sparseLevel;
   settings.sparseSequence = spec.sparseSequence;
-  return std::make_shared<ddp::GpcSystem>(spec.model, spec.parameters, initial, settings);
+  return std::make_shared<ddp::GpcSystem>(spec.model, spec.parameters, std::move(g.initialStates),
+                                          settings);
 }
 
 std::shared_ptr<ddp::ConfidenceScaling> makeScaling(const ExperimentSpec& spec,

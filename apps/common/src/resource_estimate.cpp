@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "gpcddp/apps/gpc_planner.hpp"
 #include "gpcddp/apps/usage_error.hpp"
 #include "gpcddp/ddp/gpc/gpc_system.hpp"
 
@@ -24,18 +25,12 @@ std::string format(const char* pattern, double value) {
   return buffer;
 }
 
-}  // namespace
-
-namespace {
-
-// Germs, terms, expanded state and nodes of a gPC system with the parameters' germs and the given
-// extra Normal/other germs, as apps::makeGpcSystem builds it.
-SystemSize systemSize(const apps::ExperimentSpec& spec,
-                      const std::vector<uq::PolynomialFamily>& extraFamilies,
-                      const std::vector<int>& extraPoints) {
+// Germs, terms, expanded state and nodes of the gPC system apps::makeGpcSystem builds.
+SystemSize systemSize(const apps::ExperimentSpec& spec, GermSet germs) {
+  const GermLayout g = germLayout(spec, germs);
   SystemSize z;
   const long n = spec.model->stateSize();
-  z.germs = static_cast<long>(spec.parameters.size() + extraFamilies.size());
+  z.germs = static_cast<long>(spec.parameters.size() + g.initialStates.size());
   z.terms = static_cast<long>(binomial(z.germs + spec.degree, spec.degree));
   z.expandedSize = n * z.terms;
   z.nodes = 1.0;
@@ -43,11 +38,10 @@ SystemSize systemSize(const apps::ExperimentSpec& spec,
     // The grid itself: cheap to build next to what it is used for.
     std::vector<uq::PolynomialFamily> families;
     for (const auto& p : spec.parameters) families.push_back(p.family());
-    families.insert(families.end(), extraFamilies.begin(), extraFamilies.end());
+    for (const auto& x : g.initialStates) families.push_back(x.variable.family());
     z.nodes = uq::SparseQuadrature(families, spec.sparseLevel, spec.sparseSequence).size();
   } else {
-    for (std::size_t i = 0; i < spec.parameters.size(); ++i) z.nodes *= spec.quadraturePoints[i];
-    for (int q : extraPoints) z.nodes *= q;
+    for (int q : g.points) z.nodes *= q;
   }
   return z;
 }
@@ -57,27 +51,10 @@ SystemSize systemSize(const apps::ExperimentSpec& spec,
 ResourceEstimate estimateResources(const apps::ExperimentSpec& spec, int threads) {
   ResourceEstimate e;
   const long n = spec.model->stateSize(), m = spec.model->controlSize();
-  const std::size_t dp = spec.parameters.size();
-  // The open-loop plan's system: the parameters and the uncertain initial states.
-  std::vector<uq::PolynomialFamily> initialFamilies;
-  std::vector<int> initialPoints;
-  for (std::size_t i = 0; i < spec.initialStates.size(); ++i) {
-    initialFamilies.push_back(spec.initialStates[i].variable.family());
-    initialPoints.push_back(spec.quadraturePoints[dp + i]);
-  }
-  e.openLoop = systemSize(spec, initialFamilies, initialPoints);
-  // A receding-horizon cycle's: the parameters and one germ per noisy state (the points of the
-  // last parameter, as in apps::makeGpcSystem).
-  const int noisePoints =
-      dp == 0 ? ddp::GpcSettings::kDefaultQuadraturePoints : spec.quadraturePoints[dp - 1];
-  std::vector<uq::PolynomialFamily> noiseFamilies;
-  std::vector<int> noiseLevels;
-  for (Eigen::Index i = 0; i < spec.measurementNoiseStd.size(); ++i)
-    if (spec.measurementNoiseStd[i] > 0.0) {
-      noiseFamilies.push_back(uq::PolynomialFamily::hermite());
-      noiseLevels.push_back(noisePoints);
-    }
-  e.recedingHorizon = systemSize(spec, noiseFamilies, noiseLevels);
+  // The open-loop plan's system (parameters and uncertain initial states) and a
+  // receding-horizon cycle's (parameters and noisy states).
+  e.openLoop = systemSize(spec, GermSet::OpenLoop);
+  e.recedingHorizon = systemSize(spec, GermSet::RecedingHorizon);
   const double rows = static_cast<double>(spec.obstacles.size() + 2 * spec.stateBounds.size());
   // Per knot: the Jacobians, value-function, cost and constraint Hessians and the solver's
   // copies (about 10 n_e^2, measured: 76 KB per knot for the robot's n_e = 30), the gains and the

@@ -21,6 +21,14 @@ enum class GermSet {
   RecedingHorizon
 };
 
+/// The germs of a gPC system after the parameters' and every germ's tensor-rule points
+/// (parameters first): what makeGpcSystem builds and the resource estimate sizes.
+struct GermLayout {
+  std::vector<ddp::UncertainInitialState> initialStates;
+  std::vector<int> points;
+};
+GermLayout germLayout(const ExperimentSpec& spec, GermSet germs);
+
 /// The gPC system of an experiment, with the germs of `germs` after the parameters'.
 std::shared_ptr<ddp::GpcSystem> makeGpcSystem(const ExperimentSpec& spec, GermSet germs);
 
