@@ -153,13 +153,6 @@ int run(int argc, char** argv, const apps::CampaignRanks& ranks) {
     layout["seed"] = realizationSeed;
     return layout.dump(2);
   };
-  auto agreeOnStop = [&] {
-    if (const int signal = ranks.agreedStop(stop.load()); signal != 0) {
-      int expected = 0;
-      stop.compare_exchange_strong(expected, signal);
-      throw apps::Interrupted("interrupted");
-    }
-  };
   if (!ranks.owner()) {
     for (int i = 0; i < layouts; ++i) {
       const apps::Scenario scenario =
@@ -167,7 +160,7 @@ int run(int argc, char** argv, const apps::CampaignRanks& ranks) {
       apps::runExperiment(scenario, apps::allMethods(), realizations, realizationSeed, false, &stop,
                           nullptr, scheduler.get());
     }
-    agreeOnStop();
+    ranks.stopIfAnyRankStopped(stop);
     return 0;
   }
   io::H5Writer w(out);
@@ -249,7 +242,7 @@ int run(int argc, char** argv, const apps::CampaignRanks& ranks) {
     w.writeIntegerMatrix(g + "/cycle_outcome_counts", outcomes);
     w.setAttribute(g + "/cycle_outcome_counts", "units", "cycles");
   }
-  agreeOnStop();
+  ranks.stopIfAnyRankStopped(stop);
   w.commit(overwrite);
   // Only a finished sweep leaves layout files, each written whole under a temporary name.
   if (!saveLayouts.empty())
@@ -284,26 +277,7 @@ int run(int argc, char** argv, const apps::CampaignRanks& ranks) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::unique_ptr<gpcddp::apps::CampaignRanks> ranks;
-  std::string rankError;  // a usage error found on a rank other than 0
-  const int status = gpcddp::apps::runGuarded("scenario_sweep", [&] {
-    ranks = std::make_unique<gpcddp::apps::CampaignRanks>(&argc, &argv);
-    try {
-      return run(argc, argv, *ranks);
-    } catch (const gpcddp::apps::Interrupted&) {
-      const int signal = gpcddp::apps::installStopSignals().load();
-      if (ranks->owner())
-        std::cerr << "scenario_sweep: interrupted (" << gpcddp::apps::stopSignalName(signal)
-                  << "): stopped, no output written\n";
-      return 128 + signal;
-    } catch (const gpcddp::apps::UsageError& e) {
-      if (ranks->owner()) throw;
-      rankError = "scenario_sweep: error (rank " + std::to_string(ranks->rank()) +
-                  "): " + gpcddp::apps::printable(e.what());
-      return gpcddp::apps::kUsageExitCode;
-    }
-  });
-  // A rank leaving with a failure must not leave the others waiting for it.
-  if (status != 0 && ranks) ranks->abandon(status, rankError);
-  return status;
+  return gpcddp::apps::runCampaignProgram(
+      "scenario_sweep", &argc, &argv,
+      [&](const gpcddp::apps::CampaignRanks& ranks) { return run(argc, argv, ranks); });
 }

@@ -6,6 +6,8 @@
 #include <string>
 #include <thread>
 
+#include "gpcddp/apps/experiment.hpp"
+#include "gpcddp/apps/stop_signals.hpp"
 #include "gpcddp/apps/usage_error.hpp"
 
 #ifdef GPCDDP_HAVE_MPI
@@ -35,7 +37,7 @@ std::unique_ptr<montecarlo::RealizationScheduler> CampaignRanks::scheduler(
   return std::make_unique<montecarlo::MpiScheduler>(
       session_->mpi, montecarlo::MpiScheduler::unitFor(realizations, session_->mpi.size()), stop);
 }
-int CampaignRanks::agreedStop(int local) const {
+int CampaignRanks::maxStopOverRanks(int local) const {
   return session_->mpi.maxOverRanks(local);
 }
 void CampaignRanks::abandon(int status, const std::string& message) const {
@@ -69,10 +71,46 @@ std::unique_ptr<montecarlo::RealizationScheduler> CampaignRanks::scheduler(
     int, std::atomic<int>*) const {
   return nullptr;
 }
-int CampaignRanks::agreedStop(int local) const {
+int CampaignRanks::maxStopOverRanks(int local) const {
   return local;
 }
 void CampaignRanks::abandon(int, const std::string&) const {}
 #endif
+
+void CampaignRanks::stopIfAnyRankStopped(std::atomic<int>& stop) const {
+  if (const int signal = maxStopOverRanks(stop.load()); signal != 0) {
+    int expected = 0;
+    stop.compare_exchange_strong(expected, signal);
+    throw Interrupted("interrupted");
+  }
+}
+
+int runCampaignProgram(const std::string& program, int* argc, char*** argv,
+                       const std::function<int(const CampaignRanks&)>& body) {
+  std::unique_ptr<CampaignRanks> ranks;
+  std::string rankError;  // a usage error found on a rank other than 0
+  const int status = runGuarded(program, [&] {
+    ranks = std::make_unique<CampaignRanks>(argc, argv);
+    try {
+      return body(*ranks);
+    } catch (const Interrupted&) {
+      const int signal = installStopSignals().load();
+      if (ranks->owner())
+        std::cerr << program << ": interrupted (" << stopSignalName(signal)
+                  << "): stopped, no output written\n";
+      return 128 + signal;
+    } catch (const UsageError& e) {
+      if (ranks->owner()) throw;
+      // Every rank usually finds the same, and rank 0 says it; said here only if this rank
+      // alone found it (then rank 0 is still running when abandon() gets to it).
+      rankError =
+          program + ": error (rank " + std::to_string(ranks->rank()) + "): " + printable(e.what());
+      return kUsageExitCode;
+    }
+  });
+  // A rank leaving with a failure must not leave the others waiting for it.
+  if (status != 0 && ranks) ranks->abandon(status, rankError);
+  return status;
+}
 
 }  // namespace gpcddp::apps

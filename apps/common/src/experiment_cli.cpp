@@ -108,11 +108,7 @@ int run(int argc, char** argv, const std::string& model, const std::string& defa
   const auto scheduler = ranks.scheduler(realizations, &stop);
   const ExperimentResult result = runExperiment(
       scenario, methods, realizations, seed, ranks.owner(), &stop, writer.get(), scheduler.get());
-  if (const int signal = ranks.agreedStop(stop.load()); signal != 0) {
-    int expected = 0;
-    stop.compare_exchange_strong(expected, signal);
-    throw Interrupted("interrupted");
-  }
+  ranks.stopIfAnyRankStopped(stop);
   if (!writer) return 0;
   writer->finish(result, o.overwrite);
   std::cout << summaryTable(result) << "wrote " << printable(o.out) << "\n";
@@ -123,30 +119,9 @@ int run(int argc, char** argv, const std::string& model, const std::string& defa
 
 int experimentMain(int argc, char** argv, const std::string& model,
                    const std::string& defaultConfig) {
-  std::unique_ptr<CampaignRanks> ranks;
-  std::string rankError;  // a usage error found on a rank other than 0
-  const int status = runGuarded(model, [&] {
-    ranks = std::make_unique<CampaignRanks>(&argc, &argv);
-    try {
-      return run(argc, argv, model, defaultConfig, *ranks);
-    } catch (const Interrupted&) {
-      const int signal = installStopSignals().load();
-      if (ranks->owner())
-        std::cerr << model << ": interrupted (" << stopSignalName(signal)
-                  << "): stopped, no output written\n";
-      return 128 + signal;
-    } catch (const UsageError& e) {
-      if (ranks->owner()) throw;
-      // Every rank usually finds the same, and rank 0 says it; said here only if this rank
-      // alone found it (then rank 0 is still running when abandon() gets to it).
-      rankError =
-          model + ": error (rank " + std::to_string(ranks->rank()) + "): " + printable(e.what());
-      return kUsageExitCode;
-    }
+  return runCampaignProgram(model, &argc, &argv, [&](const CampaignRanks& ranks) {
+    return run(argc, argv, model, defaultConfig, ranks);
   });
-  // A rank leaving with a failure must not leave the others waiting for it.
-  if (status != 0 && ranks) ranks->abandon(status, rankError);
-  return status;
 }
 
 }  // namespace gpcddp::apps

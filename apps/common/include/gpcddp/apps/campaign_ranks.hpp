@@ -4,6 +4,7 @@
 // file and prints; every rank simulates realizations.
 
 #include <atomic>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -27,8 +28,9 @@ class CampaignRanks {
   std::unique_ptr<montecarlo::RealizationScheduler> scheduler(int realizations,
                                                               std::atomic<int>* stop) const;
   /// The largest stop flag over the ranks (every rank calls it): a signal that reached any rank
-  /// after its last realization still stops them all before the output is written.
-  int agreedStop(int local) const;
+  /// after its last realization still stops them all before the output is written. Non-zero:
+  /// sets `stop` here (if still 0) and throws Interrupted.
+  void stopIfAnyRankStopped(std::atomic<int>& stop) const;
   /// For a rank that ends with a non-zero status while others may still wait for it (a stop or an
   /// error outside a campaign's coordinated stop): with several ranks, ends the job with that
   /// status (MPI_Abort; ranks other than 0 first wait 3 s, so that rank 0 can remove its
@@ -36,8 +38,16 @@ class CampaignRanks {
   void abandon(int status, const std::string& message = {}) const;
 
  private:
+  int maxStopOverRanks(int local) const;
   struct Session;  // the MPI session where built with MPI (campaign_ranks.cpp)
   std::unique_ptr<Session> session_;
 };
+
+/// The main of a program whose campaigns may run over MPI ranks: joins the ranks, runs body under
+/// runGuarded, turns Interrupted into 128 + the signal (rank 0 says so) and a usage error found
+/// only on another rank into its exit status, and abandons the job (CampaignRanks::abandon) when
+/// a rank ends with a non-zero status.
+int runCampaignProgram(const std::string& program, int* argc, char*** argv,
+                       const std::function<int(const CampaignRanks&)>& body);
 
 }  // namespace gpcddp::apps
