@@ -18,6 +18,8 @@
 namespace gpcddp::apps {
 namespace {
 
+// quadrature.sequence, in the order of uq::SparseSequence.
+const std::vector<std::string> kSequenceNames = {"nested", "gauss", "clenshaw_curtis"};
 constexpr double kMaxState = 1e6;  // largest |x0|, |x_goal|, obstacle centre, noise std
 
 using nlohmann::json;
@@ -172,6 +174,24 @@ class Reader {
 
 // The sections of a scenario file, each into the spec (fields named by their path in messages).
 
+// The rule that places a germ's nodes, as the scenario names it (for messages).
+std::string ruleName(const apps::ExperimentSpec& s, int points) {
+  return s.quadratureRule == ddp::QuadratureKind::Smolyak
+             ? "quadrature.level " + std::to_string(s.sparseLevel)
+             : "quadrature_points " + std::to_string(points);
+}
+
+// A Discretized family has polynomials up to its table's degree: an empirical sample of k
+// distinct values carries rules of at most k points.
+void requireRulePoints(const Reader& in, const std::string& field, const uq::RandomVariable& v,
+                       int points, const std::string& rule) {
+  if (points - 1 > v.family().maxDegree())
+    in.fail(field, "(" + v.distributionName() + ") supports Gauss rules of at most " +
+                       std::to_string(v.family().maxDegree() + 1) +
+                       " points (its distinct values): " + rule + " needs " +
+                       std::to_string(points));
+}
+
 // Every quadrature node of a parameter (where the gPC propagation evaluates the model) and its
 // bulk (a normal's mean +- 4.89 std: all but 1e-6 of its mass; a uniform's support) must lie in
 // the model's domain, else the model is evaluated where it means nothing (a wheel base <= 0
@@ -190,16 +210,8 @@ void checkParameterDomains(const Reader& in, const ddp::ParametricModel& model,
     double lo = v.parameterA(), hi = v.parameterB();
     const int points = s.quadraturePoints[static_cast<std::size_t>(i)];
     const std::string field = "parameters[" + std::to_string(i) + "]";
-    const std::string rule = s.quadratureRule == ddp::QuadratureKind::Smolyak
-                                 ? "quadrature.level " + std::to_string(s.sparseLevel)
-                                 : "quadrature_points " + std::to_string(points);
-    // A Discretized family has polynomials up to its table's degree: an empirical sample of k
-    // distinct values carries rules of at most k points.
-    if (points - 1 > v.family().maxDegree())
-      in.fail(field, "(" + v.distributionName() + ") supports Gauss rules of at most " +
-                         std::to_string(v.family().maxDegree() + 1) +
-                         " points (its distinct values): " + rule + " needs " +
-                         std::to_string(points));
+    const std::string rule = ruleName(s, points);
+    requireRulePoints(in, field, v, points, rule);
     // The 1-D rule whose nodes reach farthest: the tensor rule's, or the sparse grid's top level.
     auto farthestRule = [&] {
       return s.quadratureRule == ddp::QuadratureKind::Smolyak
@@ -239,16 +251,9 @@ void checkParameterDomains(const Reader& in, const ddp::ParametricModel& model,
   // An uncertain initial state's family (an empirical sample's) must carry its rule too.
   const std::size_t dp = s.parameters.size();
   for (std::size_t i = 0; i < s.initialStates.size(); ++i) {
-    const uq::RandomVariable& v = s.initialStates[i].variable;
     const int points = s.quadraturePoints[dp + i];
-    if (points - 1 > v.family().maxDegree())
-      in.fail("initial_state_uncertainty[" + std::to_string(i) + "]",
-              "(" + v.distributionName() + ") supports Gauss rules of at most " +
-                  std::to_string(v.family().maxDegree() + 1) + " points (its distinct values): " +
-                  (s.quadratureRule == ddp::QuadratureKind::Smolyak
-                       ? "quadrature.level " + std::to_string(s.sparseLevel)
-                       : "quadrature_points " + std::to_string(points)) +
-                  " needs " + std::to_string(points));
+    requireRulePoints(in, "initial_state_uncertainty[" + std::to_string(i) + "]",
+                      s.initialStates[i].variable, points, ruleName(s, points));
   }
 }
 
@@ -415,8 +420,8 @@ void parseParameters(const Reader& in, const json& root, const ddp::ParametricMo
                 "is replaced by quadrature.sequence: nested (the default: Genz-Keister and "
                 "Gauss-Patterson rules), gauss or clenshaw_curtis");
       if (in.has(qd, "sequence"))
-        s.sparseSequence = static_cast<uq::SparseSequence>(in.choice(
-            qd, "sequence", "quadrature.sequence", {"nested", "gauss", "clenshaw_curtis"}));
+        s.sparseSequence = static_cast<uq::SparseSequence>(
+            in.choice(qd, "sequence", "quadrature.sequence", kSequenceNames));
       // The largest 1-D rule per germ: L Gauss points, or the nested rule's points.
       s.quadraturePoints.clear();
       const auto sequence = s.sparseSequence;
@@ -973,10 +978,9 @@ std::string resolvedScenarioJson(const Scenario& sc) {
   j["H"] = s.predictionHorizon;
   j["order"] = s.degree;
   if (s.quadratureRule == ddp::QuadratureKind::Smolyak) {
-    const char* sequences[] = {"nested", "gauss", "clenshaw_curtis"};
     j["quadrature"] = {{"rule", "smolyak"},
                        {"level", s.sparseLevel},
-                       {"sequence", sequences[static_cast<int>(s.sparseSequence)]}};
+                       {"sequence", kSequenceNames[static_cast<std::size_t>(s.sparseSequence)]}};
   } else {
     j["quadrature"] = {{"rule", "tensor"}};
     j["quadrature_points"] = s.quadraturePoints.empty() ? ddp::GpcSettings::kDefaultQuadraturePoints
