@@ -35,6 +35,7 @@
 #include "gpcddp/apps/usage_error.hpp"
 #include "gpcddp/ddp/gpc/gpc_dynamics.hpp"
 #include "gpcddp/montecarlo/sample_validation.hpp"
+#include "gpcddp/montecarlo/validation_accumulator.hpp"
 #include "gpcddp/uq/nested_rules.hpp"
 
 namespace {
@@ -91,9 +92,9 @@ apps::ExperimentSpec withRule(const nlohmann::json& scenario, const Rule& rule) 
   return apps::parseScenario(j.dump(), "", "--rules '" + rule.text + "'").spec;
 }
 
-// Whether a rule's planner fits the programs' memory limit.
-bool fitsMemory(const apps::ExperimentSpec& spec) {
-  return apps::estimateResources(spec, 1).memoryBytes <= apps::kMemoryLimitBytes;
+// The memory of a rule's planner (bytes), against the programs' limit.
+double plannerMemory(const apps::ExperimentSpec& spec) {
+  return apps::estimateResources(spec, 1).memoryBytes;
 }
 
 // sqrt(trace) of the position covariance per knot.
@@ -104,18 +105,17 @@ double positionSpread(const MatrixXd& cov, const std::vector<int>& positions) {
 }
 
 // The true model's position spread per knot under open-loop controls, from `samples`
-// realizations (chunk by chunk: bounded memory), with its standard error by the delta method:
-// se(sqrt(T)) ~ sd(|z - c|^2) / (2 sqrt(T) sqrt(R)), z the position, c the first chunk's mean
-// (a fixed centre that also keeps the shifted sums' rounding small).
+// realizations folded chunk by chunk (bounded memory) into montecarlo::ValidationAccumulator's
+// streaming covariances, with its standard error by the delta method:
+// se(sqrt(T)) ~ sd(|z - c|^2) / (2 sqrt(T) sqrt(R)), z the position, c the first chunk's mean.
 void monteCarloSpread(const apps::ExperimentSpec& spec, const MatrixXd& controls, long samples,
                       std::uint64_t seed, VectorXd& spread, VectorXd& standardError) {
   const int knots = spec.horizon + 1, n = spec.model->stateSize();
   const montecarlo::SimulationSetup setup{spec.model, spec.parameters, spec.x0, spec.horizon,
                                           spec.initialStates};
   const montecarlo::OpenLoopPolicy policy(controls);
-  std::vector<VectorXd> sum(knots, VectorXd::Zero(n));
-  std::vector<MatrixXd> outer(knots, MatrixXd::Zero(n, n));
-  VectorXd d2Sum = VectorXd::Zero(knots), d2Squares = VectorXd::Zero(knots);
+  montecarlo::ValidationAccumulator moments(n, knots, montecarlo::ObstacleSet{});
+  VectorXd collisions(knots), d2Sum = VectorXd::Zero(knots), d2Squares = VectorXd::Zero(knots);
   MatrixXd centre;
   const int chunk = 20000;
   for (long first = 0; first < samples; first += chunk) {
@@ -127,24 +127,22 @@ void monteCarloSpread(const apps::ExperimentSpec& spec, const MatrixXd& controls
       for (const auto& r : reals) centre += r.states;
       centre /= count;
     }
-    for (const auto& r : reals)
+    for (const auto& r : reals) {
+      moments.add(r, collisions);
       for (int k = 0; k < knots; ++k) {
-        const VectorXd z = r.states.col(k) - centre.col(k);
-        sum[k] += z;
-        outer[k] += z * z.transpose();
         double d2 = 0.0;
-        for (int a : spec.positions) d2 += z[a] * z[a];
+        for (int a : spec.positions) d2 += std::pow(r.states(a, k) - centre(a, k), 2);
         d2Sum[k] += d2;
         d2Squares[k] += d2 * d2;
       }
+    }
   }
+  const montecarlo::ValidationStatistics stats = moments.statistics();
   spread.resize(knots);
   standardError.resize(knots);
   const double R = static_cast<double>(samples);
   for (int k = 0; k < knots; ++k) {
-    const VectorXd mean = sum[k] / R;
-    const MatrixXd cov = (outer[k] - R * mean * mean.transpose()) / (R - 1);
-    spread[k] = positionSpread(cov, spec.positions);
+    spread[k] = positionSpread(stats.covariance[static_cast<std::size_t>(k)], spec.positions);
     const double d2Mean = d2Sum[k] / R;
     const double d2Sd = std::sqrt(std::max(d2Squares[k] / R - d2Mean * d2Mean, 0.0));
     standardError[k] = spread[k] > 0.0 ? d2Sd / (2.0 * spread[k] * std::sqrt(R)) : 0.0;
@@ -219,10 +217,11 @@ int run(int argc, char** argv) {
   if (seed < 0) throw apps::UsageError("--seed must be >= 0");
   const apps::Scenario scenario = apps::readScenario(config, "");
   const apps::ExperimentSpec& spec = scenario.spec;
+  // The rules' variants are read from the same JSON (readScenario has checked it).
   nlohmann::json scenarioJson;
   {
     std::ifstream in(config);
-    scenarioJson = nlohmann::json::parse(in);  // readScenario has checked it
+    scenarioJson = nlohmann::json::parse(in);
   }
   // Every rule is checked (and its cost estimated) before anything runs.
   std::vector<Rule> rules;
@@ -232,12 +231,11 @@ int run(int argc, char** argv) {
     rules.push_back(parseRule(rulesText.substr(start, comma - start)));
     variants.push_back(withRule(scenarioJson, rules.back()));
     // Propagating needs the planner's memory; solving (--solve) also its time per iteration.
-    if (!force && !fitsMemory(variants.back()))
+    const double bytes = plannerMemory(variants.back());
+    if (!force && bytes > apps::kMemoryLimitBytes)
       throw apps::UsageError(
           "--rules '" + rules.back().text + "': its gPC system needs about " +
-          std::to_string(static_cast<long>(apps::estimateResources(variants.back(), 1).memoryBytes /
-                                           (1 << 20))) +
-          " MiB, above the limit of " +
+          std::to_string(static_cast<long>(bytes / (1 << 20))) + " MiB, above the limit of " +
           std::to_string(static_cast<long>(apps::kMemoryLimitBytes / (1 << 20))) +
           " MiB; pass --force to run it anyway");
     if (solve) {
@@ -262,7 +260,7 @@ int run(int argc, char** argv) {
     } catch (const apps::UsageError&) {
       continue;  // its nodes leave a parameter's domain
     }
-    if (force || fitsMemory(fineSpec)) finePoints = q;
+    if (force || plannerMemory(fineSpec) <= apps::kMemoryLimitBytes) finePoints = q;
   }
   // The nested rules are computed once per process: not in the first grid's setup time.
   uq::genzKeister(0);
