@@ -109,6 +109,12 @@ void sendTo0(const void* data, int count, MPI_Datatype type, int tag) {  // tag:
   await(request, "MPI_Isend");
 }
 
+// Sets a stop flag to `signal` unless a signal is already recorded there.
+void raiseStop(std::atomic<int>* stop, int signal) {
+  int expected = 0;
+  if (stop) stop->compare_exchange_strong(expected, signal);
+}
+
 bool launchedByMpi() {
   for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_SIZE", "PMI_RANK"})
     if (std::getenv(v) != nullptr) return true;
@@ -176,10 +182,10 @@ void MpiScheduler::run(int realizations, const SimulateChunk& simulate, const Co
 void MpiScheduler::runWorker(int realizations, const SimulateChunk& simulate) {
   const int units = (realizations + unit_ - 1) / unit_;
   int sent = 0;  // results sent in this run: rank 0 waits for all of them before it ends the run
+  auto reportStop = [&](int signal) { sendTo0(&signal, 1, MPI_INT, runTag(kStop, runs_)); };
   while (true) {
     if (stop_ && stop_->load() != 0) {  // a signal here, between units
-      int signal = stop_->load();
-      sendTo0(&signal, 1, MPI_INT, runTag(kStop, runs_));
+      reportStop(stop_->load());
       throw StoppedByRank("stopped by a signal");
     }
     int request = sent, unit = 0;
@@ -192,10 +198,7 @@ void MpiScheduler::runWorker(int realizations, const SimulateChunk& simulate) {
     if (unit <= kAbortBase) {
       const int signal = kAbortBase - unit;
       if (signal == 0) throw std::runtime_error("stopped: another rank failed (rank 0 reports it)");
-      if (stop_) {
-        int expected = 0;
-        stop_->compare_exchange_strong(expected, signal);
-      }
+      raiseStop(stop_, signal);
       throw StoppedByRank("stopped by a signal on another rank");
     }
     if (unit >= units) throw std::logic_error("MpiScheduler: unit out of range");
@@ -204,9 +207,8 @@ void MpiScheduler::runWorker(int realizations, const SimulateChunk& simulate) {
       const int first = unit * unit_;
       chunk = simulate(first, std::min(unit_, realizations - first));
     } catch (const std::exception& e) {
-      int signal = stop_ ? stop_->load() : 0;
-      if (signal != 0) {
-        sendTo0(&signal, 1, MPI_INT, runTag(kStop, runs_));
+      if (const int signal = stop_ ? stop_->load() : 0; signal != 0) {
+        reportStop(signal);
       } else {
         const std::string message = "rank " + std::to_string(rank_) + ": " + e.what();
         sendTo0(message.data(), static_cast<int>(message.size()), MPI_CHAR,
@@ -265,6 +267,7 @@ struct MpiScheduler::Coordinator {
     };
     std::vector<double> buffer;
     while (running()) {
+      if (stop && stop->load() != 0) abort(stop->load());  // a signal on rank 0
       // This run's messages only (a worker done with it may already ask for the next run).
       int flag = 0;
       MPI_Status status;
@@ -277,7 +280,6 @@ struct MpiScheduler::Coordinator {
         }
       }
       if (!flag) {
-        if (stop && stop->load() != 0) abort(stop->load());  // a signal on rank 0
         std::this_thread::sleep_for(std::chrono::microseconds(200));
         continue;
       }
@@ -287,7 +289,6 @@ struct MpiScheduler::Coordinator {
         int sentSoFar = 0;
         MPI_Recv(&sentSoFar, 1, MPI_INT, source, tag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
         claimed[static_cast<std::size_t>(source)] = sentSoFar;
-        if (stop && stop->load() != 0) abort(stop->load());
         int reply = kDone;
         const int signal = abortSignal.load();
         if (signal >= 0) {
@@ -316,10 +317,7 @@ struct MpiScheduler::Coordinator {
         int signal = 0;
         MPI_Recv(&signal, 1, MPI_INT, source, tag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
         told[static_cast<std::size_t>(source)] = true;
-        if (stop) {
-          int expected = 0;
-          stop->compare_exchange_strong(expected, signal);  // rank 0 stops as if signalled
-        }
+        raiseStop(stop, signal);  // rank 0 stops as if signalled
         abort(signal);
       } else {  // kFailure
         int size = 0;
