@@ -97,36 +97,38 @@ ExperimentWriter::ExperimentWriter(const std::string& path, const Scenario& scen
   w.writeStrings("/scenario/state_units", stateUnits);
   w.writeStrings("/scenario/control_names", spec.model->controlNames());
   w.writeStrings("/scenario/control_units", spec.model->controlUnits());
-  std::vector<std::string> dist;
-  Eigen::VectorXd pa(static_cast<Eigen::Index>(spec.parameters.size())), pb(pa.size());
-  for (std::size_t i = 0; i < spec.parameters.size(); ++i) {
-    dist.push_back(spec.parameters[i].distributionName());
-    pa[static_cast<Eigen::Index>(i)] = spec.parameters[i].parameterA();
-    pb[static_cast<Eigen::Index>(i)] = spec.parameters[i].parameterB();
-  }
-  w.writeStrings("/scenario/param_distribution", dist);
-  w.writeVector("/scenario/param_a", pa);
-  w.writeVector("/scenario/param_b", pb);
+  // <prefix>_distribution, <prefix>_a, <prefix>_b of a list of random variables.
+  auto writeDistributions = [&](const std::string& prefix,
+                                const std::vector<const uq::RandomVariable*>& variables) {
+    std::vector<std::string> names;
+    Eigen::VectorXd a(static_cast<Eigen::Index>(variables.size())), b(a.size());
+    for (std::size_t i = 0; i < variables.size(); ++i) {
+      names.push_back(variables[i]->distributionName());
+      a[static_cast<Eigen::Index>(i)] = variables[i]->parameterA();
+      b[static_cast<Eigen::Index>(i)] = variables[i]->parameterB();
+    }
+    w.writeStrings(prefix + "_distribution", names);
+    w.writeVector(prefix + "_a", a);
+    w.writeVector(prefix + "_b", b);
+  };
+  std::vector<const uq::RandomVariable*> parameters;
+  for (const auto& v : spec.parameters) parameters.push_back(&v);
+  writeDistributions("/scenario/param", parameters);
   w.setAttribute("/scenario/param_a", "units", "per parameter: /scenario/param_units");
+  w.setAttribute("/scenario/param_b", "units", "per parameter: /scenario/param_units");
   // Uncertain initial states (germs after the parameters'): x(0) = x0 + offset.
   if (!spec.initialStates.empty()) {
-    std::vector<std::string> names, offsetDist;
-    Eigen::VectorXd xa(static_cast<Eigen::Index>(spec.initialStates.size())), xb(xa.size());
-    for (std::size_t i = 0; i < spec.initialStates.size(); ++i) {
-      const ddp::UncertainInitialState& x = spec.initialStates[i];
+    std::vector<std::string> names;
+    std::vector<const uq::RandomVariable*> offsets;
+    for (const ddp::UncertainInitialState& x : spec.initialStates) {
       names.push_back(stateNames[static_cast<std::size_t>(x.stateIndex)]);
-      offsetDist.push_back(x.variable.distributionName());
-      xa[static_cast<Eigen::Index>(i)] = x.variable.parameterA();
-      xb[static_cast<Eigen::Index>(i)] = x.variable.parameterB();
+      offsets.push_back(&x.variable);
     }
     w.writeStrings("/scenario/initial_state_names", names);
-    w.writeStrings("/scenario/initial_state_distribution", offsetDist);
-    w.writeVector("/scenario/initial_state_a", xa);
-    w.writeVector("/scenario/initial_state_b", xb);
+    writeDistributions("/scenario/initial_state", offsets);
     w.setAttribute("/scenario/initial_state_a", "units",
                    "the state's (/scenario/state_units); an offset added to /scenario/x0");
   }
-  w.setAttribute("/scenario/param_b", "units", "per parameter: /scenario/param_units");
 }
 
 ExperimentWriter::~ExperimentWriter() = default;
