@@ -54,7 +54,7 @@ class TrajectorySink final : public apps::RealizationSink {
 struct Row {
   double reach, maxKnot, maxKnotLow, maxKnotHigh, collision, collisionLow, collisionHigh;
   int issues;
-  std::array<long, 5> outcomes;
+  std::array<long, mpc::kCycleOutcomes> outcomes;
   double medianSolve, maxSolve;
 };
 
@@ -231,10 +231,10 @@ int run(int argc, char** argv, const apps::CampaignRanks& ranks) {
     column("max_solve_time", "s", [](const Row& r) { return r.maxSolve; });
     std::vector<std::int64_t> issues;
     Eigen::Matrix<int, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> outcomes(
-        static_cast<Eigen::Index>(list.size()), 5);
+        static_cast<Eigen::Index>(list.size()), mpc::kCycleOutcomes);
     for (std::size_t i = 0; i < list.size(); ++i) {
       issues.push_back(list[i].issues);
-      for (int c = 0; c < 5; ++c)
+      for (int c = 0; c < mpc::kCycleOutcomes; ++c)
         outcomes(static_cast<Eigen::Index>(i), c) = static_cast<int>(list[i].outcomes[c]);
     }
     w.writeIntegers(g + "/issues", issues);

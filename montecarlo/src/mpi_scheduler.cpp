@@ -38,8 +38,9 @@ void check(int code, const char* what) {
 }
 
 // A unit as doubles: [unit, count, p, n, knots, m, N], then per realization its parameters,
-// states (column-major), controls, solve times, cycle outcomes, status, controller status and
-// parameter redraws (the integers are exact in double).
+// states (column-major), controls, solve times, cycle outcomes, cycle iterations, violations and
+// stationarities, status, controller status and parameter redraws (the integers are exact in
+// double).
 std::vector<double> pack(int unit, const std::vector<Realization>& chunk) {
   std::vector<double> b;
   const Realization& r0 = chunk.front();
@@ -54,6 +55,10 @@ std::vector<double> pack(int unit, const std::vector<Realization>& chunk) {
     b.insert(b.end(), r.controls.data(), r.controls.data() + r.controls.size());
     b.insert(b.end(), r.solveTime.data(), r.solveTime.data() + r.solveTime.size());
     for (Eigen::Index k = 0; k < r.cycleOutcome.size(); ++k) b.push_back(r.cycleOutcome[k]);
+    for (Eigen::Index k = 0; k < r.cycleIterations.size(); ++k) b.push_back(r.cycleIterations[k]);
+    b.insert(b.end(), r.cycleViolation.data(), r.cycleViolation.data() + r.cycleViolation.size());
+    b.insert(b.end(), r.cycleStationarity.data(),
+             r.cycleStationarity.data() + r.cycleStationarity.size());
     b.push_back(static_cast<double>(r.status));
     b.push_back(r.controllerStatus);
     b.push_back(r.parameterRedraws);
@@ -85,6 +90,12 @@ std::vector<Realization> unpack(const std::vector<double>& b, int& unit) {
     take(r.solveTime.data(), N);
     r.cycleOutcome.resize(N);
     for (Eigen::Index k = 0; k < N; ++k) r.cycleOutcome[k] = static_cast<int>(b[at++]);
+    r.cycleIterations.resize(N);
+    for (Eigen::Index k = 0; k < N; ++k) r.cycleIterations[k] = static_cast<int>(b[at++]);
+    r.cycleViolation.resize(N);
+    take(r.cycleViolation.data(), N);
+    r.cycleStationarity.resize(N);
+    take(r.cycleStationarity.data(), N);
     r.status = static_cast<RealizationStatus>(static_cast<int>(b[at++]));
     r.controllerStatus = static_cast<int>(b[at++]);
     r.parameterRedraws = static_cast<int>(b[at++]);

@@ -93,12 +93,19 @@ Realization simulateRealization(const SimulationSetup& setup, const Policy& poli
   r.controls = MatrixXd::Zero(m, N);
   r.solveTime = VectorXd::Zero(N);
   r.cycleOutcome = Eigen::VectorXi::Zero(N);
+  r.cycleIterations = Eigen::VectorXi::Zero(N);
+  r.cycleViolation = VectorXd::Zero(N);
+  r.cycleStationarity = VectorXd::Zero(N);
   r.states.col(0) = initialState;
   auto controller = policy.start(realization);
   VectorXd x = initialState, u(m), next(n);
   for (int k = 0; k < N; ++k) {
     r.solveTime[k] = controller->control(k, x, u);
     r.cycleOutcome[k] = controller->cycleOutcome();
+    const CycleReport report = controller->cycleReport();
+    r.cycleIterations[k] = report.iterations;
+    r.cycleViolation[k] = report.violation;
+    r.cycleStationarity[k] = report.stationarity;
     r.controls.col(k) = u;
     setup.model->calc(x, u, parameters, next);
     if (!next.allFinite() || !u.allFinite()) {

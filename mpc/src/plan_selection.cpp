@@ -1,5 +1,6 @@
 #include "gpcddp/mpc/plan_selection.hpp"
 
+#include <algorithm>
 #include <limits>
 
 namespace gpcddp::mpc {
@@ -20,14 +21,26 @@ const char* toString(CycleOutcome outcome) {
   return "unknown";
 }
 
+int longestFallbackRun(const Eigen::Ref<const Eigen::VectorXi>& outcomes) {
+  int longest = 0, run = 0;
+  for (Eigen::Index k = 0; k < outcomes.size(); ++k) {
+    run = isFallback(static_cast<CycleOutcome>(outcomes[k])) ? run + 1 : 0;
+    longest = std::max(longest, run);
+  }
+  return longest;
+}
+
 PlanSelector::PlanSelector(int stateSize, int controlSize, int horizon)
     : controls_(Eigen::MatrixXd::Zero(controlSize, horizon)),
       states_(Eigen::MatrixXd::Zero(stateSize, horizon + 1)) {}
 
 CycleOutcome PlanSelector::select(ddp::ConstrainedDdpSolver& solver, const Eigen::VectorXd& x0,
-                                  const Eigen::MatrixXd* previous, const Eigen::MatrixXd& safe,
-                                  double tolerance) {
+                                  const Eigen::MatrixXd* previous, int previousKnots,
+                                  const Eigen::MatrixXd& safe, double tolerance) {
   const ddp::SolverResult& r = solver.result();
+  const int horizon = static_cast<int>(controls_.cols());
+  if (previous && previousKnots < 1) previous = nullptr;  // nothing of it was planned any more
+  plannedKnots_ = horizon;
   const bool solved = r.status != ddp::SolverStatus::NumericalFailure;
   if (solved && r.maxViolation <= tolerance) {
     controls_ = r.controls;
@@ -50,7 +63,11 @@ CycleOutcome PlanSelector::select(ddp::ConstrainedDdpSolver& solver, const Eigen
       controls_ = *candidate;
       states_ = solver.candidateStates();
       violation_ = v;
-      return candidate == previous ? CycleOutcome::PreviousPlan : CycleOutcome::SafeControl;
+      if (candidate == previous) {
+        plannedKnots_ = previousKnots;
+        return CycleOutcome::PreviousPlan;
+      }
+      return CycleOutcome::SafeControl;
     }
     if (v < bestViolation) {
       best = candidate;
@@ -62,6 +79,7 @@ CycleOutcome PlanSelector::select(ddp::ConstrainedDdpSolver& solver, const Eigen
     controls_ = *best;
     states_ = solver.candidateStates();
     violation_ = bestViolation;
+    if (best == previous) plannedKnots_ = previousKnots;
   } else {
     solver.violationOf(x0, controls_);  // the solve's own plan: restore its constants (s(p))
   }

@@ -1,5 +1,6 @@
 #include "gpcddp/mpc/receding_horizon_controller.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -13,12 +14,14 @@ void shiftColumnsInPlace(MatrixXd& m) {
   for (Eigen::Index j = 0; j + 1 < m.cols(); ++j) m.col(j) = m.col(j + 1);
 }
 
-WarmStart::WarmStart(const MatrixXd& controls, int rows)
+WarmStart::WarmStart(const MatrixXd& controls, int rows, const MatrixXd& safe)
     : controls_(controls),
       applied_(controls),
+      safe_(safe),
       multipliers_(MatrixXd::Zero(rows, controls.cols() + 1)),
       penalties_(MatrixXd::Zero(rows, controls.cols() + 1)),
-      initialPenalties_(MatrixXd::Zero(rows, controls.cols() + 1)) {}
+      initialPenalties_(MatrixXd::Zero(rows, controls.cols() + 1)),
+      appliedKnots_(static_cast<int>(controls.cols())) {}
 
 void WarmStart::applyMultipliers(ddp::ConstrainedDdpSolver& solver, bool enabled,
                                  bool withPenalties) {
@@ -37,9 +40,13 @@ void WarmStart::takeMultipliers(const ddp::SolverResult& result) {
   hasMultipliers_ = true;
 }
 
-void WarmStart::shiftFrom(const MatrixXd& applied, const ddp::SolverResult& result) {
+void WarmStart::shiftFrom(const MatrixXd& applied, int plannedKnots,
+                          const ddp::SolverResult& result) {
   applied_ = applied;
   shiftColumnsInPlace(applied_);
+  appliedKnots_ = std::max(0, plannedKnots - 1);
+  const Eigen::Index rest = applied_.cols() - appliedKnots_;
+  applied_.rightCols(rest) = safe_.rightCols(rest);
   controls_ = result.controls;
   shiftColumnsInPlace(controls_);
   multipliers_ = result.multipliers;
@@ -87,10 +94,10 @@ RecedingHorizonController::RecedingHorizonController(
       regularMaxIterations_(options.maxIterations),
       warm_(initialPlan ? initialPlan->controls
                         : checkedControls(initialControls, solver_.problem(), "initialControls"),
-            solver_.problem().constraintRows()),
+            solver_.problem().constraintRows(), checkedSafe(safeControls, solver_.problem())),
       selector_(solver_.problem().stateSize(), solver_.problem().controlSize(),
                 solver_.problem().horizon),
-      safe_(checkedSafe(safeControls, solver_.problem())),
+      safe_(safeControls),
       initial_(VectorXd::Zero(solver_.problem().stateSize())),
       u_(VectorXd::Zero(solver_.problem().controlSize())),
       warmFromPlan_(initialPlan != nullptr) {
@@ -117,10 +124,12 @@ const VectorXd& RecedingHorizonController::control(const VectorXd& measured) {
   solver_.options().maxIterations = previous ? regularMaxIterations_ : cycle_.firstMaxIterations;
   const ddp::SolverResult& r = solver_.solve(initial_, warm_.controls());
   // The previous plan: the last cycle's, shifted, or the plan made before the start.
-  outcome_ = selector_.select(solver_, initial_, previous ? &warm_.applied() : nullptr, safe_,
-                              solver_.options().constraintTolerance);
+  outcome_ = selector_.select(solver_, initial_, previous ? &warm_.applied() : nullptr,
+                              warm_.appliedKnots(), safe_, solver_.options().constraintTolerance);
   if (outcome_ == CycleOutcome::LeastViolation) status_ |= kUnsafeCycle;
-  warm_.shiftFrom(selector_.controls(), r);
+  consecutiveFallbacks_ = isFallback(outcome_) ? consecutiveFallbacks_ + 1 : 0;
+  longestFallbackRun_ = std::max(longestFallbackRun_, consecutiveFallbacks_);
+  warm_.shiftFrom(selector_.controls(), selector_.plannedKnots(), r);
   u_ = selector_.controls().col(0);
   ++cycles_;
   return u_;

@@ -154,7 +154,7 @@ TEST(PlanSelection, AppliesTheSolveWhenFeasibleElseTheSafeAlternatives) {
     ddp::ConstrainedDdpSolver solver(discAhead());
     solver.solve(x0, standstill);
     ASSERT_EQ(solver.result().status, ddp::SolverStatus::Converged);
-    EXPECT_EQ(selector.select(solver, x0, &standstill, standstill, 1e-4),
+    EXPECT_EQ(selector.select(solver, x0, &standstill, 10, standstill, 1e-4),
               mpc::CycleOutcome::Converged);
     EXPECT_EQ(selector.controls(), solver.result().controls);
   }
@@ -165,13 +165,24 @@ TEST(PlanSelection, AppliesTheSolveWhenFeasibleElseTheSafeAlternatives) {
   ddp::ConstrainedDdpSolver solver(discAhead(), once);
   solver.solve(x0, full);
   ASSERT_GT(solver.result().maxViolation, 1e-2);
-  EXPECT_EQ(selector.select(solver, x0, &standstill, full, 1e-4), mpc::CycleOutcome::PreviousPlan);
+  EXPECT_EQ(selector.select(solver, x0, &standstill, 10, full, 1e-4), mpc::CycleOutcome::PreviousPlan);
   EXPECT_EQ(selector.controls(), standstill);
+  EXPECT_EQ(selector.plannedKnots(), 10);
   EXPECT_EQ(selector.states().col(10), x0) << "its predicted trajectory: standing still";
+  // The same previous plan with 4 planned knots left keeps them; with none left it is no
+  // candidate at all, and the safe control (here infeasible: full speed) is not applied either.
   solver.solve(x0, full);
-  EXPECT_EQ(selector.select(solver, x0, &full, standstill, 1e-4), mpc::CycleOutcome::SafeControl);
+  EXPECT_EQ(selector.select(solver, x0, &standstill, 4, full, 1e-4),
+            mpc::CycleOutcome::PreviousPlan);
+  EXPECT_EQ(selector.plannedKnots(), 4);
+  solver.solve(x0, full);
+  EXPECT_EQ(selector.select(solver, x0, &standstill, 0, full, 1e-4),
+            mpc::CycleOutcome::LeastViolation);
+  EXPECT_NE(selector.controls(), standstill);
+  solver.solve(x0, full);
+  EXPECT_EQ(selector.select(solver, x0, &full, 10, standstill, 1e-4), mpc::CycleOutcome::SafeControl);
   EXPECT_EQ(selector.controls(), standstill);
-  EXPECT_EQ(selector.select(solver, x0, nullptr, standstill, 1e-4), mpc::CycleOutcome::SafeControl);
+  EXPECT_EQ(selector.select(solver, x0, nullptr, 0, standstill, 1e-4), mpc::CycleOutcome::SafeControl);
   // Everything infeasible: the candidate with the least predicted violation, reported.
   const MatrixXd half = MatrixXd::Constant(2, 10, 60.0);
   solver.solve(x0, full);
@@ -179,8 +190,27 @@ TEST(PlanSelection, AppliesTheSolveWhenFeasibleElseTheSafeAlternatives) {
   const double halfViolation = solver.violationOf(x0, half);
   const double fullViolation = solver.violationOf(x0, full);
   solver.solve(x0, full);
-  const mpc::CycleOutcome outcome = selector.select(solver, x0, &half, full, 1e-4);
+  const mpc::CycleOutcome outcome = selector.select(solver, x0, &half, 10, full, 1e-4);
   EXPECT_EQ(outcome, mpc::CycleOutcome::LeastViolation);
   EXPECT_NEAR(selector.violation(), std::min({solveViolation, halfViolation, fullViolation}),
               1e-12);
+}
+
+TEST(PlanSelection, LongestFallbackRunCountsConsecutiveFallbacksOnly) {
+  using O = mpc::CycleOutcome;
+  auto codes = [](std::initializer_list<O> list) {
+    Eigen::VectorXi v(static_cast<Eigen::Index>(list.size()));
+    Eigen::Index i = 0;
+    for (O o : list) v[i++] = static_cast<int>(o);
+    return v;
+  };
+  EXPECT_EQ(mpc::longestFallbackRun(Eigen::VectorXi()), 0);
+  EXPECT_EQ(mpc::longestFallbackRun(codes({O::Converged, O::FeasibleAtBudget})), 0);
+  // 2 + 3 in a row, separated by a converged cycle: 3 (all three fallback kinds count).
+  EXPECT_EQ(mpc::longestFallbackRun(codes({O::PreviousPlan, O::SafeControl, O::Converged,
+                                           O::PreviousPlan, O::LeastViolation, O::SafeControl,
+                                           O::FeasibleAtBudget})),
+            3);
+  EXPECT_FALSE(mpc::isFallback(O::FeasibleAtBudget));
+  EXPECT_TRUE(mpc::isFallback(O::LeastViolation));
 }

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
+#include <algorithm>
 #include <limits>
 
 #include "../support/reference_problems.hpp"
@@ -111,13 +112,38 @@ TEST(RecedingHorizonController, FirstCycleBudgetThenWarmStartsFromTheShiftedPlan
   EXPECT_GT(controller.lastResult().iterations, 2);
   EXPECT_EQ(controller.lastResult().status, ddp::SolverStatus::Converged);
   EXPECT_EQ(controller.solver().options().maxIterations, 50);
-  // WarmStart itself: shifted by one knot, the last column repeated.
-  mpc::WarmStart warm(firstPlan, 0);
+  // WarmStart itself: the solve's controls shifted by one knot, the last column repeated (the
+  // next initial guess); the applied plan shifted, its end the safe control.
+  const MatrixXd safe = MatrixXd::Constant(2, kH, -0.5);
+  mpc::WarmStart warm(firstPlan, 0, safe);
+  EXPECT_EQ(warm.appliedKnots(), kH);
   ddp::SolverResult r = controller.lastResult();
-  warm.shiftFrom(firstPlan, r);
+  warm.shiftFrom(firstPlan, kH, r);
   EXPECT_EQ(warm.applied().leftCols(kH - 1), firstPlan.rightCols(kH - 1));
-  EXPECT_EQ(warm.applied().col(kH - 1), firstPlan.col(kH - 1));
+  EXPECT_EQ(warm.applied().col(kH - 1), safe.col(kH - 1));
+  EXPECT_EQ(warm.appliedKnots(), kH - 1);
   EXPECT_EQ(warm.controls().leftCols(kH - 1), r.controls.rightCols(kH - 1));
+  EXPECT_EQ(warm.controls().col(kH - 1), r.controls.col(kH - 1));
+}
+
+// A plan applied as the fallback cycle after cycle is used up knot by knot: after H - 1 shifts
+// one planned knot is left, after H none, and every knot past them is the safe control.
+TEST(RecedingHorizonController, AFallbackPlanRunsOutAfterItsHorizon) {
+  MatrixXd plan(2, kH);
+  for (int k = 0; k < kH; ++k) plan.col(k) << k + 1.0, -(k + 1.0);
+  const MatrixXd safe = MatrixXd::Zero(2, kH);
+  mpc::WarmStart warm(plan, 0, safe);
+  ddp::SolverResult r;
+  r.controls = plan;
+  for (int shifts = 1; shifts <= kH + 2; ++shifts) {
+    // The previous plan applied again: it keeps the knots it has left.
+    warm.shiftFrom(shifts == 1 ? plan : MatrixXd(warm.applied()),
+                   shifts == 1 ? kH : warm.appliedKnots(), r);
+    const int left = std::max(0, kH - shifts);
+    ASSERT_EQ(warm.appliedKnots(), left) << shifts;
+    for (int k = 0; k < kH; ++k)
+      EXPECT_EQ(warm.applied()(0, k), k < left ? k + 1.0 + shifts : 0.0) << shifts << " " << k;
+  }
 }
 
 TEST(RecedingHorizonController, RefusesControlsOfTheWrongShapeAndANullReset) {

@@ -121,12 +121,15 @@ ExperimentResult runExperiment(const Scenario& scenario, const std::vector<std::
         statistics.add(r, row);
         collisions.row(i) = row.transpose();
         if (r.status == montecarlo::RealizationStatus::SolverIssue) ++m.solverIssueRealizations;
-        if (!m.hasPlan)
+        if (!m.hasPlan) {
           for (Eigen::Index k = 0; k < r.cycleOutcome.size(); ++k) {
             const int code = r.cycleOutcome[k];
             if (code >= 0 && code < static_cast<int>(m.cycleOutcomes.size()))
               ++m.cycleOutcomes[code];
           }
+          m.longestFallbackRun =
+              std::max(m.longestFallbackRun, mpc::longestFallbackRun(r.cycleOutcome));
+        }
         if (r.status == montecarlo::RealizationStatus::NonFiniteState) {
           ++m.nonFiniteRealizations;
           continue;
@@ -336,12 +339,12 @@ Eigen::MatrixXd truncationIndicator(const ddp::GpcSystem& system, const Eigen::M
 std::string summaryTable(const ExperimentResult& res) {
   std::ostringstream s;
   char line[512];
-  std::snprintf(line, sizeof line, "%-14s %8s %10s %24s %12s %12s %9s %9s %8s\n", "method", "reach",
-                "max knot", "collision prob [95% CI]", "solve med", "solve max", "fallback",
-                "total", "issues");
+  std::snprintf(line, sizeof line, "%-14s %8s %10s %24s %12s %12s %9s %9s %9s %8s\n", "method",
+                "reach", "max knot", "collision prob [95% CI]", "solve med", "solve max",
+                "fallback", "longest", "total", "issues");
   s << line;
-  std::snprintf(line, sizeof line, "%-14s %8s %10s %24s %12s %12s %9s %9s %8s\n", "", "rate",
-                "coll. rate", "(trajectory)", "[ms]", "[ms]", "cycles", "[s]", "");
+  std::snprintf(line, sizeof line, "%-14s %8s %10s %24s %12s %12s %9s %9s %9s %8s\n", "", "rate",
+                "coll. rate", "(trajectory)", "[ms]", "[ms]", "cycles", "fallback", "[s]", "");
   s << line;
   for (const auto& m : res.methods) {
     const auto& c = m.statistics.collisionProbability;
@@ -349,8 +352,9 @@ std::string summaryTable(const ExperimentResult& res) {
     std::snprintf(ci, sizeof ci, "%.3f [%.3f, %.3f]", c.estimate, c.lower, c.upper);
     // Receding horizon: the share of cycles that did not apply their own solve's plan
     // (outcomes previous_plan, safe_control, least_violation), so a stalling setup is visible.
-    char fallback[32] = "-";
+    char fallback[32] = "-", longest[32] = "-";
     if (!m.hasPlan) {
+      std::snprintf(longest, sizeof longest, "%d", m.longestFallbackRun);
       long all = 0, fallbacks = 0;
       for (std::size_t code = 0; code < m.cycleOutcomes.size(); ++code) {
         all += m.cycleOutcomes[code];
@@ -361,10 +365,10 @@ std::string summaryTable(const ExperimentResult& res) {
                       static_cast<double>(fallbacks) / static_cast<double>(all));
     }
     std::snprintf(
-        line, sizeof line, "%-14s %8.3f %10.3f %24s %12.3f %12.3f %9s %9.2f %8d\n", m.name.c_str(),
-        m.reachRate,
+        line, sizeof line, "%-14s %8.3f %10.3f %24s %12.3f %12.3f %9s %9s %9.2f %8d\n",
+        m.name.c_str(), m.reachRate,
         m.statistics.knotCollisionRate.size() ? m.statistics.knotCollisionRate.maxCoeff() : 0.0, ci,
-        1e3 * m.medianSolveTime, 1e3 * m.maxSolveTime, fallback, m.totalTime,
+        1e3 * m.medianSolveTime, 1e3 * m.maxSolveTime, fallback, longest, m.totalTime,
         m.problemRealizations);
     s << line;
   }

@@ -150,8 +150,21 @@ void ExperimentWriter::beginMethod(const std::string& method) {
   writer_->setAttribute(g + "/solve_time", "units", "s");
   writer_->createRowStream(g + "/status", {}, Element::Int64, chunk);
   writer_->createRowStream(g + "/collided", {}, Element::Int64, chunk);
-  if (method != "gpc_cddp")
+  if (method != "gpc_cddp") {
     writer_->createRowStream(g + "/cycle_outcome", {N}, Element::Int64, chunk);
+    writer_->createRowStream(g + "/cycle_iterations", {N}, Element::Int64, chunk);
+    writer_->setAttribute(g + "/cycle_iterations", "units", "DDP iterations of the cycle's solve");
+    writer_->createRowStream(g + "/cycle_violation", {N}, Element::Float64, chunk);
+    writer_->setAttribute(g + "/cycle_violation", "units",
+                          "the constraints' (m for obstacles, rad or the state's unit for state "
+                          "bounds): the cycle's solve's final largest violation max(g, 0)");
+    writer_->createRowStream(g + "/cycle_stationarity", {N}, Element::Float64, chunk);
+    writer_->setAttribute(g + "/cycle_stationarity", "units",
+                          "1 (the solve's final ||P grad L||_inf / (1 + |L|))");
+    writer_->createRowStream(g + "/longest_fallback_run", {}, Element::Int64, chunk);
+    writer_->setAttribute(g + "/longest_fallback_run", "units",
+                          "cycles (the longest run of consecutive cycle_outcome 2-4)");
+  }
 }
 
 void ExperimentWriter::append(const std::string& method, int,
@@ -161,7 +174,8 @@ void ExperimentWriter::append(const std::string& method, int,
   const std::size_t rows = chunk.size();
   for (const auto& r : chunk) parameterRedraws_[method] += r.parameterRedraws;
   std::vector<double> params, x, u, solve;
-  std::vector<std::int64_t> status, collided, outcomes;
+  std::vector<std::int64_t> status, collided, outcomes, iterations, longestRun;
+  std::vector<double> violation, stationarity;
   for (std::size_t i = 0; i < rows; ++i) {
     const montecarlo::Realization& r = chunk[i];
     params.insert(params.end(), r.parameters.data(), r.parameters.data() + r.parameters.size());
@@ -172,6 +186,13 @@ void ExperimentWriter::append(const std::string& method, int,
     status.push_back(static_cast<std::int64_t>(r.status));
     outcomes.insert(outcomes.end(), r.cycleOutcome.data(),
                     r.cycleOutcome.data() + r.cycleOutcome.size());
+    iterations.insert(iterations.end(), r.cycleIterations.data(),
+                      r.cycleIterations.data() + r.cycleIterations.size());
+    violation.insert(violation.end(), r.cycleViolation.data(),
+                     r.cycleViolation.data() + r.cycleViolation.size());
+    stationarity.insert(stationarity.end(), r.cycleStationarity.data(),
+                        r.cycleStationarity.data() + r.cycleStationarity.size());
+    longestRun.push_back(mpc::longestFallbackRun(r.cycleOutcome));
     collided.push_back(collisions.row(static_cast<Eigen::Index>(i)).maxCoeff() > 0 ? 1 : 0);
   }
   writer_->appendRows(g + "/params", rows, params.data());
@@ -180,7 +201,13 @@ void ExperimentWriter::append(const std::string& method, int,
   writer_->appendRows(g + "/solve_time", rows, solve.data());
   writer_->appendRows(g + "/status", rows, status.data());
   writer_->appendRows(g + "/collided", rows, collided.data());
-  if (method != "gpc_cddp") writer_->appendRows(g + "/cycle_outcome", rows, outcomes.data());
+  if (method != "gpc_cddp") {
+    writer_->appendRows(g + "/cycle_outcome", rows, outcomes.data());
+    writer_->appendRows(g + "/cycle_iterations", rows, iterations.data());
+    writer_->appendRows(g + "/cycle_violation", rows, violation.data());
+    writer_->appendRows(g + "/cycle_stationarity", rows, stationarity.data());
+    writer_->appendRows(g + "/longest_fallback_run", rows, longestRun.data());
+  }
 }
 
 void ExperimentWriter::finish(const ExperimentResult& res, bool replaceExisting) {
@@ -223,6 +250,7 @@ void ExperimentWriter::finish(const ExperimentResult& res, bool replaceExisting)
       w.setAttribute(g + "/realizations/cycle_outcome", "codes", kCycleOutcomeCodes);
       w.setAttribute(g + "/summary", "cycle_outcome_counts",
                      std::vector<std::int64_t>(mo.cycleOutcomes.begin(), mo.cycleOutcomes.end()));
+      w.setAttribute(g + "/summary", "longest_fallback_run", mo.longestFallbackRun);
     }
     w.setAttribute(g + "/summary", "reach_rate", mo.reachRate);
     w.setAttribute(g + "/summary", "collision_prob", st.collisionProbability.estimate);

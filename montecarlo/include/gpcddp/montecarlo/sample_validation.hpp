@@ -18,6 +18,13 @@ namespace gpcddp::montecarlo {
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
+/// What the solve of one control() call reported (zeros for a controller without a solve).
+struct CycleReport {
+  int iterations = 0;         ///< DDP iterations of the cycle's solve
+  double violation = 0.0;     ///< its final largest constraint violation max(g, 0)
+  double stationarity = 0.0;  ///< its final relative stationarity (SolverResult)
+};
+
 /// The controller of one realization; it sees only the measured state, never the parameters.
 class ControllerInstance {
  public:
@@ -29,6 +36,8 @@ class ControllerInstance {
   /// What the last control() call applied (a receding-horizon controller's cycle outcome, e.g.
   /// mpc::CycleOutcome; 0 for a controller that has none).
   virtual int cycleOutcome() const { return 0; }
+  /// The last control() call's solve (a receding-horizon cycle's).
+  virtual CycleReport cycleReport() const { return {}; }
 };
 
 class Policy {
@@ -67,6 +76,9 @@ struct Realization {
   MatrixXd controls;             ///< m x N
   VectorXd solveTime;            ///< N, seconds per applied control
   Eigen::VectorXi cycleOutcome;  ///< N, ControllerInstance::cycleOutcome() after each control
+  /// N each, ControllerInstance::cycleReport() after each control.
+  Eigen::VectorXi cycleIterations;
+  VectorXd cycleViolation, cycleStationarity;
   RealizationStatus status = RealizationStatus::Ok;
   int controllerStatus = 0;
   int parameterRedraws = 0;  ///< draws outside the model's parameter domains, redrawn

@@ -9,8 +9,9 @@
 //      budget when there is no previous plan;
 //   3. choose what to apply (plan_selection.hpp: the solve's plan if its predicted constraints
 //      hold, else the previous plan shifted, the safe control, or the least violating one);
-//   4. return its first control, and shift every warm start by one knot in place (the last
-//      column repeated), as aligator's cycleProblem rotates its stages.
+//   4. return its first control, and shift every warm start by one knot in place (the solve's
+//      last column repeated as the next initial guess; the applied plan's end filled with the
+//      safe control), as aligator's cycleProblem rotates its stages.
 // Problems whose cost or constraints change between cycles (a moving target) are changed by the
 // caller between calls to control(): the controller holds the problem's parts by shared pointer.
 
@@ -50,25 +51,32 @@ enum ControllerStatusBits : int {
 /// What a cycle carries to the next one, each shifted by one knot in place: the solve's
 /// controls, multipliers and penalties (the next solve starts from them: after a fallback the
 /// optimization continues where the budget stopped it), and the plan that was applied (the next
-/// cycle's fallback candidate).
+/// cycle's fallback candidate). The applied plan keeps count of the knots a solve planned: each
+/// shift uses one up, and the knots past them are the safe control, so that a fallback never
+/// applies a plan beyond its horizon (nor repeats its last control there).
 class WarmStart {
  public:
-  /// controls: the first solve's initial controls (m x H), also its previous plan; rows:
-  /// constraint rows.
-  WarmStart(const MatrixXd& controls, int rows);
+  /// controls: the first solve's initial controls (m x H), also its previous plan (all H knots
+  /// planned); rows: constraint rows; safe: the safe control held over the horizon (m x H).
+  WarmStart(const MatrixXd& controls, int rows, const MatrixXd& safe);
   /// Sets the solver's multipliers (if enabled and available) before a solve, with the carried
   /// penalties or (withPenalties false) the solver's initial penalty.
   void applyMultipliers(ddp::ConstrainedDdpSolver& solver, bool enabled, bool withPenalties);
-  /// After a cycle: the plan applied, and the result of its solve (copied without allocation).
-  void shiftFrom(const MatrixXd& applied, const ddp::SolverResult& result);
+  /// After a cycle: the plan applied, how many of its leading knots a solve planned, and the
+  /// result of its solve (copied without allocation).
+  void shiftFrom(const MatrixXd& applied, int plannedKnots, const ddp::SolverResult& result);
   /// The multipliers and penalties of a solve from the first cycle's own state (a plan made
   /// before the start), unshifted: the first solve then starts where that one ended.
   void takeMultipliers(const ddp::SolverResult& result);
   const MatrixXd& controls() const { return controls_; }  ///< the next solve's initial controls
-  const MatrixXd& applied() const { return applied_; }    ///< the plan applied last, shifted
+  /// The plan applied last, shifted: its first appliedKnots() columns planned, the rest the
+  /// safe control.
+  const MatrixXd& applied() const { return applied_; }
+  int appliedKnots() const { return appliedKnots_; }
 
  private:
-  MatrixXd controls_, applied_, multipliers_, penalties_, initialPenalties_;
+  MatrixXd controls_, applied_, safe_, multipliers_, penalties_, initialPenalties_;
+  int appliedKnots_;
   bool hasMultipliers_ = false;
 };
 
@@ -102,6 +110,9 @@ class RecedingHorizonController {
   /// ControllerStatusBits of the cycles so far.
   int status() const { return status_; }
   int cycles() const { return cycles_; }
+  /// Fallback cycles (isFallback) in a row up to the last one, and the longest such run so far.
+  int consecutiveFallbacks() const { return consecutiveFallbacks_; }
+  int longestFallbackRun() const { return longestFallbackRun_; }
   ddp::ConstrainedDdpSolver& solver() { return solver_; }
   const ddp::ConstrainedDdpSolver& solver() const { return solver_; }
 
@@ -116,7 +127,7 @@ class RecedingHorizonController {
   VectorXd initial_, u_;
   bool warmFromPlan_;
   CycleOutcome outcome_ = CycleOutcome::Converged;
-  int status_ = 0, cycles_ = 0;
+  int status_ = 0, cycles_ = 0, consecutiveFallbacks_ = 0, longestFallbackRun_ = 0;
 };
 
 }  // namespace gpcddp::mpc

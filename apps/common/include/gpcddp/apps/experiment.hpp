@@ -56,7 +56,10 @@ struct MethodOutcome {
   int solverIssueRealizations = 0;  ///< some solve failed or ended infeasible (status 1)
   int nonFiniteRealizations = 0;    ///< non-finite state or control (status 2): in no statistic
   /// Receding-horizon methods: how many cycles ended with each mpc::CycleOutcome (0..4).
-  std::array<long, 5> cycleOutcomes{};
+  std::array<long, mpc::kCycleOutcomes> cycleOutcomes{};
+  /// Receding-horizon methods: the longest run of consecutive fallback cycles of a realization
+  /// (mpc::longestFallbackRun), the largest over the realizations.
+  int longestFallbackRun = 0;
   bool hasPlan = false;
   OpenLoopPlan plan;                          ///< gpc_cddp only
   std::vector<apps::CyclePrediction> cycles;  ///< gpc_mpc_cddp, realization 0

@@ -38,6 +38,10 @@ class RecedingHorizonInstance : public montecarlo::ControllerInstance {
  public:
   int status() const override { return loop().status(); }
   int cycleOutcome() const override { return static_cast<int>(loop().outcome()); }
+  montecarlo::CycleReport cycleReport() const override {
+    const ddp::SolverResult& r = loop().lastResult();
+    return {r.iterations, r.maxViolation, r.relativeStationarity};
+  }
   /// The solve of the last control() call (iterations, timing breakdown, ...).
   const ddp::SolverResult& lastResult() const { return loop().lastResult(); }
 
