@@ -324,17 +324,20 @@ TEST(ExperimentApps, ScenariosAboveTheResourceLimitsRunWithForce) {
   fs::remove(out);
 }
 
-// Bad physics at the edge of what is accepted (states and noise of 10^6, a goal 10^6 m away, a
-// wheel base whose normal tail reaches below 0 and is redrawn): every float dataset and attribute
-// of the file is finite.
+// Bad physics at the edge of what is accepted (states and noise of 10^6, a goal 10^6 m from the
+// obstacles, a wheel base whose normal tail reaches below 0 and is redrawn): every float dataset
+// and attribute of the file is finite.
 TEST(ExperimentApps, BadPhysicsRunsWriteNoNonFiniteValue) {
   const std::vector<std::pair<std::string, std::function<void(json&)>>> cases = {
-      {"x0 1e6", [](json& j) { j["x0"][0] = 1e6; }},
+      {"x0 and goal 1e6 m out",
+       [](json& j) {
+         j["x0"][0] = 1e6;
+         j["x_goal"][0] = 1e6 - 3.0;
+       }},
       {"noise 1e6",
        [](json& j) {
          j["measurement_noise_std"] = {1e6, 1e6, 1e6};
        }},
-      {"goal 1e6 m away", [](json& j) { j["x_goal"][0] = 1e6; }},
       {"wide wheel base", [](json& j) { j["parameters"][0]["variance"] = 0.0016; }},
   };
   const fs::path out = scratch() / "bad_physics.h5";
@@ -351,6 +354,49 @@ TEST(ExperimentApps, BadPhysicsRunsWriteNoNonFiniteValue) {
     EXPECT_TRUE(bad.empty()) << label << ": " << bad.front();
   }
   fs::remove(out);
+}
+
+// A goal that the model's top speed cannot reach within N (here 20 m/s, 1.2 s: at most 24 m, the
+// straight line; and a goal walled in) is refused before the run, naming the field, with exit 2
+// and no file; N raised to the knots the message asks for runs.
+TEST(ExperimentApps, UnreachableGoalsAreRefusedBeforeTheRun) {
+  const fs::path out = scratch() / "unreachable.h5";
+  fs::remove(out);
+  json j = defaultScenario("wheeled_robot");
+  j["x_goal"] = {30.0, 0.0, 0.0};
+  auto o = runApp(kRobot,
+                  "--config " + writeScenario(j, "unreachable.json").string() +
+                      " --realizations 1 --method mpc_cddp --out " + out.string(),
+                  scratch());
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.stderrText.find("field 'N' = 60 knots (1.2 s) is too short to reach x_goal"),
+            std::string::npos)
+      << o.stderrText;
+  EXPECT_NE(o.stderrText.find("at least 75 knots"), std::string::npos) << o.stderrText;
+  EXPECT_FALSE(fs::exists(out));
+  j["N"] = 75;
+  o = runApp(kRobot,
+             "--config " + writeScenario(j, "unreachable.json").string() +
+                 " --realizations 1 --method mpc_cddp --out " + out.string(),
+             scratch());
+  EXPECT_EQ(o.status, 0) << o.stderrText;
+  fs::remove(out);
+  // Walled in by a ring of discs: no collision-free way at all.
+  j = defaultScenario("wheeled_robot");
+  j["obstacles"] = json::array();
+  for (int i = 0; i < 12; ++i) {
+    const double a = 2.0 * std::numbers::pi * i / 12.0;
+    j["obstacles"].push_back({{"center", {3.0 + 0.6 * std::cos(a), 3.0 + 0.6 * std::sin(a)}},
+                              {"radius", 0.2}});
+  }
+  o = runApp(kRobot,
+             "--config " + writeScenario(j, "unreachable.json").string() +
+                 " --realizations 1 --method mpc_cddp --out " + out.string(),
+             scratch());
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.stderrText.find("field 'x_goal' cannot be reached from x0"), std::string::npos)
+      << o.stderrText;
+  EXPECT_FALSE(fs::exists(out));
 }
 
 // The robot's Monte Carlo s(p) with the default file's options (scrambled Sobol', M = 16384,
@@ -457,9 +503,44 @@ TEST(ExperimentApps, RobotReproducesThePapersStoryAtThreeSeeds) {
     EXPECT_EQ(r.shape("/gpc_mpc_cddp/realizations/cycle_outcome"),
               (std::vector<std::size_t>{20, 60}));
     EXPECT_EQ(std::count(outcome.begin(), outcome.end(), 4), 0);
+    // Per cycle: the solve's iterations within the budget (15; the plan before the start warm-
+    // starts the first cycle), and a plan applied as the solve's own (outcomes 0, 1) predicted
+    // feasible to the MPC tolerance; the longest fallback run as the outcomes give it.
+    const auto iterations = r.readIntegers("/gpc_mpc_cddp/realizations/cycle_iterations");
+    const auto violation = r.readFlat("/gpc_mpc_cddp/realizations/cycle_violation");
+    ASSERT_EQ(iterations.size(), outcome.size());
+    ASSERT_EQ(violation.size(), outcome.size());
+    for (std::size_t i = 0; i < outcome.size(); ++i) {
+      EXPECT_LE(iterations[i], 15) << i;
+      if (outcome[i] <= 1) {
+        EXPECT_LE(violation[i], 1e-4) << i;
+      }
+    }
+    const auto longest = r.readIntegers("/gpc_mpc_cddp/realizations/longest_fallback_run");
+    ASSERT_EQ(longest.size(), 20u);
+    for (std::size_t j = 0; j < 20; ++j) {
+      long run = 0, most = 0;
+      for (std::size_t k = 0; k < 60; ++k) {
+        run = outcome[60 * j + k] >= 2 ? run + 1 : 0;
+        most = std::max(most, run);
+      }
+      EXPECT_EQ(longest[j], most) << j;
+    }
+    // Nothing runs away: every realization ends inside the box spanned by start, goal and the
+    // obstacles, grown by 1 m.
+    const auto x = r.readFlat("/gpc_mpc_cddp/realizations/x");
+    for (std::size_t j = 0; j < 20; ++j) {
+      const double px = x[(61 * j + 60) * 3], py = x[(61 * j + 60) * 3 + 1];
+      EXPECT_GT(px, -1.0) << j;
+      EXPECT_LT(px, 4.0) << j;
+      EXPECT_GT(py, -1.0) << j;
+      EXPECT_LT(py, 4.0) << j;
+    }
     if (seed != 3) continue;
-    // Layout details of the contract.
-    EXPECT_FALSE(r.exists("/scenario/guide"));  // the robot's default scenario has none
+    // Layout details of the contract. The default gPC MPC follows a guide path (the straight
+    // line's target wherever it sees the goal); the deterministic MPC tracks the goal.
+    ASSERT_TRUE(r.exists("/scenario/guide"));
+    EXPECT_EQ(r.readStringAttribute("/scenario/guide", "methods"), "gpc_mpc_cddp");
     EXPECT_EQ(r.shape("/gpc_mpc_cddp/realizations/x"), (std::vector<std::size_t>{20, 61, 3}));
     EXPECT_EQ(r.shape("/gpc_mpc_cddp/realizations/u"), (std::vector<std::size_t>{20, 60, 2}));
     EXPECT_EQ(r.shape("/gpc_mpc_cddp/cycles/mean"), (std::vector<std::size_t>{60, 11, 3}));

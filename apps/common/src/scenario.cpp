@@ -605,19 +605,26 @@ void parseSolver(const Reader& in, const json& root, apps::ExperimentSpec& s) {
   }
 }
 
+// The guide path is part of the default gPC MPC: it changes a cycle's target only where the
+// straight line to the goal is blocked (guideTarget), so it is planned unless the scenario
+// switches it off. A scenario without a "guide" section whose layout has no path keeping the
+// default clearance gets the path that keeps what the gaps allow (clearance 0); a layout with no
+// collision-free path at all is refused: its goal cannot be reached.
 void parseGuide(const Reader& in, const json& root, apps::ExperimentSpec& s) {
-  if (in.has(root, "guide")) {
+  const bool given = in.has(root, "guide");
+  bool enabled = true;
+  // Which receding-horizon methods follow it (default: the gPC MPC; the paper's deterministic
+  // baseline tracks the goal unless asked to follow).
+  bool forGpc = true, forDeterministic = false;
+  if (given) {
     const json& g = root["guide"];
     in.onlyKeys(g, "guide", {"enabled", "methods", "clearance", "resolution", "lookahead"});
-    bool enabled = true;
     if (in.has(g, "enabled")) {
       if (!g["enabled"].is_boolean()) in.fail("guide.enabled", "must be true or false");
       enabled = g["enabled"].get<bool>();
     }
     if (in.has(g, "clearance"))
       s.guideSettings.clearance = in.number(g, "clearance", "guide.clearance", 0.0, 1e3);
-    // Which receding-horizon methods follow it (default: both).
-    bool forGpc = true, forDeterministic = true;
     if (in.has(g, "methods")) {
       const std::vector<std::string> allowed{"gpc_mpc_cddp", "mpc_cddp"};
       const json& methods = g["methods"];
@@ -636,23 +643,57 @@ void parseGuide(const Reader& in, const json& root, apps::ExperimentSpec& s) {
       s.guideSettings.resolution = in.number(g, "resolution", "guide.resolution", 1e-3, 1.0);
     if (in.has(g, "lookahead"))
       s.guideSettings.lookahead = in.number(g, "lookahead", "guide.lookahead", 0.0, 1e6);
-    if (enabled) {
-      std::shared_ptr<const mpc::GuidePath> path;
-      try {
-        path = apps::makeGuidePath(s);
-      } catch (const std::invalid_argument& e) {
-        in.fail("guide.resolution", std::string("is too fine for this layout (") + e.what() + ")");
-      }
-      if (!path)
-        in.fail("guide",
-                "finds no path from x0 to x_goal that keeps guide.clearance = " +
-                    str(s.guideSettings.clearance) +
-                    " from the obstacles at guide.resolution = " + str(s.guideSettings.resolution) +
-                    " (a finer resolution or a smaller clearance may find one)");
-      if (forGpc) s.guidePath = path;
-      if (forDeterministic) s.deterministicGuidePath = path;
-    }
   }
+  if (!enabled) return;
+  // A default guide on a layout too large for its grid plans on a coarser one instead.
+  auto plan = [&] {
+    for (;;) try {
+        return apps::makeGuidePath(s);
+      } catch (const std::invalid_argument& e) {
+        if (given || s.guideSettings.resolution > 1e6)
+          in.fail("guide.resolution",
+                  std::string("is too fine for this layout (") + e.what() + ")");
+        s.guideSettings.resolution *= 2.0;
+      }
+  };
+  std::shared_ptr<const mpc::GuidePath> path = plan();
+  if (!path && !given) {
+    s.guideSettings.clearance = 0.0;
+    path = plan();
+    if (!path)
+      in.fail("x_goal", "cannot be reached from x0: no collision-free path around the obstacles "
+                        "(on a grid of resolution " + str(s.guideSettings.resolution) + " m)");
+  }
+  if (!path)
+    in.fail("guide",
+            "finds no path from x0 to x_goal that keeps guide.clearance = " +
+                str(s.guideSettings.clearance) + " from the obstacles at guide.resolution = " +
+                str(s.guideSettings.resolution) +
+                " (a finer resolution or a smaller clearance may find one)");
+  if (forGpc) s.guidePath = path;
+  if (forDeterministic) s.deterministicGuidePath = path;
+}
+
+// A goal farther along the way (the guide path, else the straight line) than the model's top
+// speed at the mean parameters covers in N dt: no controller can arrive, so the run is refused
+// before it starts.
+void requireReachableWithinHorizon(const Reader& in, const apps::ExperimentSpec& s) {
+  Eigen::VectorXd mean(static_cast<Eigen::Index>(s.parameters.size()));
+  for (std::size_t i = 0; i < s.parameters.size(); ++i)
+    mean[static_cast<Eigen::Index>(i)] = s.parameters[i].mean();
+  const double top = s.model->maxSpeed(mean, s.controlLower, s.controlUpper);
+  if (!std::isfinite(top)) return;
+  const auto& guide = s.anyGuidePath();
+  const double way = guide ? guide->length()
+                           : (s.positionOf(s.goal) - s.positionOf(s.meanInitialState())).norm();
+  const double time = s.horizon * s.dt;
+  if (way > top * time)
+    in.fail("N", "= " + std::to_string(s.horizon) + " knots (" + str(time) +
+                     " s) is too short to reach x_goal: the way there is " + str(way) +
+                     " m long and the model's top speed within control_bounds is " + str(top) +
+                     " m/s at the mean parameters (at least " +
+                     std::to_string(static_cast<long>(std::ceil(way / (top * s.dt)))) +
+                     " knots are needed)");
 }
 
 // A parser callback that refuses a key given twice in one object (nlohmann keeps the last one
@@ -870,6 +911,7 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
           ? in.vector(root, "measurement_noise_std", "measurement_noise_std", n, 0.0, kMaxState)
           : Eigen::VectorXd::Zero(n);
   parseGuide(in, root, s);
+  requireReachableWithinHorizon(in, s);
   if (in.has(root, "goal_tolerance"))
     s.goalTolerance = in.number(root, "goal_tolerance", "goal_tolerance", 0.0, 1e6, true);
   if (in.has(root, "realizations"))

@@ -1,5 +1,6 @@
 #include "gpcddp/ddp/models/wheeled_robot.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -69,6 +70,14 @@ void parameterJacobianFromTerms(const RobotTerms& t, const ConstVectorRef& u, do
 WheeledRobot::WheeledRobot(double dt) : dt_(dt) {
   if (!std::isfinite(dt) || dt <= 0.0)
     throw std::invalid_argument("WheeledRobot: dt must be finite and > 0");
+}
+
+double WheeledRobot::maxSpeed(const ConstVectorRef& zeta, const ConstVectorRef& lower,
+                              const ConstVectorRef& upper) const {
+  const double rR = std::abs(zeta[1]), rL = std::abs(zeta[2]);
+  const double uR = std::max(std::abs(lower[0]), std::abs(upper[0]));
+  const double uL = std::max(std::abs(lower[1]), std::abs(upper[1]));
+  return 0.5 * (rR * uR + rL * uL);
 }
 
 void WheeledRobot::calc(const ConstVectorRef& x, const ConstVectorRef& u,

@@ -40,6 +40,13 @@ class ParametricModel {
   virtual std::vector<std::string> parameterUnits() const;
   /// The valid values of parameter i (default: all reals).
   virtual ParameterDomain parameterDomain(int /*i*/) const { return {}; }
+  /// The largest speed [position units / s] the position can move at with controls in
+  /// [lower, upper] and parameters zeta, used to refuse goals that no plan can reach within the
+  /// horizon; infinity (the default) where the model bounds none or does not say.
+  virtual double maxSpeed(const ConstVectorRef& /*zeta*/, const ConstVectorRef& /*lower*/,
+                          const ConstVectorRef& /*upper*/) const {
+    return std::numeric_limits<double>::infinity();
+  }
 
   /// xNext = f(x, u; zeta). Must not allocate.
   virtual void calc(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& zeta,

@@ -29,6 +29,9 @@ class WheeledRobot final : public ParametricModel {
   std::vector<std::string> controlUnits() const override { return {"rad/s", "rad/s"}; }
   std::vector<std::string> parameterUnits() const override { return {"m", "m", "m"}; }
   double dt() const { return dt_; }
+  /// |v| = |r_R u_1 + r_L u_2| / 2 at its largest over the control box.
+  double maxSpeed(const ConstVectorRef& zeta, const ConstVectorRef& lower,
+                  const ConstVectorRef& upper) const override;
 
   void calc(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& zeta,
             VectorRef xNext) const override;
