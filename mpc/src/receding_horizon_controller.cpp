@@ -102,6 +102,8 @@ RecedingHorizonController::RecedingHorizonController(
       u_(VectorXd::Zero(solver_.problem().controlSize())),
       warmFromPlan_(initialPlan != nullptr) {
   if (!reset_) throw std::invalid_argument("RecedingHorizonController: no reset policy");
+  if (!(cycle_.acceptanceTolerance >= 0.0))
+    throw std::invalid_argument("RecedingHorizonController: acceptanceTolerance must be >= 0");
   if (cycle_.firstMaxIterations < 1 || regularMaxIterations_ < 1)
     throw std::invalid_argument(
         "RecedingHorizonController: firstMaxIterations and the solver's maxIterations must be >= "
@@ -124,8 +126,9 @@ const VectorXd& RecedingHorizonController::control(const VectorXd& measured) {
   solver_.options().maxIterations = previous ? regularMaxIterations_ : cycle_.firstMaxIterations;
   const ddp::SolverResult& r = solver_.solve(initial_, warm_.controls());
   // The previous plan: the last cycle's, shifted, or the plan made before the start.
-  outcome_ = selector_.select(solver_, initial_, previous ? &warm_.applied() : nullptr,
-                              warm_.appliedKnots(), safe_, solver_.options().constraintTolerance);
+  outcome_ = selector_.select(
+      solver_, initial_, previous ? &warm_.applied() : nullptr, warm_.appliedKnots(), safe_,
+      std::max(cycle_.acceptanceTolerance, solver_.options().constraintTolerance));
   if (outcome_ == CycleOutcome::LeastViolation) status_ |= kUnsafeCycle;
   consecutiveFallbacks_ = isFallback(outcome_) ? consecutiveFallbacks_ + 1 : 0;
   longestFallbackRun_ = std::max(longestFallbackRun_, consecutiveFallbacks_);

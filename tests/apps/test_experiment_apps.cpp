@@ -505,7 +505,7 @@ TEST(ExperimentApps, RobotReproducesThePapersStoryAtThreeSeeds) {
     EXPECT_EQ(std::count(outcome.begin(), outcome.end(), 4), 0);
     // Per cycle: the solve's iterations within the budget (15; the plan before the start warm-
     // starts the first cycle), and a plan applied as the solve's own (outcomes 0, 1) predicted
-    // feasible to the MPC tolerance; the longest fallback run as the outcomes give it.
+    // feasible to the gPC MPC margin; the longest fallback run as the outcomes give it.
     const auto iterations = r.readIntegers("/gpc_mpc_cddp/realizations/cycle_iterations");
     const auto violation = r.readFlat("/gpc_mpc_cddp/realizations/cycle_violation");
     ASSERT_EQ(iterations.size(), outcome.size());
@@ -513,7 +513,7 @@ TEST(ExperimentApps, RobotReproducesThePapersStoryAtThreeSeeds) {
     for (std::size_t i = 0; i < outcome.size(); ++i) {
       EXPECT_LE(iterations[i], 15) << i;
       if (outcome[i] <= 1) {
-        EXPECT_LE(violation[i], 1e-4) << i;
+        EXPECT_LE(violation[i], 1e-2) << i;  // the gPC MPC margin
       }
     }
     const auto longest = r.readIntegers("/gpc_mpc_cddp/realizations/longest_fallback_run");
@@ -678,9 +678,15 @@ TEST(ExperimentApps, RobotWithAnUncertainPoseKeepsItsChanceConstraints) {
 }
 
 TEST(ExperimentApps, StressLayoutsKeepThePerKnotCollisionBound) {
-  // The stress suite's small version: 3 generated layouts (an obstacle across the straight line
-  // in each) x R = 20, at three realization seeds; gPC MPC CDDP keeps every knot's collision
-  // rate within 1 - p in every layout.
+  // The stress suite's small version: 3 generated layouts (as a user edits the shipped scenario:
+  // a disc or a narrow pair across the straight line, everything else as shipped) x R = 20, at
+  // three realization seeds. gPC MPC CDDP keeps every knot's collision rate within 1 - p in every
+  // layout and run, reaches the goal in at least 0.85 of each layout's 60 realizations (the
+  // suite's claim is 0.9 over 100; 0.85 of 60 fails with probability below 2 % at a true 0.95),
+  // falls back in at most 5 % of its cycles in the median run, and no realization ends outside
+  // the box spanned by start, goal and obstacles grown by 1 m.
+  Eigen::Vector3d reached = Eigen::Vector3d::Zero();
+  std::vector<double> fallbackShares;
   for (int seed : {1, 2, 3}) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     const fs::path out = scratch() / ("sweep" + std::to_string(seed) + ".h5");
@@ -696,13 +702,42 @@ TEST(ExperimentApps, StressLayoutsKeepThePerKnotCollisionBound) {
     EXPECT_LE(knot.maxCoeff(), 0.05);
     const Eigen::VectorXd low = r.readVector("/sweep/gpc_mpc_cddp/max_knot_ci_low"),
                           high = r.readVector("/sweep/gpc_mpc_cddp/max_knot_ci_high");
+    const Eigen::VectorXd reach = r.readVector("/sweep/gpc_mpc_cddp/reach");
+    const auto counts = r.readIntegers("/sweep/gpc_mpc_cddp/cycle_outcome_counts");
+    const auto configs = r.readStrings("/sweep/config");
+    ASSERT_EQ(configs.size(), 3u);
+    ASSERT_EQ(counts.size(), 15u);
     for (Eigen::Index i = 0; i < 3; ++i) {
       EXPECT_LE(low[i], knot[i]);
       EXPECT_GE(high[i], knot[i]);
+      reached[i] += std::lround(20 * reach[i]);
+      const std::int64_t* c = &counts[static_cast<std::size_t>(5 * i)];
+      fallbackShares.push_back(static_cast<double>(c[2] + c[3] + c[4]) /
+                               static_cast<double>(c[0] + c[1] + c[2] + c[3] + c[4]));
+      // The box of start, goal and obstacles, grown by 1 m.
+      const json layout = json::parse(configs[static_cast<std::size_t>(i)]);
+      Eigen::Vector2d lo(layout["x0"][0], layout["x0"][1]), hi = lo;
+      auto grow = [&](double x, double y, double by) {
+        lo = lo.cwiseMin(Eigen::Vector2d(x - by, y - by));
+        hi = hi.cwiseMax(Eigen::Vector2d(x + by, y + by));
+      };
+      grow(layout["x_goal"][0], layout["x_goal"][1], 0.0);
+      for (const auto& ob : layout["obstacles"])
+        grow(ob["center"][0], ob["center"][1], ob["radius"].get<double>());
+      const auto x = r.readFlat("/layouts/" + std::to_string(i) + "/gpc_mpc_cddp/x");
+      const auto shape = r.shape("/layouts/" + std::to_string(i) + "/gpc_mpc_cddp/x");
+      ASSERT_EQ(shape[0], 20u);
+      for (std::size_t j = 0; j < 20; ++j) {
+        const double* end = &x[(j * shape[1] + shape[1] - 1) * shape[2]];
+        EXPECT_TRUE(end[0] > lo.x() - 1.0 && end[0] < hi.x() + 1.0 && end[1] > lo.y() - 1.0 &&
+                    end[1] < hi.y() + 1.0)
+            << "layout " << i << " realization " << j;
+      }
     }
-    EXPECT_EQ(r.readStrings("/sweep/config").size(), 3u);
-    EXPECT_EQ(r.shape("/layouts/0/gpc_mpc_cddp/x")[0], 20u);
   }
+  for (int i = 0; i < 3; ++i) EXPECT_GE(reached[i], 51) << "layout " << i;  // 0.85 of 60
+  std::sort(fallbackShares.begin(), fallbackShares.end());
+  EXPECT_LE(fallbackShares[fallbackShares.size() / 2], 0.05);
 }
 
 TEST(ExperimentApps, SweepSavesLayoutFilesThatRerunTheirRow) {
@@ -774,6 +809,7 @@ TEST(ExperimentApps, SameSeedSameDatasetsForOneAndTwoThreads) {
 // collides nowhere.
 TEST(ExperimentApps, QuadrotorMpcReachesAndEndsTighterThanOpenLoopOverThreeSeeds) {
   int reached = 0, realizations = 0;
+  Eigen::Vector2d spreadSquares = Eigen::Vector2d::Zero();  // gPC MPC, open loop
   long leastViolation = 0, cycles = 0;
   for (int seed : {2, 3, 4}) {
     SCOPED_TRACE("seed " + std::to_string(seed));
@@ -812,7 +848,8 @@ TEST(ExperimentApps, QuadrotorMpcReachesAndEndsTighterThanOpenLoopOverThreeSeeds
     const FinalStats ol = finalStats("gpc_cddp"), mpc = finalStats("gpc_mpc_cddp"),
                      det = finalStats("mpc_cddp");
     EXPECT_LT(mpc.meanDistance, ol.meanDistance);
-    EXPECT_LT(mpc.spread, ol.spread);
+    // The spreads pooled over the seeds: 4 realizations of one seed may all end close.
+    spreadSquares += Eigen::Vector2d(mpc.spread * mpc.spread, ol.spread * ol.spread);
     for (const FinalStats* s : {&ol, &mpc, &det}) EXPECT_LT(s->tilt, std::numbers::pi / 2);
     EXPECT_LT(mpc.deepest, 0.5);
     EXPECT_LT(det.deepest, 0.5);
@@ -838,6 +875,7 @@ TEST(ExperimentApps, QuadrotorMpcReachesAndEndsTighterThanOpenLoopOverThreeSeeds
       expectRealizationsReproducible(r, m, quad);
   }
   EXPECT_GE(reached, realizations - 2) << reached << " of " << realizations << " within 0.3 m";
+  EXPECT_LT(spreadSquares[0], spreadSquares[1]) << "the gPC MPC ends tighter than the open loop";
   // Cycles without a plan that keeps the roll and pitch chance constraints: 0.01-0.02 % at
   // R = 100 (seeds 1-3), 3-5 % before the guide's lookahead; at most 1 % of the 1200 here.
   EXPECT_LE(leastViolation, cycles / 100) << leastViolation << " of " << cycles;

@@ -116,8 +116,8 @@ TEST(ScenarioSchema, UnknownKeysAreNamedWithTheNearestValidOne) {
     j["state_bounds"][1]["lower"] = -0.01;
     j["state_bounds"][1]["upper"] = 0.01;
   }));
-  EXPECT_NE(narrow.find("'state_bounds[1]' must be wider than twice the solver's constraint "
-                        "tolerance 0.01 (upper - lower > 0.02)"),
+  EXPECT_NE(narrow.find("'state_bounds[1]' must be wider than twice the solvers' constraint "
+                        "tolerance or margin 0.01 (upper - lower > 0.02)"),
             std::string::npos)
       << narrow;
   const std::string inverted = refusal(edited("quadrotor.json", [](json& j) {
@@ -139,10 +139,25 @@ TEST(ScenarioSchema, UnknownKeysAreNamedWithTheNearestValidOne) {
     j["solver"]["mpc_constraint_tolerance"] = 1.0;
     j["obstacles"][0]["radius"] = 1.0;
   }));
-  EXPECT_NE(grown.find("'obstacles[0]' grown by the solver's constraint tolerance 1 (radius 2) "
-                       "contains the start x0"),
+  EXPECT_NE(grown.find("'obstacles[0]' grown by the solvers' constraint tolerance or margin 1 "
+                       "(radius 2) contains the start x0"),
             std::string::npos)
       << grown;
+  // ... and by the receding horizon's margin, read from the scenario (default 1e-2).
+  const std::string margin = refusal(edited("quadrotor.json", [](json& j) {
+    j["solver"]["mpc_constraint_margin"] = 0.9;
+    j["obstacles"][0]["radius"] = 1.0;
+  }));
+  EXPECT_NE(margin.find("'obstacles[0]' grown by the solvers' constraint tolerance or margin 0.9 "
+                        "(radius 1.9) contains the start x0"),
+            std::string::npos)
+      << margin;
+  EXPECT_NE(refusal(edited("quadrotor.json",
+                           [](json& j) { j["solver"]["mpc_constraint_margin"] = 2.0; }))
+                .find("'solver.mpc_constraint_margin' = 2 is out of range: allowed [0, 1]"),
+            std::string::npos);
+  EXPECT_DOUBLE_EQ(parseScenario(dataFile("wheeled_robot.json"), "", "test").spec.mpcMargin(),
+                   1e-2);
 }
 
 TEST(ScenarioSchema, DuplicateKeysAreRefusedAtAnyDepth) {

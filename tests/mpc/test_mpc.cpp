@@ -67,7 +67,8 @@ TEST(RecedingHorizon, FirstCycleMatchesAnIndependentGpcCddpSolveAndResetsTheSpre
   controller.control(0, x, u);
   // The same problem solved directly.
   auto system = apps::makeGpcSystem(spec, apps::GermSet::RecedingHorizon);
-  apps::GpcPlanner planner(spec, system, spec.predictionHorizon, spec.mpcSolver, 5);
+  apps::GpcPlanner planner(spec, system, spec.predictionHorizon, spec.mpcSolver, 5, nullptr,
+                           spec.mpcMargin());
   planner.solver().options().maxIterations = spec.mpcFirstMaxIterations;
   const ddp::SolverResult& r =
       planner.solve(system->deterministicCoefficients(x), MatrixXd::Zero(2, 10));

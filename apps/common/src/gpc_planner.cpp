@@ -85,21 +85,23 @@ std::shared_ptr<ddp::GpcChanceConstraints> makeConstraints(
 
 GpcProblem::GpcProblem(const ExperimentSpec& spec, std::shared_ptr<const ddp::GpcSystem> system,
                        int horizon, const ddp::SolverOptions& options, std::uint64_t seed,
-                       const ddp::ConfidenceScaling* germs)
+                       const ddp::ConfidenceScaling* germs, double margin)
     : system_(std::move(system)),
       cost_(ddp::makeExpectedCost(*system_, spec.stateWeight, spec.terminalWeight,
                                   spec.controlWeight, spec.goal)),
       expandedTarget_(VectorXd::Zero(system_->expandedSize())),
       scaling_(spec.obstacles.empty() ? nullptr
                                       : makeScaling(spec, *system_, options, seed, germs)),
-      constraints_(makeConstraints(spec, system_, scaling_, options.constraintTolerance)) {
+      constraints_(makeConstraints(spec, system_, scaling_,
+                                   std::max(margin, options.constraintTolerance))) {
   if (spec.controlReference.size() > 0) cost_->setControlReference(spec.controlReference);
   problem_.dynamics = std::make_shared<ddp::GpcDynamics>(system_);
   problem_.cost = cost_;
   if (constraints_) problem_.constraints.push_back(constraints_);
   if (!spec.stateBounds.empty())
     problem_.constraints.push_back(std::make_shared<ddp::GpcStateBoundConstraints>(
-        system_, ddp::tightenedStateBounds(spec.stateBounds, options.constraintTolerance),
+        system_,
+        ddp::tightenedStateBounds(spec.stateBounds, std::max(margin, options.constraintTolerance)),
         spec.probability));
   problem_.controlLower = spec.controlLower;
   problem_.controlUpper = spec.controlUpper;
@@ -113,8 +115,8 @@ void GpcProblem::setTarget(const VectorXd& x) {
 
 GpcPlanner::GpcPlanner(const ExperimentSpec& spec, std::shared_ptr<const ddp::GpcSystem> system,
                        int horizon, const ddp::SolverOptions& options, std::uint64_t seed,
-                       const ddp::ConfidenceScaling* germs)
-    : problem_(spec, std::move(system), horizon, options, seed, germs),
+                       const ddp::ConfidenceScaling* germs, double margin)
+    : problem_(spec, std::move(system), horizon, options, seed, germs, margin),
       solver_(problem_.problem(), options) {}
 
 const ddp::SolverResult& GpcPlanner::solve(const VectorXd& X0, const MatrixXd& controls) {
@@ -133,12 +135,21 @@ VectorXd guideTarget(const ExperimentSpec& spec, const mpc::GuidePath& guide, co
   const mpc::GuidePathSettings& settings = spec.guideSettings;
   const VectorXd z = spec.positionOf(state);
   progress = guide.project(z, progress);
-  const VectorXd carrot =
-      guide.pointAt(guide.visibleAhead(z, progress, spec.obstacles, 0.5 * settings.clearance,
-                                       settings.resolution, settings.lookahead));
+  const double ahead = guide.visibleAhead(z, progress, spec.obstacles, settings.clearance,
+                                          settings.resolution, settings.lookahead);
+  const VectorXd carrot = guide.pointAt(ahead);
+  // The target lies in the carrot's direction at the whole remaining way's distance (through
+  // the carrot, then along the path): the quadratic cost then pulls as hard as the goal would
+  // at that distance, instead of slowing down for the corner; where the goal is in sight it is
+  // the goal itself.
+  // A lookahead bounds that distance as it bounds the carrot's.
+  const double sight = (carrot - z).norm();
+  double remaining = sight + guide.length() - ahead;
+  if (settings.lookahead > 0.0) remaining = std::min(remaining, std::max(sight, settings.lookahead));
+  const VectorXd aim = sight > 1e-9 ? VectorXd(z + (remaining / sight) * (carrot - z)) : carrot;
   VectorXd target = spec.goal;
-  for (Eigen::Index a = 0; a < carrot.size(); ++a)
-    target[spec.positions[static_cast<std::size_t>(a)]] = carrot[a];
+  for (Eigen::Index a = 0; a < aim.size(); ++a)
+    target[spec.positions[static_cast<std::size_t>(a)]] = aim[a];
   return target;
 }
 

@@ -11,6 +11,13 @@
 namespace gpcddp::apps {
 namespace {
 
+// The gPC MPC's cycles accept plans up to its back-off margin (its radii are grown by it).
+mpc::RecedingHorizonOptions gpcCycleOptions(const ExperimentSpec& spec) {
+  mpc::RecedingHorizonOptions o = spec.recedingHorizonOptions();
+  o.acceptanceTolerance = spec.mpcMargin();
+  return o;
+}
+
 bool hasNoise(const ExperimentSpec& spec) {
   return spec.measurementNoiseStd.size() > 0 && spec.measurementNoiseStd.maxCoeff() > 0.0;
 }
@@ -49,7 +56,8 @@ GpcMpcController::GpcMpcController(const ExperimentSpec& spec, std::uint64_t see
                                    const ddp::ConfidenceScaling* germs)
     : RecedingHorizonInstance(spec, seed, realization),
       system_(makeGpcSystem(spec, GermSet::RecedingHorizon)),
-      problem_(spec, system_, spec.predictionHorizon, spec.mpcSolver, seed, germs),
+      problem_(spec, system_, spec.predictionHorizon, spec.mpcSolver, seed, germs,
+               spec.mpcMargin()),
       // Reset: mean := measurement, higher coefficients := 0 (or the measurement-noise terms).
       controller_(
           problem_.problem(), spec.mpcSolver,
@@ -57,7 +65,7 @@ GpcMpcController::GpcMpcController(const ExperimentSpec& spec, std::uint64_t see
             X0 = system->initialCoefficients(measured);
           },
           initialControls(spec, spec.predictionHorizon), safeControls(spec, spec.predictionHorizon),
-          spec.recedingHorizonOptions(), initialPlan),
+          gpcCycleOptions(spec), initialPlan),
       cycles_(cycles) {}
 
 double GpcMpcController::control(int k, const VectorXd& x, VectorXd& u) {
@@ -148,7 +156,8 @@ GpcMpcPolicy::GpcMpcPolicy(const ExperimentSpec& spec, std::uint64_t seed,
   // cycle, which refreshes once on that trajectory, starts from converged multipliers. Refreshed
   // once, on the cold start's standstill (no spread: s = 0), the plan ignored the uncertainty.
   options.refreshConstants = ddp::SolverOptions::ConstantsRefresh::EveryStep;
-  GpcPlanner planner(spec, system, spec.predictionHorizon, options, seed, germs_.get());
+  GpcPlanner planner(spec, system, spec.predictionHorizon, options, seed, germs_.get(),
+                     spec.mpcMargin());
   double progress = 0.0;
   if (spec.guidePath) planner.setTarget(guideTarget(spec, *spec.guidePath, spec.x0, progress));
   const ddp::SolverResult& r = planner.solve(system->initialCoefficients(spec.x0),

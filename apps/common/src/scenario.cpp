@@ -555,7 +555,7 @@ void parseSolver(const Reader& in, const json& root, apps::ExperimentSpec& s) {
                 {"open_loop_max_iterations", "mpc_max_iterations", "mpc_first_max_iterations",
                  "stationarity_tolerance", "mpc_stationarity_tolerance",
                  "mpc_warm_start_multipliers", "mpc_warm_start_penalties", "mpc_keep_feasibility",
-                 "constraint_tolerance", "mpc_plan_before_start", "mpc_constraint_tolerance",
+                 "constraint_tolerance", "mpc_plan_before_start", "mpc_constraint_tolerance", "mpc_constraint_margin",
                  "penalty_init", "mpc_refresh_s_every_step", "open_loop_refresh_s"});
     if (in.has(sv, "open_loop_max_iterations"))
       s.openLoopSolver.maxIterations =
@@ -599,6 +599,9 @@ void parseSolver(const Reader& in, const json& root, apps::ExperimentSpec& s) {
     if (in.has(sv, "mpc_constraint_tolerance"))
       s.mpcSolver.constraintTolerance = in.number(
           sv, "mpc_constraint_tolerance", "solver.mpc_constraint_tolerance", 0.0, 1.0, true);
+    if (in.has(sv, "mpc_constraint_margin"))
+      s.mpcConstraintMargin = in.number(sv, "mpc_constraint_margin",
+                                        "solver.mpc_constraint_margin", 0.0, 1.0);
     if (in.has(sv, "penalty_init"))
       s.openLoopSolver.penaltyInit = s.mpcSolver.penaltyInit =
           in.number(sv, "penalty_init", "solver.penalty_init", 1e-6, 1e6, true);
@@ -839,13 +842,13 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
   parseStateBounds(in, root, *model, s);
   parseCostAndControls(in, root, s);
   parseSolver(in, root, s);
-  // The solvers narrow each bound by their constraint tolerance (ddp::tightenedStateBounds).
-  const double tolerance =
-      std::max(s.openLoopSolver.constraintTolerance, s.mpcSolver.constraintTolerance);
+  // The planners narrow each bound by their constraint tolerance or margin
+  // (ddp::tightenedStateBounds).
+  const double tolerance = std::max(s.openLoopSolver.constraintTolerance, s.mpcMargin());
   for (std::size_t b = 0; b < s.stateBounds.size(); ++b)
     if (!(s.stateBounds[b].upper - s.stateBounds[b].lower > 2.0 * tolerance))
       in.fail("state_bounds[" + std::to_string(b) + "]",
-              "must be wider than twice the solver's constraint tolerance " + str(tolerance) +
+              "must be wider than twice the solvers' constraint tolerance or margin " + str(tolerance) +
                   " (upper - lower > " + str(2.0 * tolerance) + ")");
   // ... and grow the obstacles by it: start and goal must stay outside the grown spheres too.
   // With uncertain initial states, the mean start (draws inside an obstacle count as collisions).
@@ -857,10 +860,10 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
     const double grown = s.obstacles[o].radius + tolerance;
     const std::string path = "obstacles[" + std::to_string(o) + "]";
     if ((start - s.obstacles[o].center).norm() <= grown)
-      in.fail(path, "grown by the solver's constraint tolerance " + str(tolerance) + " (radius " +
+      in.fail(path, "grown by the solvers' constraint tolerance or margin " + str(tolerance) + " (radius " +
                         str(grown) + ") contains " + startName);
     if ((goal - s.obstacles[o].center).norm() <= grown)
-      in.fail(path, "grown by the solver's constraint tolerance " + str(tolerance) + " (radius " +
+      in.fail(path, "grown by the solvers' constraint tolerance or margin " + str(tolerance) + " (radius " +
                         str(grown) + ") contains the goal x_goal");
   }
   if (in.has(root, "scaling")) {
@@ -1088,6 +1091,7 @@ std::string resolvedScenarioJson(const Scenario& sc) {
                   s.mpcSolver.refreshConstants == ddp::SolverOptions::ConstantsRefresh::EveryStep},
                  {"constraint_tolerance", s.openLoopSolver.constraintTolerance},
                  {"mpc_constraint_tolerance", s.mpcSolver.constraintTolerance},
+                 {"mpc_constraint_margin", s.mpcConstraintMargin},
                  {"mpc_plan_before_start", s.mpcPlanBeforeStart},
                  {"penalty_init", s.openLoopSolver.penaltyInit}};
   const montecarlo::MonteCarloScalingOptions& so = s.scalingOptions;

@@ -41,6 +41,11 @@ struct RecedingHorizonOptions {
   bool warmStartMultipliers = true;
   /// With warmStartMultipliers: carry the penalties too (else they restart at penaltyInit).
   bool warmStartPenalties = false;
+  /// The largest predicted violation of a plan the cycle applies (plan_selection.hpp), at
+  /// least the solver's constraintTolerance (the default 0 means just that). A problem whose
+  /// constraints are tightened by a back-off margin (radii grown, bounds narrowed) accepts up to
+  /// that margin: every plan applied then keeps the untightened constraints.
+  double acceptanceTolerance = 0.0;
 };
 
 /// Status bits of a controller's cycles so far (RecedingHorizonController::status()).

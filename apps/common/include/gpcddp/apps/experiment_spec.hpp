@@ -3,6 +3,7 @@
 // cost, solver budget): built from a scenario file, consumed by the experiment's planners and
 // controllers (gpc_planner.hpp, mpc_controllers.hpp). The library (mpc/) never sees it.
 
+#include <algorithm>
 #include <memory>
 #include <string>
 #include <vector>
@@ -105,6 +106,18 @@ struct ExperimentSpec {
   bool mpcWarmStartMultipliers = true;
   /// With mpcWarmStartMultipliers: carry the penalties too (else they restart at penaltyInit).
   bool mpcWarmStartPenalties = false;
+  /// The gPC MPC's back-off, in the constraints' units (m for obstacles, rad or the state's
+  /// unit for state bounds): its problems grow the radii and narrow the state bounds by
+  /// mpcMargin(), their solves converge within those to mpcSolver's constraint tolerance, and a
+  /// cycle applies a plan whose predicted violation of the grown constraints is at most
+  /// mpcMargin(): one that keeps the true chance constraints. A solve stopped by its budget a
+  /// little short of its tolerance then still gives a plan to apply. The deterministic MPC, the
+  /// paper's baseline, keeps the plain radii (grown by its solver's tolerance only).
+  double mpcConstraintMargin = 1e-2;
+  /// The margin in force: mpcConstraintMargin, at least the MPC solver's constraint tolerance.
+  double mpcMargin() const {
+    return std::max(mpcConstraintMargin, mpcSolver.constraintTolerance);
+  }
   /// The receding-horizon cycle's settings above, for mpc::RecedingHorizonController.
   mpc::RecedingHorizonOptions recedingHorizonOptions() const {
     mpc::RecedingHorizonOptions o;

@@ -46,11 +46,12 @@ std::shared_ptr<ddp::ConfidenceScaling> makeScaling(const ExperimentSpec& spec,
 /// reads between solves (the cost's target, the chance constraints' s(p)).
 class GpcProblem {
  public:
-  /// options: the solves' (their refresh policy selects the s(p) reuse, their tolerance grows
-  /// the radii); germs: as for makeScaling.
+  /// options: the solves' (their refresh policy selects the s(p) reuse); germs: as for
+  /// makeScaling; margin: the radii grow and the state bounds narrow by it, or by the options'
+  /// constraint tolerance where that is larger (the receding horizon's ExperimentSpec::mpcMargin).
   GpcProblem(const ExperimentSpec& spec, std::shared_ptr<const ddp::GpcSystem> system, int horizon,
              const ddp::SolverOptions& options, std::uint64_t seed,
-             const ddp::ConfidenceScaling* germs = nullptr);
+             const ddp::ConfidenceScaling* germs = nullptr, double margin = 0.0);
 
   /// Sets the desired state of every knot (deterministic, n entries: the mean terms of the
   /// expected cost's target), in place of spec.goal.
@@ -78,7 +79,7 @@ class GpcPlanner {
  public:
   GpcPlanner(const ExperimentSpec& spec, std::shared_ptr<const ddp::GpcSystem> system, int horizon,
              const ddp::SolverOptions& options, std::uint64_t seed,
-             const ddp::ConfidenceScaling* germs = nullptr);
+             const ddp::ConfidenceScaling* germs = nullptr, double margin = 0.0);
 
   /// Solves from expanded state X0 with the initial controls (m x horizon).
   const ddp::SolverResult& solve(const VectorXd& X0, const MatrixXd& controls);
@@ -101,10 +102,13 @@ class GpcPlanner {
 std::shared_ptr<const mpc::GuidePath> makeGuidePath(const ExperimentSpec& spec);
 
 /// The target of a receding-horizon cycle from state x along `guide` (one of the spec's):
-/// advances `progress` (arc length, never decreasing) to the projection of x's position and
-/// returns spec.goal with its positions replaced by the farthest guide point that x's position
-/// sees with half the guide's clearance (GuidePath::visibleAhead): the goal itself wherever the
-/// straight line to it is free, so that the guide changes nothing there.
+/// advances `progress` (arc length, never decreasing) to the projection of x's position, finds
+/// the farthest guide point that x's position sees with the guide's clearance (the carrot,
+/// GuidePath::visibleAhead: a gap the guide did not pass through is not looked through), and
+/// returns spec.goal with its positions replaced by the point in the carrot's direction at the
+/// remaining way's length (to the carrot, then along the path): a first-order model of the
+/// squared path distance to the goal, so that the tracking cost pulls as the goal would at that
+/// distance. Where the goal is in sight that point is the goal: the guide changes nothing there.
 VectorXd guideTarget(const ExperimentSpec& spec, const mpc::GuidePath& guide, const VectorXd& state,
                      double& progress);
 
