@@ -7,7 +7,11 @@
 <prefix>_table.png     per layout and method: reach and the largest per-knot collision rate with
                        its Clopper-Pearson 95 % interval, and the bound 1 - p
 
-usage: plot_sweep.py SWEEP.h5 [--out-prefix PREFIX] [--max-realizations K]
+usage: plot_sweep.py SWEEP.h5 [--out-prefix PREFIX] [--max-realizations K] [--markdown]
+  --markdown  also print the per-layout table of docs/experiments.md (gPC MPC CDDP: reach, the
+              largest per-knot collision rate with its interval, fallback share, step median and
+              largest, the farthest final distance from the goal; the deterministic MPC's reach
+              and collision rate) and the suite's criteria
 """
 import argparse
 import json
@@ -95,16 +99,50 @@ def table_figure(f, prefix):
     return name
 
 
+def markdown_table(f):
+    count = int(f["sweep"].attrs["layouts"])
+    g, d = f["sweep/gpc_mpc_cddp"], f["sweep/mpc_cddp"]
+    counts = g["cycle_outcome_counts"][:]
+    fallback = counts[:, 2:].sum(axis=1) / counts.sum(axis=1)
+    bound = 1.0 - json.loads(f["sweep/config"][0])["p"]
+    print("| layout | across the line | goal [m] | parameters | gPC MPC reach | max knot coll. "
+          "[95 % CI] | fallback | step median / max [ms] | farthest end [m] | MPC reach | "
+          "MPC max knot coll. |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    farthest_all = []
+    for i in range(count):
+        layout = f[f"layouts/{i}"]
+        scenario = json.loads(layout.attrs["config"])
+        goal = np.array(scenario["x_goal"][:2])
+        x = layout["gpc_mpc_cddp/x"][:]
+        farthest = float(np.linalg.norm(x[:, -1, :2] - goal, axis=1).max())
+        farthest_all.append(farthest)
+        print(f"| {i} | {scenario['layout']['kind']} | {np.linalg.norm(goal):.2f} | "
+              f"{scenario['parameters'][0]['distribution']} | {g['reach'][i]:.2f} | "
+              f"{g['max_knot_collision_rate'][i]:.2f} [{g['max_knot_ci_low'][i]:.2f}, "
+              f"{g['max_knot_ci_high'][i]:.2f}] | {fallback[i]:.3f} | "
+              f"{1e3 * g['median_solve_time'][i]:.2f} / {1e3 * g['max_solve_time'][i]:.1f} | "
+              f"{farthest:.2f} | {d['reach'][i]:.2f} | {d['max_knot_collision_rate'][i]:.2f} |")
+    reach = g["reach"][:]
+    print(f"\ngPC MPC CDDP: per-knot collision rate <= {bound:.2f} in "
+          f"{int((g['max_knot_collision_rate'][:] <= bound + 1e-12).sum())} of {count} layouts; "
+          f"reach >= 0.9 in {int((reach >= 0.9 - 1e-12).sum())}; median fallback share "
+          f"{np.median(fallback):.3f}; farthest end {max(farthest_all):.2f} m")
+
+
 def main(argv):
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("sweep")
     parser.add_argument("--out-prefix")
     parser.add_argument("--max-realizations", type=int, default=40)
+    parser.add_argument("--markdown", action="store_true")
     args = parser.parse_args(argv)
     prefix = args.out_prefix or os.path.splitext(args.sweep)[0]
     with h5py.File(args.sweep, "r") as f:
         for name in (layouts_figure(f, prefix, args.max_realizations), table_figure(f, prefix)):
             print(f"wrote {name}")
+        if args.markdown:
+            markdown_table(f)
     return 0
 
 

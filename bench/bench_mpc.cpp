@@ -16,6 +16,7 @@
 #include <unistd.h>
 
 #include "gpcddp/apps/gpc_planner.hpp"
+#include "gpcddp/apps/layout_generator.hpp"
 #include "gpcddp/apps/mpc_controllers.hpp"
 #include "gpcddp/apps/scenario.hpp"
 #include "gpcddp/ddp/models/quadrotor.hpp"
@@ -178,6 +179,50 @@ BENCHMARK_CAPTURE(BM_GpcMpcClosedLoop, robot_gaussian_s, std::string("wheeled_ro
 BENCHMARK_CAPTURE(BM_GpcMpcClosedLoop, quadrotor, std::string("quadrotor"))
     ->UseManualTime()
     ->Iterations(3)
+    ->Unit(benchmark::kMillisecond);
+
+// The per-step time over the robot's stress suite (apps/layout_generator.hpp, layout seed 1: the
+// shipped scenario with another goal and other obstacles, its defaults kept), on this thread:
+// `layouts` layouts x `realizations` closed-loop realizations each, Monte Carlo s(p) as shipped.
+// The reported time is the summed solve time; the counters give the median and largest step.
+void BM_GpcMpcStressSuite(benchmark::State& state) {
+  const int layouts = static_cast<int>(state.range(0)), realizations = 5;
+  std::ifstream in(std::string(GPCDDP_DATA_DIR) + "/wheeled_robot.json");
+  const nlohmann::json robot = nlohmann::json::parse(in);
+  std::vector<apps::Scenario> suite;
+  for (int i = 0; i < layouts; ++i)
+    suite.push_back(apps::parseScenario(apps::generateLayout(robot, 1, i).dump(), "wheeled_robot",
+                                        "layout " + std::to_string(i)));
+  StepLog log;
+  for (auto _ : state) {
+    log.seconds.clear();
+    double total = 0.0;
+    for (const apps::Scenario& sc : suite) {
+      const apps::ExperimentSpec& spec = sc.spec;
+      const montecarlo::SimulationSetup setup{spec.model, spec.parameters, spec.x0, spec.horizon,
+                                             spec.initialStates};
+      RecordingPolicy policy(spec, sc.seed, log);
+      for (int r = 0; r < realizations; ++r) {
+        const montecarlo::Realization run = montecarlo::simulateRealization(
+            setup, policy, r, montecarlo::sampleParameters(spec.parameters, sc.seed, r));
+        benchmark::DoNotOptimize(run.states.data());
+        for (Eigen::Index k = 0; k < run.solveTime.size(); ++k) total += run.solveTime[k];
+      }
+    }
+    state.SetIterationTime(total);
+  }
+  state.counters["layouts"] = layouts;
+  state.counters["steps"] = static_cast<double>(log.seconds.size());
+  state.counters["median_step_ms"] = 1e3 * quantile(log.seconds, 0.5);
+  state.counters["p99_step_ms"] = 1e3 * quantile(log.seconds, 0.99);
+  state.counters["max_step_ms"] = 1e3 * *std::max_element(log.seconds.begin(), log.seconds.end());
+  state.counters["steps_over_5ms"] = static_cast<double>(
+      std::count_if(log.seconds.begin(), log.seconds.end(), [](double t) { return t > 5e-3; }));
+}
+BENCHMARK(BM_GpcMpcStressSuite)
+    ->Arg(20)
+    ->UseManualTime()
+    ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
 
 // One open-loop gPC CDDP solve over the scenario's N from its initial controls (zero for both
