@@ -69,3 +69,55 @@ TEST(SolverOptions, GaussNewtonConstraintHessiansReachTheSameFirstOrderPoint) {
   // against 54 here).
   EXPECT_LT(a.iterations, b.iterations);
 }
+
+// maxWallTime is a hard budget: an elapsed time above it before the first iteration ends the
+// solve there (MaxIterations, the initial nominal returned); a budget far above the solve's time
+// changes nothing, bit for bit.
+TEST(SolverOptions, WallTimeBudgetEndsTheSolveOnItsCurrentIterate) {
+  SolverOptions none;
+  const SolverResult reference = solveCycle(none, 1);
+  ASSERT_EQ(reference.status, SolverStatus::Converged) << toString(reference.status);
+  SolverOptions spent;
+  spent.maxWallTime = 1e-300;  // elapsed before the first iteration, on any machine
+  const SolverResult stopped = solveCycle(spent, 1);
+  EXPECT_EQ(stopped.status, SolverStatus::MaxIterations);
+  EXPECT_EQ(stopped.iterations, 0);
+  EXPECT_EQ(stopped.controls, robotCycleControls());
+  SolverOptions generous;
+  generous.maxWallTime = 1e6;
+  const SolverResult same = solveCycle(generous, 1);
+  EXPECT_EQ(same.status, reference.status);
+  EXPECT_EQ(same.iterations, reference.iterations);
+  EXPECT_EQ(same.controls, reference.controls);
+}
+
+// keepFeasibility: started from a feasible plan, every iterate stays feasible, so a solve cut
+// short by its iteration budget ends on a feasible plan (docs/limitations.md: a solve run to the
+// end with it may stall on the constraint's boundary above the optimum).
+TEST(SolverOptions, KeepFeasibilityEndsEveryBudgetOnAFeasiblePlan) {
+  SolverOptions plain;
+  const SolverResult solution = solveCycle(plain, 1);
+  ASSERT_EQ(solution.status, SolverStatus::Converged);
+  const auto system = paperRobotGpcSystem();
+  int infeasibleWithout = 0;
+  for (int budget : {1, 2, 3, 5, 8}) {
+    SCOPED_TRACE("budget " + std::to_string(budget));
+    SolverOptions kept;
+    kept.keepFeasibility = true;
+    kept.maxIterations = budget;
+    ConstrainedDdpSolver solver(robotGpcCycleProblem(system), kept);
+    // A feasible start: the converged plan, perturbed.
+    const Eigen::MatrixXd start = solution.controls * 0.97;
+    const double startViolation = solver.violationOf(robotCycleStart(*system), start);
+    ASSERT_LE(startViolation, kept.constraintTolerance);
+    const SolverResult& r = solver.solve(robotCycleStart(*system), start);
+    EXPECT_LE(r.maxViolation, kept.constraintTolerance);
+    // Without it the same budget's iterate leaves the feasible set.
+    SolverOptions free = kept;
+    free.keepFeasibility = false;
+    ConstrainedDdpSolver unkept(robotGpcCycleProblem(system), free);
+    infeasibleWithout += unkept.solve(robotCycleStart(*system), start).maxViolation >
+                         kept.constraintTolerance;
+  }
+  EXPECT_GE(infeasibleWithout, 1);
+}

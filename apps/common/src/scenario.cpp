@@ -556,6 +556,7 @@ void parseSolver(const Reader& in, const json& root, apps::ExperimentSpec& s) {
                  "stationarity_tolerance", "mpc_stationarity_tolerance",
                  "mpc_warm_start_multipliers", "mpc_warm_start_penalties", "mpc_keep_feasibility",
                  "constraint_tolerance", "mpc_plan_before_start", "mpc_constraint_tolerance", "mpc_constraint_margin",
+                 "mpc_max_wall_time",
                  "penalty_init", "mpc_refresh_s_every_step", "open_loop_refresh_s"});
     if (in.has(sv, "open_loop_max_iterations"))
       s.openLoopSolver.maxIterations =
@@ -599,6 +600,9 @@ void parseSolver(const Reader& in, const json& root, apps::ExperimentSpec& s) {
     if (in.has(sv, "mpc_constraint_tolerance"))
       s.mpcSolver.constraintTolerance = in.number(
           sv, "mpc_constraint_tolerance", "solver.mpc_constraint_tolerance", 0.0, 1.0, true);
+    if (in.has(sv, "mpc_max_wall_time"))
+      s.mpcSolver.maxWallTime =
+          in.number(sv, "mpc_max_wall_time", "solver.mpc_max_wall_time", 0.0, 10.0);
     if (in.has(sv, "mpc_constraint_margin"))
       s.mpcConstraintMargin = in.number(sv, "mpc_constraint_margin",
                                         "solver.mpc_constraint_margin", 0.0, 1.0);
@@ -1092,6 +1096,7 @@ std::string resolvedScenarioJson(const Scenario& sc) {
                  {"constraint_tolerance", s.openLoopSolver.constraintTolerance},
                  {"mpc_constraint_tolerance", s.mpcSolver.constraintTolerance},
                  {"mpc_constraint_margin", s.mpcConstraintMargin},
+                 {"mpc_max_wall_time", s.mpcSolver.maxWallTime},
                  {"mpc_plan_before_start", s.mpcPlanBeforeStart},
                  {"penalty_init", s.openLoopSolver.penaltyInit}};
   const montecarlo::MonteCarloScalingOptions& so = s.scalingOptions;

@@ -152,6 +152,10 @@ ConstrainedDdpSolver::InnerOutcome ConstrainedDdpSolver::solveSubproblem(const C
     if (r.stationarity <= tolerance * (1.0 + std::abs(w.merit.total())))
       return InnerOutcome::Stationary;
     if (r.iterations >= o.maxIterations) return InnerOutcome::Budget;
+    if (o.maxWallTime > 0.0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - w.start).count() >=
+            o.maxWallTime)
+      return InnerOutcome::Budget;
     if (inner >= o.maxInnerIterations) return InnerOutcome::InnerBudget;
     // Backward pass, raising the regularization until Q_uu is positive definite.
     bool ok = backwardPassWithFallback();

@@ -16,6 +16,11 @@ struct SolverOptions {
   /// hands over to the multiplier and penalty update (an ill-conditioned subproblem is better
   /// changed than solved).
   int maxInnerIterations = 100;
+  /// Wall-clock budget of one solve [s], checked before each DDP iteration; 0: none. A solve
+  /// that runs out ends as MaxIterations on its current iterate (with keepFeasibility a feasible
+  /// one once it was feasible): a hard real-time budget. Its results then depend on the machine's
+  /// speed, so runs with it are not reproducible bit for bit; the experiments leave it at 0.
+  double maxWallTime = 0.0;
   // --- first-order tolerances of a Converged result --------------------------------------
   double stationarityTolerance = 1e-6;  ///< relative to 1 + |merit|, see above
   double constraintTolerance = 1e-4;    ///< largest violation max(g, 0) accepted
