@@ -107,6 +107,17 @@ class RecordingPolicy final : public montecarlo::Policy {
   StepLog& log_;
 };
 
+// The steps' count, median, 99th percentile and largest time, and how many took over the robot's
+// 5 ms goal: a maximum alone does not tell one slow step (a stall of the machine) from many.
+void setStepCounters(benchmark::State& state, const std::vector<double>& seconds) {
+  state.counters["steps"] = static_cast<double>(seconds.size());
+  state.counters["median_step_ms"] = 1e3 * quantile(seconds, 0.5);
+  state.counters["p99_step_ms"] = 1e3 * quantile(seconds, 0.99);
+  state.counters["max_step_ms"] = 1e3 * *std::max_element(seconds.begin(), seconds.end());
+  state.counters["steps_over_5ms"] = static_cast<double>(
+      std::count_if(seconds.begin(), seconds.end(), [](double t) { return t > 5e-3; }));
+}
+
 void setTimingCounters(benchmark::State& state, const ddp::SolverTiming& t, int horizon) {
   const double knots = horizon;
   if (t.derivativeEvaluations > 0)
@@ -152,14 +163,7 @@ void BM_GpcMpcClosedLoop(benchmark::State& state, const std::string& model) {
   state.counters["expanded_state"] = system->expandedSize();
   state.counters["H"] = spec.predictionHorizon;
   state.counters["plan_before_start_ms"] = 1e3 * policy.planBeforeStartTime();
-  state.counters["steps"] = static_cast<double>(log.seconds.size());
-  state.counters["median_step_ms"] = 1e3 * quantile(log.seconds, 0.5);
-  state.counters["p99_step_ms"] = 1e3 * quantile(log.seconds, 0.99);
-  state.counters["max_step_ms"] = 1e3 * *std::max_element(log.seconds.begin(), log.seconds.end());
-  // Steps over the robot's 5 ms goal: a maximum alone does not tell one slow step (a stall of the
-  // machine) from many.
-  state.counters["steps_over_5ms"] = static_cast<double>(
-      std::count_if(log.seconds.begin(), log.seconds.end(), [](double t) { return t > 5e-3; }));
+  setStepCounters(state, log.seconds);
   state.counters["max_first_step_ms"] =
       1e3 * *std::max_element(firstSteps.begin(), firstSteps.end());
   state.counters["max_later_step_ms"] =
@@ -212,12 +216,7 @@ void BM_GpcMpcStressSuite(benchmark::State& state) {
     state.SetIterationTime(total);
   }
   state.counters["layouts"] = layouts;
-  state.counters["steps"] = static_cast<double>(log.seconds.size());
-  state.counters["median_step_ms"] = 1e3 * quantile(log.seconds, 0.5);
-  state.counters["p99_step_ms"] = 1e3 * quantile(log.seconds, 0.99);
-  state.counters["max_step_ms"] = 1e3 * *std::max_element(log.seconds.begin(), log.seconds.end());
-  state.counters["steps_over_5ms"] = static_cast<double>(
-      std::count_if(log.seconds.begin(), log.seconds.end(), [](double t) { return t > 5e-3; }));
+  setStepCounters(state, log.seconds);
 }
 BENCHMARK(BM_GpcMpcStressSuite)
     ->Arg(20)

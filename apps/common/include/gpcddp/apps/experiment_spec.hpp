@@ -36,13 +36,10 @@ inline montecarlo::MonteCarloScalingOptions defaultScalingOptions() {
 }
 
 /// A receding-horizon solve's options: the solver's defaults, with the trajectory constants
-/// (s(p)) refreshed once per solve, as the paper evaluates s(p) once per time step, and the
-/// iterates kept feasible once feasible, so that a solve stopped by its small budget still ends
-/// on a plan its cycle can apply (the previous plan, shifted, usually is one to start from).
+/// (s(p)) refreshed once per solve, as the paper evaluates s(p) once per time step.
 inline ddp::SolverOptions recedingHorizonSolverOptions() {
   ddp::SolverOptions o;
   o.refreshConstants = ddp::SolverOptions::ConstantsRefresh::OncePerSolve;
-  o.keepFeasibility = true;
   return o;
 }
 
