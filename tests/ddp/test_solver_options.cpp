@@ -3,6 +3,8 @@
 // constraints' penalty) still reaches the same first-order point.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <tbb/global_control.h>
 #include <tbb/task_arena.h>
 
@@ -118,6 +120,37 @@ TEST(SolverOptions, KeepFeasibilityEndsEveryBudgetOnAFeasiblePlan) {
     ConstrainedDdpSolver unkept(robotGpcCycleProblem(system), free);
     infeasibleWithout += unkept.solve(robotCycleStart(*system), start).maxViolation >
                          kept.constraintTolerance;
+  }
+  EXPECT_GE(infeasibleWithout, 1);
+}
+
+// The anytime rule: from a feasible start, a solve cut short by its budget returns a plan within
+// the anytime tolerance whatever the budget (the same problem without it leaves the feasible set
+// for some budget: the test above), and the plan returned is consistent: its rollout is the
+// returned trajectory and its violation the reported one.
+TEST(SolverOptions, AnytimeRuleReturnsTheLastIterateWithinItsTolerance) {
+  const SolverResult solution = solveCycle(SolverOptions{}, 1);
+  ASSERT_EQ(solution.status, SolverStatus::Converged);
+  const auto system = paperRobotGpcSystem();
+  const Eigen::MatrixXd start = solution.controls * 0.97;
+  int infeasibleWithout = 0;
+  for (int budget : {1, 2, 3, 5, 8}) {
+    SCOPED_TRACE("budget " + std::to_string(budget));
+    SolverOptions anytime;
+    anytime.maxIterations = budget;
+    anytime.anytimeTolerance = anytime.constraintTolerance;
+    ConstrainedDdpSolver solver(robotGpcCycleProblem(system), anytime);
+    const SolverResult r = solver.solve(robotCycleStart(*system), start);
+    EXPECT_LE(r.maxViolation, anytime.anytimeTolerance);
+    EXPECT_TRUE(std::isfinite(r.stationarity));
+    const double rolled = solver.violationOf(robotCycleStart(*system), r.controls);
+    EXPECT_NEAR(rolled, r.maxViolation, 1e-12);
+    EXPECT_EQ(solver.candidateStates(), r.states);
+    SolverOptions plain = anytime;
+    plain.anytimeTolerance = 0.0;
+    ConstrainedDdpSolver without(robotGpcCycleProblem(system), plain);
+    infeasibleWithout +=
+        without.solve(robotCycleStart(*system), start).maxViolation > anytime.anytimeTolerance;
   }
   EXPECT_GE(infeasibleWithout, 1);
 }

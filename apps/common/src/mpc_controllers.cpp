@@ -11,7 +11,14 @@
 namespace gpcddp::apps {
 namespace {
 
-// The gPC MPC's cycles accept plans up to its back-off margin (its radii are grown by it).
+// The gPC MPC's cycles accept plans up to its back-off margin (its radii are grown by it), and
+// a solve that spends its budget outside the margin returns its last iterate within it.
+ddp::SolverOptions gpcCycleSolverOptions(const ExperimentSpec& spec) {
+  ddp::SolverOptions o = spec.mpcSolver;
+  o.anytimeTolerance = spec.mpcMargin();
+  return o;
+}
+
 mpc::RecedingHorizonOptions gpcCycleOptions(const ExperimentSpec& spec) {
   mpc::RecedingHorizonOptions o = spec.recedingHorizonOptions();
   o.acceptanceTolerance = spec.mpcMargin();
@@ -56,11 +63,11 @@ GpcMpcController::GpcMpcController(const ExperimentSpec& spec, std::uint64_t see
                                    const ddp::ConfidenceScaling* germs)
     : RecedingHorizonInstance(spec, seed, realization),
       system_(makeGpcSystem(spec, GermSet::RecedingHorizon)),
-      problem_(spec, system_, spec.predictionHorizon, spec.mpcSolver, seed, germs,
+      problem_(spec, system_, spec.predictionHorizon, gpcCycleSolverOptions(spec), seed, germs,
                spec.mpcMargin()),
       // Reset: mean := measurement, higher coefficients := 0 (or the measurement-noise terms).
       controller_(
-          problem_.problem(), spec.mpcSolver,
+          problem_.problem(), gpcCycleSolverOptions(spec),
           [system = system_](const VectorXd& measured, VectorXd& X0) {
             X0 = system->initialCoefficients(measured);
           },
@@ -149,7 +156,7 @@ GpcMpcPolicy::GpcMpcPolicy(const ExperimentSpec& spec, std::uint64_t seed,
   if (!spec.obstacles.empty() && spec.scaling == ScalingSource::MonteCarlo)
     germs_ = makeScaling(spec, *system, spec.mpcSolver, seed);
   if (!spec.mpcPlanBeforeStart) return;
-  ddp::SolverOptions options = spec.mpcSolver;
+  ddp::SolverOptions options = gpcCycleSolverOptions(spec);
   options.maxIterations = spec.mpcFirstMaxIterations;
   // Solved once, before the clock starts, like the open-loop plan: s(p) refreshed at every
   // accepted step (relaxed), so that the plan's constants are its own trajectory's and the first

@@ -22,8 +22,8 @@ ConstrainedDdpSolver::Workspace::Workspace(const OptimalControlProblem& p)
     offsets.push_back(offset);
     offset += c->count();
   }
-  X = Xtrial = MatrixXd::Zero(n, horizon + 1);
-  U = Utrial = MatrixXd::Zero(m, horizon);
+  X = Xtrial = anytimeX = MatrixXd::Zero(n, horizon + 1);
+  U = Utrial = anytimeU = MatrixXd::Zero(m, horizon);
   G = Gtrial = previousG = MatrixXd::Zero(rows, horizon + 1);
   lambda = MatrixXd::Zero(rows, horizon + 1);
   mu = MatrixXd::Constant(rows, horizon + 1, 1.0);
@@ -115,8 +115,24 @@ const MatrixXd& ConstrainedDdpSolver::candidateStates() const {
   return ws_->Xtrial;
 }
 
+void ConstrainedDdpSolver::rememberAnytime() {
+  Workspace& w = *ws_;
+  if (options_.anytimeTolerance <= 0.0 || maxViolation(false) > options_.anytimeTolerance) return;
+  w.anytimeX = w.X;
+  w.anytimeU = w.U;
+  w.hasAnytime = true;
+}
+
 const SolverResult& ConstrainedDdpSolver::finish(SolverStatus status) {
-  const Workspace& w = *ws_;
+  Workspace& w = *ws_;
+  // The anytime rule: a budget spent outside the tolerance returns the last nominal within it.
+  if (status == SolverStatus::MaxIterations && w.hasAnytime &&
+      maxViolation(false) > options_.anytimeTolerance) {
+    w.X = w.anytimeX;
+    w.U = w.anytimeU;
+    w.merit = evaluateMerit(false);
+    if (linearize(true)) result_.stationarity = stationarity();
+  }
   SolverResult& r = result_;
   r.status = status;
   r.states = w.X;
@@ -179,6 +195,7 @@ ConstrainedDdpSolver::InnerOutcome ConstrainedDdpSolver::solveSubproblem(const C
       w.merit = evaluateMerit(false);  // the constraints' constants may have changed
       if (!std::isfinite(w.merit.total()) || !linearize(true))
         return InnerOutcome::NumericalFailure;
+      rememberAnytime();
       r.stationarity = stationarity();
       decreaseRegularization();
       r.costHistory.push_back(w.merit.cost);
@@ -217,6 +234,7 @@ const SolverResult& ConstrainedDdpSolver::solve(const ConstVectorRef& x0,
     w.mu.setConstant(o.penaltyInit);
   }
   w.warmMultipliers = false;
+  w.hasAnytime = false;
   w.secondOrder = o.secondOrderDynamics && problem_.dynamics->hasHessianProduct();
   w.previousG.setZero();
   w.regularization = o.regularizationInit;
@@ -240,6 +258,8 @@ const SolverResult& ConstrainedDdpSolver::solve(const ConstVectorRef& x0,
     return finish(SolverStatus::NumericalFailure);
   r.stationarity = stationarity();
   r.costHistory.push_back(w.merit.cost);
+  w.hasAnytime = false;
+  rememberAnytime();
 
   // Outer loop: each subproblem is solved to a stationarity that tightens with the outer
   // iterations (the multipliers are still wrong early on), down to the final tolerance.

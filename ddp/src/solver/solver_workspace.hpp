@@ -36,6 +36,9 @@ struct ConstrainedDdpSolver::Workspace {
   // Augmented Lagrangian: multipliers and penalties per row and knot; G at the last update.
   MatrixXd lambda, mu, previousG;
   bool warmMultipliers = false;
+  // The last nominal within SolverOptions::anytimeTolerance (the anytime rule).
+  MatrixXd anytimeX, anytimeU;
+  bool hasAnytime = false;
   Merit merit;  // of the nominal with the current multipliers and penalties
 
   // Derivatives along the nominal.

@@ -83,6 +83,8 @@ class ConstrainedDdpSolver {
   bool updateMultipliers(int outer);
   void increaseRegularization();
   void decreaseRegularization();
+  /// Keeps the nominal for the anytime rule if it is within SolverOptions::anytimeTolerance.
+  void rememberAnytime();
   const SolverResult& finish(SolverStatus status);
 
   OptimalControlProblem problem_;

@@ -21,6 +21,11 @@ struct SolverOptions {
   /// one once it was feasible): a hard real-time budget. Its results then depend on the machine's
   /// speed, so runs with it are not reproducible bit for bit; the experiments leave it at 0.
   double maxWallTime = 0.0;
+  /// The anytime rule, for solves on a small budget (a receding horizon): with a positive value,
+  /// a solve that spends its budget (iterations or wall time) on an iterate whose violation is
+  /// above this returns instead the last nominal it accepted within it, if any (status still
+  /// MaxIterations; its gains are those of the last backward pass). 0: off.
+  double anytimeTolerance = 0.0;
   // --- first-order tolerances of a Converged result --------------------------------------
   double stationarityTolerance = 1e-6;  ///< relative to 1 + |merit|, see above
   double constraintTolerance = 1e-4;    ///< largest violation max(g, 0) accepted
