@@ -2,10 +2,12 @@
 // The experiment's receding-horizon controllers and their policies for the Monte Carlo
 // validation, both on mpc::RecedingHorizonController (the reset, the warm-started solve, the plan
 // selection and the shifted warm start are its):
-//  * gPC MPC CDDP: the gPC problem over H; the reset sets the gPC coefficients to the measured
-//    state (mean := measurement, higher terms := 0, or the measurement-noise terms when noise is
-//    on); the target follows the guide path when there is one; realization 0 may record every
-//    cycle's prediction (the paper's Figure 2c).
+//  * gPC MPC CDDP: the gPC problem over H, its constraints tightened by the back-off margin
+//    (ExperimentSpec::mpcMargin: the cycles apply plans within it, and its solves follow the
+//    anytime rule with it); the reset sets the gPC coefficients to the measured state (mean :=
+//    measurement, higher terms := 0, or the measurement-noise terms when noise is on); the
+//    target follows the guide path when there is one; realization 0 may record every cycle's
+//    prediction (the paper's Figure 2c).
 //  * MPC CDDP: the deterministic model with the mean parameters and the plain obstacle radii (no
 //    uncertainty), from the same (noisy) measurement.
 
