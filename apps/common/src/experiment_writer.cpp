@@ -153,17 +153,15 @@ void ExperimentWriter::beginMethod(const std::string& method) {
   if (method != "gpc_cddp") {
     writer_->createRowStream(g + "/cycle_outcome", {N}, Element::Int64, chunk);
     writer_->createRowStream(g + "/cycle_iterations", {N}, Element::Int64, chunk);
-    writer_->setAttribute(g + "/cycle_iterations", "units", "DDP iterations of the cycle's solve");
+    writer_->setAttribute(g + "/cycle_iterations", "units", "iterations");
     writer_->createRowStream(g + "/cycle_violation", {N}, Element::Float64, chunk);
     writer_->setAttribute(g + "/cycle_violation", "units",
-                          "the constraints' (m for obstacles, rad or the state's unit for state "
-                          "bounds): the cycle's solve's final largest violation max(g, 0)");
+                          "the constraints': m (obstacles), the state's unit (state bounds)");
     writer_->createRowStream(g + "/cycle_stationarity", {N}, Element::Float64, chunk);
     writer_->setAttribute(g + "/cycle_stationarity", "units",
                           "1 (the solve's final ||P grad L||_inf / (1 + |L|))");
     writer_->createRowStream(g + "/longest_fallback_run", {}, Element::Int64, chunk);
-    writer_->setAttribute(g + "/longest_fallback_run", "units",
-                          "cycles (the longest run of consecutive cycle_outcome 2-4)");
+    writer_->setAttribute(g + "/longest_fallback_run", "units", "cycles");
   }
 }
 
@@ -267,7 +265,8 @@ void ExperimentWriter::finish(const ExperimentResult& res, bool replaceExisting)
     w.setAttribute(g + "/summary", "median_solve_time_exact", mo.medianExact ? 1 : 0);
     w.setAttribute(g + "/summary", "units",
                    "median_solve_time, max_solve_time, total_time: s; rates, probabilities and "
-                   "interval bounds: 1 (fractions)");
+                   "interval bounds: 1 (fractions); cycle_outcome_counts, longest_fallback_run: "
+                   "cycles");
     w.writeVector(g + "/summary/knot_collision_rate", st.knotCollisionRate);
     w.setAttribute(g + "/summary/knot_collision_rate", "units", "1 (fraction of realizations)");
     if (st.coverage.size() > 0) {
