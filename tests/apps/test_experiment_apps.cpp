@@ -386,8 +386,8 @@ TEST(ExperimentApps, UnreachableGoalsAreRefusedBeforeTheRun) {
   j["obstacles"] = json::array();
   for (int i = 0; i < 12; ++i) {
     const double a = 2.0 * std::numbers::pi * i / 12.0;
-    j["obstacles"].push_back({{"center", {3.0 + 0.6 * std::cos(a), 3.0 + 0.6 * std::sin(a)}},
-                              {"radius", 0.2}});
+    j["obstacles"].push_back(
+        {{"center", {3.0 + 0.6 * std::cos(a), 3.0 + 0.6 * std::sin(a)}}, {"radius", 0.2}});
   }
   o = runApp(kRobot,
              "--config " + writeScenario(j, "unreachable.json").string() +

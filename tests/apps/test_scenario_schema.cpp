@@ -152,10 +152,10 @@ TEST(ScenarioSchema, UnknownKeysAreNamedWithTheNearestValidOne) {
                         "(radius 1.9) contains the start x0"),
             std::string::npos)
       << margin;
-  EXPECT_NE(refusal(edited("quadrotor.json",
-                           [](json& j) { j["solver"]["mpc_constraint_margin"] = 2.0; }))
-                .find("'solver.mpc_constraint_margin' = 2 is out of range: allowed [0, 1]"),
-            std::string::npos);
+  EXPECT_NE(
+      refusal(edited("quadrotor.json", [](json& j) { j["solver"]["mpc_constraint_margin"] = 2.0; }))
+          .find("'solver.mpc_constraint_margin' = 2 is out of range: allowed [0, 1]"),
+      std::string::npos);
   EXPECT_DOUBLE_EQ(parseScenario(dataFile("wheeled_robot.json"), "", "test").spec.mpcMargin(),
                    1e-2);
 }

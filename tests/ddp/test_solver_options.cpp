@@ -118,8 +118,8 @@ TEST(SolverOptions, KeepFeasibilityEndsEveryBudgetOnAFeasiblePlan) {
     SolverOptions free = kept;
     free.keepFeasibility = false;
     ConstrainedDdpSolver unkept(robotGpcCycleProblem(system), free);
-    infeasibleWithout += unkept.solve(robotCycleStart(*system), start).maxViolation >
-                         kept.constraintTolerance;
+    infeasibleWithout +=
+        unkept.solve(robotCycleStart(*system), start).maxViolation > kept.constraintTolerance;
   }
   EXPECT_GE(infeasibleWithout, 1);
 }

@@ -166,7 +166,8 @@ TEST(PlanSelection, AppliesTheSolveWhenFeasibleElseTheSafeAlternatives) {
   ddp::ConstrainedDdpSolver solver(discAhead(), once);
   solver.solve(x0, full);
   ASSERT_GT(solver.result().maxViolation, 1e-2);
-  EXPECT_EQ(selector.select(solver, x0, &standstill, 10, full, 1e-4), mpc::CycleOutcome::PreviousPlan);
+  EXPECT_EQ(selector.select(solver, x0, &standstill, 10, full, 1e-4),
+            mpc::CycleOutcome::PreviousPlan);
   EXPECT_EQ(selector.controls(), standstill);
   EXPECT_EQ(selector.plannedKnots(), 10);
   EXPECT_EQ(selector.states().col(10), x0) << "its predicted trajectory: standing still";
@@ -181,9 +182,11 @@ TEST(PlanSelection, AppliesTheSolveWhenFeasibleElseTheSafeAlternatives) {
             mpc::CycleOutcome::LeastViolation);
   EXPECT_NE(selector.controls(), standstill);
   solver.solve(x0, full);
-  EXPECT_EQ(selector.select(solver, x0, &full, 10, standstill, 1e-4), mpc::CycleOutcome::SafeControl);
+  EXPECT_EQ(selector.select(solver, x0, &full, 10, standstill, 1e-4),
+            mpc::CycleOutcome::SafeControl);
   EXPECT_EQ(selector.controls(), standstill);
-  EXPECT_EQ(selector.select(solver, x0, nullptr, 0, standstill, 1e-4), mpc::CycleOutcome::SafeControl);
+  EXPECT_EQ(selector.select(solver, x0, nullptr, 0, standstill, 1e-4),
+            mpc::CycleOutcome::SafeControl);
   // Everything infeasible: the candidate with the least predicted violation, reported.
   const MatrixXd half = MatrixXd::Constant(2, 10, 60.0);
   solver.solve(x0, full);
@@ -208,10 +211,10 @@ TEST(PlanSelection, LongestFallbackRunCountsConsecutiveFallbacksOnly) {
   EXPECT_EQ(mpc::longestFallbackRun(Eigen::VectorXi()), 0);
   EXPECT_EQ(mpc::longestFallbackRun(codes({O::Converged, O::FeasibleAtBudget})), 0);
   // 2 + 3 in a row, separated by a converged cycle: 3 (all three fallback kinds count).
-  EXPECT_EQ(mpc::longestFallbackRun(codes({O::PreviousPlan, O::SafeControl, O::Converged,
-                                           O::PreviousPlan, O::LeastViolation, O::SafeControl,
-                                           O::FeasibleAtBudget})),
-            3);
+  EXPECT_EQ(
+      mpc::longestFallbackRun(codes({O::PreviousPlan, O::SafeControl, O::Converged, O::PreviousPlan,
+                                     O::LeastViolation, O::SafeControl, O::FeasibleAtBudget})),
+      3);
   EXPECT_FALSE(mpc::isFallback(O::FeasibleAtBudget));
   EXPECT_TRUE(mpc::isFallback(O::LeastViolation));
 }

@@ -92,8 +92,8 @@ GpcProblem::GpcProblem(const ExperimentSpec& spec, std::shared_ptr<const ddp::Gp
       expandedTarget_(VectorXd::Zero(system_->expandedSize())),
       scaling_(spec.obstacles.empty() ? nullptr
                                       : makeScaling(spec, *system_, options, seed, germs)),
-      constraints_(makeConstraints(spec, system_, scaling_,
-                                   std::max(margin, options.constraintTolerance))) {
+      constraints_(
+          makeConstraints(spec, system_, scaling_, std::max(margin, options.constraintTolerance))) {
   if (spec.controlReference.size() > 0) cost_->setControlReference(spec.controlReference);
   problem_.dynamics = std::make_shared<ddp::GpcDynamics>(system_);
   problem_.cost = cost_;
@@ -145,7 +145,8 @@ VectorXd guideTarget(const ExperimentSpec& spec, const mpc::GuidePath& guide, co
   // A lookahead bounds that distance as it bounds the carrot's.
   const double sight = (carrot - z).norm();
   double remaining = sight + guide.length() - ahead;
-  if (settings.lookahead > 0.0) remaining = std::min(remaining, std::max(sight, settings.lookahead));
+  if (settings.lookahead > 0.0)
+    remaining = std::min(remaining, std::max(sight, settings.lookahead));
   const VectorXd aim = sight > 1e-9 ? VectorXd(z + (remaining / sight) * (carrot - z)) : carrot;
   VectorXd target = spec.goal;
   for (Eigen::Index a = 0; a < aim.size(); ++a)

@@ -83,15 +83,13 @@ json generateLayout(const json& templateScenario, std::uint64_t seed, int index,
       // One disc, its centre within half a radius of the line.
       obstacles.push_back({VectorXd(across + uniform(-0.5, 0.5) * r0 * normal), r0});
     }
-    const int beside =
-        boost::random::uniform_int_distribution<int>(0, settings.maxBeside)(stream);
+    const int beside = boost::random::uniform_int_distribution<int>(0, settings.maxBeside)(stream);
     for (int o = 0; o < beside; ++o) {
       const double r = uniform(settings.minRadius, settings.maxRadius);
       const double side = uniform(0.0, 1.0) < 0.5 ? -1.0 : 1.0;
-      obstacles.push_back(
-          {VectorXd(start + uniform(0.15, 0.85) * (goal - start) +
-                    side * (r + uniform(0.3, 1.0)) * normal),
-           r});
+      obstacles.push_back({VectorXd(start + uniform(0.15, 0.85) * (goal - start) +
+                                    side * (r + uniform(0.3, 1.0)) * normal),
+                           r});
     }
     bool clear = true;
     for (const auto& o : obstacles)

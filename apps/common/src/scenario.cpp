@@ -551,13 +551,13 @@ void parseSolver(const Reader& in, const json& root, apps::ExperimentSpec& s) {
   using Refresh = ddp::SolverOptions::ConstantsRefresh;
   if (in.has(root, "solver")) {
     const json& sv = root["solver"];
-    in.onlyKeys(sv, "solver",
-                {"open_loop_max_iterations", "mpc_max_iterations", "mpc_first_max_iterations",
-                 "stationarity_tolerance", "mpc_stationarity_tolerance",
-                 "mpc_warm_start_multipliers", "mpc_warm_start_penalties", "mpc_keep_feasibility",
-                 "constraint_tolerance", "mpc_plan_before_start", "mpc_constraint_tolerance", "mpc_constraint_margin",
-                 "mpc_max_wall_time",
-                 "penalty_init", "mpc_refresh_s_every_step", "open_loop_refresh_s"});
+    in.onlyKeys(
+        sv, "solver",
+        {"open_loop_max_iterations", "mpc_max_iterations", "mpc_first_max_iterations",
+         "stationarity_tolerance", "mpc_stationarity_tolerance", "mpc_warm_start_multipliers",
+         "mpc_warm_start_penalties", "mpc_keep_feasibility", "constraint_tolerance",
+         "mpc_plan_before_start", "mpc_constraint_tolerance", "mpc_constraint_margin",
+         "mpc_max_wall_time", "penalty_init", "mpc_refresh_s_every_step", "open_loop_refresh_s"});
     if (in.has(sv, "open_loop_max_iterations"))
       s.openLoopSolver.maxIterations =
           in.integer(sv, "open_loop_max_iterations", "solver.open_loop_max_iterations", 1, 100000);
@@ -604,8 +604,8 @@ void parseSolver(const Reader& in, const json& root, apps::ExperimentSpec& s) {
       s.mpcSolver.maxWallTime =
           in.number(sv, "mpc_max_wall_time", "solver.mpc_max_wall_time", 0.0, 10.0);
     if (in.has(sv, "mpc_constraint_margin"))
-      s.mpcConstraintMargin = in.number(sv, "mpc_constraint_margin",
-                                        "solver.mpc_constraint_margin", 0.0, 1.0);
+      s.mpcConstraintMargin =
+          in.number(sv, "mpc_constraint_margin", "solver.mpc_constraint_margin", 0.0, 1.0);
     if (in.has(sv, "penalty_init"))
       s.openLoopSolver.penaltyInit = s.mpcSolver.penaltyInit =
           in.number(sv, "penalty_init", "solver.penalty_init", 1e-6, 1e6, true);
@@ -668,14 +668,16 @@ void parseGuide(const Reader& in, const json& root, apps::ExperimentSpec& s) {
     s.guideSettings.clearance = 0.0;
     path = plan();
     if (!path)
-      in.fail("x_goal", "cannot be reached from x0: no collision-free path around the obstacles "
-                        "(on a grid of resolution " + str(s.guideSettings.resolution) + " m)");
+      in.fail("x_goal",
+              "cannot be reached from x0: no collision-free path around the obstacles "
+              "(on a grid of resolution " +
+                  str(s.guideSettings.resolution) + " m)");
   }
   if (!path)
     in.fail("guide",
             "finds no path from x0 to x_goal that keeps guide.clearance = " +
-                str(s.guideSettings.clearance) + " from the obstacles at guide.resolution = " +
-                str(s.guideSettings.resolution) +
+                str(s.guideSettings.clearance) +
+                " from the obstacles at guide.resolution = " + str(s.guideSettings.resolution) +
                 " (a finer resolution or a smaller clearance may find one)");
   if (forGpc) s.guidePath = path;
   if (forDeterministic) s.deterministicGuidePath = path;
@@ -691,8 +693,8 @@ void requireReachableWithinHorizon(const Reader& in, const apps::ExperimentSpec&
   const double top = s.model->maxSpeed(mean, s.controlLower, s.controlUpper);
   if (!std::isfinite(top)) return;
   const auto& guide = s.anyGuidePath();
-  const double way = guide ? guide->length()
-                           : (s.positionOf(s.goal) - s.positionOf(s.meanInitialState())).norm();
+  const double way =
+      guide ? guide->length() : (s.positionOf(s.goal) - s.positionOf(s.meanInitialState())).norm();
   const double time = s.horizon * s.dt;
   if (way > top * time)
     in.fail("N", "= " + std::to_string(s.horizon) + " knots (" + str(time) +
@@ -852,8 +854,8 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
   for (std::size_t b = 0; b < s.stateBounds.size(); ++b)
     if (!(s.stateBounds[b].upper - s.stateBounds[b].lower > 2.0 * tolerance))
       in.fail("state_bounds[" + std::to_string(b) + "]",
-              "must be wider than twice the solvers' constraint tolerance or margin " + str(tolerance) +
-                  " (upper - lower > " + str(2.0 * tolerance) + ")");
+              "must be wider than twice the solvers' constraint tolerance or margin " +
+                  str(tolerance) + " (upper - lower > " + str(2.0 * tolerance) + ")");
   // ... and grow the obstacles by it: start and goal must stay outside the grown spheres too.
   // With uncertain initial states, the mean start (draws inside an obstacle count as collisions).
   const Eigen::VectorXd start = s.positionOf(s.meanInitialState()), goal = s.positionOf(s.goal);
@@ -864,11 +866,11 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
     const double grown = s.obstacles[o].radius + tolerance;
     const std::string path = "obstacles[" + std::to_string(o) + "]";
     if ((start - s.obstacles[o].center).norm() <= grown)
-      in.fail(path, "grown by the solvers' constraint tolerance or margin " + str(tolerance) + " (radius " +
-                        str(grown) + ") contains " + startName);
+      in.fail(path, "grown by the solvers' constraint tolerance or margin " + str(tolerance) +
+                        " (radius " + str(grown) + ") contains " + startName);
     if ((goal - s.obstacles[o].center).norm() <= grown)
-      in.fail(path, "grown by the solvers' constraint tolerance or margin " + str(tolerance) + " (radius " +
-                        str(grown) + ") contains the goal x_goal");
+      in.fail(path, "grown by the solvers' constraint tolerance or margin " + str(tolerance) +
+                        " (radius " + str(grown) + ") contains the goal x_goal");
   }
   if (in.has(root, "scaling")) {
     const json& sp = root["scaling"];

@@ -1,6 +1,7 @@
 #pragma once
 // What a receding-horizon cycle applies. The solve's plan when its predicted constraints hold
-// (to the cycle's acceptance tolerance: RecedingHorizonOptions); otherwise a safe alternative, in this order:
+// (to the cycle's acceptance tolerance: RecedingHorizonOptions); otherwise a safe alternative, in
+// this order:
 //   the previous cycle's plan shifted by one knot, if it is feasible for the new prediction
 //   (only the knots that plan really planned: the rest of its horizon is the safe control, and a
 //   plan with no planned knot left is no candidate: it is never extended by repeating its last

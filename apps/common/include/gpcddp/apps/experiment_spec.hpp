@@ -112,9 +112,7 @@ struct ExperimentSpec {
   /// paper's baseline, keeps the plain radii (grown by its solver's tolerance only).
   double mpcConstraintMargin = 1e-2;
   /// The margin in force: mpcConstraintMargin, at least the MPC solver's constraint tolerance.
-  double mpcMargin() const {
-    return std::max(mpcConstraintMargin, mpcSolver.constraintTolerance);
-  }
+  double mpcMargin() const { return std::max(mpcConstraintMargin, mpcSolver.constraintTolerance); }
   /// The receding-horizon cycle's settings above, for mpc::RecedingHorizonController.
   mpc::RecedingHorizonOptions recedingHorizonOptions() const {
     mpc::RecedingHorizonOptions o;

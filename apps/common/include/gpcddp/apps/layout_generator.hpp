@@ -23,11 +23,11 @@ namespace gpcddp::apps {
 struct LayoutSettings {
   double minGoalDistance = 3.0, maxGoalDistance = 4.0;  ///< [m] from the start
   double minRadius = 0.25, maxRadius = 0.4;             ///< [m] of the obstacles across the line
-  int maxBeside = 2;           ///< obstacles beside the line: 0..maxBeside
-  double pairShare = 0.5;      ///< the share of layouts with a pair across the line
-  double maxPairGap = 0.3;     ///< [m] the pair's gap lies in [0, maxPairGap]
-  double margin = 0.2;         ///< [m] kept by start, goal and a path around the obstacles
-  int maxDraws = 10000;        ///< per layout, before giving up (std::runtime_error)
+  int maxBeside = 2;                                    ///< obstacles beside the line: 0..maxBeside
+  double pairShare = 0.5;   ///< the share of layouts with a pair across the line
+  double maxPairGap = 0.3;  ///< [m] the pair's gap lies in [0, maxPairGap]
+  double margin = 0.2;      ///< [m] kept by start, goal and a path around the obstacles
+  int maxDraws = 10000;     ///< per layout, before giving up (std::runtime_error)
 };
 
 /// Layout `index` of `seed` as a complete scenario (the template with x0, x_goal, obstacles and
