@@ -97,7 +97,6 @@ RecedingHorizonController::RecedingHorizonController(
             solver_.problem().constraintRows(), checkedSafe(safeControls, solver_.problem())),
       selector_(solver_.problem().stateSize(), solver_.problem().controlSize(),
                 solver_.problem().horizon),
-      safe_(safeControls),
       initial_(VectorXd::Zero(solver_.problem().stateSize())),
       u_(VectorXd::Zero(solver_.problem().controlSize())),
       warmFromPlan_(initialPlan != nullptr) {
@@ -127,7 +126,7 @@ const VectorXd& RecedingHorizonController::control(const VectorXd& measured) {
   const ddp::SolverResult& r = solver_.solve(initial_, warm_.controls());
   // The previous plan: the last cycle's, shifted, or the plan made before the start.
   outcome_ = selector_.select(
-      solver_, initial_, previous ? &warm_.applied() : nullptr, warm_.appliedKnots(), safe_,
+      solver_, initial_, previous ? &warm_.applied() : nullptr, warm_.appliedKnots(), warm_.safe(),
       std::max(cycle_.acceptanceTolerance, solver_.options().constraintTolerance));
   if (outcome_ == CycleOutcome::LeastViolation) status_ |= kUnsafeCycle;
   consecutiveFallbacks_ = isFallback(outcome_) ? consecutiveFallbacks_ + 1 : 0;

@@ -91,18 +91,16 @@ GpcProblem::GpcProblem(const ExperimentSpec& spec, std::shared_ptr<const ddp::Gp
                                   spec.controlWeight, spec.goal)),
       expandedTarget_(VectorXd::Zero(system_->expandedSize())),
       scaling_(spec.obstacles.empty() ? nullptr
-                                      : makeScaling(spec, *system_, options, seed, germs)),
-      constraints_(
-          makeConstraints(spec, system_, scaling_, std::max(margin, options.constraintTolerance))) {
+                                      : makeScaling(spec, *system_, options, seed, germs)) {
+  const double grow = std::max(margin, options.constraintTolerance);
+  constraints_ = makeConstraints(spec, system_, scaling_, grow);
   if (spec.controlReference.size() > 0) cost_->setControlReference(spec.controlReference);
   problem_.dynamics = std::make_shared<ddp::GpcDynamics>(system_);
   problem_.cost = cost_;
   if (constraints_) problem_.constraints.push_back(constraints_);
   if (!spec.stateBounds.empty())
     problem_.constraints.push_back(std::make_shared<ddp::GpcStateBoundConstraints>(
-        system_,
-        ddp::tightenedStateBounds(spec.stateBounds, std::max(margin, options.constraintTolerance)),
-        spec.probability));
+        system_, ddp::tightenedStateBounds(spec.stateBounds, grow), spec.probability));
   problem_.controlLower = spec.controlLower;
   problem_.controlUpper = spec.controlUpper;
   problem_.horizon = horizon;

@@ -110,10 +110,7 @@ std::shared_ptr<ddp::QuadraticTrackingCost> makeDeterministicCost(const Experime
 ddp::OptimalControlProblem makeDeterministicProblem(const ExperimentSpec& spec, int horizon,
                                                     std::shared_ptr<const ddp::Cost> cost) {
   ddp::OptimalControlProblem p;
-  VectorXd mean(static_cast<Eigen::Index>(spec.parameters.size()));
-  for (std::size_t i = 0; i < spec.parameters.size(); ++i)
-    mean[static_cast<Eigen::Index>(i)] = spec.parameters[i].mean();
-  p.dynamics = std::make_shared<ddp::FixedParameterDynamics>(spec.model, mean);
+  p.dynamics = std::make_shared<ddp::FixedParameterDynamics>(spec.model, spec.meanParameters());
   p.cost = cost ? std::move(cost) : makeDeterministicCost(spec);
   // Radii grown by the solver's tolerance on the violation (a length in the distance form).
   for (const auto& o : ddp::inflatedObstacles(spec.obstacles, spec.mpcSolver.constraintTolerance))

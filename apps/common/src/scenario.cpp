@@ -687,10 +687,7 @@ void parseGuide(const Reader& in, const json& root, apps::ExperimentSpec& s) {
 // speed at the mean parameters covers in N dt: no controller can arrive, so the run is refused
 // before it starts.
 void requireReachableWithinHorizon(const Reader& in, const apps::ExperimentSpec& s) {
-  Eigen::VectorXd mean(static_cast<Eigen::Index>(s.parameters.size()));
-  for (std::size_t i = 0; i < s.parameters.size(); ++i)
-    mean[static_cast<Eigen::Index>(i)] = s.parameters[i].mean();
-  const double top = s.model->maxSpeed(mean, s.controlLower, s.controlUpper);
+  const double top = s.model->maxSpeed(s.meanParameters(), s.controlLower, s.controlUpper);
   if (!std::isfinite(top)) return;
   const auto& guide = s.anyGuidePath();
   const double way =

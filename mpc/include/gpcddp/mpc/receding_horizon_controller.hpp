@@ -78,6 +78,7 @@ class WarmStart {
   /// safe control.
   const MatrixXd& applied() const { return applied_; }
   int appliedKnots() const { return appliedKnots_; }
+  const MatrixXd& safe() const { return safe_; }  ///< the safe control over the horizon
 
  private:
   MatrixXd controls_, applied_, safe_, multipliers_, penalties_, initialPenalties_;
@@ -128,7 +129,6 @@ class RecedingHorizonController {
   int regularMaxIterations_;
   WarmStart warm_;
   PlanSelector selector_;
-  MatrixXd safe_;
   VectorXd initial_, u_;
   bool warmFromPlan_;
   CycleOutcome outcome_ = CycleOutcome::Converged;

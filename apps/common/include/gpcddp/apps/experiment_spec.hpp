@@ -57,6 +57,13 @@ struct ExperimentSpec {
     for (const auto& s : initialStates) x[s.stateIndex] += s.variable.mean();
     return x;
   }
+  /// The parameters' means (the deterministic MPC's nominal model).
+  VectorXd meanParameters() const {
+    VectorXd mean(static_cast<Eigen::Index>(parameters.size()));
+    for (std::size_t i = 0; i < parameters.size(); ++i)
+      mean[static_cast<Eigen::Index>(i)] = parameters[i].mean();
+    return mean;
+  }
   double dt = 0.02;
   int horizon = 60;            ///< N
   int predictionHorizon = 10;  ///< H
