@@ -18,6 +18,7 @@ add_library(gpcddp_experiment common/src/model_registry.cpp common/src/gpc_plann
             common/src/mpc_controllers.cpp common/src/scenario.cpp common/src/experiment.cpp common/src/experiment_writer.cpp
             common/src/experiment_cli.cpp common/src/resource_estimate.cpp
             common/src/progress_bar.cpp common/src/stop_signals.cpp common/src/layout_generator.cpp
+            common/src/quadrotor_layout_generator.cpp
             common/src/campaign_ranks.cpp)
 add_library(gpcddp::experiment ALIAS gpcddp_experiment)
 target_link_libraries(gpcddp_experiment PUBLIC gpcddp::mpc gpcddp::montecarlo gpcddp::h5io gpcddp::app_common

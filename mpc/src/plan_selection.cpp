@@ -86,4 +86,16 @@ CycleOutcome PlanSelector::select(ddp::ConstrainedDdpSolver& solver, const Eigen
   return CycleOutcome::LeastViolation;
 }
 
+CycleOutcome PlanSelector::takeSolve(const ddp::ConstrainedDdpSolver& solver, double tolerance) {
+  const ddp::SolverResult& r = solver.result();
+  controls_ = r.controls;
+  states_ = r.states;
+  violation_ = r.maxViolation;
+  plannedKnots_ = static_cast<int>(controls_.cols());
+  if (r.status == ddp::SolverStatus::NumericalFailure || !(r.maxViolation <= tolerance))
+    return CycleOutcome::LeastViolation;
+  return r.status == ddp::SolverStatus::Converged ? CycleOutcome::Converged
+                                                  : CycleOutcome::FeasibleAtBudget;
+}
+
 }  // namespace gpcddp::mpc

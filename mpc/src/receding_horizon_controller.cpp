@@ -125,9 +125,12 @@ const VectorXd& RecedingHorizonController::control(const VectorXd& measured) {
   solver_.options().maxIterations = previous ? regularMaxIterations_ : cycle_.firstMaxIterations;
   const ddp::SolverResult& r = solver_.solve(initial_, warm_.controls());
   // The previous plan: the last cycle's, shifted, or the plan made before the start.
-  outcome_ = selector_.select(
-      solver_, initial_, previous ? &warm_.applied() : nullptr, warm_.appliedKnots(), warm_.safe(),
-      std::max(cycle_.acceptanceTolerance, solver_.options().constraintTolerance));
+  const double tolerance =
+      std::max(cycle_.acceptanceTolerance, solver_.options().constraintTolerance);
+  outcome_ = cycle_.selectPlans
+                 ? selector_.select(solver_, initial_, previous ? &warm_.applied() : nullptr,
+                                    warm_.appliedKnots(), warm_.safe(), tolerance)
+                 : selector_.takeSolve(solver_, tolerance);
   if (outcome_ == CycleOutcome::LeastViolation) status_ |= kUnsafeCycle;
   consecutiveFallbacks_ = isFallback(outcome_) ? consecutiveFallbacks_ + 1 : 0;
   longestFallbackRun_ = std::max(longestFallbackRun_, consecutiveFallbacks_);

@@ -4,11 +4,14 @@
 // a valid scenario.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <fstream>
+#include <numbers>
 
 #include "gpcddp/apps/gpc_planner.hpp"
 #include "gpcddp/apps/layout_generator.hpp"
+#include "gpcddp/apps/quadrotor_layout_generator.hpp"
 #include "gpcddp/apps/scenario.hpp"
 
 using namespace gpcddp;
@@ -112,4 +115,77 @@ TEST(LayoutGenerator, RejectsSettingsOutOfRange) {
   impossible.maxDraws = 20;
   EXPECT_THROW(apps::generateLayout(t, 1, 0, impossible), std::runtime_error);
   EXPECT_THROW(apps::generateLayout(t, 1, -1), std::invalid_argument);
+}
+
+namespace {
+json quadrotorTemplate() {
+  std::ifstream in(std::string(GPCDDP_DATA_DIR) + "/quadrotor.json");
+  return json::parse(in);
+}
+}  // namespace
+
+// The quadrotor's perturbed layouts: the route rotated about the vertical through the goal (the
+// start's horizontal distance from the goal kept), the start's height in range, each sphere
+// moved by at most the shift per axis from its rotated place and resized by at most the resize,
+// start and goal clear, everything else the template's; reproducible; rotations of both signs.
+TEST(QuadrotorLayoutGenerator, EveryLayoutKeepsItsContract) {
+  const json t = quadrotorTemplate();
+  const apps::QuadrotorLayoutSettings settings;
+  EXPECT_EQ(apps::generateQuadrotorLayout(t, 3, 5), apps::generateQuadrotorLayout(t, 3, 5));
+  EXPECT_NE(apps::generateQuadrotorLayout(t, 3, 5)["x0"],
+            apps::generateQuadrotorLayout(t, 3, 6)["x0"]);
+  const Eigen::Vector3d start0(t["x0"][0], t["x0"][1], t["x0"][2]);
+  const Eigen::Vector3d goal(t["x_goal"][0], t["x_goal"][1], t["x_goal"][2]);
+  int positive = 0, negative = 0;
+  for (int i = 0; i < 20; ++i) {
+    SCOPED_TRACE("layout " + std::to_string(i));
+    const json layout = apps::generateQuadrotorLayout(t, 1, i, settings);
+    const apps::Scenario sc = apps::parseScenario(layout.dump(), "quadrotor", "layout");
+    const apps::ExperimentSpec& s = sc.spec;
+    for (const char* kept :
+         {"N", "H", "solver", "guide", "state_bounds", "parameters", "cost", "x_goal", "scaling"})
+      EXPECT_EQ(layout[kept], t[kept]) << kept;
+    const double angle = layout["layout"]["rotation"];
+    ASSERT_LE(std::abs(angle), std::numbers::pi);
+    (angle > 0 ? positive : negative) += 1;
+    const Eigen::Rotation2Dd rotation(angle);
+    const Eigen::Vector2d startXY = goal.head<2>() + rotation * (start0.head<2>() - goal.head<2>());
+    EXPECT_NEAR((s.x0.head<2>() - startXY).norm(), 0.0, 1e-12);
+    EXPECT_GE(s.x0[2], settings.minStartHeight);
+    EXPECT_LE(s.x0[2], settings.maxStartHeight);
+    EXPECT_EQ(s.x0.tail(9), Eigen::VectorXd::Zero(9));
+    ASSERT_EQ(s.obstacles.size(), t["obstacles"].size());
+    for (std::size_t o = 0; o < s.obstacles.size(); ++o) {
+      const json& original = t["obstacles"][o];
+      const Eigen::Vector3d c0(original["center"][0], original["center"][1], original["center"][2]);
+      Eigen::Vector3d rotated = c0;
+      rotated.head<2>() = goal.head<2>() + rotation * (c0.head<2>() - goal.head<2>());
+      const Eigen::Vector3d shift = s.obstacles[o].center - rotated;
+      EXPECT_LE(shift.cwiseAbs().maxCoeff(), settings.maxShift + 1e-12);
+      EXPECT_LE(std::abs(s.obstacles[o].radius - original["radius"].get<double>()),
+                settings.maxResize + 1e-12);
+      EXPECT_GT((s.x0.head<3>() - s.obstacles[o].center).norm(),
+                s.obstacles[o].radius + settings.margin);
+      EXPECT_GT((goal - s.obstacles[o].center).norm(), s.obstacles[o].radius + settings.margin);
+    }
+    EXPECT_NE(s.guidePath, nullptr);
+  }
+  EXPECT_GT(positive, 3);
+  EXPECT_GT(negative, 3);
+}
+
+TEST(QuadrotorLayoutGenerator, RefusesSettingsOutOfRange) {
+  const json t = quadrotorTemplate();
+  apps::QuadrotorLayoutSettings s;
+  s.maxResize = 0.3;  // the smallest shipped sphere (0.3 m) could vanish
+  EXPECT_THROW(apps::generateQuadrotorLayout(t, 1, 0, s), std::invalid_argument);
+  s = {};
+  s.minStartHeight = 4.0;
+  s.maxStartHeight = 3.0;
+  EXPECT_THROW(apps::generateQuadrotorLayout(t, 1, 0, s), std::invalid_argument);
+  EXPECT_THROW(apps::generateQuadrotorLayout(t, 1, -1), std::invalid_argument);
+  s = {};
+  s.margin = 50.0;  // no start keeps 50 m from the spheres
+  s.maxDraws = 5;
+  EXPECT_THROW(apps::generateQuadrotorLayout(t, 1, 0, s), std::runtime_error);
 }

@@ -442,3 +442,99 @@ TEST(ScenarioSchema, EveryDistributionIsReadResolvedAndChecked) {
   }
 }
 }  // namespace
+
+namespace {
+// method_variant "paper": every addition of docs/algorithms.md's table off, whatever the file's
+// own keys say; the resolved scenario records it and rereads to the same experiment. Each
+// addition's own key switches it alone.
+TEST(ScenarioSchema, PaperVariantSwitchesEveryAdditionOff) {
+  using gpcddp::ddp::ObstacleForm;
+  for (const char* file : {"wheeled_robot.json", "quadrotor.json"}) {
+    SCOPED_TRACE(file);
+    const auto shipped = parseScenario(dataFile(file), "", "test").spec;
+    EXPECT_EQ(shipped.methodVariant, "gpcddp");
+    EXPECT_TRUE(shipped.backOff && shipped.mpcAnytime && shipped.mpcSelectPlans);
+    EXPECT_NE(shipped.guidePath, nullptr);
+    EXPECT_EQ(shipped.obstacleForm, ObstacleForm::Distance);
+    EXPECT_EQ(shipped.lambdaBoundOrder, 8);
+    const std::string text = edited(file, [](json& j) { j["method_variant"] = "paper"; });
+    const auto paper = parseScenario(text, "", "test");
+    const auto& s = paper.spec;
+    EXPECT_EQ(s.methodVariant, "paper");
+    EXPECT_EQ(s.guidePath, nullptr);
+    EXPECT_EQ(s.deterministicGuidePath, nullptr);
+    EXPECT_TRUE(s.stateBounds.empty());
+    EXPECT_FALSE(s.backOff || s.mpcAnytime || s.mpcSelectPlans);
+    EXPECT_EQ(s.mpcConstraintMargin, 0.0);
+    EXPECT_EQ(s.scaling, gpcddp::apps::ScalingSource::MonteCarlo);
+    EXPECT_EQ(s.scalingOptions.sampling, gpcddp::montecarlo::GermSampling::Random);
+    EXPECT_EQ(s.scalingOptions.reuseTolerance, 0.0);
+    EXPECT_EQ(s.scalingOptions.varianceFloor, 0.0);
+    EXPECT_EQ(s.scalingRelaxation, 1.0);
+    EXPECT_EQ(s.obstacleForm, ObstacleForm::Squared);
+    EXPECT_EQ(s.lambdaBoundOrder, 0);
+    EXPECT_FALSE(s.recedingHorizonOptions().selectPlans);
+    // What is not an addition stays the file's.
+    EXPECT_EQ(s.horizon, shipped.horizon);
+    EXPECT_EQ(s.mpcSolver.constraintTolerance, shipped.mpcSolver.constraintTolerance);
+    const std::string resolved = gpcddp::apps::resolvedScenarioJson(paper);
+    EXPECT_EQ(json::parse(resolved)["method_variant"], "paper");
+    EXPECT_EQ(gpcddp::apps::resolvedScenarioJson(parseScenario(resolved, "", "resolved")),
+              resolved);
+    // The toolkit's method resolved also rereads to itself, with the new keys written.
+    const json own = json::parse(gpcddp::apps::resolvedScenarioJson(
+        parseScenario(edited(file,
+                             [](json& j) {
+                               j["chance_constraint"] = {{"form", "squared"}};
+                             }),
+                      "", "t")));
+    EXPECT_EQ(own["chance_constraint"]["form"], "squared");
+    EXPECT_EQ(own["chance_constraint"]["bound_order"], 8);
+    EXPECT_EQ(own["solver"]["mpc_plan_selection"], true);
+  }
+  const auto one = [](const std::function<void(json&)>& edit) {
+    return parseScenario(edited("wheeled_robot.json", edit), "", "test").spec;
+  };
+  EXPECT_FALSE(one([](json& j) { j["solver"]["back_off"] = false; }).backOff);
+  EXPECT_FALSE(one([](json& j) { j["solver"]["mpc_anytime"] = false; }).mpcAnytime);
+  EXPECT_FALSE(one([](json& j) { j["solver"]["mpc_plan_selection"] = false; }).mpcSelectPlans);
+  EXPECT_EQ(one([](json& j) { j["chance_constraint"]["bound_order"] = 0; }).lambdaBoundOrder, 0);
+  EXPECT_EQ(one([](json& j) { j["chance_constraint"]["bound_order"] = 16; }).lambdaBoundOrder, 16);
+}
+
+TEST(ScenarioSchema, MethodVariantAndChanceConstraintKeysAreChecked) {
+  const auto refused = [](const std::function<void(json&)>& edit) {
+    return refusal(edited("wheeled_robot.json", edit));
+  };
+  EXPECT_NE(refused([](json& j) {
+              j["method_variant"] = "papr";
+            }).find("field 'method_variant' is 'papr': allowed gpcddp, paper"),
+            std::string::npos);
+  EXPECT_NE(refused([](json& j) { j["method_variant"] = 1; }).find("method_variant"),
+            std::string::npos);
+  EXPECT_NE(refused([](json& j) {
+              j["chance_constraint"]["bound_order"] = 1;
+            }).find("chance_constraint.bound_order"),
+            std::string::npos);
+  EXPECT_NE(refused([](json& j) {
+              j["chance_constraint"]["bound_order"] = 33;
+            }).find("chance_constraint.bound_order"),
+            std::string::npos);
+  EXPECT_NE(refused([](json& j) {
+              j["chance_constraint"]["form"] = "square";
+            }).find("chance_constraint.form"),
+            std::string::npos);
+  EXPECT_NE(refused([](json& j) {
+              j["chance_constraint"]["frm"] = "squared";
+            }).find("did you mean 'form'?"),
+            std::string::npos);
+  EXPECT_NE(refused([](json& j) { j["solver"]["mpc_anytime"] = 1; }).find("solver.mpc_anytime"),
+            std::string::npos);
+  // The guide's keys are still checked where the paper variant ignores the guide.
+  EXPECT_NE(refused([](json& j) {
+              j["method_variant"] = "paper";
+              j["guide"] = {{"clearnce", 0.1}};
+            }).find("guide.clearnce"),
+            std::string::npos);
+}
+}  // namespace

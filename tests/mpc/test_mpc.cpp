@@ -200,6 +200,44 @@ TEST(PlanSelection, AppliesTheSolveWhenFeasibleElseTheSafeAlternatives) {
               1e-12);
 }
 
+TEST(PlanSelection, WithoutSelectionTheSolveIsAppliedWhateverItsViolation) {
+  // The paper's receding horizon: the solve's plan, its outcome named as select() would.
+  const VectorXd x0 = VectorXd::Zero(3);
+  const MatrixXd standstill = MatrixXd::Zero(2, 10), full = MatrixXd::Constant(2, 10, 100.0);
+  mpc::PlanSelector selector(3, 2, 10);
+  ddp::ConstrainedDdpSolver converged(discAhead());
+  converged.solve(x0, standstill);
+  ASSERT_EQ(converged.result().status, ddp::SolverStatus::Converged);
+  EXPECT_EQ(selector.takeSolve(converged, 1e-4), mpc::CycleOutcome::Converged);
+  ddp::SolverOptions once;
+  once.maxIterations = 1;
+  ddp::ConstrainedDdpSolver solver(discAhead(), once);
+  solver.solve(x0, full);
+  const double violation = solver.result().maxViolation;
+  ASSERT_GT(violation, 1e-2);
+  EXPECT_EQ(selector.takeSolve(solver, 1e-4), mpc::CycleOutcome::LeastViolation);
+  EXPECT_EQ(selector.controls(), solver.result().controls) << "applied although infeasible";
+  EXPECT_EQ(selector.violation(), violation);
+  EXPECT_EQ(selector.plannedKnots(), 10);
+  // Within a tolerance above its violation the same plan is a feasible one at the budget.
+  EXPECT_EQ(selector.takeSolve(solver, 2.0 * violation), mpc::CycleOutcome::FeasibleAtBudget);
+  // The controller without selection applies its one-iteration solve from full speed into the
+  // disc (infeasible, where selection would stand still on the safe control).
+  for (bool select : {true, false}) {
+    mpc::RecedingHorizonOptions cycle;
+    cycle.firstMaxIterations = 1;
+    cycle.selectPlans = select;
+    mpc::RecedingHorizonController controller(discAhead(), once, mpc::identityReset(), full,
+                                              standstill, cycle);
+    const VectorXd u = controller.control(x0);
+    EXPECT_EQ(controller.outcome(),
+              select ? mpc::CycleOutcome::SafeControl : mpc::CycleOutcome::LeastViolation);
+    EXPECT_EQ(u, select ? VectorXd(standstill.col(0))
+                        : VectorXd(controller.lastResult().controls.col(0)));
+    EXPECT_GT(u.norm(), select ? -1.0 : 1.0);
+  }
+}
+
 TEST(PlanSelection, LongestFallbackRunCountsConsecutiveFallbacksOnly) {
   using O = mpc::CycleOutcome;
   auto codes = [](std::initializer_list<O> list) {

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <atomic>
 #include <filesystem>
 #include <iostream>
@@ -17,7 +18,28 @@
 #include "gpcddp/apps/stop_signals.hpp"
 
 namespace gpcddp::apps {
-namespace {}  // namespace
+
+std::vector<std::string> methodsFromOption(const std::string& method) {
+  if (method == "all") return allMethods();
+  // A comma-separated list, run in the order given.
+  std::vector<std::string> methods;
+  std::size_t start = 0;
+  while (start <= method.size()) {
+    const std::size_t comma = std::min(method.find(',', start), method.size());
+    const std::string name = method.substr(start, comma - start);
+    if (name == "all")
+      throw UsageError("--method all stands alone: not in a list with other methods");
+    if (std::find(allMethods().begin(), allMethods().end(), name) == allMethods().end())
+      throw UsageError("--method '" + name +
+                       "' is unknown: allowed all, or a comma-separated list of gpc_cddp, "
+                       "gpc_mpc_cddp, mpc_cddp");
+    if (std::find(methods.begin(), methods.end(), name) != methods.end())
+      throw UsageError("--method '" + name + "' is given twice");
+    methods.push_back(name);
+    start = comma + 1;
+  }
+  return methods;
+}
 
 std::optional<ExperimentOptions> parseExperimentOptions(int argc, const char* const* argv,
                                                         const std::string& model,
@@ -45,26 +67,7 @@ std::optional<ExperimentOptions> parseExperimentOptions(int argc, const char* co
                "run even where the memory or time estimate is above its limit "
                "(docs/testing.md)");
   if (!parseCommandLine(app, argc, argv)) return std::nullopt;
-  if (method == "all") {
-    o.methods = allMethods();
-  } else {
-    // A comma-separated list, run in the order given.
-    std::size_t start = 0;
-    while (start <= method.size()) {
-      const std::size_t comma = std::min(method.find(',', start), method.size());
-      const std::string name = method.substr(start, comma - start);
-      if (name == "all")
-        throw UsageError("--method all stands alone: not in a list with other methods");
-      if (std::find(allMethods().begin(), allMethods().end(), name) == allMethods().end())
-        throw UsageError("--method '" + name +
-                         "' is unknown: allowed all, or a comma-separated list of gpc_cddp, "
-                         "gpc_mpc_cddp, mpc_cddp");
-      if (std::find(o.methods.begin(), o.methods.end(), name) != o.methods.end())
-        throw UsageError("--method '" + name + "' is given twice");
-      o.methods.push_back(name);
-      start = comma + 1;
-    }
-  }
+  o.methods = methodsFromOption(method);
   if (app.count("--realizations") && o.realizations < 1)
     throw UsageError("--realizations " + std::to_string(o.realizations) +
                      " is out of range: must be >= 1");

@@ -79,6 +79,8 @@ std::shared_ptr<ddp::GpcChanceConstraints> makeConstraints(
       system, spec.positions, ddp::inflatedObstacles(spec.obstacles, tolerance), spec.probability,
       scaling);
   c->setScalingRelaxation(spec.scalingRelaxation);
+  c->setForm(spec.obstacleForm);
+  c->setBoundOrder(spec.lambdaBoundOrder);
   return c;
 }
 }  // namespace
@@ -92,7 +94,7 @@ GpcProblem::GpcProblem(const ExperimentSpec& spec, std::shared_ptr<const ddp::Gp
       expandedTarget_(VectorXd::Zero(system_->expandedSize())),
       scaling_(spec.obstacles.empty() ? nullptr
                                       : makeScaling(spec, *system_, options, seed, germs)) {
-  const double grow = std::max(margin, options.constraintTolerance);
+  const double grow = spec.backOff ? std::max(margin, options.constraintTolerance) : 0.0;
   constraints_ = makeConstraints(spec, system_, scaling_, grow);
   if (spec.controlReference.size() > 0) cost_->setControlReference(spec.controlReference);
   problem_.dynamics = std::make_shared<ddp::GpcDynamics>(system_);

@@ -15,7 +15,7 @@ namespace {
 // a solve that spends its budget outside the margin returns its last iterate within it.
 ddp::SolverOptions gpcCycleSolverOptions(const ExperimentSpec& spec) {
   ddp::SolverOptions o = spec.mpcSolver;
-  o.anytimeTolerance = spec.mpcMargin();
+  o.anytimeTolerance = spec.mpcAnytime ? spec.mpcMargin() : 0.0;
   return o;
 }
 
@@ -113,12 +113,13 @@ ddp::OptimalControlProblem makeDeterministicProblem(const ExperimentSpec& spec, 
   p.dynamics = std::make_shared<ddp::FixedParameterDynamics>(spec.model, spec.meanParameters());
   p.cost = cost ? std::move(cost) : makeDeterministicCost(spec);
   // Radii grown by the solver's tolerance on the violation (a length in the distance form).
-  for (const auto& o : ddp::inflatedObstacles(spec.obstacles, spec.mpcSolver.constraintTolerance))
+  const double grow = spec.backOff ? spec.mpcSolver.constraintTolerance : 0.0;
+  for (const auto& o : ddp::inflatedObstacles(spec.obstacles, grow))
     p.constraints.push_back(
         std::make_shared<ddp::BallObstacleConstraint>(spec.positions, o.center, o.radius));
   if (!spec.stateBounds.empty())
     p.constraints.push_back(std::make_shared<ddp::StateBoundConstraint>(
-        ddp::tightenedStateBounds(spec.stateBounds, spec.mpcSolver.constraintTolerance)));
+        ddp::tightenedStateBounds(spec.stateBounds, grow)));
   p.controlLower = spec.controlLower;
   p.controlUpper = spec.controlUpper;
   p.horizon = horizon;

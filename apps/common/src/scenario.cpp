@@ -557,7 +557,8 @@ void parseSolver(const Reader& in, const json& root, apps::ExperimentSpec& s) {
          "stationarity_tolerance", "mpc_stationarity_tolerance", "mpc_warm_start_multipliers",
          "mpc_warm_start_penalties", "mpc_keep_feasibility", "constraint_tolerance",
          "mpc_plan_before_start", "mpc_constraint_tolerance", "mpc_constraint_margin",
-         "mpc_max_wall_time", "penalty_init", "mpc_refresh_s_every_step", "open_loop_refresh_s"});
+         "mpc_max_wall_time", "penalty_init", "mpc_refresh_s_every_step", "open_loop_refresh_s",
+         "back_off", "mpc_anytime", "mpc_plan_selection"});
     if (in.has(sv, "open_loop_max_iterations"))
       s.openLoopSolver.maxIterations =
           in.integer(sv, "open_loop_max_iterations", "solver.open_loop_max_iterations", 1, 100000);
@@ -582,6 +583,9 @@ void parseSolver(const Reader& in, const json& root, apps::ExperimentSpec& s) {
     flag("mpc_warm_start_multipliers", s.mpcWarmStartMultipliers);
     flag("mpc_warm_start_penalties", s.mpcWarmStartPenalties);
     flag("mpc_keep_feasibility", s.mpcSolver.keepFeasibility);
+    flag("back_off", s.backOff);
+    flag("mpc_anytime", s.mpcAnytime);
+    flag("mpc_plan_selection", s.mpcSelectPlans);
     if (in.has(sv, "open_loop_refresh_s"))
       s.openLoopSolver.refreshConstants =
           in.choice(sv, "open_loop_refresh_s", "solver.open_loop_refresh_s",
@@ -610,6 +614,53 @@ void parseSolver(const Reader& in, const json& root, apps::ExperimentSpec& s) {
       s.openLoopSolver.penaltyInit = s.mpcSolver.penaltyInit =
           in.number(sv, "penalty_init", "solver.penalty_init", 1e-6, 1e6, true);
   }
+}
+
+void parseChanceConstraint(const Reader& in, const json& root, apps::ExperimentSpec& s) {
+  if (!in.has(root, "chance_constraint")) return;
+  const json& c = root["chance_constraint"];
+  in.onlyKeys(c, "chance_constraint", {"form", "bound_order"});
+  if (in.has(c, "form"))
+    s.obstacleForm = in.choice(c, "form", "chance_constraint.form", {"distance", "squared"}) == 0
+                         ? ddp::ObstacleForm::Distance
+                         : ddp::ObstacleForm::Squared;
+  if (in.has(c, "bound_order")) {
+    const long order = in.integer(c, "bound_order", "chance_constraint.bound_order", 0,
+                                  ddp::GpcChanceConstraints::kMaxBoundOrder);
+    if (order == 1)
+      in.fail("chance_constraint.bound_order",
+              "= 1 is out of range: 0 (lambda_max itself) or 2.." +
+                  std::to_string(ddp::GpcChanceConstraints::kMaxBoundOrder));
+    s.lambdaBoundOrder = static_cast<int>(order);
+  }
+}
+
+// "method_variant": "paper" switches every addition to the paper's method off, whatever the
+// file's own keys for them say (docs/algorithms.md lists them): no guide, no state bounds, the
+// plain radii, no plan selection or anytime rule, s(p) by plain Monte Carlo recomputed and
+// jumped at every refresh, the Mahalanobis distance without a variance floor, lambda_max itself
+// in the squared form.
+bool parseMethodVariant(const Reader& in, const json& root, apps::ExperimentSpec& s) {
+  if (!in.has(root, "method_variant")) return false;
+  s.methodVariant = in.text(root, "method_variant", "method_variant");
+  if (s.methodVariant != "gpcddp" && s.methodVariant != "paper")
+    in.fail("method_variant", "is '" + s.methodVariant + "': allowed gpcddp, paper");
+  return s.methodVariant == "paper";
+}
+
+void applyPaperVariant(apps::ExperimentSpec& s) {
+  s.stateBounds.clear();
+  s.backOff = false;
+  s.mpcConstraintMargin = 0.0;
+  s.mpcAnytime = false;
+  s.mpcSelectPlans = false;
+  s.scaling = apps::ScalingSource::MonteCarlo;
+  s.scalingOptions.sampling = montecarlo::GermSampling::Random;
+  s.scalingOptions.reuseTolerance = 0.0;
+  s.scalingOptions.varianceFloor = 0.0;
+  s.scalingRelaxation = 1.0;
+  s.obstacleForm = ddp::ObstacleForm::Squared;
+  s.lambdaBoundOrder = 0;
 }
 
 // The guide path is part of the default gPC MPC: it changes a cycle's target only where the
@@ -789,6 +840,8 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
                "goal_tolerance",
                "realizations",
                "seed",
+               "method_variant",
+               "chance_constraint",
                "layout"});
   Scenario sc;
   apps::ExperimentSpec& s = sc.spec;
@@ -916,7 +969,14 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
       in.has(root, "measurement_noise_std")
           ? in.vector(root, "measurement_noise_std", "measurement_noise_std", n, 0.0, kMaxState)
           : Eigen::VectorXd::Zero(n);
-  parseGuide(in, root, s);
+  parseChanceConstraint(in, root, s);
+  if (parseMethodVariant(in, root, s)) {
+    applyPaperVariant(s);  // no guide either; its section is still checked for unknown keys
+    if (in.has(root, "guide"))
+      in.onlyKeys(root["guide"], "guide",
+                  {"enabled", "methods", "clearance", "resolution", "lookahead"});
+  } else
+    parseGuide(in, root, s);
   requireReachableWithinHorizon(in, s);
   if (in.has(root, "goal_tolerance"))
     s.goalTolerance = in.number(root, "goal_tolerance", "goal_tolerance", 0.0, 1e6, true);
@@ -1097,7 +1157,14 @@ std::string resolvedScenarioJson(const Scenario& sc) {
                  {"mpc_constraint_margin", s.mpcConstraintMargin},
                  {"mpc_max_wall_time", s.mpcSolver.maxWallTime},
                  {"mpc_plan_before_start", s.mpcPlanBeforeStart},
+                 {"back_off", s.backOff},
+                 {"mpc_anytime", s.mpcAnytime},
+                 {"mpc_plan_selection", s.mpcSelectPlans},
                  {"penalty_init", s.openLoopSolver.penaltyInit}};
+  j["chance_constraint"] = {
+      {"form", s.obstacleForm == ddp::ObstacleForm::Distance ? "distance" : "squared"},
+      {"bound_order", s.lambdaBoundOrder}};
+  j["method_variant"] = s.methodVariant;
   const montecarlo::MonteCarloScalingOptions& so = s.scalingOptions;
   j["scaling"] = {{"source", scalingSourceName(s.scaling)},
                   {"sampling", germSamplingName(so.sampling)},

@@ -54,6 +54,11 @@ class PlanSelector {
                       const Eigen::MatrixXd* previous, int previousKnots,
                       const Eigen::MatrixXd& safe, double tolerance);
 
+  /// Without selection (the paper's receding horizon): applies the solve's plan whatever its
+  /// violation; the outcome says what select() would have called it, LeastViolation for a plan
+  /// outside the tolerance (and for a failed solve, whose last iterate is applied).
+  CycleOutcome takeSolve(const ddp::ConstrainedDdpSolver& solver, double tolerance);
+
   const Eigen::MatrixXd& controls() const { return controls_; }  ///< m x H
   const Eigen::MatrixXd& states() const { return states_; }      ///< n x (H+1)
   double violation() const { return violation_; }                ///< predicted, of the chosen plan

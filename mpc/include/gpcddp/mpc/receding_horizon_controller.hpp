@@ -46,6 +46,9 @@ struct RecedingHorizonOptions {
   /// constraints are tightened by a back-off margin (radii grown, bounds narrowed) accepts up to
   /// that margin: every plan applied then keeps the untightened constraints.
   double acceptanceTolerance = 0.0;
+  /// Choose what to apply (plan_selection.hpp); false applies every solve's plan, feasible or
+  /// not (the paper's receding horizon: no fallback), its outcome recorded all the same.
+  bool selectPlans = true;
 };
 
 /// Status bits of a controller's cycles so far (RecedingHorizonController::status()).

@@ -24,6 +24,10 @@ struct ExperimentOptions {
   bool force = false;  ///< run even where the resource estimate is above its limit
 };
 
+/// The methods of a --method value: "all" (allMethods()) or a comma-separated list of distinct
+/// method names, in the order given. Throws UsageError naming the bad entry.
+std::vector<std::string> methodsFromOption(const std::string& method);
+
 /// Parses and checks the command line (options, ranges, the output path: writable directory,
 /// not an existing file unless --overwrite). nullopt: --help was printed. Bad input throws
 /// UsageError naming the option.

@@ -120,12 +120,30 @@ struct ExperimentSpec {
   double mpcConstraintMargin = 1e-2;
   /// The margin in force: mpcConstraintMargin, at least the MPC solver's constraint tolerance.
   double mpcMargin() const { return std::max(mpcConstraintMargin, mpcSolver.constraintTolerance); }
+  /// Grow the radii and narrow the state bounds by the margin or tolerance in force (the back-off
+  /// above and the planners' tolerance); false plans on the plain constraints, as the paper does.
+  bool backOff = true;
+  /// The gPC MPC's solves return their last iterate within mpcMargin() when the budget ends
+  /// outside it (ddp::SolverOptions::anytimeTolerance); false returns the last iterate.
+  bool mpcAnytime = true;
+  /// Receding-horizon plan selection and fallback (mpc/plan_selection.hpp); false applies every
+  /// solve's plan (the paper's receding horizon).
+  bool mpcSelectPlans = true;
+  /// The chance constraints' measure of the clearance and their bound of lambda_max
+  /// (ddp::GpcChanceConstraints: the distance form and the Schatten 8-norm by default; the
+  /// paper's squared form and lambda_max itself, order 0).
+  ddp::ObstacleForm obstacleForm = ddp::ObstacleForm::Distance;
+  int lambdaBoundOrder = ddp::GpcChanceConstraints::kDefaultBoundOrder;
+  /// "gpcddp" (this toolkit's method) or "paper" (every addition to the paper's method off,
+  /// docs/algorithms.md).
+  std::string methodVariant = "gpcddp";
   /// The receding-horizon cycle's settings above, for mpc::RecedingHorizonController.
   mpc::RecedingHorizonOptions recedingHorizonOptions() const {
     mpc::RecedingHorizonOptions o;
     o.firstMaxIterations = mpcFirstMaxIterations;
     o.warmStartMultipliers = mpcWarmStartMultipliers;
     o.warmStartPenalties = mpcWarmStartPenalties;
+    o.selectPlans = mpcSelectPlans;
     return o;
   }
   /// s(p): chi2inv(p, dim) (the default when a scenario names none), or Monte Carlo as in the
