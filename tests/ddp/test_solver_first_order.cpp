@@ -100,8 +100,8 @@ TEST(SolverFirstOrder, ConvergedMeetsBothTolerancesAtTheReturnedPoint) {
   ASSERT_EQ(r.status, SolverStatus::Converged) << toString(r.status);
   const SolverOptions defaults;
   EXPECT_LE(r.maxViolation, defaults.constraintTolerance);
-  EXPECT_LE(r.stationarity, defaults.stationarityTolerance * (1.0 + std::abs(r.merit)));
-  EXPECT_NEAR(r.relativeStationarity, r.stationarity / (1.0 + std::abs(r.merit)), 1e-15);
+  EXPECT_LE(r.stationarity, defaults.stationarityTolerance * (1.0 + std::abs(r.cost)));
+  EXPECT_NEAR(r.relativeStationarity, r.stationarity / (1.0 + std::abs(r.cost)), 1e-15);
   // The same measure from a fresh solve that starts at the returned controls and stops at once.
   SolverOptions once;
   once.maxIterations = 0;
@@ -109,6 +109,41 @@ TEST(SolverFirstOrder, ConvergedMeetsBothTolerancesAtTheReturnedPoint) {
   check.warmStartMultipliers(r.multipliers, r.penalties);
   const SolverResult& again = check.solve(Eigen::Vector3d::Zero(), r.controls);
   EXPECT_NEAR(again.stationarity, r.stationarity, 1e-9 * (1.0 + r.stationarity));
+}
+
+TEST(SolverFirstOrder, LargeMultipliersOfInactiveRowsDoNotFakeStationarity) {
+  // A receding horizon carries the multipliers of a violation it has left: lambda = 1e6 with
+  // mu = 1e7 on a disc 1.2 m off the way is inactive (lambda + mu g < 0) and adds the constant
+  // -lambda^2 / (2 mu) = -5e4 per knot to the merit. Relative to 1 + |merit| a start near the
+  // solution (its controls perturbed by 0.5) passed as stationary: 0 iterations, Converged. The
+  // solve must return to the solution of the same problem solved cold.
+  const std::vector<gpcddp::testing::CircleObstacle> obstacles = {{1.5, -1.5, 0.3}};
+  const OptimalControlProblem p = gpcddp::testing::robotProblem(obstacles, {3, 0, 0}, 100.0, 30);
+  const VectorXd x0 = Eigen::Vector3d::Zero();
+  ConstrainedDdpSolver cold(p);
+  const SolverResult coldResult = cold.solve(x0, MatrixXd::Zero(2, 30));
+  ASSERT_EQ(coldResult.status, SolverStatus::Converged);
+  MatrixXd start = coldResult.controls;
+  for (int k = 0; k < 30; ++k) start(0, k) += 0.5 * std::sin(0.3 * k);
+  start = start.cwiseMin(100.0).cwiseMax(-100.0);  // within the control box
+  const MatrixXd lambda = MatrixXd::Constant(1, 31, 1e6), mu = MatrixXd::Constant(1, 31, 1e7);
+  // The trap: at the start, the gradient is below 1e-6 (1 + |merit|) but not 1e-6 (1 + |cost|).
+  SolverOptions once;
+  once.maxIterations = 0;
+  ConstrainedDdpSolver probe(p, once);
+  probe.warmStartMultipliers(lambda, mu);
+  const SolverResult& atStart = probe.solve(x0, start);
+  EXPECT_NEAR(atStart.merit, merit(p, x0, start, lambda, mu), 1e-9 * std::abs(atStart.merit));
+  EXPECT_LT(atStart.merit, -1e6);
+  EXPECT_LT(atStart.stationarity, 1e-6 * (1.0 + std::abs(atStart.merit)));
+  EXPECT_GT(atStart.stationarity, 1e-6 * (1.0 + std::abs(atStart.cost)));
+  ConstrainedDdpSolver warm(p);
+  warm.warmStartMultipliers(lambda, mu);
+  const SolverResult& r = warm.solve(x0, start);
+  EXPECT_GT(r.iterations, 0);
+  EXPECT_EQ(r.status, SolverStatus::Converged) << toString(r.status);
+  EXPECT_NEAR(r.cost, coldResult.cost, 1e-6 * coldResult.cost);
+  EXPECT_LT((r.controls - coldResult.controls).cwiseAbs().maxCoeff(), 5e-3);
 }
 
 TEST(SolverFirstOrder, NoProgressEndsStalledNotConverged) {

@@ -143,7 +143,7 @@ const SolverResult& ConstrainedDdpSolver::finish(SolverStatus status) {
   r.penalties = w.mu;
   r.cost = w.merit.cost;
   r.merit = w.merit.total();
-  r.relativeStationarity = r.stationarity / (1.0 + std::abs(r.merit));
+  r.relativeStationarity = r.stationarity / (1.0 + std::abs(r.cost));
   r.maxViolation = maxViolation(false);
   r.wallTime = std::chrono::duration<double>(std::chrono::steady_clock::now() - w.start).count();
   return r;
@@ -165,7 +165,7 @@ ConstrainedDdpSolver::InnerOutcome ConstrainedDdpSolver::solveSubproblem(const C
   SolverResult& r = result_;
   int stalledSteps = 0;
   for (int inner = 0;; ++inner) {
-    if (r.stationarity <= tolerance * (1.0 + std::abs(w.merit.total())))
+    if (r.stationarity <= tolerance * w.merit.scale())
       return InnerOutcome::Stationary;
     if (r.iterations >= o.maxIterations) return InnerOutcome::Budget;
     if (o.maxWallTime > 0.0 &&
@@ -200,7 +200,7 @@ ConstrainedDdpSolver::InnerOutcome ConstrainedDdpSolver::solveSubproblem(const C
       decreaseRegularization();
       r.costHistory.push_back(w.merit.cost);
       stalledSteps =
-          reduction <= o.stallReduction * (1.0 + std::abs(w.merit.total())) ? stalledSteps + 1 : 0;
+          reduction <= o.stallReduction * w.merit.scale() ? stalledSteps + 1 : 0;
       info.stepSize = alpha;
     } else {
       increaseRegularization();
@@ -285,7 +285,7 @@ const SolverResult& ConstrainedDdpSolver::solve(const ConstVectorRef& x0,
     const double violation = maxViolation(false);
     const bool feasible = violation <= o.constraintTolerance;
     const bool stationary =
-        r.stationarity <= o.stationarityTolerance * (1.0 + std::abs(w.merit.total()));
+        r.stationarity <= o.stationarityTolerance * w.merit.scale();
     if (feasible && stationary) {
       status = SolverStatus::Converged;
       break;

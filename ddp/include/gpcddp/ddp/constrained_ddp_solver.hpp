@@ -16,6 +16,7 @@
 // All workspaces are sized in the constructor; solve() does not allocate (verified by a test).
 // A solver is not thread-safe; use one per thread.
 
+#include <cmath>
 #include <functional>
 #include <memory>
 
@@ -59,6 +60,12 @@ class ConstrainedDdpSolver {
     double cost = 0.0;
     double penalty = 0.0;
     double total() const { return cost + penalty; }
+    /// What the stationarity and stall tests are relative to: 1 + |cost|. Not the merit: the
+    /// PHR penalty holds the constant -lambda^2 / (2 mu) of every inactive row, which with the
+    /// large multipliers a receding horizon carries out of a violation made |merit| 10^4 times
+    /// the cost, and every iterate "stationary" (a quadrotor then converged in 0 iterations
+    /// on full thrust, climbing away from its goal).
+    double scale() const { return 1.0 + std::abs(cost); }
   };
   enum class InnerOutcome { Stationary, Stalled, InnerBudget, Budget, NumericalFailure };
 

@@ -2,8 +2,10 @@
 // Settings of the constrained DDP solver. Defaults suit the paper's problems.
 //
 // Termination is by measured first-order tests (see SolverResult):
-//   stationarity  ||P grad_U L||_inf <= stationarityTolerance * (1 + |L|), L the augmented-
-//                 Lagrangian merit, P the projection onto the control box's tangent cone;
+//   stationarity  ||P grad_U L||_inf <= stationarityTolerance * (1 + |J|), L the augmented-
+//                 Lagrangian merit, J the cost (the objective without the penalty, whose
+//                 constant terms -lambda^2 / (2 mu) say nothing about the gradient's size), P the
+//                 projection onto the control box's tangent cone;
 //   feasibility   max_k,i max(g_ki, 0) <= constraintTolerance.
 
 namespace gpcddp::ddp {
@@ -27,7 +29,7 @@ struct SolverOptions {
   /// MaxIterations; its gains are those of the last backward pass). 0: off.
   double anytimeTolerance = 0.0;
   // --- first-order tolerances of a Converged result --------------------------------------
-  double stationarityTolerance = 1e-6;  ///< relative to 1 + |merit|, see above
+  double stationarityTolerance = 1e-6;  ///< relative to 1 + |cost|, see above
   double constraintTolerance = 1e-4;    ///< largest violation max(g, 0) accepted
   // --- inner loop: control-limited DDP -------------------------------------------------
   /// Expand the dynamics to second order (full DDP) where the model provides its Hessian
@@ -60,7 +62,7 @@ struct SolverOptions {
   /// Always also on the initial nominal.
   enum class ConstantsRefresh { EveryStep, EverySubproblem, OncePerSolve };
   ConstantsRefresh refreshConstants = ConstantsRefresh::EveryStep;
-  /// Accepted steps whose merit reduction stays below this fraction of 1 + |merit| for
+  /// Accepted steps whose merit reduction stays below this fraction of 1 + |cost| for
   /// stallIterations iterations in a row end the inner loop as stalled (rounding floor).
   double stallReduction = 1e-13;
   int stallIterations = 3;

@@ -73,7 +73,7 @@ struct SolverResult {
   /// controls, projected onto the control box (components pushing against an active bound are
   /// 0), at the returned trajectory with the returned multipliers; exact (adjoint recursion).
   double stationarity = 0.0;
-  /// stationarity / (1 + |merit|): the quantity compared with stationarityTolerance.
+  /// stationarity / (1 + |cost|): the quantity compared with stationarityTolerance.
   double relativeStationarity = 0.0;
   std::vector<double> costHistory;  ///< objective after each DDP iteration
   double cost = 0.0;                ///< objective at the solution (without penalty)
