@@ -16,12 +16,13 @@ CC=clang CXX=clang++ cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=RelWithDebInf
 cmake --build "$build_dir" -j "${GPCDDP_JOBS:-$(nproc)}"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:halt_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-# Five tests run in the normal build only: the quadrotor experiment's outcome test (the whole
-# experiment three times), the uncertain-pose robot's (three times), the stress suite (9 layout
-# runs), the one-vs-two-threads determinism test (the robot experiment twice) and the 50-digit check of the 10000-point Gauss
-# rules (1.3 s in Release, 50-digit sweeps of 10^4 steps); their code paths (the quadrotor model,
-# the gPC solver, the guide, the app layer, realizations on two threads, the large-n rules at
-# n = 1000 and 10000) are exercised here by the other tests.
+# Seven tests run in the normal build only: the quadrotor experiment's outcome tests (the whole
+# experiment three times; its deterministic MPC's collision rate, 400 s sanitized), the
+# uncertain-pose robot's (three times), the two stress suites (9 robot and 3 quadrotor layout
+# runs), the one-vs-two-threads determinism test (the robot experiment twice) and the 50-digit
+# check of the 10000-point Gauss rules (1.3 s in Release, 50-digit sweeps of 10^4 steps); their
+# code paths (the quadrotor model, the gPC solver, the guide, the app layer, realizations on two
+# threads, the large-n rules at n = 1000 and 10000) are exercised here by the other tests.
 ctest --test-dir "$build_dir" --output-on-failure -j "$(nproc)" \
-  -E 'ExperimentApps.(QuadrotorMpcReaches.*|StressLayouts.*|SameSeedSameDatasetsForOneAndTwoThreads|RobotWithAnUncertainPose.*)|GaussQuadratureLargeN.MatchesFiftyDigitReferenceAtOrder10000'
+  -E 'ExperimentApps.(QuadrotorMpcReaches.*|QuadrotorDeterministicMpc.*|StressLayouts.*|SameSeedSameDatasetsForOneAndTwoThreads|RobotWithAnUncertainPose.*)|GaussQuadratureLargeN.MatchesFiftyDigitReferenceAtOrder10000'
 scripts/run_fuzzers.sh "$build_dir" "${GPCDDP_FUZZ_SECONDS:-30}"

@@ -740,6 +740,75 @@ TEST(ExperimentApps, StressLayoutsKeepThePerKnotCollisionBound) {
   EXPECT_LE(fallbackShares[fallbackShares.size() / 2], 0.05);
 }
 
+TEST(ExperimentApps, StressLayoutsOfTheQuadrotorKeepItUprightAndSafe) {
+  // The quadrotor suite's small version: its first 3 perturbed layouts (spheres moved by up to
+  // 0.3 m and resized by up to 0.1 m, the route rotated, the start at 2-3.5 m; everything else
+  // as shipped) x R = 20, gPC MPC CDDP only. Every knot's collision rate within 1 - p in every
+  // layout, reach (0.3 m) in at least 0.85 of the 60 realizations (the suite's claim is 0.9 per
+  // layout), and no realization tilted past 90 deg, more than 0.5 m below the goal's height or
+  // ending outside the box of start, goal and spheres grown by 1 m.
+  const fs::path out = scratch() / "quadrotor_sweep.h5";
+  fs::remove(out);
+  const auto o = runApp(kSweep,
+                        "--config " + std::string(GPCDDP_DATA_DIR) +
+                            "/quadrotor.json --method gpc_mpc_cddp --layouts 3 --realizations 20 "
+                            "--layout-seed 1 --seed 1 --out " +
+                            out.string(),
+                        scratch());
+  ASSERT_EQ(o.status, 0) << o.stderrText;
+  const H5Reader r(out);
+  const Eigen::VectorXd knot = r.readVector("/sweep/gpc_mpc_cddp/max_knot_collision_rate");
+  const Eigen::VectorXd reach = r.readVector("/sweep/gpc_mpc_cddp/reach");
+  const Eigen::VectorXd tilt = r.readVector("/sweep/gpc_mpc_cddp/largest_tilt");
+  const Eigen::VectorXd deepest = r.readVector("/sweep/gpc_mpc_cddp/deepest_below_goal");
+  const Eigen::VectorXd farthest = r.readVector("/sweep/gpc_mpc_cddp/farthest_final_distance");
+  const auto configs = r.readStrings("/sweep/config");
+  ASSERT_EQ(knot.size(), 3);
+  ASSERT_EQ(configs.size(), 3u);
+  EXPECT_LE(knot.maxCoeff(), 0.05);
+  EXPECT_GE(std::lround(20 * reach.sum()), 51);
+  long reached = 0;
+  for (std::size_t i = 0; i < 3; ++i) {
+    SCOPED_TRACE("layout " + std::to_string(i));
+    const json layout = json::parse(configs[i]);
+    Eigen::Vector3d lo(layout["x0"][0], layout["x0"][1], layout["x0"][2]), hi = lo;
+    const Eigen::Vector3d goal(layout["x_goal"][0], layout["x_goal"][1], layout["x_goal"][2]);
+    lo = lo.cwiseMin(goal);
+    hi = hi.cwiseMax(goal);
+    for (const auto& ob : layout["obstacles"]) {
+      const Eigen::Vector3d c(ob["center"][0], ob["center"][1], ob["center"][2]);
+      const Eigen::Vector3d r = Eigen::Vector3d::Constant(ob["radius"].get<double>());
+      lo = lo.cwiseMin(c - r);
+      hi = hi.cwiseMax(c + r);
+    }
+    // The sweep's geometry columns against the trajectories themselves.
+    const std::string g = "/layouts/" + std::to_string(i) + "/gpc_mpc_cddp/x";
+    const auto x = r.readFlat(g);
+    const auto shape = r.shape(g);
+    ASSERT_EQ(shape[0], 20u);
+    ASSERT_EQ(shape[2], 12u);
+    double largestTilt = 0.0, deepestDrop = 0.0, farthestEnd = 0.0;
+    for (std::size_t j = 0; j < 20; ++j) {
+      for (std::size_t k = 0; k < shape[1]; ++k) {
+        const double* xk = &x[(j * shape[1] + k) * 12];
+        largestTilt = std::max(largestTilt, std::acos(std::cos(xk[3]) * std::cos(xk[4])));
+        deepestDrop = std::max(deepestDrop, goal.z() - xk[2]);
+      }
+      const Eigen::Map<const Eigen::Vector3d> end(&x[(j * shape[1] + shape[1] - 1) * 12]);
+      farthestEnd = std::max(farthestEnd, (end - goal).norm());
+      reached += (end - goal).norm() <= 0.3;
+      EXPECT_TRUE(((end - lo).array() > -1.0).all() && ((hi - end).array() > -1.0).all())
+          << "realization " << j;
+    }
+    EXPECT_NEAR(tilt[static_cast<Eigen::Index>(i)], largestTilt, 1e-12);
+    EXPECT_NEAR(deepest[static_cast<Eigen::Index>(i)], deepestDrop, 1e-12);
+    EXPECT_NEAR(farthest[static_cast<Eigen::Index>(i)], farthestEnd, 1e-12);
+    EXPECT_LT(largestTilt, std::numbers::pi / 2);
+    EXPECT_LE(deepestDrop, 0.5);
+  }
+  EXPECT_EQ(reached, std::lround(20 * reach.sum()));
+}
+
 TEST(ExperimentApps, SweepSavesLayoutFilesThatRerunTheirRow) {
   const fs::path dir = scratch() / "saved_layouts", out = scratch() / "sweep_saved.h5";
   fs::remove_all(dir);
