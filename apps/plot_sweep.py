@@ -1,17 +1,19 @@
 #!/usr/bin/python3
 """Figures of a stress-suite file (scenario_sweep's HDF5 output).
 
-<prefix>_layouts.png   every layout: obstacles, guide path, the gPC MPC CDDP realizations (green)
-                       and the deterministic MPC CDDP ones (grey); title: reach and the largest
-                       per-knot collision rate of the gPC MPC
+<prefix>_layouts.png   every layout (the quadrotor's seen from above): obstacles, guide path, the
+                       gPC MPC CDDP realizations (green) and the deterministic MPC CDDP ones
+                       (grey); title: reach and the largest per-knot collision rate of the gPC MPC
 <prefix>_table.png     per layout and method: reach and the largest per-knot collision rate with
                        its Clopper-Pearson 95 % interval, and the bound 1 - p
 
 usage: plot_sweep.py SWEEP.h5 [--out-prefix PREFIX] [--max-realizations K] [--markdown]
   --markdown  also print the per-layout table of docs/experiments.md (gPC MPC CDDP: reach, the
               largest per-knot collision rate with its interval, fallback share, step median and
-              largest, the farthest final distance from the goal; the deterministic MPC's reach
-              and collision rate) and the suite's criteria
+              largest, the farthest final distance from the goal; the robot's deterministic MPC's
+              reach and collision rate, the quadrotor's largest tilt and deepest drop below the
+              goal) and the suite's criteria
+The methods are those the sweep ran (scenario_sweep --method).
 """
 import argparse
 import json
@@ -32,6 +34,10 @@ METHODS = [("gpc_cddp", "gPC CDDP (open loop)", "#1f77b4"),
            ("mpc_cddp", "MPC CDDP (deterministic)", "#7f7f7f")]
 
 
+def methods_in(f):
+    return [m for m in METHODS if m[0] in f["sweep"]]
+
+
 def layouts_figure(f, prefix, k_max):
     count = int(f["sweep"].attrs["layouts"])
     cols = min(5, count)
@@ -47,11 +53,14 @@ def layouts_figure(f, prefix, k_max):
         g = f[f"layouts/{i}"]
         scenario = json.loads(g.attrs["config"])
         for o in scenario["obstacles"]:
-            ax.add_patch(Circle(o["center"], o["radius"], color="#e7a1c6", alpha=0.9, zorder=1))
+            ax.add_patch(Circle(o["center"][:2], o["radius"], color="#e7a1c6", alpha=0.9,
+                                zorder=1))
         if "guide" in g:
             path = g["guide"][:]
             ax.plot(path[:, 0], path[:, 1], "k--", lw=0.8, zorder=3)
         for method, _, color in METHODS[2:0:-1]:
+            if method not in g:
+                continue
             x = g[f"{method}/x"]
             for r in range(min(k_max, x.shape[0])):
                 ax.plot(x[r, :, 0], x[r, :, 1], color=color, lw=0.4, alpha=0.4, zorder=2)
@@ -76,7 +85,7 @@ def table_figure(f, prefix):
     fig, (top, bottom) = plt.subplots(2, 1, figsize=(max(6, 0.45 * count + 2), 6), sharex=True)
     index = np.arange(count)
     width = 0.27
-    for j, (method, label, color) in enumerate(METHODS):
+    for j, (method, label, color) in enumerate(methods_in(f)):
         s = f[f"sweep/{method}"]
         top.bar(index + (j - 1) * width, s["reach"][:], width, color=color, label=label)
         rate = s["max_knot_collision_rate"][:]
@@ -99,7 +108,36 @@ def table_figure(f, prefix):
     return name
 
 
+def quadrotor_markdown_table(f):
+    count = int(f["sweep"].attrs["layouts"])
+    g = f["sweep/gpc_mpc_cddp"]
+    bound = 1.0 - json.loads(f["sweep/config"][0])["p"]
+    print("| layout | rotation | start height [m] | reach (0.3 m) | max knot coll. [95 % CI] | "
+          "fallback | step median / max [ms] | farthest end [m] | max tilt | deepest below "
+          "goal [m] |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    for i in range(count):
+        scenario = json.loads(f[f"layouts/{i}"].attrs["config"])
+        print(f"| {i} | {math.degrees(scenario['layout']['rotation']):.0f}° | "
+              f"{scenario['x0'][2]:.2f} | {g['reach'][i]:.2f} | "
+              f"{g['max_knot_collision_rate'][i]:.2f} [{g['max_knot_ci_low'][i]:.2f}, "
+              f"{g['max_knot_ci_high'][i]:.2f}] | {g['fallback_share'][i]:.3f} | "
+              f"{1e3 * g['median_solve_time'][i]:.1f} / {1e3 * g['max_solve_time'][i]:.0f} | "
+              f"{g['farthest_final_distance'][i]:.2f} | "
+              f"{math.degrees(g['largest_tilt'][i]):.0f}° | {g['deepest_below_goal'][i]:.2f} |")
+    reach, tilt, deep = g["reach"][:], g["largest_tilt"][:], g["deepest_below_goal"][:]
+    print(f"\ngPC MPC CDDP: per-knot collision rate <= {bound:.2f} in "
+          f"{int((g['max_knot_collision_rate'][:] <= bound + 1e-12).sum())} of {count} layouts; "
+          f"reach >= 0.9 in {int((reach >= 0.9 - 1e-12).sum())}; tilt below 90° in "
+          f"{int((tilt < math.pi / 2).sum())}; within 0.5 m of the goal's height in "
+          f"{int((deep <= 0.5).sum())}; median fallback share "
+          f"{np.median(g['fallback_share'][:]):.3f}")
+
+
 def markdown_table(f):
+    if f["sweep"].attrs.get("model", "wheeled_robot") == "quadrotor":
+        quadrotor_markdown_table(f)
+        return
     count = int(f["sweep"].attrs["layouts"])
     g, d = f["sweep/gpc_mpc_cddp"], f["sweep/mpc_cddp"]
     counts = g["cycle_outcome_counts"][:]
