@@ -43,8 +43,11 @@ def layouts_figure(f, prefix, k_max):
     cols = min(5, count)
     rows = math.ceil(count / cols)
     fig, axes = plt.subplots(rows, cols, figsize=(3.2 * cols, 3.2 * rows), squeeze=False)
-    reach = f["sweep/gpc_mpc_cddp/reach"][:]
-    knot = f["sweep/gpc_mpc_cddp/max_knot_collision_rate"][:]
+    methods = methods_in(f)
+    # The title's method: the gPC MPC, else the first one the sweep ran.
+    titled = "gpc_mpc_cddp" if "gpc_mpc_cddp" in f["sweep"] else methods[0][0]
+    reach = f[f"sweep/{titled}/reach"][:]
+    knot = f[f"sweep/{titled}/max_knot_collision_rate"][:]
     for i in range(rows * cols):
         ax = axes[i // cols][i % cols]
         if i >= count:
@@ -58,9 +61,7 @@ def layouts_figure(f, prefix, k_max):
         if "guide" in g:
             path = g["guide"][:]
             ax.plot(path[:, 0], path[:, 1], "k--", lw=0.8, zorder=3)
-        for method, _, color in METHODS[2:0:-1]:
-            if method not in g:
-                continue
+        for method, _, color in methods[::-1]:
             x = g[f"{method}/x"]
             for r in range(min(k_max, x.shape[0])):
                 ax.plot(x[r, :, 0], x[r, :, 1], color=color, lw=0.4, alpha=0.4, zorder=2)
@@ -70,8 +71,9 @@ def layouts_figure(f, prefix, k_max):
         ax.set_aspect("equal")
         ax.set_title(f"{i}: reach {reach[i]:.2f}, knot coll. {knot[i]:.2f}", fontsize=8)
         ax.tick_params(labelsize=6)
-    fig.suptitle("Stress layouts: gPC MPC CDDP (green), deterministic MPC CDDP (grey), guide "
-                 "(dashed)", fontsize=10)
+    colors = {"#1f77b4": "blue", "#2e8b57": "green", "#7f7f7f": "grey"}
+    drawn = ", ".join(f"{label} ({colors[color]})" for _, label, color in methods)
+    fig.suptitle(f"Stress layouts: {drawn}, guide (dashed); titles: {titled}", fontsize=10)
     fig.tight_layout()
     name = f"{prefix}_layouts.png"
     fig.savefig(name, dpi=75)
@@ -85,14 +87,16 @@ def table_figure(f, prefix):
     fig, (top, bottom) = plt.subplots(2, 1, figsize=(max(6, 0.45 * count + 2), 6), sharex=True)
     index = np.arange(count)
     width = 0.27
-    for j, (method, label, color) in enumerate(methods_in(f)):
+    methods = methods_in(f)
+    for j, (method, label, color) in enumerate(methods):
         s = f[f"sweep/{method}"]
-        top.bar(index + (j - 1) * width, s["reach"][:], width, color=color, label=label)
+        offset = (j - 0.5 * (len(methods) - 1)) * width  # centred on the layout's tick
+        top.bar(index + offset, s["reach"][:], width, color=color, label=label)
         rate = s["max_knot_collision_rate"][:]
         low, high = s["max_knot_ci_low"][:], s["max_knot_ci_high"][:]
-        bottom.errorbar(index + (j - 1) * width, rate, yerr=[rate - low, high - rate], fmt="o",
+        bottom.errorbar(index + offset, rate, yerr=[rate - low, high - rate], fmt="o",
                         color=color, ms=3, capsize=2, label=label)
-    top.axhline(0.8, color="k", lw=0.8, ls=":")
+    top.axhline(0.9, color="k", lw=0.8, ls=":")  # the suites' reach criterion
     top.set_ylabel("reach rate")
     top.set_ylim(0, 1.05)
     top.legend(fontsize=7, loc="lower left")
@@ -110,6 +114,9 @@ def table_figure(f, prefix):
 
 def quadrotor_markdown_table(f):
     count = int(f["sweep"].attrs["layouts"])
+    if "gpc_mpc_cddp" not in f["sweep"]:
+        print("(no gpc_mpc_cddp in this sweep: the table is the gPC MPC's)")
+        return
     g = f["sweep/gpc_mpc_cddp"]
     bound = 1.0 - json.loads(f["sweep/config"][0])["p"]
     print("| layout | rotation | start height [m] | reach (0.3 m) | max knot coll. [95 % CI] | "
@@ -139,7 +146,11 @@ def markdown_table(f):
         quadrotor_markdown_table(f)
         return
     count = int(f["sweep"].attrs["layouts"])
-    g, d = f["sweep/gpc_mpc_cddp"], f["sweep/mpc_cddp"]
+    if "gpc_mpc_cddp" not in f["sweep"]:
+        print("(no gpc_mpc_cddp in this sweep: the table is the gPC MPC's)")
+        return
+    g = f["sweep/gpc_mpc_cddp"]
+    d = f["sweep/mpc_cddp"] if "mpc_cddp" in f["sweep"] else None
     counts = g["cycle_outcome_counts"][:]
     fallback = counts[:, 2:].sum(axis=1) / counts.sum(axis=1)
     bound = 1.0 - json.loads(f["sweep/config"][0])["p"]
@@ -160,7 +171,9 @@ def markdown_table(f):
               f"{g['max_knot_collision_rate'][i]:.2f} [{g['max_knot_ci_low'][i]:.2f}, "
               f"{g['max_knot_ci_high'][i]:.2f}] | {fallback[i]:.3f} | "
               f"{1e3 * g['median_solve_time'][i]:.2f} / {1e3 * g['max_solve_time'][i]:.1f} | "
-              f"{farthest:.2f} | {d['reach'][i]:.2f} | {d['max_knot_collision_rate'][i]:.2f} |")
+              f"{farthest:.2f} | " +
+              (f"{d['reach'][i]:.2f} | {d['max_knot_collision_rate'][i]:.2f} |" if d else
+               "— | — |"))
     reach = g["reach"][:]
     print(f"\ngPC MPC CDDP: per-knot collision rate <= {bound:.2f} in "
           f"{int((g['max_knot_collision_rate'][:] <= bound + 1e-12).sum())} of {count} layouts; "

@@ -23,6 +23,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <numbers>
 #include <optional>
@@ -85,6 +86,9 @@ void measureTrajectories(const apps::ExperimentSpec& spec, const std::vector<dou
   const int phi = index("phi"), theta = index("theta");
   const VectorXd goal = spec.positionOf(spec.goal);
   const bool spatial = spec.positions.size() == 3;
+  // Not defined for this model: NaN, not a zero that reads as a measurement.
+  if (!spatial) row.deepest = std::numeric_limits<double>::quiet_NaN();
+  if (phi < 0 || theta < 0) row.tilt = std::numeric_limits<double>::quiet_NaN();
   for (std::size_t j = 0; j * knots * n < x.size(); ++j)
     for (std::size_t k = 0; k < knots; ++k) {
       const Eigen::Map<const VectorXd> xk(&x[(j * knots + k) * n], static_cast<Eigen::Index>(n));
@@ -188,6 +192,8 @@ std::optional<SweepOptions> parseOptions(int argc, char** argv) {
 
 // The template's model: the sweep knows how to perturb the robot's and the quadrotor's layouts.
 std::string templateModel(const nlohmann::json& t, const std::string& config) {
+  if (t.contains("model") && !t["model"].is_string())
+    throw apps::UsageError("--config '" + config + "': field 'model' must be a string");
   const std::string model = t.value("model", std::string("wheeled_robot"));
   if (model != "wheeled_robot" && model != "quadrotor")
     throw apps::UsageError("--config '" + config + "': field model is '" + model +
@@ -230,8 +236,10 @@ void writeColumns(io::H5Writer& w, const std::map<std::string, std::vector<Row>>
     column("max_solve_time", "s", [](const Row& r) { return r.maxSolve; });
     column("fallback_share", "1 (fraction of cycles)", fallbackShare);
     column("farthest_final_distance", "m", [](const Row& r) { return r.farthest; });
-    column("deepest_below_goal", "m", [](const Row& r) { return r.deepest; });
-    column("largest_tilt", "rad", [](const Row& r) { return r.tilt; });
+    column("deepest_below_goal", "m (NaN: a model with 2-D positions)",
+           [](const Row& r) { return r.deepest; });
+    column("largest_tilt", "rad (NaN: a model without phi and theta states)",
+           [](const Row& r) { return r.tilt; });
     std::vector<std::int64_t> issues;
     Eigen::Matrix<int, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> outcomes(
         static_cast<Eigen::Index>(list.size()), mpc::kCycleOutcomes);
@@ -273,16 +281,20 @@ void printCriteria(const std::vector<Row>& gpc, double bound, bool spatial) {
   for (const Row& r : gpc) {
     withinBound += r.maxKnot <= bound;
     reached += r.reach >= 0.9;
-    upright += r.tilt < 0.5 * std::numbers::pi;
+    upright += r.tilt < 0.5 * std::numbers::pi;  // false for NaN: printed for 3-D only
     high += r.deepest <= 0.5;
     shares.push_back(fallbackShare(r));
   }
   std::sort(shares.begin(), shares.end());
+  const std::size_t h = shares.size() / 2;
+  const double median = shares.empty()      ? 0.0
+                        : shares.size() % 2 ? shares[h]
+                                            : 0.5 * (shares[h - 1] + shares[h]);
   const int k = static_cast<int>(gpc.size());
   std::printf(
       "gpc_mpc_cddp: max knot collision rate <= %.2f in %d of %d layouts, reach >= 0.9 in %d, "
       "median fallback share %.3f\n",
-      bound, withinBound, k, reached, shares.empty() ? 0.0 : shares[shares.size() / 2]);
+      bound, withinBound, k, reached, median);
   if (spatial)
     std::printf(
         "gpc_mpc_cddp: tilt below 90 deg in %d of %d layouts, within 0.5 m of the goal's "
@@ -308,6 +320,12 @@ int run(int argc, char** argv, const apps::CampaignRanks& ranks) {
       base.spec, o.threads > 0 ? o.threads : tbb::this_task_arena::max_concurrency(), o.force);
   const std::uint64_t realizationSeed =
       o.seed >= 0 ? static_cast<std::uint64_t>(o.seed) : base.seed;
+  // A template the generator cannot perturb is found now, before the table starts.
+  if (model == "quadrotor") try {
+      apps::generateQuadrotorLayout(templateJson, static_cast<std::uint64_t>(o.layoutSeed), 0);
+    } catch (const std::invalid_argument& e) {
+      throw apps::UsageError("--config '" + o.config + "': " + e.what());
+    }
 
   std::unique_ptr<tbb::global_control> limit;
   if (o.threads > 0)

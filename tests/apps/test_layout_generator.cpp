@@ -151,8 +151,8 @@ TEST(QuadrotorLayoutGenerator, EveryLayoutKeepsItsContract) {
     const Eigen::Rotation2Dd rotation(angle);
     const Eigen::Vector2d startXY = goal.head<2>() + rotation * (start0.head<2>() - goal.head<2>());
     EXPECT_NEAR((s.x0.head<2>() - startXY).norm(), 0.0, 1e-12);
-    EXPECT_GE(s.x0[2], settings.minStartHeight);
-    EXPECT_LE(s.x0[2], settings.maxStartHeight);
+    EXPECT_GE(s.x0[2] - goal.z(), settings.minStartHeight);
+    EXPECT_LE(s.x0[2] - goal.z(), settings.maxStartHeight);
     EXPECT_EQ(s.x0.tail(9), Eigen::VectorXd::Zero(9));
     ASSERT_EQ(s.obstacles.size(), t["obstacles"].size());
     for (std::size_t o = 0; o < s.obstacles.size(); ++o) {
@@ -172,13 +172,31 @@ TEST(QuadrotorLayoutGenerator, EveryLayoutKeepsItsContract) {
   }
   EXPECT_GT(positive, 3);
   EXPECT_GT(negative, 3);
+  // A raised template (goal, start and spheres 5 m up): the start's height above the goal.
+  json raised = t;
+  raised["x_goal"][2] = 5.0;
+  raised["x0"][2] = 8.0;
+  for (auto& o : raised["obstacles"]) o["center"][2] = o["center"][2].get<double>() + 5.0;
+  for (int i = 0; i < 5; ++i) {
+    const double z = apps::generateQuadrotorLayout(raised, 1, i)["x0"][2];
+    EXPECT_GE(z, 7.0);
+    EXPECT_LE(z, 8.5);
+  }
 }
 
 TEST(QuadrotorLayoutGenerator, RefusesSettingsOutOfRange) {
   const json t = quadrotorTemplate();
   apps::QuadrotorLayoutSettings s;
   s.maxResize = 0.3;  // the smallest shipped sphere (0.3 m) could vanish
-  EXPECT_THROW(apps::generateQuadrotorLayout(t, 1, 0, s), std::invalid_argument);
+  try {
+    apps::generateQuadrotorLayout(t, 1, 0, s);
+    ADD_FAILURE() << "a sphere that can vanish is accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("obstacles[2].radius"), std::string::npos) << e.what();
+  }
+  json broken = t;
+  broken["obstacles"][0].erase("center");
+  EXPECT_THROW(apps::generateQuadrotorLayout(broken, 1, 0), std::invalid_argument);
   s = {};
   s.minStartHeight = 4.0;
   s.maxStartHeight = 3.0;

@@ -495,7 +495,17 @@ TEST(ScenarioSchema, PaperVariantSwitchesEveryAdditionOff) {
   const auto one = [](const std::function<void(json&)>& edit) {
     return parseScenario(edited("wheeled_robot.json", edit), "", "test").spec;
   };
-  EXPECT_FALSE(one([](json& j) { j["solver"]["back_off"] = false; }).backOff);
+  const auto plain = one([](json& j) { j["solver"]["back_off"] = false; });
+  EXPECT_FALSE(plain.backOff);
+  // Without the back-off a cycle accepts plans within the solver's tolerance only.
+  EXPECT_EQ(plain.mpcMargin(), plain.mpcSolver.constraintTolerance);
+  EXPECT_EQ(one([](json&) {}).mpcMargin(), 1e-2);
+  // The paper variant's resolved guide is the file's, switched off.
+  const json quadrotorPaper = json::parse(gpcddp::apps::resolvedScenarioJson(parseScenario(
+      edited("quadrotor.json", [](json& j) { j["method_variant"] = "paper"; }), "", "t")));
+  EXPECT_EQ(quadrotorPaper["guide"]["enabled"], false);
+  EXPECT_EQ(quadrotorPaper["guide"]["lookahead"], 2.5);
+  EXPECT_EQ(quadrotorPaper["scaling"]["sampling"], "random");
   EXPECT_FALSE(one([](json& j) { j["solver"]["mpc_anytime"] = false; }).mpcAnytime);
   EXPECT_FALSE(one([](json& j) { j["solver"]["mpc_plan_selection"] = false; }).mpcSelectPlans);
   EXPECT_EQ(one([](json& j) { j["chance_constraint"]["bound_order"] = 0; }).lambdaBoundOrder, 0);
@@ -529,6 +539,18 @@ TEST(ScenarioSchema, MethodVariantAndChanceConstraintKeysAreChecked) {
             }).find("did you mean 'form'?"),
             std::string::npos);
   EXPECT_NE(refused([](json& j) { j["solver"]["mpc_anytime"] = 1; }).find("solver.mpc_anytime"),
+            std::string::npos);
+  // The paper variant's checks see the settings in force: no margin, so a margin the variant
+  // drops cannot make the start "inside a grown obstacle"; its guide is read and checked.
+  EXPECT_EQ(refused([](json& j) {
+              j["method_variant"] = "paper";
+              j["solver"]["mpc_constraint_margin"] = 0.5;
+            }),
+            "");
+  EXPECT_NE(refused([](json& j) {
+              j["method_variant"] = "paper";
+              j["guide"] = {{"clearance", -5}};
+            }).find("guide.clearance"),
             std::string::npos);
   // The guide's keys are still checked where the paper variant ignores the guide.
   EXPECT_NE(refused([](json& j) {

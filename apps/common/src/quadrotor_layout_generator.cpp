@@ -35,17 +35,24 @@ json generateQuadrotorLayout(const json& templateScenario, std::uint64_t seed, i
                              const QuadrotorLayoutSettings& settings) {
   checkSettings(settings);
   if (index < 0) throw std::invalid_argument("quadrotor layout: index must be >= 0");
-  const Vector3d start0 = position(templateScenario.at("x0")),
-                 goal = position(templateScenario.at("x_goal"));
+  Vector3d start0, goal;
   std::vector<ddp::BallObstacle> spheres0;
-  for (const auto& o : templateScenario.at("obstacles")) {
-    spheres0.push_back({Eigen::VectorXd(position(o.at("center"))), o.at("radius").get<double>()});
-    if (spheres0.back().radius <= settings.maxResize)
-      throw std::invalid_argument(
-          "quadrotor layout: a template sphere's radius must exceed the "
-          "largest resize " +
-          std::to_string(settings.maxResize) + " m");
+  try {
+    start0 = position(templateScenario.at("x0"));
+    goal = position(templateScenario.at("x_goal"));
+    for (const auto& o : templateScenario.at("obstacles"))
+      spheres0.push_back({Eigen::VectorXd(position(o.at("center"))), o.at("radius").get<double>()});
+  } catch (const nlohmann::json::exception&) {
+    throw std::invalid_argument(
+        "quadrotor layout: the template needs x0 and x_goal (3 positions first) and obstacles "
+        "with a 3-D center and a radius each");
   }
+  for (std::size_t o = 0; o < spheres0.size(); ++o)
+    if (!(spheres0[o].radius > settings.maxResize))
+      throw std::invalid_argument(
+          "obstacles[" + std::to_string(o) + "].radius = " + std::to_string(spheres0[o].radius) +
+          " m: the quadrotor's layouts resize each sphere by up to " +
+          std::to_string(settings.maxResize) + " m, so its template's radii must exceed that");
   montecarlo::RandomStream stream(seed, static_cast<std::uint64_t>(index),
                                   montecarlo::StreamPurpose::Layouts);
   auto uniform = [&](double lo, double hi) {
@@ -60,7 +67,7 @@ json generateQuadrotorLayout(const json& templateScenario, std::uint64_t seed, i
                       goal.y() + std::sin(angle) * d.x() + std::cos(angle) * d.y(), p.z());
     };
     Vector3d start = rotate(start0);
-    start.z() = uniform(settings.minStartHeight, settings.maxStartHeight);
+    start.z() = goal.z() + uniform(settings.minStartHeight, settings.maxStartHeight);
     std::vector<ddp::BallObstacle> spheres;
     for (const auto& s : spheres0) {
       Vector3d c = rotate(s.center);

@@ -625,11 +625,10 @@ void parseChanceConstraint(const Reader& in, const json& root, apps::ExperimentS
                          ? ddp::ObstacleForm::Distance
                          : ddp::ObstacleForm::Squared;
   if (in.has(c, "bound_order")) {
-    const long order = in.integer(c, "bound_order", "chance_constraint.bound_order", 0,
-                                  ddp::GpcChanceConstraints::kMaxBoundOrder);
-    if (order == 1)
+    const long order = in.integer(c, "bound_order", "chance_constraint.bound_order", 0, 1000000);
+    if (order == 1 || order > ddp::GpcChanceConstraints::kMaxBoundOrder)
       in.fail("chance_constraint.bound_order",
-              "= 1 is out of range: 0 (lambda_max itself) or 2.." +
+              "= " + std::to_string(order) + " is out of range: 0 (lambda_max itself) or 2.." +
                   std::to_string(ddp::GpcChanceConstraints::kMaxBoundOrder));
     s.lambdaBoundOrder = static_cast<int>(order);
   }
@@ -648,19 +647,24 @@ bool parseMethodVariant(const Reader& in, const json& root, apps::ExperimentSpec
   return s.methodVariant == "paper";
 }
 
-void applyPaperVariant(apps::ExperimentSpec& s) {
+// The variant's settings are applied where each section is read, so that the checks that follow
+// (start and goal outside the grown obstacles, the bounds' width) see the settings in force.
+void applyPaperSolver(apps::ExperimentSpec& s) {
   s.stateBounds.clear();
   s.backOff = false;
   s.mpcConstraintMargin = 0.0;
   s.mpcAnytime = false;
   s.mpcSelectPlans = false;
+  s.obstacleForm = ddp::ObstacleForm::Squared;
+  s.lambdaBoundOrder = 0;
+}
+
+void applyPaperScaling(apps::ExperimentSpec& s) {
   s.scaling = apps::ScalingSource::MonteCarlo;
   s.scalingOptions.sampling = montecarlo::GermSampling::Random;
   s.scalingOptions.reuseTolerance = 0.0;
   s.scalingOptions.varianceFloor = 0.0;
   s.scalingRelaxation = 1.0;
-  s.obstacleForm = ddp::ObstacleForm::Squared;
-  s.lambdaBoundOrder = 0;
 }
 
 // The guide path is part of the default gPC MPC: it changes a cycle's target only where the
@@ -668,7 +672,7 @@ void applyPaperVariant(apps::ExperimentSpec& s) {
 // switches it off. A scenario without a "guide" section whose layout has no path keeping the
 // default clearance gets the path that keeps what the gaps allow (clearance 0); a layout with no
 // collision-free path at all is refused: its goal cannot be reached.
-void parseGuide(const Reader& in, const json& root, apps::ExperimentSpec& s) {
+void parseGuide(const Reader& in, const json& root, apps::ExperimentSpec& s, bool planPath) {
   const bool given = in.has(root, "guide");
   bool enabled = true;
   // Which receding-horizon methods follow it (default: the gPC MPC; the paper's deterministic
@@ -702,7 +706,7 @@ void parseGuide(const Reader& in, const json& root, apps::ExperimentSpec& s) {
     if (in.has(g, "lookahead"))
       s.guideSettings.lookahead = in.number(g, "lookahead", "guide.lookahead", 0.0, 1e6);
   }
-  if (!enabled) return;
+  if (!enabled || !planPath) return;
   // A default guide on a layout too large for its grid plans on a coarser one instead.
   auto plan = [&] {
     for (;;) try {
@@ -898,6 +902,9 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
   parseStateBounds(in, root, *model, s);
   parseCostAndControls(in, root, s);
   parseSolver(in, root, s);
+  parseChanceConstraint(in, root, s);
+  const bool paper = parseMethodVariant(in, root, s);
+  if (paper) applyPaperSolver(s);
   // The planners narrow each bound by their constraint tolerance or margin
   // (ddp::tightenedStateBounds).
   const double tolerance = std::max(s.openLoopSolver.constraintTolerance, s.mpcMargin());
@@ -953,6 +960,7 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
     if (in.has(sp, "open_loop_samples"))
       s.openLoopScalingSamples =
           in.integer(sp, "open_loop_samples", "scaling.open_loop_samples", 100, 1000000);
+    if (paper) applyPaperScaling(s);
     if (o.sampling == montecarlo::GermSampling::ScrambledSobol) {
       // Each randomization is a whole Sobol' net: samples / randomizations rounds up to a power
       // of two (at least 16); the file records the count used.
@@ -965,18 +973,13 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
       if (s.openLoopScalingSamples > 0) s.openLoopScalingSamples = whole(s.openLoopScalingSamples);
     }
   }
+  if (paper) applyPaperScaling(s);  // also without a scaling section
   s.measurementNoiseStd =
       in.has(root, "measurement_noise_std")
           ? in.vector(root, "measurement_noise_std", "measurement_noise_std", n, 0.0, kMaxState)
           : Eigen::VectorXd::Zero(n);
-  parseChanceConstraint(in, root, s);
-  if (parseMethodVariant(in, root, s)) {
-    applyPaperVariant(s);  // no guide either; its section is still checked for unknown keys
-    if (in.has(root, "guide"))
-      in.onlyKeys(root["guide"], "guide",
-                  {"enabled", "methods", "clearance", "resolution", "lookahead"});
-  } else
-    parseGuide(in, root, s);
+  // The paper variant: its section is read and checked, no path planned.
+  parseGuide(in, root, s, !paper);
   requireReachableWithinHorizon(in, s);
   if (in.has(root, "goal_tolerance"))
     s.goalTolerance = in.number(root, "goal_tolerance", "goal_tolerance", 0.0, 1e6, true);

@@ -118,8 +118,13 @@ struct ExperimentSpec {
   /// little short of its tolerance then still gives a plan to apply. The deterministic MPC, the
   /// paper's baseline, keeps the plain radii (grown by its solver's tolerance only).
   double mpcConstraintMargin = 1e-2;
-  /// The margin in force: mpcConstraintMargin, at least the MPC solver's constraint tolerance.
-  double mpcMargin() const { return std::max(mpcConstraintMargin, mpcSolver.constraintTolerance); }
+  /// The margin in force: mpcConstraintMargin, at least the MPC solver's constraint tolerance;
+  /// without backOff just that tolerance (no back-off: the plain constraints, accepted within
+  /// the solver's tolerance).
+  double mpcMargin() const {
+    return backOff ? std::max(mpcConstraintMargin, mpcSolver.constraintTolerance)
+                   : mpcSolver.constraintTolerance;
+  }
   /// Grow the radii and narrow the state bounds by the margin or tolerance in force (the back-off
   /// above and the planners' tolerance); false plans on the plain constraints, as the paper does.
   bool backOff = true;
