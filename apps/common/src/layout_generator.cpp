@@ -52,6 +52,20 @@ json layoutParameters(const json& templateScenario, bool normal) {
 
 }  // namespace
 
+bool layoutKeepsMargin(const VectorXd& start, const VectorXd& goal,
+                       const std::vector<ddp::BallObstacle>& obstacles, double margin,
+                       double resolution, double pathClearance) {
+  for (const auto& o : obstacles)
+    if (!((start - o.center).norm() > o.radius + margin &&
+          (goal - o.center).norm() > o.radius + margin))
+      return false;
+  mpc::GuidePathSettings guide;
+  guide.clearance = margin;
+  guide.resolution = resolution;
+  const auto path = mpc::GuidePath::plan(start, goal, obstacles, guide);
+  return path && path->clearanceFrom(obstacles) >= pathClearance;
+}
+
 json generateLayout(const json& templateScenario, std::uint64_t seed, int index,
                     const LayoutSettings& settings) {
   checkSettings(settings);
@@ -91,15 +105,9 @@ json generateLayout(const json& templateScenario, std::uint64_t seed, int index,
                                     side * (r + uniform(0.3, 1.0)) * normal),
                            r});
     }
-    bool clear = true;
-    for (const auto& o : obstacles)
-      clear &= (start - o.center).norm() > o.radius + settings.margin &&
-               (goal - o.center).norm() > o.radius + settings.margin;
-    if (!clear) continue;
-    mpc::GuidePathSettings guide;
-    guide.clearance = settings.margin;
-    const auto path = mpc::GuidePath::plan(start, goal, obstacles, guide);
-    if (!path || path->clearanceFrom(obstacles) < settings.margin - 1e-9) continue;
+    if (!layoutKeepsMargin(start, goal, obstacles, settings.margin,
+                           mpc::GuidePathSettings{}.resolution, settings.margin - 1e-9))
+      continue;
 
     json out = templateScenario;
     out["x0"] = {start.x(), start.y(), 0.0};

@@ -1,5 +1,7 @@
 #include "gpcddp/apps/quadrotor_layout_generator.hpp"
 
+#include "gpcddp/apps/layout_generator.hpp"
+
 #include <boost/random/uniform_real_distribution.hpp>
 #include <cmath>
 #include <numbers>
@@ -75,16 +77,8 @@ json generateQuadrotorLayout(const json& templateScenario, std::uint64_t seed, i
       spheres.push_back(
           {Eigen::VectorXd(c), s.radius + uniform(-settings.maxResize, settings.maxResize)});
     }
-    bool clear = true;
-    for (const auto& o : spheres)
-      clear &= (start - o.center).norm() > o.radius + settings.margin &&
-               (goal - o.center).norm() > o.radius + settings.margin;
-    if (!clear) continue;
-    mpc::GuidePathSettings guide;
-    guide.clearance = settings.margin;
-    guide.resolution = 0.1;
-    const auto path = mpc::GuidePath::plan(start, goal, spheres, guide);
-    if (!path || path->clearanceFrom(spheres) < 0.5 * settings.margin) continue;
+    if (!layoutKeepsMargin(start, goal, spheres, settings.margin, 0.1, 0.5 * settings.margin))
+      continue;
 
     json out = templateScenario;
     for (int a = 0; a < 3; ++a) out["x0"][a] = start[a];

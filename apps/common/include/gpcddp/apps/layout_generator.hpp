@@ -16,7 +16,11 @@
 #include <cstdint>
 #include <string>
 
+#include <Eigen/Core>
 #include <nlohmann/json.hpp>
+#include <vector>
+
+#include "gpcddp/ddp/gpc/chance_constraint.hpp"
 
 namespace gpcddp::apps {
 
@@ -29,6 +33,13 @@ struct LayoutSettings {
   double margin = 0.2;      ///< [m] kept by start, goal and a path around the obstacles
   int maxDraws = 10000;     ///< per layout, before giving up (std::runtime_error)
 };
+
+/// A drawn layout is kept when start and goal keep `margin` from every obstacle's surface and a
+/// guide path planned with that clearance on a grid of `resolution` exists and keeps at least
+/// `pathClearance` (shared by the robot's and the quadrotor's generators).
+bool layoutKeepsMargin(const Eigen::VectorXd& start, const Eigen::VectorXd& goal,
+                       const std::vector<ddp::BallObstacle>& obstacles, double margin,
+                       double resolution, double pathClearance);
 
 /// Layout `index` of `seed` as a complete scenario (the template with x0, x_goal, obstacles and
 /// parameters replaced; "layout" holds {"seed", "index", "kind"}, kind "single" or "pair").
