@@ -202,18 +202,6 @@ void distances(const Eigen::MatrixXd& phi, const Eigen::MatrixXd& mapT, long beg
   }
 }
 
-// The same distances for several knots in one sweep of the table: each block of samples is read
-// from memory once and stays in L1 for every knot (the table exceeds L2; one knot at a time
-// read it once per knot). outs[c] receives the distances of maps[c].
-void distancesOfKnots(const Eigen::MatrixXd& phi, const std::vector<const Eigen::MatrixXd*>& maps,
-                      long begin, long end, const std::vector<double*>& outs) {
-  constexpr long kBlock = 256;
-  for (long b0 = begin; b0 < end; b0 += kBlock) {
-    const long b1 = std::min(end, b0 + kBlock);
-    for (std::size_t c = 0; c < maps.size(); ++c) distances(phi, *maps[c], b0, b1, outs[c]);
-  }
-}
-
 // The k-th smallest (1-based) of values. A guess g > 0 of it (the knot's previous estimate)
 // brackets it in [g (1 - w), g (1 + w)]: one pass counts the values below and above, and only
 // the few inside are gathered and selected from. A bracket that misses moves to the side the
@@ -257,9 +245,11 @@ double select(std::vector<double>& values, long k, double guess, std::vector<dou
 ScalingEstimate MonteCarloScaling::estimateForm(const Form& form, double probability,
                                                 bool withInterval, Scratch& scratch,
                                                 bool parallelSamples, double guess) const {
-  // Sigma = 0: every sample sits at the mean, s(p) = 0.
-  if (form.rank == 0) return quantileOf(0, probability, withInterval, scratch, guess);
   std::vector<double>& distances = scratch.distances;
+  ScalingEstimate out;
+  out.rank = form.rank;
+  if (form.rank == 0) return out;  // Sigma = 0: every sample sits at the mean, s(p) = 0
+  out.gaussian = ddp::GaussianScaling::chiSquareQuantile(probability, form.rank);
   const long samples = options_.samples;
   if (distances.size() != static_cast<std::size_t>(samples))
     distances.resize(static_cast<std::size_t>(samples));
@@ -275,17 +265,7 @@ ScalingEstimate MonteCarloScaling::estimateForm(const Form& form, double probabi
                       [&](const tbb::blocked_range<long>& r) { fill(r.begin(), r.end()); });
   else
     fill(0, samples);
-  return quantileOf(form.rank, probability, withInterval, scratch, guess);
-}
 
-ScalingEstimate MonteCarloScaling::quantileOf(int rank, double probability, bool withInterval,
-                                              Scratch& scratch, double guess) const {
-  std::vector<double>& distances = scratch.distances;
-  ScalingEstimate out;
-  out.rank = rank;
-  if (rank == 0) return out;
-  out.gaussian = ddp::GaussianScaling::chiSquareQuantile(probability, rank);
-  const long samples = options_.samples;
   const long k = pooledRank(samples, probability);
   if (!withInterval) {
     out.quantile.value = out.quantile.lower = out.quantile.upper =
@@ -341,12 +321,8 @@ void MonteCarloScaling::compute(const ddp::GpcSystem& system, const std::vector<
   out.estimates.resize(knots);
   out.forms.resize(knots);
   const double tol = options_.reuseTolerance;
-  // Pass 1, per knot: its form, and a cached estimate where one of a similar form exists.
-  std::vector<Form> forms(knots);
-  std::vector<char> pending(knots, 0);
-  auto reuseAt = [&](std::size_t k) {
-    forms[k] = formOf(system, positions, states.col(static_cast<Eigen::Index>(k)));
-    const Form& form = forms[k];
+  auto atKnot = [&](std::size_t k, Scratch& buffer) {
+    const Form form = formOf(system, positions, states.col(static_cast<Eigen::Index>(k)));
     // Candidates: this knot's earlier estimates, and its neighbours' (a receding horizon shifts
     // the trajectory by one knot per cycle; F, being whitened, depends on the shape of the
     // spread, not on its size).
@@ -364,58 +340,22 @@ void MonteCarloScaling::compute(const ddp::GpcSystem& system, const std::vector<
             return;
           }
         }
-    out.forms[k] = form.F;
-    pending[k] = 1;
-  };
-  // Pass 2: the distances of every knot left, in one sweep of the germ table (ranked knots
-  // only: a zero spread has s = 0).
-  std::vector<std::size_t> estimate;
-  std::vector<const Eigen::MatrixXd*> maps;
-  std::vector<double*> outs;
-  auto sweep = [&] {
-    for (std::size_t k = 0; k < knots; ++k)
-      if (pending[k]) estimate.push_back(k);
-    if (knotScratch_.size() < estimate.size()) knotScratch_.resize(estimate.size());
-    for (std::size_t e = 0; e < estimate.size(); ++e) {
-      const Form& form = forms[estimate[e]];
-      if (form.rank == 0) continue;
-      if (!form.mapT.allFinite())
-        throw std::invalid_argument("MonteCarloScaling: non-finite coefficients");
-      knotScratch_[e].distances.resize(static_cast<std::size_t>(options_.samples));
-      maps.push_back(&form.mapT);
-      outs.push_back(knotScratch_[e].distances.data());
-    }
-  };
-  // Pass 3, per knot estimated: its quantile, narrowed by its previous estimate.
-  auto quantileAt = [&](std::size_t e) {
-    const std::size_t k = estimate[e];
     const ScalingEstimate* last = references.empty() ? nullptr : &references.front()->estimates[k];
-    const double guess = last && last->rank == forms[k].rank ? last->quantile.value : 0.0;
-    out.estimates[k] =
-        quantileOf(forms[k].rank, probability, computeIntervals, knotScratch_[e], guess);
+    const double guess = last && last->rank == form.rank ? last->quantile.value : 0.0;
+    out.estimates[k] = estimateForm(form, probability, computeIntervals, buffer, false, guess);
+    out.forms[k] = form.F;
   };
-  // Every knot reads earlier refreshes only and writes its own slot, every sample's distance is
-  // computed alike, so the outcome is the same for any thread count.
-  const long samples = options_.samples;
   if (options_.parallel) {
+    // Knots in parallel, each with a thread's own distance buffer: every knot reads earlier
+    // refreshes only and writes its own slot, so the outcome is the same for any thread count.
+    tbb::enumerable_thread_specific<Scratch> buffers;
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, knots),
                       [&](const tbb::blocked_range<std::size_t>& r) {
-                        for (std::size_t k = r.begin(); k != r.end(); ++k) reuseAt(k);
-                      });
-    sweep();
-    tbb::parallel_for(tbb::blocked_range<long>(0, samples, 2048),
-                      [&](const tbb::blocked_range<long>& r) {
-                        distancesOfKnots(*phiTable_, maps, r.begin(), r.end(), outs);
-                      });
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, estimate.size()),
-                      [&](const tbb::blocked_range<std::size_t>& r) {
-                        for (std::size_t e = r.begin(); e != r.end(); ++e) quantileAt(e);
+                        auto& buffer = buffers.local();
+                        for (std::size_t k = r.begin(); k != r.end(); ++k) atKnot(k, buffer);
                       });
   } else {
-    for (std::size_t k = 0; k < knots; ++k) reuseAt(k);
-    sweep();
-    distancesOfKnots(*phiTable_, maps, 0, samples, outs);
-    for (std::size_t e = 0; e < estimate.size(); ++e) quantileAt(e);
+    for (std::size_t k = 0; k < knots; ++k) atKnot(k, scratch_);
   }
   newest_ = write;
   for (std::size_t k = 0; k < knots; ++k) {

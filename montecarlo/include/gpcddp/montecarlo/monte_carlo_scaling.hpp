@@ -132,10 +132,6 @@ class MonteCarloScaling final : public ddp::ConfidenceScaling {
   /// guess > 0: a previous estimate of this knot, which narrows the selection.
   ScalingEstimate estimateForm(const Form& form, double probability, bool withInterval,
                                Scratch& scratch, bool parallelSamples, double guess = 0.0) const;
-  /// The estimate from a knot's distances (reordered in place): its rank's chi-square quantile,
-  /// the selected order statistic and, withInterval, its interval.
-  ScalingEstimate quantileOf(int rank, double probability, bool withInterval, Scratch& scratch,
-                             double guess) const;
   void drawGerms(const ddp::GpcSystem& system, std::uint64_t seed);
 
   MonteCarloScalingOptions options_;
@@ -144,8 +140,6 @@ class MonteCarloScaling final : public ddp::ConfidenceScaling {
   // read-only, by the estimators made from this one.
   std::shared_ptr<const Eigen::MatrixXd> phiTable_;
   Scratch scratch_;
-  // compute(): one distance buffer per knot estimated, filled in one sweep of the germ table.
-  std::vector<Scratch> knotScratch_;
   // One refresh's per-knot estimates and the forms F they were estimated for.
   struct Generation {
     std::vector<ScalingEstimate> estimates;
