@@ -3,7 +3,8 @@
 
 <prefix>_layouts.png   every layout (the quadrotor's seen from above): obstacles, guide path, the
                        gPC MPC CDDP realizations (green) and the deterministic MPC CDDP ones
-                       (grey); title: reach and the largest per-knot collision rate of the gPC MPC
+                       (grey; the open loop's only in a sweep of it alone); title: reach and the
+                       largest per-knot collision rate of the gPC MPC
 <prefix>_table.png     per layout and method: reach and the largest per-knot collision rate with
                        its Clopper-Pearson 95 % interval, and the bound 1 - p
 
@@ -43,7 +44,9 @@ def layouts_figure(f, prefix, k_max):
     cols = min(5, count)
     rows = math.ceil(count / cols)
     fig, axes = plt.subplots(rows, cols, figsize=(3.2 * cols, 3.2 * rows), squeeze=False)
-    methods = methods_in(f)
+    # The receding horizons' realizations (the open loop's cross them and hide the picture),
+    # or the open loop's where the sweep ran nothing else.
+    methods = [m for m in methods_in(f) if m[0] != "gpc_cddp"] or methods_in(f)
     # The title's method: the gPC MPC, else the first one the sweep ran.
     titled = "gpc_mpc_cddp" if "gpc_mpc_cddp" in f["sweep"] else methods[0][0]
     reach = f[f"sweep/{titled}/reach"][:]
