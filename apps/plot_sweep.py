@@ -122,14 +122,14 @@ def quadrotor_markdown_table(f):
         return
     g = f["sweep/gpc_mpc_cddp"]
     bound = 1.0 - json.loads(f["sweep/config"][0])["p"]
-    print("| layout | rotation | start height [m] | reach (0.3 m) | max knot coll. [95 % CI] | "
+    print("| layout | rotation | start above the goal [m] | reach (0.3 m) | max knot coll. [95 % CI] | "
           "fallback | step median / max [ms] | farthest end [m] | max tilt | deepest below "
           "goal [m] |")
     print("|---|---|---|---|---|---|---|---|---|---|")
     for i in range(count):
         scenario = json.loads(f[f"layouts/{i}"].attrs["config"])
         print(f"| {i} | {math.degrees(scenario['layout']['rotation']):.0f}° | "
-              f"{scenario['x0'][2]:.2f} | {g['reach'][i]:.2f} | "
+              f"{scenario['x0'][2] - scenario['x_goal'][2]:.2f} | {g['reach'][i]:.2f} | "
               f"{g['max_knot_collision_rate'][i]:.2f} [{g['max_knot_ci_low'][i]:.2f}, "
               f"{g['max_knot_ci_high'][i]:.2f}] | {g['fallback_share'][i]:.3f} | "
               f"{1e3 * g['median_solve_time'][i]:.1f} / {1e3 * g['max_solve_time'][i]:.0f} | "

@@ -491,6 +491,9 @@ TEST(ExperimentApps, RobotReproducesThePapersStoryAtThreeSeeds) {
     EXPECT_LT((planMean.col(0) + planMean.col(1)).maxCoeff(), 3.0);
     EXPECT_EQ(r.readDoubleAttribute("/gpc_cddp/summary", "reach_rate"), 0.0);
     EXPECT_EQ(r.readStringAttribute("/gpc_cddp/plan", "status"), "converged");
+    // The paper's baseline applies every solve's plan: no previous plan, no standstill.
+    for (const std::int64_t code : r.readIntegers("/mpc_cddp/realizations/cycle_outcome"))
+      EXPECT_TRUE(code == 0 || code == 1 || code == 4) << code;
     // Deterministic MPC CDDP collides in clearly more realizations than gPC MPC CDDP.
     const double det = r.readDoubleAttribute("/mpc_cddp/summary", "collision_prob");
     const double gpc = r.readDoubleAttribute("/gpc_mpc_cddp/summary", "collision_prob");

@@ -508,6 +508,9 @@ TEST(ScenarioSchema, PaperVariantSwitchesEveryAdditionOff) {
   EXPECT_EQ(quadrotorPaper["scaling"]["sampling"], "random");
   EXPECT_FALSE(one([](json& j) { j["solver"]["mpc_anytime"] = false; }).mpcAnytime);
   EXPECT_FALSE(one([](json& j) { j["solver"]["mpc_plan_selection"] = false; }).mpcSelectPlans);
+  EXPECT_FALSE(one([](json&) {}).baselineSelectPlans);  // the paper's baseline by default
+  EXPECT_TRUE(
+      one([](json& j) { j["solver"]["baseline_plan_selection"] = true; }).baselineSelectPlans);
   EXPECT_EQ(one([](json& j) { j["chance_constraint"]["bound_order"] = 0; }).lambdaBoundOrder, 0);
   EXPECT_EQ(one([](json& j) { j["chance_constraint"]["bound_order"] = 16; }).lambdaBoundOrder, 16);
 }

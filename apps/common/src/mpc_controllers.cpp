@@ -25,6 +25,12 @@ mpc::RecedingHorizonOptions gpcCycleOptions(const ExperimentSpec& spec) {
   return o;
 }
 
+mpc::RecedingHorizonOptions baselineCycleOptions(const ExperimentSpec& spec) {
+  mpc::RecedingHorizonOptions o = spec.recedingHorizonOptions();
+  o.selectPlans = spec.baselineSelectPlans;
+  return o;
+}
+
 bool hasNoise(const ExperimentSpec& spec) {
   return spec.measurementNoiseStd.size() > 0 && spec.measurementNoiseStd.maxCoeff() > 0.0;
 }
@@ -133,7 +139,7 @@ DeterministicMpcController::DeterministicMpcController(const ExperimentSpec& spe
       cost_(makeDeterministicCost(spec)),
       controller_(makeDeterministicProblem(spec, spec.predictionHorizon, cost_), spec.mpcSolver,
                   mpc::identityReset(), initialControls(spec, spec.predictionHorizon),
-                  safeControls(spec, spec.predictionHorizon), spec.recedingHorizonOptions(),
+                  safeControls(spec, spec.predictionHorizon), baselineCycleOptions(spec),
                   initialPlan) {}
 
 double DeterministicMpcController::control(int k, const VectorXd& x, VectorXd& u) {

@@ -551,14 +551,27 @@ void parseSolver(const Reader& in, const json& root, apps::ExperimentSpec& s) {
   using Refresh = ddp::SolverOptions::ConstantsRefresh;
   if (in.has(root, "solver")) {
     const json& sv = root["solver"];
-    in.onlyKeys(
-        sv, "solver",
-        {"open_loop_max_iterations", "mpc_max_iterations", "mpc_first_max_iterations",
-         "stationarity_tolerance", "mpc_stationarity_tolerance", "mpc_warm_start_multipliers",
-         "mpc_warm_start_penalties", "mpc_keep_feasibility", "constraint_tolerance",
-         "mpc_plan_before_start", "mpc_constraint_tolerance", "mpc_constraint_margin",
-         "mpc_max_wall_time", "penalty_init", "mpc_refresh_s_every_step", "open_loop_refresh_s",
-         "back_off", "mpc_anytime", "mpc_plan_selection"});
+    in.onlyKeys(sv, "solver",
+                {"open_loop_max_iterations",
+                 "mpc_max_iterations",
+                 "mpc_first_max_iterations",
+                 "stationarity_tolerance",
+                 "mpc_stationarity_tolerance",
+                 "mpc_warm_start_multipliers",
+                 "mpc_warm_start_penalties",
+                 "mpc_keep_feasibility",
+                 "constraint_tolerance",
+                 "mpc_plan_before_start",
+                 "mpc_constraint_tolerance",
+                 "mpc_constraint_margin",
+                 "mpc_max_wall_time",
+                 "penalty_init",
+                 "mpc_refresh_s_every_step",
+                 "open_loop_refresh_s",
+                 "back_off",
+                 "mpc_anytime",
+                 "mpc_plan_selection",
+                 "baseline_plan_selection"});
     if (in.has(sv, "open_loop_max_iterations"))
       s.openLoopSolver.maxIterations =
           in.integer(sv, "open_loop_max_iterations", "solver.open_loop_max_iterations", 1, 100000);
@@ -586,6 +599,7 @@ void parseSolver(const Reader& in, const json& root, apps::ExperimentSpec& s) {
     flag("back_off", s.backOff);
     flag("mpc_anytime", s.mpcAnytime);
     flag("mpc_plan_selection", s.mpcSelectPlans);
+    flag("baseline_plan_selection", s.baselineSelectPlans);
     if (in.has(sv, "open_loop_refresh_s"))
       s.openLoopSolver.refreshConstants =
           in.choice(sv, "open_loop_refresh_s", "solver.open_loop_refresh_s",
@@ -655,6 +669,7 @@ void applyPaperSolver(apps::ExperimentSpec& s) {
   s.mpcConstraintMargin = 0.0;
   s.mpcAnytime = false;
   s.mpcSelectPlans = false;
+  s.baselineSelectPlans = false;
   s.obstacleForm = ddp::ObstacleForm::Squared;
   s.lambdaBoundOrder = 0;
 }
@@ -1163,6 +1178,7 @@ std::string resolvedScenarioJson(const Scenario& sc) {
                  {"back_off", s.backOff},
                  {"mpc_anytime", s.mpcAnytime},
                  {"mpc_plan_selection", s.mpcSelectPlans},
+                 {"baseline_plan_selection", s.baselineSelectPlans},
                  {"penalty_init", s.openLoopSolver.penaltyInit}};
   j["chance_constraint"] = {
       {"form", s.obstacleForm == ddp::ObstacleForm::Distance ? "distance" : "squared"},

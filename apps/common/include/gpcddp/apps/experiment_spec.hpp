@@ -134,6 +134,10 @@ struct ExperimentSpec {
   /// Receding-horizon plan selection and fallback (mpc/plan_selection.hpp); false applies every
   /// solve's plan (the paper's receding horizon).
   bool mpcSelectPlans = true;
+  /// The deterministic MPC (the paper's baseline) applies every solve's plan unless this is set:
+  /// with selection its solves that end a millimetre infeasible are replaced by the standstill,
+  /// and it stands in front of the obstacles instead of colliding as the paper's does.
+  bool baselineSelectPlans = false;
   /// The chance constraints' measure of the clearance and their bound of lambda_max
   /// (ddp::GpcChanceConstraints: the distance form and the Schatten 8-norm by default; the
   /// paper's squared form and lambda_max itself, order 0).
