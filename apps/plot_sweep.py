@@ -154,34 +154,28 @@ def markdown_table(f):
         return
     g = f["sweep/gpc_mpc_cddp"]
     d = f["sweep/mpc_cddp"] if "mpc_cddp" in f["sweep"] else None
-    counts = g["cycle_outcome_counts"][:]
-    fallback = counts[:, 2:].sum(axis=1) / counts.sum(axis=1)
+    fallback, farthest = g["fallback_share"][:], g["farthest_final_distance"][:]
     bound = 1.0 - json.loads(f["sweep/config"][0])["p"]
     print("| layout | across the line | goal [m] | parameters | gPC MPC reach | max knot coll. "
           "[95 % CI] | fallback | step median / max [ms] | farthest end [m] | MPC reach | "
           "MPC max knot coll. |")
     print("|---|---|---|---|---|---|---|---|---|---|---|")
-    farthest_all = []
     for i in range(count):
-        layout = f[f"layouts/{i}"]
-        scenario = json.loads(layout.attrs["config"])
+        scenario = json.loads(f[f"layouts/{i}"].attrs["config"])
         goal = np.array(scenario["x_goal"][:2])
-        x = layout["gpc_mpc_cddp/x"][:]
-        farthest = float(np.linalg.norm(x[:, -1, :2] - goal, axis=1).max())
-        farthest_all.append(farthest)
         print(f"| {i} | {scenario['layout']['kind']} | {np.linalg.norm(goal):.2f} | "
               f"{scenario['parameters'][0]['distribution']} | {g['reach'][i]:.2f} | "
               f"{g['max_knot_collision_rate'][i]:.2f} [{g['max_knot_ci_low'][i]:.2f}, "
               f"{g['max_knot_ci_high'][i]:.2f}] | {fallback[i]:.3f} | "
               f"{1e3 * g['median_solve_time'][i]:.2f} / {1e3 * g['max_solve_time'][i]:.1f} | "
-              f"{farthest:.2f} | " +
+              f"{farthest[i]:.2f} | " +
               (f"{d['reach'][i]:.2f} | {d['max_knot_collision_rate'][i]:.2f} |" if d else
                "— | — |"))
     reach = g["reach"][:]
     print(f"\ngPC MPC CDDP: per-knot collision rate <= {bound:.2f} in "
           f"{int((g['max_knot_collision_rate'][:] <= bound + 1e-12).sum())} of {count} layouts; "
           f"reach >= 0.9 in {int((reach >= 0.9 - 1e-12).sum())}; median fallback share "
-          f"{np.median(fallback):.3f}; farthest end {max(farthest_all):.2f} m")
+          f"{np.median(fallback):.3f}; farthest end {farthest.max():.2f} m")
 
 
 def main(argv):

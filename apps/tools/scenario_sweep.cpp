@@ -122,12 +122,7 @@ Row summarize(const apps::MethodOutcome& m) {
 }
 
 double fallbackShare(const Row& r) {
-  long all = 0;
-  for (long c : r.outcomes) all += c;
-  const long fallbacks = r.outcomes[static_cast<int>(mpc::CycleOutcome::PreviousPlan)] +
-                         r.outcomes[static_cast<int>(mpc::CycleOutcome::SafeControl)] +
-                         r.outcomes[static_cast<int>(mpc::CycleOutcome::LeastViolation)];
-  return all > 0 ? static_cast<double>(fallbacks) / static_cast<double>(all) : 0.0;
+  return mpc::fallbackShare(r.outcomes);
 }
 
 fs::path layoutFile(const std::string& dir, int index) {

@@ -21,6 +21,16 @@ const char* toString(CycleOutcome outcome) {
   return "unknown";
 }
 
+double fallbackShare(const std::array<long, kCycleOutcomes>& counts) {
+  long all = 0, fallbacks = 0;
+  for (int code = 0; code < kCycleOutcomes; ++code) {
+    all += counts[static_cast<std::size_t>(code)];
+    if (isFallback(static_cast<CycleOutcome>(code)))
+      fallbacks += counts[static_cast<std::size_t>(code)];
+  }
+  return all > 0 ? static_cast<double>(fallbacks) / static_cast<double>(all) : 0.0;
+}
+
 int longestFallbackRun(const Eigen::Ref<const Eigen::VectorXi>& outcomes) {
   int longest = 0, run = 0;
   for (Eigen::Index k = 0; k < outcomes.size(); ++k) {
@@ -37,23 +47,13 @@ PlanSelector::PlanSelector(int stateSize, int controlSize, int horizon)
 CycleOutcome PlanSelector::select(ddp::ConstrainedDdpSolver& solver, const Eigen::VectorXd& x0,
                                   const Eigen::MatrixXd* previous, int previousKnots,
                                   const Eigen::MatrixXd& safe, double tolerance) {
-  const ddp::SolverResult& r = solver.result();
-  const int horizon = static_cast<int>(controls_.cols());
   if (previous && previousKnots < 1) previous = nullptr;  // nothing of it was planned any more
-  plannedKnots_ = horizon;
-  const bool solved = r.status != ddp::SolverStatus::NumericalFailure;
-  if (solved && r.maxViolation <= tolerance) {
-    controls_ = r.controls;
-    states_ = r.states;
-    violation_ = r.maxViolation;
-    return r.status == ddp::SolverStatus::Converged ? CycleOutcome::Converged
-                                                    : CycleOutcome::FeasibleAtBudget;
-  }
-  // The solve's plan as the fallback of last resort (kept before the checks overwrite the
-  // solver's candidate trajectory).
-  controls_ = r.controls;
-  states_ = r.states;
-  violation_ = solved ? r.maxViolation : std::numeric_limits<double>::infinity();
+  // The solve's plan: applied when feasible, else kept as the fallback of last resort (taken
+  // before the checks overwrite the solver's candidate trajectory).
+  const CycleOutcome own = takeSolve(solver, tolerance);
+  if (own != CycleOutcome::LeastViolation) return own;
+  if (solver.result().status == ddp::SolverStatus::NumericalFailure)
+    violation_ = std::numeric_limits<double>::infinity();
   const Eigen::MatrixXd* best = nullptr;  // nullptr: the solve's plan
   double bestViolation = violation_;
   for (const Eigen::MatrixXd* candidate : {previous, &safe}) {

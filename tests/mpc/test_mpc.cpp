@@ -238,6 +238,13 @@ TEST(PlanSelection, WithoutSelectionTheSolveIsAppliedWhateverItsViolation) {
   }
 }
 
+TEST(PlanSelection, FallbackShareCountsPreviousPlanSafeControlAndLeastViolation) {
+  // 10 cycles: 5 converged, 2 feasible at the budget, 1 of each fallback kind.
+  EXPECT_DOUBLE_EQ(mpc::fallbackShare({5, 2, 1, 1, 1}), 0.3);
+  EXPECT_DOUBLE_EQ(mpc::fallbackShare({4, 0, 0, 0, 0}), 0.0);
+  EXPECT_EQ(mpc::fallbackShare({0, 0, 0, 0, 0}), 0.0);  // no cycles
+}
+
 TEST(PlanSelection, LongestFallbackRunCountsConsecutiveFallbacksOnly) {
   using O = mpc::CycleOutcome;
   auto codes = [](std::initializer_list<O> list) {

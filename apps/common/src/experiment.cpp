@@ -355,14 +355,10 @@ std::string summaryTable(const ExperimentResult& res) {
     char fallback[32] = "-", longest[32] = "-";
     if (!m.hasPlan) {
       std::snprintf(longest, sizeof longest, "%d", m.longestFallbackRun);
-      long all = 0, fallbacks = 0;
-      for (std::size_t code = 0; code < m.cycleOutcomes.size(); ++code) {
-        all += m.cycleOutcomes[code];
-        if (code >= 2) fallbacks += m.cycleOutcomes[code];
-      }
-      if (all > 0)
-        std::snprintf(fallback, sizeof fallback, "%.3f",
-                      static_cast<double>(fallbacks) / static_cast<double>(all));
+      long cycles = 0;
+      for (long c : m.cycleOutcomes) cycles += c;
+      if (cycles > 0)
+        std::snprintf(fallback, sizeof fallback, "%.3f", mpc::fallbackShare(m.cycleOutcomes));
     }
     std::snprintf(
         line, sizeof line, "%-14s %8.3f %10.3f %24s %12.3f %12.3f %9s %9s %9.2f %8d\n",

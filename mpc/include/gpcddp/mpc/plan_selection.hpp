@@ -12,6 +12,7 @@
 // /<method>/realizations/cycle_outcome).
 
 #include <Eigen/Core>
+#include <array>
 
 #include "gpcddp/ddp/constrained_ddp_solver.hpp"
 
@@ -36,6 +37,9 @@ inline bool isFallback(CycleOutcome outcome) {
   return outcome == CycleOutcome::PreviousPlan || outcome == CycleOutcome::SafeControl ||
          outcome == CycleOutcome::LeastViolation;
 }
+
+/// The share of fallback cycles (isFallback) among counts per CycleOutcome code; 0 without cycles.
+double fallbackShare(const std::array<long, kCycleOutcomes>& counts);
 
 /// The longest run of consecutive fallback cycles in a sequence of CycleOutcome codes.
 int longestFallbackRun(const Eigen::Ref<const Eigen::VectorXi>& outcomes);
