@@ -90,7 +90,11 @@ TEST(UqQuadratureTool, WritesLargeRulesOfEveryFamily) {
 }
 
 TEST(UqQuadratureTool, BadArgumentsExitTwoNamingTheArgumentAndWriteNothing) {
-  const fs::path out = scratchDir() / "bad.h5";
+  // Its own directory: ctest runs the other tests of this suite beside it, and their temporary
+  // files in the shared scratch directory are theirs.
+  const fs::path dir = scratchDir() / "bad_arguments";
+  fs::create_directories(dir);
+  const fs::path out = dir / "bad.h5";
   const struct {
     std::string args;
     std::string mentions;
@@ -122,7 +126,7 @@ TEST(UqQuadratureTool, BadArgumentsExitTwoNamingTheArgumentAndWriteNothing) {
   EXPECT_NE(o.stderrText.find("--out"), std::string::npos) << o.stderrText;
   EXPECT_FALSE(fs::exists("/nonexistent-dir-gpcddp/x.h5"));
   // An existing output is kept without --overwrite, replaced with it.
-  const fs::path kept = scratchDir() / "kept.h5";
+  const fs::path kept = dir / "kept.h5";
   fs::remove(kept);
   ASSERT_EQ(runTool("--family hermite --order 2 --out " + kept.string()).status, 0);
   const Outcome again = runTool("--family hermite --order 5 --out " + kept.string());
@@ -133,7 +137,7 @@ TEST(UqQuadratureTool, BadArgumentsExitTwoNamingTheArgumentAndWriteNothing) {
   EXPECT_EQ(gpcddp::io::H5Reader(kept).readVector("/nodes").size(), 5);
   // An existing output that is not a regular file (a FIFO) is never replaced, even with
   // --overwrite; an output under a regular file is named as such.
-  const fs::path fifo = scratchDir() / "fifo.h5";
+  const fs::path fifo = dir / "fifo.h5";
   fs::remove(fifo);
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
   const Outcome toFifo = runTool("--family hermite --order 2 --overwrite --out " + fifo.string());
@@ -145,7 +149,7 @@ TEST(UqQuadratureTool, BadArgumentsExitTwoNamingTheArgumentAndWriteNothing) {
   EXPECT_EQ(underFile.status, 2);
   EXPECT_NE(underFile.stderrText.find("is not a directory"), std::string::npos)
       << underFile.stderrText;
-  // No stray temporary files are left in the scratch directory.
-  for (const auto& entry : fs::directory_iterator(scratchDir()))
+  // No stray temporary files are left in its directory.
+  for (const auto& entry : fs::directory_iterator(dir))
     EXPECT_EQ(entry.path().string().find(".partial-"), std::string::npos) << entry.path();
 }
