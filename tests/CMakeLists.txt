@@ -19,7 +19,7 @@ gpcddp_add_test(test_uq
   SOURCES uq/test_polynomial_family.cpp uq/test_gauss_quadrature.cpp uq/test_basis.cpp
           uq/test_projection_moments.cpp uq/test_random_variable.cpp
           uq/test_readme_example.cpp uq/test_gauss_quadrature_large_n.cpp uq/test_sobol_indices.cpp
-          uq/test_sparse_quadrature.cpp uq/test_stieltjes_families.cpp
+          uq/test_sparse_quadrature.cpp uq/test_stieltjes_families.cpp uq/test_polynomial_chaos.cpp
   LIBS gpcddp::uq)
 
 gpcddp_add_test(test_ddp

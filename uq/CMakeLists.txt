@@ -12,4 +12,5 @@ gpcddp_add_module(uq
     src/moments.cpp
     src/sobol_indices.cpp
     src/stieltjes.cpp
+    src/polynomial_chaos.cpp
   PUBLIC_DEPS Eigen3::Eigen Boost::headers)

@@ -5,6 +5,7 @@
 #include "gpcddp/uq/moments.hpp"
 #include "gpcddp/uq/multi_index_set.hpp"
 #include "gpcddp/uq/polynomial_basis.hpp"
+#include "gpcddp/uq/polynomial_chaos.hpp"
 #include "gpcddp/uq/polynomial_family.hpp"
 #include "gpcddp/uq/random_variable.hpp"
 #include "gpcddp/uq/sobol_indices.hpp"
