@@ -46,7 +46,8 @@ PlanSelector::PlanSelector(int stateSize, int controlSize, int horizon)
 
 CycleOutcome PlanSelector::select(ddp::ConstrainedDdpSolver& solver, const Eigen::VectorXd& x0,
                                   const Eigen::MatrixXd* previous, int previousKnots,
-                                  const Eigen::MatrixXd& safe, double tolerance) {
+                                  const Eigen::MatrixXd& safe, double tolerance,
+                                  const Eigen::MatrixXd* earlier) {
   if (previous && previousKnots < 1) previous = nullptr;  // nothing of it was planned any more
   // The solve's plan: applied when feasible, else kept as the fallback of last resort (taken
   // before the checks overwrite the solver's candidate trajectory).
@@ -56,13 +57,14 @@ CycleOutcome PlanSelector::select(ddp::ConstrainedDdpSolver& solver, const Eigen
     violation_ = std::numeric_limits<double>::infinity();
   const Eigen::MatrixXd* best = nullptr;  // nullptr: the solve's plan
   double bestViolation = violation_;
-  for (const Eigen::MatrixXd* candidate : {previous, &safe}) {
+  for (const Eigen::MatrixXd* candidate : {earlier, previous, &safe}) {
     if (!candidate) continue;
     const double v = solver.violationOf(x0, *candidate);
     if (v <= tolerance) {
       controls_ = *candidate;
       states_ = solver.candidateStates();
       violation_ = v;
+      if (candidate == earlier) return CycleOutcome::FeasibleAtBudget;  // a solve's, all planned
       if (candidate == previous) {
         plannedKnots_ = previousKnots;
         return CycleOutcome::PreviousPlan;

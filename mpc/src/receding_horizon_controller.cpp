@@ -40,23 +40,27 @@ void WarmStart::takeMultipliers(const ddp::SolverResult& result) {
   hasMultipliers_ = true;
 }
 
-void WarmStart::shiftFrom(const MatrixXd& applied, int plannedKnots,
-                          const ddp::SolverResult& result) {
+void WarmStart::shiftFrom(const MatrixXd& applied, int plannedKnots, const MatrixXd& controls,
+                          const MatrixXd& multipliers, const MatrixXd& penalties) {
   applied_ = applied;
   shiftColumnsInPlace(applied_);
   appliedKnots_ = std::max(0, plannedKnots - 1);
   const Eigen::Index rest = applied_.cols() - appliedKnots_;
   applied_.rightCols(rest) = safe_.rightCols(rest);
-  controls_ = result.controls;
+  controls_ = controls;
   shiftColumnsInPlace(controls_);
-  multipliers_ = result.multipliers;
-  penalties_ = result.penalties;
+  multipliers_ = multipliers;
+  penalties_ = penalties;
   shiftColumnsInPlace(multipliers_);
   shiftColumnsInPlace(penalties_);
   hasMultipliers_ = true;
 }
 
 namespace {
+bool withinTolerance(const ddp::SolverResult& r, double tolerance) {
+  return r.status != ddp::SolverStatus::NumericalFailure && r.maxViolation <= tolerance;
+}
+
 const MatrixXd& checkedControls(const MatrixXd& controls, const ddp::OptimalControlProblem& p,
                                 const char* what) {
   if (controls.rows() != p.controlSize() || controls.cols() != p.horizon)
@@ -99,6 +103,10 @@ RecedingHorizonController::RecedingHorizonController(
                 solver_.problem().horizon),
       initial_(VectorXd::Zero(solver_.problem().stateSize())),
       u_(VectorXd::Zero(solver_.problem().controlSize())),
+      warmPlan_(MatrixXd::Zero(solver_.problem().controlSize(), solver_.problem().horizon)),
+      warmMultipliers_(MatrixXd::Zero(solver_.problem().constraintRows(),
+                                      solver_.problem().horizon + 1)),
+      warmPenalties_(warmMultipliers_),
       warmFromPlan_(initialPlan != nullptr) {
   if (!reset_) throw std::invalid_argument("RecedingHorizonController: no reset policy");
   if (!(cycle_.acceptanceTolerance >= 0.0))
@@ -124,20 +132,47 @@ const VectorXd& RecedingHorizonController::control(const VectorXd& measured) {
   const bool previous = cycles_ > 0 || warmFromPlan_;
   solver_.options().maxIterations = previous ? regularMaxIterations_ : cycle_.firstMaxIterations;
   const ddp::SolverResult& r = solver_.solve(initial_, warm_.controls());
-  // The previous plan: the last cycle's, shifted, or the plan made before the start.
   const double tolerance =
       std::max(cycle_.acceptanceTolerance, solver_.options().constraintTolerance);
+  cycleIterations_ = r.iterations;
+  const bool restarted = restartIfInfeasible(previous, tolerance);
+  // The previous plan: the last cycle's, shifted, or the plan made before the start.
   outcome_ = cycle_.selectPlans
                  ? selector_.select(solver_, initial_, previous ? &warm_.applied() : nullptr,
-                                    warm_.appliedKnots(), warm_.safe(), tolerance)
+                                    warm_.appliedKnots(), warm_.safe(), tolerance,
+                                    restarted ? &warmPlan_ : nullptr)
                  : selector_.takeSolve(solver_, tolerance);
   if (outcome_ == CycleOutcome::LeastViolation) status_ |= kUnsafeCycle;
   consecutiveFallbacks_ = isFallback(outcome_) ? consecutiveFallbacks_ + 1 : 0;
   longestFallbackRun_ = std::max(longestFallbackRun_, consecutiveFallbacks_);
-  warm_.shiftFrom(selector_.controls(), selector_.plannedKnots(), r);
+  // A restart that found no plan within the tolerance leaves the warm solve to continue from.
+  if (restarted && !withinTolerance(r, tolerance))
+    warm_.shiftFrom(selector_.controls(), selector_.plannedKnots(), warmPlan_, warmMultipliers_,
+                    warmPenalties_);
+  else
+    warm_.shiftFrom(selector_.controls(), selector_.plannedKnots(), r);
   u_ = selector_.controls().col(0);
   ++cycles_;
   return u_;
+}
+
+bool RecedingHorizonController::restartIfInfeasible(bool previous, double tolerance) {
+  const ddp::SolverResult& r = solver_.result();
+  // Only a warm start can carry a violation over: the first cold solve is not repeated.
+  if (!cycle_.restartInfeasible || !cycle_.selectPlans || !previous || withinTolerance(r, tolerance))
+    return false;
+  // A wall-time budget is the cycle's: the second solve gets what the first left of it.
+  const double wallBudget = solver_.options().maxWallTime;
+  if (wallBudget > 0.0 && r.wallTime >= wallBudget) return false;
+  warmPlan_ = r.controls;  // sized in the constructor: no allocation
+  warmMultipliers_ = r.multipliers;
+  warmPenalties_ = r.penalties;
+  cycleIterations_ = r.iterations;
+  if (wallBudget > 0.0) solver_.options().maxWallTime = wallBudget - r.wallTime;
+  cycleIterations_ += solver_.solve(initial_, warm_.safe()).iterations;  // cold: no multipliers
+  solver_.options().maxWallTime = wallBudget;
+  ++restarts_;
+  return true;
 }
 
 }  // namespace gpcddp::mpc

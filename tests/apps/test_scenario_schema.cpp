@@ -453,7 +453,8 @@ TEST(ScenarioSchema, PaperVariantSwitchesEveryAdditionOff) {
     SCOPED_TRACE(file);
     const auto shipped = parseScenario(dataFile(file), "", "test").spec;
     EXPECT_EQ(shipped.methodVariant, "gpcddp");
-    EXPECT_TRUE(shipped.backOff && shipped.mpcAnytime && shipped.mpcSelectPlans);
+    EXPECT_TRUE(shipped.backOff && shipped.mpcAnytime && shipped.mpcSelectPlans &&
+                shipped.mpcRestart);
     EXPECT_NE(shipped.guidePath, nullptr);
     EXPECT_EQ(shipped.obstacleForm, ObstacleForm::Distance);
     EXPECT_EQ(shipped.lambdaBoundOrder, 8);
@@ -464,7 +465,7 @@ TEST(ScenarioSchema, PaperVariantSwitchesEveryAdditionOff) {
     EXPECT_EQ(s.guidePath, nullptr);
     EXPECT_EQ(s.deterministicGuidePath, nullptr);
     EXPECT_TRUE(s.stateBounds.empty());
-    EXPECT_FALSE(s.backOff || s.mpcAnytime || s.mpcSelectPlans);
+    EXPECT_FALSE(s.backOff || s.mpcAnytime || s.mpcSelectPlans || s.mpcRestart);
     EXPECT_EQ(s.mpcConstraintMargin, 0.0);
     EXPECT_EQ(s.scaling, gpcddp::apps::ScalingSource::MonteCarlo);
     EXPECT_EQ(s.scalingOptions.sampling, gpcddp::montecarlo::GermSampling::Random);
@@ -474,6 +475,7 @@ TEST(ScenarioSchema, PaperVariantSwitchesEveryAdditionOff) {
     EXPECT_EQ(s.obstacleForm, ObstacleForm::Squared);
     EXPECT_EQ(s.lambdaBoundOrder, 0);
     EXPECT_FALSE(s.recedingHorizonOptions().selectPlans);
+    EXPECT_FALSE(s.recedingHorizonOptions().restartInfeasible);
     // What is not an addition stays the file's.
     EXPECT_EQ(s.horizon, shipped.horizon);
     EXPECT_EQ(s.mpcSolver.constraintTolerance, shipped.mpcSolver.constraintTolerance);
@@ -491,6 +493,7 @@ TEST(ScenarioSchema, PaperVariantSwitchesEveryAdditionOff) {
     EXPECT_EQ(own["chance_constraint"]["form"], "squared");
     EXPECT_EQ(own["chance_constraint"]["bound_order"], 8);
     EXPECT_EQ(own["solver"]["mpc_plan_selection"], true);
+    EXPECT_EQ(own["solver"]["mpc_restart"], true);
   }
   const auto one = [](const std::function<void(json&)>& edit) {
     return parseScenario(edited("wheeled_robot.json", edit), "", "test").spec;
@@ -508,6 +511,8 @@ TEST(ScenarioSchema, PaperVariantSwitchesEveryAdditionOff) {
   EXPECT_EQ(quadrotorPaper["scaling"]["sampling"], "random");
   EXPECT_FALSE(one([](json& j) { j["solver"]["mpc_anytime"] = false; }).mpcAnytime);
   EXPECT_FALSE(one([](json& j) { j["solver"]["mpc_plan_selection"] = false; }).mpcSelectPlans);
+  const auto noRestart = one([](json& j) { j["solver"]["mpc_restart"] = false; });
+  EXPECT_FALSE(noRestart.mpcRestart || noRestart.recedingHorizonOptions().restartInfeasible);
   EXPECT_FALSE(one([](json&) {}).baselineSelectPlans);  // the paper's baseline by default
   EXPECT_TRUE(
       one([](json& j) { j["solver"]["baseline_plan_selection"] = true; }).baselineSelectPlans);
@@ -542,6 +547,8 @@ TEST(ScenarioSchema, MethodVariantAndChanceConstraintKeysAreChecked) {
             }).find("did you mean 'form'?"),
             std::string::npos);
   EXPECT_NE(refused([](json& j) { j["solver"]["mpc_anytime"] = 1; }).find("solver.mpc_anytime"),
+            std::string::npos);
+  EXPECT_NE(refused([](json& j) { j["solver"]["mpc_restart"] = "yes"; }).find("solver.mpc_restart"),
             std::string::npos);
   // The paper variant's checks see the settings in force: no margin, so a margin the variant
   // drops cannot make the start "inside a grown obstacle"; its guide is read and checked.

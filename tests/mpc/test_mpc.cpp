@@ -263,3 +263,103 @@ TEST(PlanSelection, LongestFallbackRunCountsConsecutiveFallbacksOnly) {
   EXPECT_FALSE(mpc::isFallback(O::FeasibleAtBudget));
   EXPECT_TRUE(mpc::isFallback(O::LeastViolation));
 }
+
+// A warm start from a plan into the disc ends its 9-iteration solve outside the cycle's
+// tolerance; the cycle then solves again cold from the safe control, and its plan is exactly an
+// independent solver's cold solve from there (within the tolerance). Without the restart the
+// cycle keeps the warm solve (and falls back).
+TEST(RecedingHorizon, AnInfeasibleWarmStartIsSolvedAgainColdFromTheSafeControl) {
+  const VectorXd x0 = VectorXd::Zero(3);
+  const MatrixXd standstill = MatrixXd::Zero(2, 10), full = MatrixXd::Constant(2, 10, 100.0);
+  ddp::SolverOptions once;
+  once.maxIterations = 9;
+  const double tolerance = 1e-2;
+  ddp::ConstrainedDdpSolver warm(discAhead(), once), cold(discAhead(), once);
+  warm.solve(x0, full);
+  cold.solve(x0, standstill);
+  ASSERT_GT(warm.result().maxViolation, 5 * tolerance);
+  ASSERT_LE(cold.result().maxViolation, tolerance);
+  ddp::SolverResult planBeforeStart;  // the previous plan: full speed, fresh multipliers
+  planBeforeStart.controls = full;
+  planBeforeStart.multipliers = MatrixXd::Zero(1, 11);
+  planBeforeStart.penalties = MatrixXd::Constant(1, 11, once.penaltyInit);
+  for (bool restart : {true, false}) {
+    mpc::RecedingHorizonOptions cycle;
+    cycle.acceptanceTolerance = tolerance;
+    cycle.restartInfeasible = restart;
+    mpc::RecedingHorizonController controller(discAhead(), once, mpc::identityReset(), full,
+                                              standstill, cycle, &planBeforeStart);
+    controller.control(x0);
+    const ddp::SolverResult& expected = restart ? cold.result() : warm.result();
+    EXPECT_EQ(controller.lastResult().controls, expected.controls) << restart;
+    EXPECT_EQ(controller.lastResult().maxViolation, expected.maxViolation) << restart;
+    EXPECT_EQ(controller.restarts(), restart ? 1 : 0);
+    EXPECT_EQ(controller.cycleIterations(),
+              warm.result().iterations + (restart ? cold.result().iterations : 0));
+    if (restart) {
+      EXPECT_FALSE(mpc::isFallback(controller.outcome()));
+      EXPECT_EQ(controller.plan(), cold.result().controls);
+    } else {
+      EXPECT_EQ(controller.outcome(), mpc::CycleOutcome::SafeControl);
+    }
+    // The next cycle starts from the solve whose plan was kept.
+    MatrixXd next = expected.controls;
+    mpc::shiftColumnsInPlace(next);
+    EXPECT_EQ(controller.warmStart().controls(), next);
+  }
+  // A restart that ends outside the tolerance too (budget 1) leaves the cycle as it was: it
+  // falls back (standing still) and the next cycle starts from the warm-started solve.
+  ddp::SolverOptions one = once;
+  one.maxIterations = 1;
+  ddp::ConstrainedDdpSolver warmOnce(discAhead(), one), coldOnce(discAhead(), one);
+  warmOnce.solve(x0, full);
+  coldOnce.solve(x0, standstill);
+  ASSERT_GT(coldOnce.result().maxViolation, tolerance);
+  ASSERT_LT(coldOnce.result().maxViolation, warmOnce.result().maxViolation);
+  {
+    mpc::RecedingHorizonOptions cycle;
+    cycle.acceptanceTolerance = tolerance;
+    mpc::RecedingHorizonController controller(discAhead(), one, mpc::identityReset(), full,
+                                              standstill, cycle, &planBeforeStart);
+    controller.control(x0);
+    EXPECT_EQ(controller.restarts(), 1);
+    EXPECT_EQ(controller.lastResult().controls, coldOnce.result().controls);
+    EXPECT_EQ(controller.outcome(), mpc::CycleOutcome::SafeControl);
+    MatrixXd next = warmOnce.result().controls;
+    mpc::shiftColumnsInPlace(next);
+    EXPECT_EQ(controller.warmStart().controls(), next);
+  }
+  // The first cycle without a previous plan starts cold already: no second solve.
+  mpc::RecedingHorizonOptions firstCold;
+  firstCold.firstMaxIterations = once.maxIterations;
+  firstCold.acceptanceTolerance = tolerance;
+  mpc::RecedingHorizonController controller(discAhead(), once, mpc::identityReset(), full,
+                                            standstill, firstCold);
+  controller.control(x0);
+  EXPECT_EQ(controller.restarts(), 0);
+  EXPECT_EQ(controller.lastResult().controls, warm.result().controls);
+}
+
+// The replaced warm solve's plan is the first candidate after the cycle's own: applied when
+// feasible (a solve's plan, all knots planned), and when everything violates, if least.
+TEST(PlanSelection, AnEarlierPlanOfTheCycleIsACandidate) {
+  const VectorXd x0 = VectorXd::Zero(3);
+  const MatrixXd standstill = MatrixXd::Zero(2, 10), full = MatrixXd::Constant(2, 10, 100.0),
+                 half = MatrixXd::Constant(2, 10, 60.0);
+  ddp::SolverOptions once;
+  once.maxIterations = 1;
+  ddp::ConstrainedDdpSolver solver(discAhead(), once);
+  mpc::PlanSelector selector(3, 2, 10);
+  solver.solve(x0, full);
+  EXPECT_EQ(selector.select(solver, x0, &full, 10, full, 1e-4, &standstill),
+            mpc::CycleOutcome::FeasibleAtBudget);
+  EXPECT_EQ(selector.controls(), standstill);
+  EXPECT_EQ(selector.plannedKnots(), 10);
+  const double halfViolation = solver.violationOf(x0, half);
+  solver.solve(x0, full);
+  ASSERT_LT(halfViolation, solver.result().maxViolation);
+  EXPECT_EQ(selector.select(solver, x0, nullptr, 0, full, 1e-4, &half),
+            mpc::CycleOutcome::LeastViolation);
+  EXPECT_EQ(selector.controls(), half);
+  EXPECT_NEAR(selector.violation(), halfViolation, 1e-12);
+}

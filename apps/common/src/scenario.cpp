@@ -571,6 +571,7 @@ void parseSolver(const Reader& in, const json& root, apps::ExperimentSpec& s) {
                  "back_off",
                  "mpc_anytime",
                  "mpc_plan_selection",
+                 "mpc_restart",
                  "baseline_plan_selection"});
     if (in.has(sv, "open_loop_max_iterations"))
       s.openLoopSolver.maxIterations =
@@ -599,6 +600,7 @@ void parseSolver(const Reader& in, const json& root, apps::ExperimentSpec& s) {
     flag("back_off", s.backOff);
     flag("mpc_anytime", s.mpcAnytime);
     flag("mpc_plan_selection", s.mpcSelectPlans);
+    flag("mpc_restart", s.mpcRestart);
     flag("baseline_plan_selection", s.baselineSelectPlans);
     if (in.has(sv, "open_loop_refresh_s"))
       s.openLoopSolver.refreshConstants =
@@ -669,6 +671,7 @@ void applyPaperSolver(apps::ExperimentSpec& s) {
   s.mpcConstraintMargin = 0.0;
   s.mpcAnytime = false;
   s.mpcSelectPlans = false;
+  s.mpcRestart = false;
   s.baselineSelectPlans = false;
   s.obstacleForm = ddp::ObstacleForm::Squared;
   s.lambdaBoundOrder = 0;
@@ -1178,6 +1181,7 @@ std::string resolvedScenarioJson(const Scenario& sc) {
                  {"back_off", s.backOff},
                  {"mpc_anytime", s.mpcAnytime},
                  {"mpc_plan_selection", s.mpcSelectPlans},
+                 {"mpc_restart", s.mpcRestart},
                  {"baseline_plan_selection", s.baselineSelectPlans},
                  {"penalty_init", s.openLoopSolver.penaltyInit}};
   j["chance_constraint"] = {

@@ -2,6 +2,8 @@
 // What a receding-horizon cycle applies. The solve's plan when its predicted constraints hold
 // (to the cycle's acceptance tolerance: RecedingHorizonOptions); otherwise a safe alternative, in
 // this order:
+//   an earlier solve's plan of the same cycle (the warm-started solve that a cold restart
+//   replaced), if it is feasible;
 //   the previous cycle's plan shifted by one knot, if it is feasible for the new prediction
 //   (only the knots that plan really planned: the rest of its horizon is the safe control, and a
 //   plan with no planned knot left is no candidate: it is never extended by repeating its last
@@ -54,9 +56,12 @@ class PlanSelector {
   /// previousKnots on the safe control (nullptr on the first cycle, or when no planned knot is
   /// left); safe: the safe control held over the horizon (m x H). The solver's
   /// trajectory-dependent constants (s(p)) are left at those of the chosen plan.
+  /// earlier (optional): another plan of this cycle (m x H, all knots planned), e.g. a
+  /// warm-started solve's that a second solve replaced; a candidate before the previous plan.
   CycleOutcome select(ddp::ConstrainedDdpSolver& solver, const Eigen::VectorXd& x0,
                       const Eigen::MatrixXd* previous, int previousKnots,
-                      const Eigen::MatrixXd& safe, double tolerance);
+                      const Eigen::MatrixXd& safe, double tolerance,
+                      const Eigen::MatrixXd* earlier = nullptr);
 
   /// Without selection (the paper's receding horizon): applies the solve's plan whatever its
   /// violation; the outcome says what select() would have called it, LeastViolation for a plan

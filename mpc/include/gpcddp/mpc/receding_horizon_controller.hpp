@@ -6,7 +6,11 @@
 //      coefficients := 0);
 //   2. solve over the problem's horizon H, warm-started from the previous cycle's plan shifted
 //      by one knot (controls always; AL multipliers and, optionally, penalties), with a larger
-//      budget when there is no previous plan;
+//      budget when there is no previous plan; if that plan ends outside the tolerance, solve
+//      again cold, from the safe control with fresh multipliers (restartInfeasible): a warm
+//      start carried out of a violation keeps the next solves near it (e.g. a quadrotor's
+//      thrust cut for the first knots of every plan while it falls), where a cold solve finds a
+//      feasible plan;
 //   3. choose what to apply (plan_selection.hpp: the solve's plan if its predicted constraints
 //      hold, else the previous plan shifted, the safe control, or the least violating one);
 //   4. return its first control, and shift every warm start by one knot in place (the solve's
@@ -49,6 +53,14 @@ struct RecedingHorizonOptions {
   /// Choose what to apply (plan_selection.hpp); false applies every solve's plan, feasible or
   /// not (the paper's receding horizon: no fallback), its outcome recorded all the same.
   bool selectPlans = true;
+  /// A warm-started solve whose plan ends outside the acceptance tolerance is followed by a
+  /// second solve on the same budget from the safe control with cold multipliers and
+  /// penalties. If the second plan is within the tolerance it is the cycle's (applied, and the
+  /// next cycle starts from it); else the cycle goes on as without it (the next cycle starts
+  /// from the first solve, whose plan is the first fallback candidate), the second plan only
+  /// applied if it violates least of all. With selectPlans false there is no second solve. A wall-time budget (the solver options'
+  /// maxWallTime) covers both solves: the second gets what the first left, none if nothing.
+  bool restartInfeasible = true;
 };
 
 /// Status bits of a controller's cycles so far (RecedingHorizonController::status()).
@@ -72,7 +84,12 @@ class WarmStart {
   void applyMultipliers(ddp::ConstrainedDdpSolver& solver, bool enabled, bool withPenalties);
   /// After a cycle: the plan applied, how many of its leading knots a solve planned, and the
   /// result of its solve (copied without allocation).
-  void shiftFrom(const MatrixXd& applied, int plannedKnots, const ddp::SolverResult& result);
+  void shiftFrom(const MatrixXd& applied, int plannedKnots, const ddp::SolverResult& result) {
+    shiftFrom(applied, plannedKnots, result.controls, result.multipliers, result.penalties);
+  }
+  /// The same from a solve's controls (m x H), multipliers and penalties (rows x (H+1)).
+  void shiftFrom(const MatrixXd& applied, int plannedKnots, const MatrixXd& controls,
+                 const MatrixXd& multipliers, const MatrixXd& penalties);
   /// The multipliers and penalties of a solve from the first cycle's own state (a plan made
   /// before the start), unshifted: the first solve then starts where that one ended.
   void takeMultipliers(const ddp::SolverResult& result);
@@ -119,11 +136,17 @@ class RecedingHorizonController {
   /// ControllerStatusBits of the cycles so far.
   int status() const { return status_; }
   int cycles() const { return cycles_; }
+  /// Cycles whose warm-started solve ended infeasible and were solved again cold.
+  int restarts() const { return restarts_; }
+  /// The DDP iterations of the last cycle, over both solves of a restarted one.
+  int cycleIterations() const { return cycleIterations_; }
   /// Fallback cycles (isFallback) in a row up to the last one, and the longest such run so far.
   int consecutiveFallbacks() const { return consecutiveFallbacks_; }
   int longestFallbackRun() const { return longestFallbackRun_; }
   ddp::ConstrainedDdpSolver& solver() { return solver_; }
   const ddp::ConstrainedDdpSolver& solver() const { return solver_; }
+  /// What the next cycle starts from.
+  const WarmStart& warmStart() const { return warm_; }
 
  private:
   ddp::ConstrainedDdpSolver solver_;
@@ -133,9 +156,15 @@ class RecedingHorizonController {
   WarmStart warm_;
   PlanSelector selector_;
   VectorXd initial_, u_;
+  // The warm-started solve of a restarted cycle: its plan, multipliers and penalties.
+  MatrixXd warmPlan_, warmMultipliers_, warmPenalties_;
   bool warmFromPlan_;
   CycleOutcome outcome_ = CycleOutcome::Converged;
-  int status_ = 0, cycles_ = 0, consecutiveFallbacks_ = 0, longestFallbackRun_ = 0;
+  int status_ = 0, cycles_ = 0, consecutiveFallbacks_ = 0, longestFallbackRun_ = 0, restarts_ = 0;
+  int cycleIterations_ = 0;
+
+  // Step 2's second solve; returns whether it was made (warmPlan_ then holds the first plan).
+  bool restartIfInfeasible(bool previous, double tolerance);
 };
 
 }  // namespace gpcddp::mpc

@@ -134,6 +134,9 @@ struct ExperimentSpec {
   /// Receding-horizon plan selection and fallback (mpc/plan_selection.hpp); false applies every
   /// solve's plan (the paper's receding horizon).
   bool mpcSelectPlans = true;
+  /// With plan selection, a cycle whose warm-started solve ends outside the tolerance solves
+  /// again cold from the safe control (mpc::RecedingHorizonOptions::restartInfeasible).
+  bool mpcRestart = true;
   /// The deterministic MPC (the paper's baseline) applies every solve's plan unless this is set:
   /// with selection its solves that end a millimetre infeasible are replaced by the standstill,
   /// and it stands in front of the obstacles instead of colliding as the paper's does.
@@ -153,6 +156,7 @@ struct ExperimentSpec {
     o.warmStartMultipliers = mpcWarmStartMultipliers;
     o.warmStartPenalties = mpcWarmStartPenalties;
     o.selectPlans = mpcSelectPlans;
+    o.restartInfeasible = mpcRestart;
     return o;
   }
   /// s(p): chi2inv(p, dim) (the default when a scenario names none), or Monte Carlo as in the

@@ -42,7 +42,7 @@ class RecedingHorizonInstance : public montecarlo::ControllerInstance {
   int cycleOutcome() const override { return static_cast<int>(loop().outcome()); }
   montecarlo::CycleReport cycleReport() const override {
     const ddp::SolverResult& r = loop().lastResult();
-    return {r.iterations, r.maxViolation, r.relativeStationarity};
+    return {loop().cycleIterations(), r.maxViolation, r.relativeStationarity};
   }
   /// The solve of the last control() call (iterations, timing breakdown, ...).
   const ddp::SolverResult& lastResult() const { return loop().lastResult(); }
