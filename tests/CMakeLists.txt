@@ -37,7 +37,7 @@ gpcddp_add_test(test_ddp_allocations SOURCES ddp/test_allocations.cpp LIBS gpcdd
 
 if(GPCDDP_BUILD_APPS)
   gpcddp_add_test(test_apps_io
-    SOURCES apps/test_h5io.cpp apps/test_uq_quadrature_tool.cpp
+    SOURCES apps/test_h5io.cpp apps/test_temporary_file.cpp apps/test_uq_quadrature_tool.cpp
     LIBS gpcddp::uq gpcddp::h5io)
   target_compile_definitions(test_apps_io PRIVATE
     GPCDDP_UQ_QUADRATURE_PATH="$<TARGET_FILE:uq_quadrature>")
@@ -56,6 +56,22 @@ if(GPCDDP_BUILD_APPS)
   if(GPCDDP_WITH_MPI)
     target_compile_definitions(test_experiment_apps PRIVATE GPCDDP_MPIRUN="${MPIEXEC_EXECUTABLE}")
   endif()
+
+  # Faults from outside with real processes: planted links, an output name taken meanwhile.
+  gpcddp_add_test(test_app_faults SOURCES apps/test_temporary_files.cpp
+                  LIBS gpcddp::h5io nlohmann_json::nlohmann_json COST 20)
+  target_compile_definitions(test_app_faults PRIVATE
+    GPCDDP_WHEELED_ROBOT_PATH="$<TARGET_FILE:wheeled_robot>"
+    GPCDDP_QUADROTOR_PATH="$<TARGET_FILE:quadrotor>"
+    GPCDDP_CAR_PATH="$<TARGET_FILE:car>"
+    GPCDDP_SCENARIO_SWEEP_PATH="$<TARGET_FILE:scenario_sweep>"
+    GPCDDP_UQ_QUADRATURE_PATH="$<TARGET_FILE:uq_quadrature>"
+    GPCDDP_SOLVER_CONVERGENCE_PATH="$<TARGET_FILE:solver_convergence>"
+    GPCDDP_GPC_QUADRATURE_STUDY_PATH="$<TARGET_FILE:gpc_quadrature_study>"
+    GPCDDP_QUADRATURE_COMPARISON_PATH="$<TARGET_FILE:quadrature_comparison>"
+    GPCDDP_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+  add_dependencies(test_app_faults wheeled_robot quadrotor car scenario_sweep uq_quadrature
+                   solver_convergence gpc_quadrature_study quadrature_comparison)
 
   gpcddp_add_test(test_own_model SOURCES apps/test_own_model_car.cpp
                   LIBS gpcddp::experiment COST 20)

@@ -15,7 +15,6 @@
 #include <tbb/global_control.h>
 #include <tbb/task_arena.h>
 
-#include <unistd.h>
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
@@ -38,7 +37,7 @@
 #include "gpcddp/apps/resource_estimate.hpp"
 #include "gpcddp/apps/stop_signals.hpp"
 #include "gpcddp/io/h5_writer.hpp"
-#include "gpcddp/io/publish_file.hpp"
+#include "gpcddp/io/temporary_file.hpp"
 #include "gpcddp/montecarlo/clopper_pearson.hpp"
 
 namespace {
@@ -250,21 +249,14 @@ void writeColumns(io::H5Writer& w, const std::map<std::string, std::vector<Row>>
   }
 }
 
-// Only a finished sweep leaves layout files, each written whole under a temporary name.
+// Only a finished sweep leaves layout files, each written whole under a temporary name; one
+// whose name cannot be taken is kept (io::publishOrKeep).
 void saveLayoutFiles(const SweepOptions& o, const std::vector<std::string>& configs) {
   for (int i = 0; i < o.layouts; ++i) {
     const fs::path file = layoutFile(o.saveLayouts, i);
-    const fs::path partial = file.string() + ".partial-" + std::to_string(::getpid());
-    {
-      std::ofstream f(partial);
-      f << configs[static_cast<std::size_t>(i)] << "\n";
-      if (!f.flush()) throw std::runtime_error("cannot write " + partial.string());
-    }
-    if (!io::publishFile(partial, file, o.overwrite))
-      throw apps::UsageError("'" + file.string() +
-                             "' appeared while the sweep ran and is left as it is (no "
-                             "--overwrite): this layout is kept in '" +
-                             partial.string() + "'");
+    io::TemporaryFile partial(file);
+    partial.write(configs[static_cast<std::size_t>(i)] + "\n");
+    io::publishOrKeep(partial, file, o.overwrite);
   }
 }
 

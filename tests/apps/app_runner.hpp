@@ -24,6 +24,11 @@ inline std::filesystem::path scratchDirectory(const std::string& name) {
 // The captures are named by process: ctest runs the tests of one executable as separate
 // processes side by side in the same scratch directory, and shared names let one test read
 // another's output.
+inline std::string slurpFile(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
 inline AppOutcome runApp(const std::string& binary, const std::string& args,
                          const std::filesystem::path& scratch) {
   const std::string tag = std::to_string(::getpid());
@@ -31,11 +36,7 @@ inline AppOutcome runApp(const std::string& binary, const std::string& args,
   const std::string cmd =
       binary + " " + args + " >" + out.string() + " 2>" + err.string() + " </dev/null";
   const int raw = std::system(cmd.c_str());
-  auto slurp = [](const std::filesystem::path& p) {
-    std::ifstream in(p);
-    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  };
-  AppOutcome outcome{WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};
+  AppOutcome outcome{WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurpFile(out), slurpFile(err)};
   std::filesystem::remove(out);
   std::filesystem::remove(err);
   return outcome;

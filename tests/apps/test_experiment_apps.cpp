@@ -1033,7 +1033,7 @@ TEST(ExperimentApps, AFullDiskFailsCleanlyWithoutAFile) {
 }
 
 TEST(ExperimentApps, InterruptedRunsLeaveNoOutputUnderTheFinalName) {
-  // Its own directory: the run streams into "<out>.partial-<pid>" while it runs.
+  // Its own directory: the run streams into "<out>.partial-XXXXXX" while it runs.
   const fs::path dir = scratch() / "interrupted";
   for (const std::string signal : {"INT", "TERM", "HUP", "QUIT", "KILL"}) {
     fs::remove_all(dir);

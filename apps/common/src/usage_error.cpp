@@ -1,17 +1,16 @@
 #include "gpcddp/apps/usage_error.hpp"
 
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <cerrno>
 #include <charconv>
 #include <cstdlib>
 #include <cstring>
+#include <system_error>
 
 #include <CLI/CLI.hpp>
 #include <iostream>
 
 #include "gpcddp/io/h5_writer.hpp"
+#include "gpcddp/io/temporary_file.hpp"
 
 namespace gpcddp::apps {
 
@@ -30,16 +29,14 @@ void requireWritableOutput(const std::string& option, const std::filesystem::pat
   if (std::filesystem::exists(path, error) && !std::filesystem::is_regular_file(path, error))
     throw UsageError(option + " '" + path.string() + "' exists and is not a regular file");
   // Creating a file is the only true test (root passes access(W_OK) on /proc and /sys, and a
-  // read-only mount says so only then); its name is as long as the writer's temporary one, so a
-  // name too long for the file system is found here too.
-  std::filesystem::path probe = path;
-  probe += ".partial-" + std::to_string(::getpid()) + "-probe";
-  const int fd = ::open(probe.c_str(), O_CREAT | O_EXCL | O_WRONLY, 0600);
-  if (fd < 0)
+  // read-only mount says so only then); it is the writer's temporary file, so that a name too
+  // long for the file system is found here too.
+  try {
+    const io::TemporaryFile probe(path);
+  } catch (const std::system_error& e) {
     throw UsageError(option + " '" + path.string() + "': no file can be created there (" +
-                     std::strerror(errno) + ")");
-  ::close(fd);
-  ::unlink(probe.c_str());
+                     e.code().message() + ")");
+  }
 }
 
 std::string printable(const std::string& text) {
@@ -143,7 +140,7 @@ int guardedBody(const std::string& program, const std::function<int()>& body) {
   } catch (const UsageError& e) {
     std::cerr << program << ": error: " << printable(e.what()) << "\n";
     return kUsageExitCode;
-  } catch (const io::H5OutputExists& e) {
+  } catch (const io::OutputAppeared& e) {
     // Another run wrote the output name meanwhile: as if it had existed at the start.
     std::cerr << program << ": error: " << printable(e.what()) << "\n";
     return kUsageExitCode;

@@ -1,13 +1,11 @@
 #include "gpcddp/io/h5_writer.hpp"
 
 #include <H5Cpp.h>
-#include <unistd.h>
-
 #include <atomic>
 #include <map>
 #include <system_error>
 
-#include "gpcddp/io/publish_file.hpp"
+#include "gpcddp/io/temporary_file.hpp"
 #include "h5_detail.hpp"
 
 namespace gpcddp::io {
@@ -27,7 +25,16 @@ struct H5Writer::Impl {
     std::vector<hsize_t> dims;  // current dimensions, rows first
     Element element;
   };
-  explicit Impl(const std::string& path) : file(path, H5F_ACC_TRUNC) {}
+  // Opens the temporary file through a name that cannot be redirected (its descriptor's), and
+  // makes sure HDF5 holds that very file.
+  explicit Impl(const TemporaryFile& temporary) : file(temporary.openingName(), H5F_ACC_TRUNC) {
+    int* handle = nullptr;
+    file.getVFDHandle(reinterpret_cast<void**>(&handle));
+    if (handle == nullptr || !temporary.isThisFile(*handle)) {
+      closeAll();
+      throw H5Error("'" + temporary.path().string() + "' was replaced while it was opened");
+    }
+  }
   H5::H5File file;
   std::map<std::string, RowStream> streams;
   bool closeFailed = false;  // HDF5 1.10 crashes closing a file a second time after a failure
@@ -49,31 +56,24 @@ struct H5Writer::Impl {
 
 namespace {
 
-// "<final>.partial-<pid>", with "-<n>" from the second writer of the process on (two writers
-// of one process to the same name must not share their temporary file).
-std::filesystem::path temporaryNameFor(const std::filesystem::path& finalPath) {
-  static std::atomic<int> writers{0};
-  const int n = writers++;
-  std::string suffix = ".partial-";
-  suffix += std::to_string(::getpid());
-  if (n > 0) {
-    suffix += '-';
-    suffix += std::to_string(n);
+std::unique_ptr<TemporaryFile> createTemporary(const std::filesystem::path& finalPath) {
+  try {
+    return std::make_unique<TemporaryFile>(finalPath);
+  } catch (const std::system_error& e) {
+    throw H5Error("cannot create a temporary file beside '" + finalPath.string() + "' (" +
+                  e.code().message() + ": is its directory writable?)");
   }
-  std::filesystem::path tmp = finalPath;
-  tmp += suffix;
-  return tmp;
 }
 
 }  // namespace
 
 H5Writer::H5Writer(std::filesystem::path finalPath)
-    : finalPath_(std::move(finalPath)), temporaryPath_(temporaryNameFor(finalPath_)) {
+    : finalPath_(std::move(finalPath)), temporary_(createTemporary(finalPath_)) {
   detail::silenceHdf5();
   try {
-    impl_ = std::make_unique<Impl>(temporaryPath_.string());
+    impl_ = std::make_unique<Impl>(*temporary_);
   } catch (const H5::Exception&) {
-    throw H5Error("cannot create HDF5 file '" + temporaryPath_.string() +
+    throw H5Error("cannot create HDF5 file '" + temporary_->path().string() +
                   "' (is the directory of '" + finalPath_.string() + "' writable?)");
   }
 }
@@ -83,8 +83,12 @@ H5Writer::~H5Writer() {
   // On a failed close (a full disk) the handles are left open: their destructors would close
   // them again, which crashes HDF5 1.10. The process is failing anyway.
   if (impl_ && !impl_->closeAll()) (void)impl_.release();
-  std::error_code ignored;
-  std::filesystem::remove(temporaryPath_, ignored);
+  impl_.reset();
+  temporary_.reset();  // removes the file
+}
+
+const std::filesystem::path& H5Writer::temporaryPath() const {
+  return temporary_->path();
 }
 
 void H5Writer::createGroup(const std::string& path) {
@@ -271,27 +275,9 @@ void H5Writer::commit(bool replaceExisting) {
     impl_->file.flush(H5F_SCOPE_GLOBAL);
     if (!impl_->closeAll()) throw H5Error("cannot close (is the disk full?)");
   });
-  bool published = false;
-  try {
-    published = publishFile(temporaryPath_, finalPath_, replaceExisting);
-  } catch (const std::filesystem::filesystem_error&) {
-    std::error_code ignored;
-    std::filesystem::remove(temporaryPath_, ignored);
-    throw H5Error("cannot rename '" + temporaryPath_.string() + "' to '" + finalPath_.string() +
-                  "'");
-  }
+  // Whatever happens from here, the finished file is either published or kept (never removed).
   committed_ = true;
-  if (!published) {
-    std::filesystem::path kept = finalPath_.string() + ".kept-" + std::to_string(::getpid());
-    std::error_code error;
-    std::filesystem::rename(temporaryPath_, kept, error);
-    if (error) kept = temporaryPath_;
-    throw H5OutputExists("'" + finalPath_.string() +
-                             "' appeared while this run was writing and is left as it is "
-                             "(no --overwrite): the finished result is kept in '" +
-                             kept.string() + "'",
-                         kept);
-  }
+  publishOrKeep(*temporary_, finalPath_, replaceExisting);
 }
 
 }  // namespace gpcddp::io

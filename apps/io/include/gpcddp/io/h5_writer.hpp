@@ -1,9 +1,11 @@
 #pragma once
 // The one HDF5 writing layer of the project.
 //
-// A writer creates "<final>.partial-<pid>[-<n>]" beside the final path, and only commit() renames
-// it to the final name: a run that crashes or is killed never leaves a half-written file under the
-// final name, and the destructor of an uncommitted writer removes its temporary file.
+// A writer creates "<final>.partial-XXXXXX" (io/temporary_file.hpp: an unpredictable name,
+// created exclusively, never through a symbolic link) beside the final path, and only commit()
+// renames it to the final name: a run that crashes or is killed never leaves a half-written file
+// under the final name, and the destructor of an uncommitted writer removes its temporary file.
+// A finished file that cannot take the final name is kept, never deleted.
 //
 // Conventions: dataset and attribute paths are absolute ("/group/sub/name"); missing groups are
 // created. Matrices and N-d arrays are stored row-major (C order, as h5py and HDFView show them):
@@ -18,6 +20,8 @@
 #include <string>
 #include <vector>
 
+#include "gpcddp/io/temporary_file.hpp"
+
 namespace gpcddp::io {
 
 /// Any HDF5 failure, with the file and object named in the message.
@@ -28,15 +32,7 @@ class H5Error : public std::runtime_error {
 
 /// The final name appeared while the file was written (by another run) and was not to be
 /// replaced: the finished file is kept under keptPath().
-class H5OutputExists : public H5Error {
- public:
-  H5OutputExists(const std::string& message, std::filesystem::path kept)
-      : H5Error(message), kept_(std::move(kept)) {}
-  const std::filesystem::path& keptPath() const { return kept_; }
-
- private:
-  std::filesystem::path kept_;
-};
+using H5OutputExists = OutputAppeared;
 
 /// Whether a file failed to close in this process (e.g. on a full disk). HDF5 1.10 then crashes
 /// when it closes its files at exit, so a program that sees this ends with std::_Exit after
@@ -52,7 +48,7 @@ class H5Writer {
   H5Writer& operator=(const H5Writer&) = delete;
 
   const std::filesystem::path& finalPath() const { return finalPath_; }
-  const std::filesystem::path& temporaryPath() const { return temporaryPath_; }
+  const std::filesystem::path& temporaryPath() const;
 
   void createGroup(const std::string& path);
 
@@ -99,7 +95,9 @@ class H5Writer {
   /// Flushes, closes and renames the file to its final name. No writes after this.
   /// replaceExisting false: an existing final name (one that appeared since the start: the
   /// programs check at start-up) is never replaced; the file is then kept as
-  /// "<final>.kept-<pid>" and H5OutputExists is thrown. With true, the last of two writers wins.
+  /// "<final>.kept-XXXXXX" and H5OutputExists is thrown. With true, the last of two writers wins.
+  /// A final name that cannot be taken otherwise (a directory made there meanwhile): the file is
+  /// kept the same way and OutputKept is thrown. Either names the kept file.
   void commit(bool replaceExisting);
 
  private:
@@ -107,7 +105,7 @@ class H5Writer {
   template <class T>
   void appendRowsOf(const std::string& path, std::size_t rows, const T* data, Element element);
   std::filesystem::path finalPath_;
-  std::filesystem::path temporaryPath_;
+  std::unique_ptr<TemporaryFile> temporary_;
   std::unique_ptr<Impl> impl_;
   bool committed_ = false;
 };
