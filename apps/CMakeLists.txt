@@ -1,6 +1,6 @@
 add_subdirectory(io)
 
-add_library(gpcddp_app_common common/src/usage_error.cpp)
+add_library(gpcddp_app_common common/src/usage_error.cpp common/src/stop_signals.cpp)
 add_library(gpcddp::app_common ALIAS gpcddp_app_common)
 target_include_directories(gpcddp_app_common PUBLIC common/include)
 target_link_libraries(gpcddp_app_common PUBLIC gpcddp::h5io PRIVATE CLI11::CLI11 gpcddp_warnings)
@@ -17,7 +17,7 @@ target_compile_definitions(gpcddp_build_info PRIVATE GPCDDP_VERSION="${PROJECT_V
 add_library(gpcddp_experiment common/src/model_registry.cpp common/src/gpc_planner.cpp
             common/src/mpc_controllers.cpp common/src/scenario.cpp common/src/experiment.cpp common/src/experiment_writer.cpp
             common/src/experiment_cli.cpp common/src/resource_estimate.cpp
-            common/src/progress_bar.cpp common/src/stop_signals.cpp common/src/layout_generator.cpp
+            common/src/progress_bar.cpp common/src/layout_generator.cpp
             common/src/quadrotor_layout_generator.cpp
             common/src/campaign_ranks.cpp)
 add_library(gpcddp::experiment ALIAS gpcddp_experiment)

@@ -57,8 +57,10 @@ if(GPCDDP_BUILD_APPS)
     target_compile_definitions(test_experiment_apps PRIVATE GPCDDP_MPIRUN="${MPIEXEC_EXECUTABLE}")
   endif()
 
-  # Faults from outside with real processes: planted links, an output name taken meanwhile.
-  gpcddp_add_test(test_app_faults SOURCES apps/test_temporary_files.cpp
+  # Faults from outside with real processes: planted links, an output name taken meanwhile,
+  # file-size limits, a full stdout, signals at the start.
+  gpcddp_add_test(test_app_faults SOURCES apps/test_temporary_files.cpp apps/test_fault_exits.cpp
+                  apps/test_early_signals.cpp
                   LIBS gpcddp::h5io nlohmann_json::nlohmann_json COST 20)
   target_compile_definitions(test_app_faults PRIVATE
     GPCDDP_WHEELED_ROBOT_PATH="$<TARGET_FILE:wheeled_robot>"

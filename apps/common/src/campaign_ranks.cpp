@@ -108,8 +108,9 @@ int runCampaignProgram(const std::string& program, int* argc, char*** argv,
       return kUsageExitCode;
     }
   });
-  // A rank leaving with a failure must not leave the others waiting for it.
-  if (status != 0 && ranks) ranks->abandon(status, rankError);
+  // A rank leaving with a failure must not leave the others waiting for it (a stdout failure
+  // comes after the last exchange: nobody waits).
+  if (status != 0 && status != kStdoutFailedExitCode && ranks) ranks->abandon(status, rankError);
   return status;
 }
 

@@ -2,13 +2,16 @@
 
 #include <cerrno>
 #include <charconv>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <system_error>
 
 #include <CLI/CLI.hpp>
 #include <iostream>
+#include <vector>
 
+#include "gpcddp/apps/stop_signals.hpp"
 #include "gpcddp/io/h5_writer.hpp"
 #include "gpcddp/io/temporary_file.hpp"
 
@@ -128,15 +131,43 @@ bool parseCommandLine(CLI::App& app, int argc, const char* const* argv) {
 }
 
 namespace {
+
+// "" when everything printed reached standard output; else why not.
+std::string standardOutputFailure() {
+  errno = 0;
+  const bool flushed = static_cast<bool>(std::cout.flush()) && std::fflush(stdout) == 0;
+  const int error = errno;
+  if (flushed && !std::ferror(stdout)) return "";
+  return error != 0 ? std::strerror(error) : "an earlier write failed";
+}
+
+// "the output file 'a' is complete", or the files (published in this process) listed.
+std::string completeFiles(const std::vector<std::filesystem::path>& files) {
+  if (files.size() == 1)
+    return "the output file '" + printable(files[0].string()) + "' is complete";
+  std::string list;
+  for (const auto& f : files) list += (list.empty() ? "'" : ", '") + printable(f.string()) + "'";
+  return "the output files are complete: " + list;
+}
+
+// A result that cannot be reported (stdout on a full disk) is a failure; one whose file was
+// published before says so, with its own status.
+int afterBody(const std::string& program, int status) {
+  const std::string failure = standardOutputFailure();
+  if (failure.empty() || status != 0) return status;
+  const std::vector<std::filesystem::path> files = io::publishedFiles();
+  if (files.empty()) {
+    std::cerr << program << ": failed: cannot write to standard output (" << failure << ")\n";
+    return 1;
+  }
+  std::cerr << program << ": error: cannot write to standard output (" << failure << "); "
+            << completeFiles(files) << "\n";
+  return kStdoutFailedExitCode;
+}
+
 int guardedBody(const std::string& program, const std::function<int()>& body) {
   try {
-    const int status = body();
-    // A result that cannot be reported (stdout on a full disk) is a failure.
-    if (!std::cout.flush()) {
-      std::cerr << program << ": failed: cannot write to standard output\n";
-      return 1;
-    }
-    return status;
+    return afterBody(program, body());
   } catch (const UsageError& e) {
     std::cerr << program << ": error: " << printable(e.what()) << "\n";
     return kUsageExitCode;
@@ -149,9 +180,11 @@ int guardedBody(const std::string& program, const std::function<int()>& body) {
     return 1;
   }
 }
+
 }  // namespace
 
 int runGuarded(const std::string& program, const std::function<int()>& body) {
+  installStartupSignals(program);
   const int status = guardedBody(program, body);
   if (io::hdf5CloseFailed()) {
     // HDF5 would crash closing the failed file at exit: end here, output flushed.

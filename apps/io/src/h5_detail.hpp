@@ -3,6 +3,8 @@
 
 #include <H5Cpp.h>
 
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <string>
 
@@ -20,13 +22,18 @@ inline H5::StrType variableString() {
   return type;
 }
 
-/// Runs f, turning HDF5 exceptions into an H5Error that names the file and the object.
+/// Runs f, turning HDF5 exceptions into an H5Error that names the file and the object, and the
+/// system's reason where a write failed for want of room (HDF5's message does not say it).
 template <class F>
 void guard(const std::filesystem::path& file, const std::string& object, F&& f) {
+  errno = 0;
   try {
     f();
   } catch (const H5::Exception& e) {
-    throw H5Error("HDF5 error on '" + object + "' in '" + file.string() + "': " + e.getDetailMsg());
+    const int error = errno;
+    const bool room = error == EFBIG || error == ENOSPC || error == EDQUOT;
+    throw H5Error("HDF5 error on '" + object + "' in '" + file.string() + "': " + e.getDetailMsg() +
+                  (room ? std::string(" (") + std::strerror(error) + ")" : ""));
   }
 }
 

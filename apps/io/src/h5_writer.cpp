@@ -105,6 +105,7 @@ void H5Writer::writeArray(const std::string& path, const std::vector<std::size_t
     std::size_t count = 1;
     for (auto d : dims) count *= d;
     if (count > 0) ds.write(rowMajorData, H5::PredType::NATIVE_DOUBLE);
+    ds.close();  // a failure here (a full disk) is this write's error, not a destructor's
   });
 }
 
@@ -183,6 +184,7 @@ void H5Writer::writeIntegers(const std::string& path, const std::vector<std::int
     H5::DataSpace space(1, dims);
     H5::DataSet ds = impl_->file.createDataSet(path, H5::PredType::NATIVE_INT64, space);
     if (!values.empty()) ds.write(values.data(), H5::PredType::NATIVE_INT64);
+    ds.close();  // a failure here (a full disk) is this write's error, not a destructor's
   });
 }
 
@@ -198,6 +200,7 @@ void H5Writer::writeIntegerMatrix(
     H5::DataSpace space(2, dims);
     H5::DataSet ds = impl_->file.createDataSet(path, H5::PredType::NATIVE_INT64, space);
     if (wide.size() > 0) ds.write(wide.data(), H5::PredType::NATIVE_INT64);
+    ds.close();  // a failure here (a full disk) is this write's error, not a destructor's
   });
 }
 
@@ -211,6 +214,7 @@ void H5Writer::writeStrings(const std::string& path, const std::vector<std::stri
     const H5::StrType type = detail::variableString();
     H5::DataSet ds = impl_->file.createDataSet(path, type, space);
     if (!values.empty()) ds.write(pointers.data(), type);
+    ds.close();  // a failure here (a full disk) is this write's error, not a destructor's
   });
 }
 

@@ -14,6 +14,9 @@ class App;
 namespace gpcddp::apps {
 
 inline constexpr int kUsageExitCode = 2;
+/// The output files were published complete, but standard output could not be written (a full
+/// disk, /dev/full): the summary is lost, the results are not.
+inline constexpr int kStdoutFailedExitCode = 3;
 
 /// The text with every byte that is not valid UTF-8, and every control character (C0, DEL, C1,
 /// tab), written as \xNN: what the programs print of user input (file names, values).
@@ -39,8 +42,11 @@ std::function<std::string(const std::string&)> integerInRange(long long lo, long
 /// Whether anything, a dangling symbolic link included, is at the path.
 bool pathExists(const std::filesystem::path& path);
 
-/// Runs body(); a UsageError prints "<program>: error: <message>" to stderr and returns
-/// kUsageExitCode; any other exception prints the message and returns 1.
+/// Installs the start-up signal handling (installStartupSignals) and runs body(); a UsageError
+/// (or an output name that appeared meanwhile, io::OutputAppeared) prints
+/// "<program>: error: <message>" to stderr and returns kUsageExitCode; any other exception
+/// prints the message and returns 1. Standard output that cannot be written: 1, or
+/// kStdoutFailedExitCode where the program had published its output files (named).
 int runGuarded(const std::string& program, const std::function<int()>& body);
 
 /// Parses the command line; false when --help was asked for (the help is printed, exit 0).
