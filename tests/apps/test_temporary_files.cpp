@@ -146,7 +146,7 @@ TEST(TemporaryFiles, AnOutputNameThatIsALinkIsReplacedNeverWrittenThrough) {
 }
 
 // A directory made at the output name while the run writes (the run is paused with SIGSTOP
-// once its temporary file exists, then resumed): the finished result cannot take that name, and
+// once its temporary file has data, then resumed): the finished result cannot take that name, and
 // is kept under the name the run prints; exit 2 without --overwrite (as if the name had existed
 // at the start), 1 with it. Nothing else is left behind.
 TEST(TemporaryFiles, AFinishedResultIsKeptWhenTheOutputNameBecomesADirectory) {
@@ -157,12 +157,12 @@ TEST(TemporaryFiles, AFinishedResultIsKeptWhenTheOutputNameBecomesADirectory) {
                    code = scratch() / "made_dir.code";
     const std::string run = kRobot + " --method gpc_cddp --realizations 2 --threads 1 --out " +
                             out.string() + (overwrite ? " --overwrite" : "");
-    // The temporary file, once it has lasted 50 ms (not the start-up probe, gone at once).
+    // Paused once its temporary file has data (the start-up probe stays empty), resumed after.
     const std::string script =
         run + " >/dev/null 2>" + err.string() + " & pid=$!; for i in $(seq 3000); do f=$(ls -d " +
         dir.string() +
-        "/*.partial-* 2>/dev/null | head -1); if [ -n \"$f\" ]; then sleep 0.05; [ -e \"$f\" ] && "
-        "break; fi; sleep 0.01; done; kill -STOP $pid; mkdir " +
+        "/*.partial-* 2>/dev/null | head -1); [ -n \"$f\" ] && [ -s \"$f\" ] && break; sleep 0.01; "
+        "done; kill -STOP $pid; mkdir " +
         out.string() + "; kill -CONT $pid; wait $pid; echo $? >" + code.string();
     ASSERT_EQ(std::system(("bash -c '" + script + "'").c_str()), 0);
     const std::string text = slurpFile(err);
