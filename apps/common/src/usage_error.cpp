@@ -1,17 +1,19 @@
 #include "gpcddp/apps/usage_error.hpp"
 
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <cerrno>
 #include <charconv>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <system_error>
 
 #include <CLI/CLI.hpp>
 #include <iostream>
+#include <vector>
 
+#include "gpcddp/apps/stop_signals.hpp"
 #include "gpcddp/io/h5_writer.hpp"
+#include "gpcddp/io/temporary_file.hpp"
 
 namespace gpcddp::apps {
 
@@ -30,16 +32,14 @@ void requireWritableOutput(const std::string& option, const std::filesystem::pat
   if (std::filesystem::exists(path, error) && !std::filesystem::is_regular_file(path, error))
     throw UsageError(option + " '" + path.string() + "' exists and is not a regular file");
   // Creating a file is the only true test (root passes access(W_OK) on /proc and /sys, and a
-  // read-only mount says so only then); its name is as long as the writer's temporary one, so a
-  // name too long for the file system is found here too.
-  std::filesystem::path probe = path;
-  probe += ".partial-" + std::to_string(::getpid()) + "-probe";
-  const int fd = ::open(probe.c_str(), O_CREAT | O_EXCL | O_WRONLY, 0600);
-  if (fd < 0)
+  // read-only mount says so only then); it is the writer's temporary file, so that a name too
+  // long for the file system is found here too.
+  try {
+    const io::TemporaryFile probe(path);
+  } catch (const std::system_error& e) {
     throw UsageError(option + " '" + path.string() + "': no file can be created there (" +
-                     std::strerror(errno) + ")");
-  ::close(fd);
-  ::unlink(probe.c_str());
+                     e.code().message() + ")");
+  }
 }
 
 std::string printable(const std::string& text) {
@@ -131,19 +131,47 @@ bool parseCommandLine(CLI::App& app, int argc, const char* const* argv) {
 }
 
 namespace {
+
+// "" when everything printed reached standard output; else why not.
+std::string standardOutputFailure() {
+  errno = 0;
+  const bool flushed = static_cast<bool>(std::cout.flush()) && std::fflush(stdout) == 0;
+  const int error = errno;
+  if (flushed && !std::ferror(stdout)) return "";
+  return error != 0 ? std::strerror(error) : "an earlier write failed";
+}
+
+// "the output file 'a' is complete", or the files (published in this process) listed.
+std::string completeFiles(const std::vector<std::filesystem::path>& files) {
+  if (files.size() == 1)
+    return "the output file '" + printable(files[0].string()) + "' is complete";
+  std::string list;
+  for (const auto& f : files) list += (list.empty() ? "'" : ", '") + printable(f.string()) + "'";
+  return "the output files are complete: " + list;
+}
+
+// A result that cannot be reported (stdout on a full disk) is a failure; one whose file was
+// published before says so, with its own status.
+int afterBody(const std::string& program, int status) {
+  const std::string failure = standardOutputFailure();
+  if (failure.empty() || status != 0) return status;
+  const std::vector<std::filesystem::path> files = io::publishedFiles();
+  if (files.empty()) {
+    std::cerr << program << ": failed: cannot write to standard output (" << failure << ")\n";
+    return 1;
+  }
+  std::cerr << program << ": error: cannot write to standard output (" << failure << "); "
+            << completeFiles(files) << "\n";
+  return kStdoutFailedExitCode;
+}
+
 int guardedBody(const std::string& program, const std::function<int()>& body) {
   try {
-    const int status = body();
-    // A result that cannot be reported (stdout on a full disk) is a failure.
-    if (!std::cout.flush()) {
-      std::cerr << program << ": failed: cannot write to standard output\n";
-      return 1;
-    }
-    return status;
+    return afterBody(program, body());
   } catch (const UsageError& e) {
     std::cerr << program << ": error: " << printable(e.what()) << "\n";
     return kUsageExitCode;
-  } catch (const io::H5OutputExists& e) {
+  } catch (const io::OutputAppeared& e) {
     // Another run wrote the output name meanwhile: as if it had existed at the start.
     std::cerr << program << ": error: " << printable(e.what()) << "\n";
     return kUsageExitCode;
@@ -152,9 +180,11 @@ int guardedBody(const std::string& program, const std::function<int()>& body) {
     return 1;
   }
 }
+
 }  // namespace
 
 int runGuarded(const std::string& program, const std::function<int()>& body) {
+  installStartupSignals(program);
   const int status = guardedBody(program, body);
   if (io::hdf5CloseFailed()) {
     // HDF5 would crash closing the failed file at exit: end here, output flushed.
