@@ -135,6 +135,34 @@ if(GPCDDP_BUILD_APPS)
   add_subdirectory(apps)
 endif()
 
+# The Python package (python/): built when Debian's python3-dev and pybind11-dev are present.
+# Debian's /usr/bin/python3 is the interpreter unless Python3_EXECUTABLE says otherwise (the
+# python3 first on PATH may be another one, without NumPy).
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
+if(Python3_FOUND)
+  find_package(pybind11 CONFIG QUIET)
+endif()
+# A sanitized extension would need the sanitizer runtime preloaded into the interpreter.
+if(Python3_FOUND AND pybind11_FOUND AND NOT GPCDDP_SANITIZE)
+  set(GPCDDP_PYTHON_DEFAULT ON)
+else()
+  set(GPCDDP_PYTHON_DEFAULT OFF)
+endif()
+option(GPCDDP_BUILD_PYTHON "Build the Python package (needs python3-dev and pybind11-dev)"
+       ${GPCDDP_PYTHON_DEFAULT})
+# Debian's interpreters search <prefix>/lib/python3/dist-packages (prefix /usr/local or /usr).
+set(GPCDDP_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE STRING
+    "Where the Python package is installed, relative to the prefix")
+if(GPCDDP_BUILD_PYTHON)
+  if(NOT Python3_FOUND OR NOT pybind11_FOUND)
+    message(FATAL_ERROR "GPCDDP_BUILD_PYTHON needs python3-dev and pybind11-dev")
+  endif()
+  add_subdirectory(python)
+endif()
+
 if(GPCDDP_BUILD_TESTS)
   find_package(GTest REQUIRED)
   enable_testing()

@@ -13,6 +13,7 @@ packages=(
   nlohmann-json3-dev libcli11-dev
   libopenmpi-dev openmpi-bin
   python3-h5py python3-matplotlib python3-scipy python3-numpy
+  python3-dev pybind11-dev python3-pytest
 )
 for extra in "$@"; do
   case "$extra" in

@@ -110,3 +110,17 @@ gpcddp_add_test(test_montecarlo
 
 gpcddp_add_test(test_mpc SOURCES mpc/test_mpc.cpp mpc/test_guide_path.cpp
                 mpc/test_receding_horizon_controller.cpp LIBS gpcddp::experiment)
+
+# The Python package's tests (pytest, Debian's python3-pytest), on the package in the build tree.
+if(GPCDDP_BUILD_PYTHON)
+  add_test(NAME python_package
+    COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python_package PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;OMP_NUM_THREADS=1")
+endif()
+if(GPCDDP_BUILD_PYTHON)
+  add_test(NAME example_uq_six_inputs
+    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/uq_six_inputs.py)
+  set_tests_properties(example_uq_six_inputs PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
+endif()
