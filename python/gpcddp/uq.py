@@ -24,6 +24,7 @@ Errors are ValueError (a bad value, named) or TypeError (a bad type).
 """
 
 import numbers
+import warnings
 
 import numpy as np
 
@@ -36,19 +37,38 @@ __all__ = [
 ]
 
 RandomVariable = _uq.RandomVariable
+_raw_sample = RandomVariable.sample
+
+
+def _sample(self, n, seed=0):
+    """n draws (Boost's 64-bit Mersenne twister seeded with seed >= 0: the same numbers every
+    run, a prefix of a larger draw with the same seed)."""
+    return _raw_sample(self, _integer("n", n, 0), _integer("seed", seed, 0))
+
+
+RandomVariable.sample = _sample
+
+
+def _real(name, value):
+    if isinstance(value, np.ndarray) and value.ndim == 0:
+        value = value[()]
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
+        raise TypeError(f"{name} must be a real number, is {type(value).__name__}")
+    value = float(value)
+    if np.isnan(value):
+        raise ValueError(f"{name} must not be NaN")
+    return value
 
 
 def _number(name, value):
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise TypeError(f"{name} must be a real number, is {type(value).__name__}")
-    value = float(value)
+    value = _real(name, value)
     if not np.isfinite(value):
         raise ValueError(f"{name} must be finite, is {value}")
     return value
 
 
 def _integer(name, value, lowest):
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Integral):
         raise TypeError(f"{name} must be an integer, is {type(value).__name__}")
     if value < lowest:
         raise ValueError(f"{name} must be >= {lowest}, is {value}")
@@ -90,13 +110,8 @@ def Lognormal(mu, sigma):
 
 def TruncatedNormal(mean, std, lower, upper):
     """Normal(mean, std) conditioned on [lower, upper] (at most one bound infinite)."""
-    def bound(name, value):
-        value = float(value)
-        if np.isnan(value):
-            raise ValueError(f"{name} must not be NaN")
-        return value
     return _checked("TruncatedNormal", _uq.truncated_normal, _number("mean", mean),
-                    _number("std", std), bound("lower", lower), bound("upper", upper))
+                    _number("std", std), _real("lower", lower), _real("upper", upper))
 
 
 def Triangular(lower, mode, upper):
@@ -124,8 +139,12 @@ def gauss_rule(family, n, alpha=0.0, beta=0.0):
     """
     if not isinstance(family, str):
         raise TypeError(f"family must be a string, is {type(family).__name__}")
-    return _checked("gauss_rule", _uq.gauss_rule, family, _integer("n", n, 1),
-                    _number("alpha", alpha), _number("beta", beta))
+    alpha, beta = _number("alpha", alpha), _number("beta", beta)
+    takes = {"hermite": (), "legendre": (), "laguerre": ("alpha",), "jacobi": ("alpha", "beta")}
+    for name, value in (("alpha", alpha), ("beta", beta)):
+        if value != 0.0 and name not in takes.get(family, ("alpha", "beta")):
+            raise ValueError(f"gauss_rule: the {family} family takes no {name}")
+    return _checked("gauss_rule", _uq.gauss_rule, family, _integer("n", n, 1), alpha, beta)
 
 
 def _inputs(inputs):
@@ -167,13 +186,18 @@ class TensorQuadrature(_Rule):
 
     def __init__(self, inputs, points):
         inputs = _inputs(inputs)
-        if isinstance(points, numbers.Integral) and not isinstance(points, bool):
+        if isinstance(points, numbers.Integral) and not isinstance(points, (bool, np.bool_)):
             points = [int(points)] * len(inputs)
+        elif isinstance(points, (numbers.Number, str, bytes)) or not hasattr(points, "__iter__"):
+            raise TypeError(f"points must be an integer or one integer per input, is "
+                            f"{type(points).__name__}")
         points = [_integer(f"points[{k}]", p, 1) for k, p in enumerate(points)]
         if len(points) != len(inputs):
             raise ValueError(f"points must have one entry per input ({len(inputs)}), has "
                              f"{len(points)}")
         super().__init__(_checked("TensorQuadrature", _uq.TensorQuadrature, inputs, points), inputs)
+        self.points = points
+        self.exact_degree = 2 * min(points) - 1  # in every input
 
 
 class SparseQuadrature(_Rule):
@@ -190,6 +214,7 @@ class SparseQuadrature(_Rule):
         super().__init__(_checked("SparseQuadrature", _uq.SparseQuadrature, inputs,
                                   _integer("level", level, 1), sequence), inputs)
         self.level = level
+        self.exact_degree = 2 * level - 1  # total degree
 
 
 def total_degree(dimension, degree):
@@ -234,18 +259,31 @@ class PolynomialChaos:
         inputs = _inputs(inputs)
         order = _integer("order", order, 0)
         rule = cls._rule(quadrature, inputs, order)
-        scalar = []
+        scalar, raised = [], []
 
         def model(x):
-            y = np.asarray(f(x), dtype=float)
+            try:
+                y = f(x)
+            except BaseException as error:  # re-raised as it is once C++ has unwound
+                raised.append(error)
+                raise
+            y = np.asarray(y)
+            if y.dtype.kind not in "fiu":
+                raise TypeError(f"f must return real numbers, returned dtype {y.dtype}")
+            y = y.astype(float, copy=False)
             if y.ndim not in (1, 2) or y.shape[0] != x.shape[0]:
                 raise ValueError(f"f must return shape ({x.shape[0]},) or ({x.shape[0]}, q) for x "
                                  f"of shape {x.shape}, returned {y.shape}")
             scalar.append(y.ndim == 1)
             return y
 
-        chaos = _checked("PolynomialChaos.project", _uq.PolynomialChaos.project, model, inputs,
-                         order, rule)
+        try:
+            chaos = _checked("PolynomialChaos.project", _uq.PolynomialChaos.project, model,
+                             inputs, order, rule)
+        except BaseException:
+            if raised:
+                raise raised[0] from None
+            raise
         return cls(chaos, scalar[0])
 
     @staticmethod
@@ -253,11 +291,23 @@ class PolynomialChaos:
         if quadrature is None or quadrature == "tensor":
             return TensorQuadrature(inputs, order + 1)._rule
         if quadrature == "sparse":
+            if order + 1 > 12:
+                raise ValueError(f"order {order}: a sparse rule (level order + 1) reaches order 11 "
+                                 "at most; use a tensor rule")
             return SparseQuadrature(inputs, order + 1)._rule
         if isinstance(quadrature, _Rule):
             if quadrature.dimension != len(inputs):
                 raise ValueError(f"quadrature has dimension {quadrature.dimension}, inputs "
                                  f"{len(inputs)}")
+            for k, (a, b) in enumerate(zip(quadrature.inputs, inputs)):
+                if not _uq.same_germ(a, b):
+                    raise ValueError(f"quadrature: its input {k} has another germ than inputs[{k}] "
+                                     f"({a.family} vs {b.family}, or other parameters): build the "
+                                     "rule over the same inputs")
+            if quadrature.exact_degree < 2 * order:
+                warnings.warn(f"quadrature is exact to degree {quadrature.exact_degree}, below the "
+                              f"2 * order = {2 * order} a projection needs: the coefficients are "
+                              "aliased", stacklevel=3)
             return quadrature._rule
         raise ValueError("quadrature must be None, 'tensor', 'sparse' or a TensorQuadrature / "
                          f"SparseQuadrature, is {quadrature!r}")
@@ -276,10 +326,15 @@ class PolynomialChaos:
     sobol_total = property(lambda self: self._out(self._chaos.sobol_total))
 
     def __call__(self, x):
-        """The surrogate at physical points x, shape (M, d) (or (d,) for one point)."""
+        """The surrogate at physical points x: shape (M, d), (d,) for one point, and for one input
+        also a scalar or (M,) of M points."""
         x = np.asarray(x, dtype=float)
-        single = x.ndim == 1
-        points = np.atleast_2d(x)
+        d = len(self.inputs)
+        single = x.ndim == 0 or (x.ndim == 1 and d > 1)
+        if d == 1 and x.ndim <= 1:
+            points = x.reshape(-1, 1)
+        else:
+            points = np.atleast_2d(x)
         y = _checked("PolynomialChaos", self._chaos.evaluate, points)
         if self._scalar:
             y = y[:, 0]

@@ -95,9 +95,13 @@ void bindRandomVariables(py::module_& m) {
           },
           py::arg("n"), py::arg("seed") = 0)
       .def("__repr__", [](const RandomVariable& v) {
-        return "<RandomVariable " + v.distributionName() + " mean=" + std::to_string(v.mean()) +
-               " variance=" + std::to_string(v.variance()) + ">";
+        return "<RandomVariable " + v.distributionName() + " mean=" + py::repr(py::float_(v.mean())).cast<std::string>() +
+               " variance=" + py::repr(py::float_(v.variance())).cast<std::string>() + ">";
       });
+  m.def(
+      "same_germ",
+      [](const RandomVariable& a, const RandomVariable& b) { return a.family() == b.family(); },
+      py::arg("a"), py::arg("b"));
   m.def("normal", &RandomVariable::normal, py::arg("mean"), py::arg("std"));
   m.def("uniform", &RandomVariable::uniform, py::arg("lower"), py::arg("upper"));
   m.def("beta", &RandomVariable::beta, py::arg("a"), py::arg("b"), py::arg("lower"),

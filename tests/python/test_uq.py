@@ -172,3 +172,52 @@ def test_projections_run_in_threads_without_the_gil():
     for t in threads:
         t.join()
     assert all(r == results[0] for r in results)
+
+
+def test_what_a_new_user_tried():
+    normal = uq.Normal(0.0, 1.0)
+
+    class ModelError(ValueError):
+        pass
+
+    def failing(x):
+        raise ModelError("the model's own message")
+
+    with pytest.raises(ModelError, match="the model's own message"):
+        uq.PolynomialChaos.project(failing, normal, 2)
+    with pytest.raises(TypeError, match="real numbers"):
+        uq.PolynomialChaos.project(lambda x: x[:, 0] + 1j, normal, 2)
+    # A rule over other germs is refused; one too small for the order warns.
+    with pytest.raises(ValueError, match="another germ"):
+        uq.PolynomialChaos.project(lambda x: x[:, 0] ** 2, uq.Uniform(-1, 1), 2,
+                                   quadrature=uq.TensorQuadrature(normal, 5))
+    with pytest.warns(UserWarning, match="aliased"):
+        uq.PolynomialChaos.project(lambda x: x[:, 0] ** 4, normal, 4,
+                                   quadrature=uq.SparseQuadrature(normal, 1))
+    # Same germ, other parameters: the rule is the input's own.
+    pce = uq.PolynomialChaos.project(lambda x: x[:, 0] ** 2, uq.Normal(3.0, 2.0), 2,
+                                     quadrature=uq.TensorQuadrature(normal, 3))
+    assert pce.mean == pytest.approx(13.0, rel=1e-13)
+    # One input: a 1-D array is M points, a scalar one point.
+    np.testing.assert_allclose(pce(np.array([0.0, 1.0, 2.0])), [0.0, 1.0, 4.0], atol=1e-12)
+    assert pce(2.0) == pytest.approx(4.0)
+    with pytest.raises(ValueError, match="seed must be >= 0"):
+        normal.sample(3, seed=-1)
+    with pytest.raises(TypeError, match="n must be an integer"):
+        normal.sample(True)
+    np.testing.assert_array_equal(normal.sample(5, seed=4), normal.sample(8, seed=4)[:5])
+    with pytest.raises(ValueError, match="takes no alpha"):
+        uq.gauss_rule("hermite", 2, alpha=5)
+    with pytest.raises(TypeError, match="points must be an integer"):
+        uq.TensorQuadrature(normal, 3.0)
+    with pytest.raises(TypeError, match="lower"):
+        uq.TruncatedNormal(0, 1, "-1", 2)
+    with pytest.raises(ValueError, match="sparse rule"):
+        uq.PolynomialChaos.project(lambda x: x[:, 0], [normal] * 6, 8)
+    with pytest.raises(ValueError, match="norm overflows"), pytest.warns(UserWarning):
+        uq.PolynomialChaos.project(lambda x: x[:, 0], normal, 175,
+                                   quadrature=uq.SparseQuadrature(normal, 2))
+    with pytest.raises(ValueError, match="variance"):
+        uq.Uniform(-1e308, 1e308)
+    assert uq.Normal(np.array(1.0), 1).mean == 1.0
+    assert "variance=9.99999999999999" in repr(uq.Normal(0, 1e-7))  # not 0.000000

@@ -142,3 +142,25 @@ TEST(PolynomialChaos, RefusesBadModelsAndArguments) {
 }
 
 }  // namespace
+
+namespace {
+TEST(PolynomialChaos, RefusesTablesBeyondMemoryAndOverflowingOrders) {
+  const auto f = [](const Eigen::MatrixXd& x) { Eigen::MatrixXd y = x.col(0); return y; };
+  // Six normal inputs at order 8 on the tensor rule: 9^6 nodes x 3003 terms (1.6e9 entries).
+  try {
+    PolynomialChaos::project(f, std::vector(6, RandomVariable::normal(0.0, 1.0)), 8);
+    ADD_FAILURE() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("use a sparse rule"), std::string::npos) << e.what();
+  }
+  // Hermite norms n! overflow double beyond n = 170.
+  try {
+    PolynomialChaos::project(f, {RandomVariable::normal(0.0, 1.0)}, 180,
+                             gpcddp::uq::SparseQuadrature({gpcddp::uq::PolynomialFamily::hermite()},
+                                                          3));
+    ADD_FAILURE() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("norm overflows"), std::string::npos) << e.what();
+  }
+}
+}  // namespace

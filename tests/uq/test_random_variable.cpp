@@ -1,6 +1,8 @@
 // Random variables: germ maps, exact two-term expansions, moments and sampling.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <boost/math/distributions/beta.hpp>
 #include <boost/math/distributions/gamma.hpp>
 #include <random>
@@ -90,4 +92,9 @@ TEST(RandomVariable, RejectsInvalidParametersNamingThem) {
   EXPECT_THROW(RandomVariable::gamma(1.0, -2.0), std::invalid_argument);
   EXPECT_THROW(RandomVariable::normal(NAN, 1.0), std::invalid_argument);
   EXPECT_NO_THROW(RandomVariable::normal(1.0, 0.0));  // a deterministic value is allowed
+  // Parameters whose variance overflows double: refused, not a variance of inf or NaN.
+  EXPECT_THROW(RandomVariable::uniform(-1e308, 1e308), std::invalid_argument);
+  EXPECT_THROW(RandomVariable::normal(0.0, 1e300), std::invalid_argument);
+  EXPECT_THROW(RandomVariable::gamma(1.0, 1e300), std::invalid_argument);
+  EXPECT_TRUE(std::isfinite(RandomVariable::uniform(-1e150, 1e150).variance()));
 }

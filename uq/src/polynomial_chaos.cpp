@@ -1,5 +1,6 @@
 #include "gpcddp/uq/polynomial_chaos.hpp"
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -77,13 +78,32 @@ PolynomialChaos PolynomialChaos::project(const BatchFunction& f, std::vector<Ran
     throw std::invalid_argument("PolynomialChaos::project: the rule has dimension " +
                                 std::to_string(rule.dimension()) + ", the inputs " +
                                 std::to_string(basis.dimension()));
+  // The projection tabulates the basis on the rule twice (Q x (K + 1) doubles each).
+  const double entries = static_cast<double>(rule.size()) * basis.size();
+  if (entries > kMaxTableEntries)
+    throw std::invalid_argument(
+        "PolynomialChaos::project: " + std::to_string(rule.size()) + " nodes x " +
+        std::to_string(basis.size()) + " basis terms need " +
+        std::to_string(static_cast<long long>(entries * 16 / 1e6)) +
+        " MB (at most " + std::to_string(static_cast<long long>(kMaxTableEntries * 16 / 1e6)) +
+        " MB): lower the order or use a sparse rule");
+  for (int j = 0; j < basis.size(); ++j)
+    if (!std::isfinite(basis.norms()[j]))
+      throw std::invalid_argument("PolynomialChaos::project: order " + std::to_string(order) +
+                                  " is beyond what double represents for these inputs' "
+                                  "polynomials (a norm overflows); lower the order");
   Eigen::MatrixXd physical(rule.size(), basis.dimension());
   for (int q = 0; q < rule.size(); ++q)
     for (int k = 0; k < basis.dimension(); ++k)
       physical(q, k) = inputs[static_cast<std::size_t>(k)].toPhysical(rule.nodes()(k, q));
   const Eigen::MatrixXd values = valuesAtNodes(f, physical);
   const GalerkinProjector projector(basis, rule);
-  return PolynomialChaos(std::move(inputs), order, projector.project(values.transpose()));
+  Eigen::MatrixXd coefficients = projector.project(values.transpose());
+  if (!coefficients.allFinite())
+    throw std::invalid_argument("PolynomialChaos::project: the projection is not finite (the "
+                                "rule's nodes or the basis overflow at order " +
+                                std::to_string(order) + "); lower the order");
+  return PolynomialChaos(std::move(inputs), order, std::move(coefficients));
 }
 
 PolynomialChaos PolynomialChaos::project(const BatchFunction& f, std::vector<RandomVariable> inputs,

@@ -33,6 +33,8 @@ void requireFinite(const char* what, double value) {
 RandomVariable RandomVariable::normal(double mean, double stddev) {
   requireFinite("normal mean", mean);
   if (!std::isfinite(stddev) || stddev < 0.0) fail("normal std", stddev, "must be >= 0");
+  // Its variance and the germ map's values must be representable.
+  if (!std::isfinite(stddev * stddev)) fail("normal std", stddev, "must be below 1e154");
   return {Distribution::Normal, PolynomialFamily::hermite(), mean, stddev, mean, stddev, 0, 0};
 }
 
@@ -45,6 +47,8 @@ RandomVariable RandomVariable::uniform(double low, double high) {
   requireFinite("uniform low", low);
   requireFinite("uniform high", high);
   if (high < low) fail("uniform high", high, "must be >= low");
+  if (!std::isfinite((high - low) * (high - low)))
+    fail("uniform high", high, "must be within 1e154 of low (its variance must be finite)");
   return {Distribution::Uniform,
           PolynomialFamily::legendre(),
           0.5 * (low + high),
@@ -79,6 +83,8 @@ RandomVariable RandomVariable::beta(double a, double b, double low, double high)
 RandomVariable RandomVariable::gamma(double shape, double scale) {
   if (!std::isfinite(shape) || shape <= 0.0) fail("gamma shape", shape, "must be > 0");
   if (!std::isfinite(scale) || scale <= 0.0) fail("gamma scale", scale, "must be > 0");
+  if (!std::isfinite(shape * scale * scale))
+    fail("gamma scale", scale, "must keep the variance shape * scale^2 finite");
   return {Distribution::Gamma,
           PolynomialFamily::laguerre(shape - 1.0),
           0.0,

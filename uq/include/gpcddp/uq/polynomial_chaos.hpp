@@ -25,10 +25,17 @@ using BatchFunction = std::function<Eigen::MatrixXd(const Eigen::MatrixXd& point
 
 class PolynomialChaos {
  public:
+  /// The largest rule size x basis size a projection tabulates (1e8 entries: 1.6 GB for its
+  /// two tables); beyond, project() refuses, pointing to a sparse rule.
+  static constexpr double kMaxTableEntries = 1e8;
   /// Projects f on the total-degree basis of `order` in the inputs' families, with the rule
   /// (over the same germs, in their order). Throws std::invalid_argument for no inputs, an
-  /// order < 0, a rule of another dimension, or f returning a matrix that is not M x q with
-  /// q >= 1 or has a non-finite entry (the message names the node).
+  /// order < 0, a rule of another dimension, a rule and basis larger than kMaxTableEntries, an
+  /// order whose polynomials overflow (e.g. Hermite norms n! beyond 170), or f returning a
+  /// matrix that is not M x q with q >= 1 or has a non-finite entry (the message names the node).
+  /// The rule is not checked to be the inputs' own (only its dimension): a rule over other
+  /// germs, or one too small for the order (a Gauss rule exact below degree 2 * order), gives
+  /// wrong coefficients.
   static PolynomialChaos project(const BatchFunction& f, std::vector<RandomVariable> inputs,
                                  int order, const QuadratureGrid& rule);
   /// The same on the tensor Gauss rule of order + 1 points per input (exact for a polynomial
