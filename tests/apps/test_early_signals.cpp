@@ -13,7 +13,9 @@
 namespace fs = std::filesystem;
 using gpcddp::testing::runAppWithPendingSignal;
 
-namespace {
+// A named namespace, not an anonymous one: the unity build (sanitized CI) joins the files of
+// test_app_faults into one translation unit.
+namespace early_signals {
 
 const fs::path kData = GPCDDP_DATA_DIR;
 
@@ -52,7 +54,6 @@ std::vector<Program> programs() {
   };
 }
 
-}  // namespace
 
 TEST(EarlySignals, ASignalAtTheStartEndsEveryProgramWithItsStatusAndNoFile) {
   const struct {
@@ -78,3 +79,5 @@ TEST(EarlySignals, ASignalAtTheStartEndsEveryProgramWithItsStatusAndNoFile) {
     }
   }
 }
+
+}  // namespace early_signals

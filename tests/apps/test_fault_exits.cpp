@@ -14,7 +14,9 @@ namespace fs = std::filesystem;
 using gpcddp::io::H5Reader;
 using gpcddp::testing::runApp;
 
-namespace {
+// A named namespace, not an anonymous one: the unity build (sanitized CI) joins the files of
+// test_app_faults into one translation unit.
+namespace fault_exits {
 
 const std::string kRobot = GPCDDP_WHEELED_ROBOT_PATH;
 const std::string kSweep = GPCDDP_SCENARIO_SWEEP_PATH;
@@ -49,7 +51,6 @@ gpcddp::testing::AppOutcome runUnderBash(const std::string& command) {
   return runApp("bash -c", "'" + command + "'", scratch());
 }
 
-}  // namespace
 
 // SIGXFSZ's default action kills the program where a write crosses the limit, its temporary file
 // left behind: the programs ignore it, so that the write fails (EFBIG) and the run fails cleanly.
@@ -97,3 +98,5 @@ TEST(FaultExits, AFullStandardOutputAfterThePublishedFileSaysTheFileIsComplete) 
   EXPECT_NE(o.stderrText.find("cannot write to standard output"), std::string::npos)
       << o.stderrText;
 }
+
+}  // namespace fault_exits

@@ -17,7 +17,9 @@ using gpcddp::io::H5Reader;
 using gpcddp::testing::runApp;
 using gpcddp::testing::slurpFile;
 
-namespace {
+// A named namespace, not an anonymous one: the unity build (sanitized CI) joins the files of
+// test_app_faults into one translation unit.
+namespace temporary_files {
 
 const std::string kRobot = GPCDDP_WHEELED_ROBOT_PATH;
 const std::string kSweep = GPCDDP_SCENARIO_SWEEP_PATH;
@@ -86,7 +88,6 @@ const Writer kWriters[] = {
      "--method gpc_cddp --layouts 1 --realizations 1 --threads 1 --out OUT --save-layouts DIR"},
 };
 
-}  // namespace
 
 // A neighbour who can write to the results directory plants links to one of your files under
 // the temporary names the next runs would use: the runs write their own files, and the link's
@@ -181,3 +182,5 @@ TEST(TemporaryFiles, AFinishedResultIsKeptWhenTheOutputNameBecomesADirectory) {
       EXPECT_TRUE(e.path() == out || e.path() == kept) << "left behind: " << e.path();
   }
 }
+
+}  // namespace temporary_files
