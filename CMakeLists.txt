@@ -127,6 +127,7 @@ add_subdirectory(uq)
 add_subdirectory(ddp)
 add_subdirectory(montecarlo)
 add_subdirectory(mpc)
+add_subdirectory(gpc)
 
 if(GPCDDP_BUILD_APPS)
   find_package(HDF5 REQUIRED COMPONENTS C CXX)
@@ -177,7 +178,7 @@ if(GPCDDP_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
 
-# Exported CMake package: find_package(gpcddp) then link gpcddp::uq, ...
+# Exported CMake package: find_package(gpcddp) then link gpcddp::uq, ..., gpcddp::gpc
 install(EXPORT gpcddpTargets NAMESPACE gpcddp:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gpcddp)
 configure_package_config_file(cmake/gpcddpConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/gpcddpConfig.cmake

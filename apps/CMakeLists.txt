@@ -21,7 +21,7 @@ add_library(gpcddp_experiment common/src/model_registry.cpp common/src/gpc_plann
             common/src/quadrotor_layout_generator.cpp
             common/src/campaign_ranks.cpp)
 add_library(gpcddp::experiment ALIAS gpcddp_experiment)
-target_link_libraries(gpcddp_experiment PUBLIC gpcddp::mpc gpcddp::montecarlo gpcddp::h5io gpcddp::app_common
+target_link_libraries(gpcddp_experiment PUBLIC gpcddp::gpc gpcddp::mpc gpcddp::montecarlo gpcddp::h5io gpcddp::app_common
                       gpcddp_build_info
                       PUBLIC nlohmann_json::nlohmann_json
                       PRIVATE CLI11::CLI11 gpcddp_warnings)

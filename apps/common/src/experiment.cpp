@@ -182,7 +182,7 @@ ExperimentResult runExperiment(const Scenario& scenario, const std::vector<std::
       m.plan.status = ddp::toString(r.status);
       m.plan.maxViolation = r.maxViolation;
       m.plan.scaling = spec.obstacles.empty() ? Eigen::VectorXd::Zero(spec.horizon + 1)
-                                              : planner.constraints().scalingPerKnot();
+                                              : planner.constraints()->scalingPerKnot();
       recordScalingReference(m.plan, planner, spec, *out.system);
       const bool planOk = r.status == ddp::SolverStatus::Converged;
       montecarlo::Prediction prediction;

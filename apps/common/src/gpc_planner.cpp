@@ -2,10 +2,7 @@
 
 #include <algorithm>
 
-#include "gpcddp/ddp/gpc/gpc_cost.hpp"
-#include "gpcddp/ddp/gpc/gpc_dynamics.hpp"
-#include "gpcddp/ddp/gpc/state_bound_chance_constraint.hpp"
-#include "gpcddp/ddp/quadratic_tracking_cost.hpp"
+#include "gpcddp/gpc/measurement_noise.hpp"
 #include "gpcddp/montecarlo/monte_carlo_scaling.hpp"
 
 namespace gpcddp::apps {
@@ -21,15 +18,12 @@ GermLayout germLayout(const ExperimentSpec& spec, GermSet germs) {
   const std::size_t dp = std::min(spec.parameters.size(), spec.quadraturePoints.size());
   g.points.assign(spec.quadraturePoints.begin(),
                   spec.quadraturePoints.begin() + static_cast<std::ptrdiff_t>(dp));
-  for (Eigen::Index i = 0; i < spec.measurementNoiseStd.size(); ++i)
-    if (spec.measurementNoiseStd[i] > 0.0) {
-      // The state given the measurement: measured value + noise std * xi (a reset sets the mean
-      // from the measurement, see initialCoefficients).
-      g.initialStates.push_back(
-          {static_cast<int>(i), uq::RandomVariable::normal(0.0, spec.measurementNoiseStd[i])});
-      g.points.push_back(g.points.empty() ? ddp::GpcSettings::kDefaultQuadraturePoints
-                                          : g.points.back());
-    }
+  // The state given the measurement: measured value + noise std * xi (a reset sets the mean
+  // from the measurement, see initialCoefficients).
+  g.initialStates = gpc::measurementNoiseStates(spec.measurementNoiseStd);
+  for (std::size_t i = 0; i < g.initialStates.size(); ++i)
+    g.points.push_back(g.points.empty() ? ddp::GpcSettings::kDefaultQuadraturePoints
+                                        : g.points.back());
   return g;
 }
 
@@ -67,60 +61,39 @@ std::shared_ptr<ddp::ConfidenceScaling> makeScaling(const ExperimentSpec& spec,
   return std::make_shared<ddp::GaussianScaling>();
 }
 
-namespace {
 // The solver accepts a constraint violation up to its tolerance; in the distance form that is a
 // length, so the radii grow by it and a converged plan keeps the confidence region outside the
 // true obstacle rather than up to a tolerance inside it (the state bounds narrow by it likewise).
-std::shared_ptr<ddp::GpcChanceConstraints> makeConstraints(
-    const ExperimentSpec& spec, const std::shared_ptr<const ddp::GpcSystem>& system,
-    const std::shared_ptr<ddp::ConfidenceScaling>& scaling, double tolerance) {
-  if (spec.obstacles.empty()) return nullptr;
-  auto c = std::make_shared<ddp::GpcChanceConstraints>(
-      system, spec.positions, ddp::inflatedObstacles(spec.obstacles, tolerance), spec.probability,
-      scaling);
-  c->setScalingRelaxation(spec.scalingRelaxation);
-  c->setForm(spec.obstacleForm);
-  c->setBoundOrder(spec.lambdaBoundOrder);
-  return c;
-}
-}  // namespace
-
-GpcProblem::GpcProblem(const ExperimentSpec& spec, std::shared_ptr<const ddp::GpcSystem> system,
-                       int horizon, const ddp::SolverOptions& options, std::uint64_t seed,
-                       const ddp::ConfidenceScaling* germs, double margin)
-    : system_(std::move(system)),
-      cost_(ddp::makeExpectedCost(*system_, spec.stateWeight, spec.terminalWeight,
-                                  spec.controlWeight, spec.goal)),
-      expandedTarget_(VectorXd::Zero(system_->expandedSize())),
-      scaling_(spec.obstacles.empty() ? nullptr
-                                      : makeScaling(spec, *system_, options, seed, germs)) {
-  const double grow = spec.backOff ? std::max(margin, options.constraintTolerance) : 0.0;
-  constraints_ = makeConstraints(spec, system_, scaling_, grow);
-  if (spec.controlReference.size() > 0) cost_->setControlReference(spec.controlReference);
-  problem_.dynamics = std::make_shared<ddp::GpcDynamics>(system_);
-  problem_.cost = cost_;
-  if (constraints_) problem_.constraints.push_back(constraints_);
-  if (!spec.stateBounds.empty())
-    problem_.constraints.push_back(std::make_shared<ddp::GpcStateBoundConstraints>(
-        system_, ddp::tightenedStateBounds(spec.stateBounds, grow), spec.probability));
-  problem_.controlLower = spec.controlLower;
-  problem_.controlUpper = spec.controlUpper;
-  problem_.horizon = horizon;
+gpc::GpcProblemSettings gpcProblemSettings(const ExperimentSpec& spec, const ddp::GpcSystem& system,
+                                           const ddp::SolverOptions& options, std::uint64_t seed,
+                                           const ddp::ConfidenceScaling* germs, double margin) {
+  gpc::GpcProblemSettings s;
+  s.stateWeight = spec.stateWeight;
+  s.terminalWeight = spec.terminalWeight;
+  s.controlWeight = spec.controlWeight;
+  s.controlReference = spec.controlReference;
+  s.target = spec.goal;
+  s.controlLower = spec.controlLower;
+  s.controlUpper = spec.controlUpper;
+  s.positions = spec.positions;
+  s.obstacles = spec.obstacles;
+  s.stateBounds = spec.stateBounds;
+  s.probability = spec.probability;
+  if (!spec.obstacles.empty()) s.scaling = makeScaling(spec, system, options, seed, germs);
+  s.margin = spec.backOff ? std::max(margin, options.constraintTolerance) : 0.0;
+  s.scalingRelaxation = spec.scalingRelaxation;
+  s.obstacleForm = spec.obstacleForm;
+  s.boundOrder = spec.lambdaBoundOrder;
+  return s;
 }
 
-void GpcProblem::setTarget(const VectorXd& x) {
-  for (int i = 0; i < system_->stateSize(); ++i) expandedTarget_[system_->index(i, 0)] = x[i];
-  cost_->setDesiredColumn(0, expandedTarget_);
-}
-
-GpcPlanner::GpcPlanner(const ExperimentSpec& spec, std::shared_ptr<const ddp::GpcSystem> system,
-                       int horizon, const ddp::SolverOptions& options, std::uint64_t seed,
-                       const ddp::ConfidenceScaling* germs, double margin)
-    : problem_(spec, std::move(system), horizon, options, seed, germs, margin),
-      solver_(problem_.problem(), options) {}
-
-const ddp::SolverResult& GpcPlanner::solve(const VectorXd& X0, const MatrixXd& controls) {
-  return solver_.solve(X0, controls);
+gpc::GpcProblem makeGpcProblem(const ExperimentSpec& spec,
+                               std::shared_ptr<const ddp::GpcSystem> system, int horizon,
+                               const ddp::SolverOptions& options, std::uint64_t seed,
+                               const ddp::ConfidenceScaling* germs, double margin) {
+  const gpc::GpcProblemSettings settings =
+      gpcProblemSettings(spec, *system, options, seed, germs, margin);
+  return gpc::GpcProblem(std::move(system), settings, horizon);
 }
 
 std::shared_ptr<const mpc::GuidePath> makeGuidePath(const ExperimentSpec& spec) {

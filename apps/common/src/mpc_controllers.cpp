@@ -68,37 +68,32 @@ GpcMpcController::GpcMpcController(const ExperimentSpec& spec, std::uint64_t see
                                    const ddp::SolverResult* initialPlan,
                                    const ddp::ConfidenceScaling* germs)
     : RecedingHorizonInstance(spec, seed, realization),
-      system_(makeGpcSystem(spec, GermSet::RecedingHorizon)),
-      problem_(spec, system_, spec.predictionHorizon, gpcCycleSolverOptions(spec), seed, germs,
-               spec.mpcMargin()),
-      // Reset: mean := measurement, higher coefficients := 0 (or the measurement-noise terms).
-      controller_(
-          problem_.problem(), gpcCycleSolverOptions(spec),
-          [system = system_](const VectorXd& measured, VectorXd& X0) {
-            X0 = system->initialCoefficients(measured);
-          },
-          initialControls(spec, spec.predictionHorizon), safeControls(spec, spec.predictionHorizon),
-          gpcCycleOptions(spec), initialPlan),
+      controller_(makeGpcProblem(spec, makeGpcSystem(spec, GermSet::RecedingHorizon),
+                                 spec.predictionHorizon, gpcCycleSolverOptions(spec), seed, germs,
+                                 spec.mpcMargin()),
+                  gpcCycleSolverOptions(spec), initialControls(spec, spec.predictionHorizon),
+                  safeControls(spec, spec.predictionHorizon), gpcCycleOptions(spec), initialPlan),
       cycles_(cycles) {}
 
 double GpcMpcController::control(int k, const VectorXd& x, VectorXd& u) {
   const auto start = std::chrono::steady_clock::now();
   const VectorXd measured = measuredState(spec_, seed_, realization_, k, x);
   if (spec_.guidePath)
-    problem_.setTarget(guideTarget(spec_, *spec_.guidePath, measured, progress_));
+    controller_.setTarget(guideTarget(spec_, *spec_.guidePath, measured, progress_));
   u = controller_.control(measured);
   if (cycles_) {
     const ddp::SolverResult& r = controller_.lastResult();
+    const ddp::GpcSystem& system = controller_.system();
     CyclePrediction c;
     const MatrixXd& states = controller_.predictedStates();
-    c.mean.resize(system_->stateSize(), states.cols());
+    c.mean.resize(system.stateSize(), states.cols());
     for (Eigen::Index j = 0; j < states.cols(); ++j) {
-      c.mean.col(j) = system_->mean(states.col(j));
-      c.covariance.push_back(system_->covariance(states.col(j)));
-      c.sobolTotal.push_back(system_->sobolIndices(states.col(j)).total);
+      c.mean.col(j) = system.mean(states.col(j));
+      c.covariance.push_back(system.covariance(states.col(j)));
+      c.sobolTotal.push_back(system.sobolIndices(states.col(j)).total);
     }
     c.scaling = spec_.obstacles.empty() ? VectorXd::Zero(states.cols())
-                                        : problem_.constraints()->scalingPerKnot();
+                                        : controller_.problem().constraints()->scalingPerKnot();
     c.solverStatus = static_cast<int>(r.status);
     c.outcome = static_cast<int>(controller_.outcome());
     cycles_->push_back(std::move(c));
@@ -167,14 +162,13 @@ GpcMpcPolicy::GpcMpcPolicy(const ExperimentSpec& spec, std::uint64_t seed,
   // cycle, which refreshes once on that trajectory, starts from converged multipliers. Refreshed
   // once, on the cold start's standstill (no spread: s = 0), the plan ignored the uncertainty.
   options.refreshConstants = ddp::SolverOptions::ConstantsRefresh::EveryStep;
-  GpcPlanner planner(spec, system, spec.predictionHorizon, options, seed, germs_.get(),
-                     spec.mpcMargin());
+  gpc::GpcProblem problem = makeGpcProblem(spec, system, spec.predictionHorizon, options, seed,
+                                           germs_.get(), spec.mpcMargin());
   double progress = 0.0;
-  if (spec.guidePath) planner.setTarget(guideTarget(spec, *spec.guidePath, spec.x0, progress));
-  const ddp::SolverResult& r = planner.solve(system->initialCoefficients(spec.x0),
-                                             initialControls(spec, spec.predictionHorizon));
-  plan_ = r;
-  planTime_ = r.wallTime;
+  if (spec.guidePath) problem.setTarget(guideTarget(spec, *spec.guidePath, spec.x0, progress));
+  plan_ = gpc::planBeforeStart(problem, spec.x0, initialControls(spec, spec.predictionHorizon),
+                               options, spec.mpcFirstMaxIterations);
+  planTime_ = plan_->wallTime;
 }
 
 std::unique_ptr<montecarlo::ControllerInstance> GpcMpcPolicy::start(int realization) const {

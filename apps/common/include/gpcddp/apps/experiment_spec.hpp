@@ -13,6 +13,7 @@
 #include "gpcddp/ddp/parametric_model.hpp"
 #include "gpcddp/ddp/solver_options.hpp"
 #include "gpcddp/ddp/state_bound_constraint.hpp"
+#include "gpcddp/gpc/gpc_mpc_controller.hpp"
 #include "gpcddp/montecarlo/monte_carlo_scaling.hpp"
 #include "gpcddp/mpc/guide_path.hpp"
 #include "gpcddp/mpc/receding_horizon_controller.hpp"
@@ -37,11 +38,7 @@ inline montecarlo::MonteCarloScalingOptions defaultScalingOptions() {
 
 /// A receding-horizon solve's options: the solver's defaults, with the trajectory constants
 /// (s(p)) refreshed once per solve, as the paper evaluates s(p) once per time step.
-inline ddp::SolverOptions recedingHorizonSolverOptions() {
-  ddp::SolverOptions o;
-  o.refreshConstants = ddp::SolverOptions::ConstantsRefresh::OncePerSolve;
-  return o;
-}
+using gpc::recedingHorizonSolverOptions;
 
 struct ExperimentSpec {
   std::string modelName;  ///< "wheeled_robot" or "quadrotor"

@@ -1,14 +1,14 @@
 #pragma once
-// gPC CDDP for an experiment (the paper's Section III-B): the gPC-expanded dynamics, the
-// expected cost and the chance constraints of an ExperimentSpec assembled into a constrained DDP
-// problem, the open-loop planner over it, and the guide-path target of a receding-horizon cycle.
+// gPC CDDP for an experiment (the paper's Section III-B): the gPC system, the s(p) source and the
+// library's gPC problem (gpcddp/gpc/gpc_problem.hpp) of an ExperimentSpec, the open-loop planner
+// over it, and the guide-path target of a receding-horizon cycle.
 
 #include <memory>
 
 #include "gpcddp/apps/experiment_spec.hpp"
-#include "gpcddp/ddp/constrained_ddp_solver.hpp"
 #include "gpcddp/ddp/gpc/chance_constraint.hpp"
-#include "gpcddp/ddp/quadratic_tracking_cost.hpp"
+#include "gpcddp/gpc/gpc_planner.hpp"
+#include "gpcddp/gpc/gpc_problem.hpp"
 
 namespace gpcddp::apps {
 
@@ -42,59 +42,32 @@ std::shared_ptr<ddp::ConfidenceScaling> makeScaling(const ExperimentSpec& spec,
                                                     std::uint64_t seed,
                                                     const ddp::ConfidenceScaling* germs = nullptr);
 
-/// The gPC CDDP problem of a spec over a horizon, with handles on the parts a caller changes or
-/// reads between solves (the cost's target, the chance constraints' s(p)).
-class GpcProblem {
- public:
-  /// options: the solves' (their refresh policy selects the s(p) reuse); germs: as for
-  /// makeScaling; margin: the radii grow and the state bounds narrow by it, or by the options'
-  /// constraint tolerance where that is larger (the receding horizon's ExperimentSpec::mpcMargin).
-  GpcProblem(const ExperimentSpec& spec, std::shared_ptr<const ddp::GpcSystem> system, int horizon,
-             const ddp::SolverOptions& options, std::uint64_t seed,
-             const ddp::ConfidenceScaling* germs = nullptr, double margin = 0.0);
+/// The library's problem settings of a spec (gpc::GpcProblemSettings): its cost, target
+/// (spec.goal), bounds, obstacles, state bounds and p, the s(p) source makeScaling makes for
+/// `options` (null without obstacles; germs as for makeScaling), and the back-off margin: with
+/// spec.backOff the radii grow and the state bounds narrow by `margin`, or by the options'
+/// constraint tolerance where that is larger (the receding horizon's ExperimentSpec::mpcMargin).
+gpc::GpcProblemSettings gpcProblemSettings(const ExperimentSpec& spec, const ddp::GpcSystem& system,
+                                           const ddp::SolverOptions& options, std::uint64_t seed,
+                                           const ddp::ConfidenceScaling* germs = nullptr,
+                                           double margin = 0.0);
 
-  /// Sets the desired state of every knot (deterministic, n entries: the mean terms of the
-  /// expected cost's target), in place of spec.goal.
-  void setTarget(const VectorXd& x);
+/// The gPC CDDP problem of a spec over a horizon (gpcProblemSettings on `system`).
+gpc::GpcProblem makeGpcProblem(const ExperimentSpec& spec,
+                               std::shared_ptr<const ddp::GpcSystem> system, int horizon,
+                               const ddp::SolverOptions& options, std::uint64_t seed,
+                               const ddp::ConfidenceScaling* germs = nullptr, double margin = 0.0);
 
-  const ddp::OptimalControlProblem& problem() const { return problem_; }
-  const ddp::GpcSystem& system() const { return *system_; }
-  /// The chance constraints on the obstacles (null without obstacles).
-  const std::shared_ptr<ddp::GpcChanceConstraints>& constraints() const { return constraints_; }
-  /// The s(p) source of the chance constraints (null without obstacles).
-  const std::shared_ptr<ddp::ConfidenceScaling>& scaling() const { return scaling_; }
-
- private:
-  std::shared_ptr<const ddp::GpcSystem> system_;
-  std::shared_ptr<ddp::QuadraticTrackingCost> cost_;
-  VectorXd expandedTarget_;
-  std::shared_ptr<ddp::ConfidenceScaling> scaling_;
-  std::shared_ptr<ddp::GpcChanceConstraints> constraints_;
-  ddp::OptimalControlProblem problem_;
-};
-
-/// gPC CDDP over a horizon: a GpcProblem and its solver (the open-loop plan, the plan before a
-/// receding horizon starts).
-class GpcPlanner {
+/// gPC CDDP over a horizon of a spec (the open-loop plan): the library's planner on
+/// makeGpcProblem with `options`.
+class GpcPlanner : public gpc::GpcPlanner {
  public:
   GpcPlanner(const ExperimentSpec& spec, std::shared_ptr<const ddp::GpcSystem> system, int horizon,
              const ddp::SolverOptions& options, std::uint64_t seed,
-             const ddp::ConfidenceScaling* germs = nullptr, double margin = 0.0);
-
-  /// Solves from expanded state X0 with the initial controls (m x horizon).
-  const ddp::SolverResult& solve(const VectorXd& X0, const MatrixXd& controls);
-  void setTarget(const VectorXd& x) { problem_.setTarget(x); }
-
-  const ddp::GpcSystem& system() const { return problem_.system(); }
-  const ddp::GpcChanceConstraints& constraints() const { return *problem_.constraints(); }
-  const std::shared_ptr<ddp::ConfidenceScaling>& scaling() const { return problem_.scaling(); }
-  ddp::ConstrainedDdpSolver& solver() { return solver_; }
-  const ddp::SolverResult& result() const { return solver_.result(); }
-  int horizon() const { return problem_.problem().horizon; }
-
- private:
-  GpcProblem problem_;
-  ddp::ConstrainedDdpSolver solver_;
+             const ddp::ConfidenceScaling* germs = nullptr, double margin = 0.0)
+      : gpc::GpcPlanner(makeGpcProblem(spec, std::move(system), horizon, options, seed, germs,
+                                       margin),
+                        options) {}
 };
 
 /// The guide path of a spec (its start, goal, obstacles and guideSettings), or null when none

@@ -2,7 +2,9 @@
 // The experiment's receding-horizon controllers and their policies for the Monte Carlo
 // validation, both on mpc::RecedingHorizonController (the reset, the warm-started solve, the plan
 // selection and the shifted warm start are its):
-//  * gPC MPC CDDP: the gPC problem over H, its constraints tightened by the back-off margin
+//  * gPC MPC CDDP: the library's gpc::GpcMpcController, built from the spec (the measurement
+//    noise streams, the guide target and the recorded predictions are this layer's): the gPC
+//    problem over H, its constraints tightened by the back-off margin
 //    (ExperimentSpec::mpcMargin: the cycles apply plans within it, and its solves follow the
 //    anytime rule with it); the reset sets the gPC coefficients to the measured state (mean :=
 //    measurement, higher terms := 0, or the measurement-noise terms when noise is on); the
@@ -18,6 +20,7 @@
 #include "gpcddp/apps/experiment_spec.hpp"
 #include "gpcddp/apps/gpc_planner.hpp"
 #include "gpcddp/ddp/quadratic_tracking_cost.hpp"
+#include "gpcddp/gpc/gpc_mpc_controller.hpp"
 #include "gpcddp/montecarlo/sample_validation.hpp"
 #include "gpcddp/mpc/receding_horizon_controller.hpp"
 
@@ -71,10 +74,8 @@ class GpcMpcController final : public RecedingHorizonInstance {
   double control(int k, const VectorXd& x, VectorXd& u) override;
 
  private:
-  const mpc::RecedingHorizonController& loop() const override { return controller_; }
-  std::shared_ptr<ddp::GpcSystem> system_;
-  GpcProblem problem_;
-  mpc::RecedingHorizonController controller_;
+  const mpc::RecedingHorizonController& loop() const override { return controller_.loop(); }
+  gpc::GpcMpcController controller_;
   std::vector<CyclePrediction>* cycles_;
 };
 
