@@ -108,8 +108,10 @@ gpcddp_add_test(test_montecarlo
           montecarlo/test_scrambled_sobol.cpp
   LIBS gpcddp::montecarlo)
 
+# The library's receding horizon and gPC MPC, on the library API only (no apps).
 gpcddp_add_test(test_mpc SOURCES mpc/test_mpc.cpp mpc/test_guide_path.cpp
-                mpc/test_receding_horizon_controller.cpp LIBS gpcddp::experiment)
+                mpc/test_receding_horizon_controller.cpp gpc/test_gpc_problem.cpp
+                LIBS gpcddp::gpc gpcddp::montecarlo)
 
 # The Python package's tests (pytest, Debian's python3-pytest), on the package in the build tree.
 if(GPCDDP_BUILD_PYTHON)

@@ -5,11 +5,13 @@
 #include <algorithm>
 #include <initializer_list>
 
-#include "gpcddp/apps/gpc_planner.hpp"
-#include "gpcddp/apps/mpc_controllers.hpp"
 #include "gpcddp/ddp/ball_obstacle_constraint.hpp"
 #include "gpcddp/ddp/models/wheeled_robot.hpp"
 #include "gpcddp/ddp/quadratic_tracking_cost.hpp"
+#include "gpcddp/gpc/gpc_mpc_controller.hpp"
+#include "gpcddp/gpc/gpc_planner.hpp"
+#include "gpcddp/gpc/measurement_noise.hpp"
+#include "gpcddp/montecarlo/monte_carlo_scaling.hpp"
 #include "gpcddp/mpc/plan_selection.hpp"
 
 using namespace gpcddp;
@@ -26,26 +28,56 @@ VectorXd vec(std::initializer_list<double> values) {
   return v;
 }
 
-apps::ExperimentSpec robotSpec() {
-  apps::ExperimentSpec s;
-  s.modelName = "wheeled_robot";
-  s.model = std::make_shared<ddp::WheeledRobot>(0.02);
-  s.parameters.assign(3, uq::RandomVariable::normalFromVariance(0.2, 1.5e-3));
-  s.horizon = 20;
-  s.predictionHorizon = 10;
-  s.degree = 2;
-  s.quadraturePoints = {3, 3, 3};
-  s.x0 = VectorXd::Zero(3);
-  s.goal = vec({3, 3, 0});
-  s.positions = {0, 1};
-  s.obstacles = {{vec({1.0, 0.6}), 0.3}};
+// The robot of the paper's Section IV-A with uncertain tread and wheel radii, r = 2, 3 Gauss
+// points per germ (the noise germs' too), heading for (3, 3) past a disc at (1, 0.6).
+std::shared_ptr<const ddp::GpcSystem> robotSystem(const VectorXd& noiseStd = VectorXd()) {
+  std::vector<ddp::UncertainInitialState> noise = gpc::measurementNoiseStates(noiseStd);
+  std::vector<int> points(3 + noise.size(), 3);
+  return std::make_shared<ddp::GpcSystem>(
+      std::make_shared<ddp::WheeledRobot>(0.02),
+      std::vector(3, uq::RandomVariable::normalFromVariance(0.2, 1.5e-3)), std::move(noise),
+      ddp::GpcSettings{2, points});
+}
+
+constexpr double kMargin = 1e-2;  // the back-off: radii grown by it, plans accepted within it
+
+gpc::GpcProblemSettings robotSettings() {
+  gpc::GpcProblemSettings s;
   s.stateWeight = Eigen::Vector3d(10, 10, 0).asDiagonal();
   s.terminalWeight = Eigen::Vector3d(100, 100, 0).asDiagonal();
   s.controlWeight = 5e-3 * MatrixXd::Identity(2, 2);
+  s.target = vec({3, 3, 0});
   s.controlLower = VectorXd::Constant(2, -100);
   s.controlUpper = VectorXd::Constant(2, 100);
-  s.initialControl = VectorXd::Zero(2);
+  s.positions = {0, 1};
+  s.obstacles = {{vec({1.0, 0.6}), 0.3}};
+  s.margin = kMargin;
   return s;
+}
+
+// The cycles' options for the margin: anytime solves and plans accepted within it.
+ddp::SolverOptions cycleSolver() {
+  ddp::SolverOptions o = gpc::recedingHorizonSolverOptions();
+  o.anytimeTolerance = kMargin;
+  return o;
+}
+mpc::RecedingHorizonOptions cycleOptions() {
+  mpc::RecedingHorizonOptions o;
+  o.acceptanceTolerance = kMargin;
+  return o;
+}
+
+gpc::GpcMpcController robotController(std::shared_ptr<const ddp::GpcSystem> system,
+                                      gpc::GpcProblemSettings settings = robotSettings(),
+                                      const ddp::SolverResult* initialPlan = nullptr) {
+  return gpc::GpcMpcController(gpc::GpcProblem(std::move(system), settings, 10), cycleSolver(),
+                               MatrixXd::Zero(2, 10), MatrixXd::Zero(2, 10), cycleOptions(),
+                               initialPlan);
+}
+
+// The predicted covariance at knot k of the controller's applied plan.
+MatrixXd predictedCovariance(const gpc::GpcMpcController& c, int k) {
+  return c.system().covariance(c.predictedStates().col(k));
 }
 }  // namespace
 
@@ -59,69 +91,75 @@ TEST(RecedingHorizon, ShiftColumnsDropsTheFirstAndRepeatsTheLast) {
 }
 
 TEST(RecedingHorizon, FirstCycleMatchesAnIndependentGpcCddpSolveAndResetsTheSpread) {
-  const apps::ExperimentSpec spec = robotSpec();
-  std::vector<apps::CyclePrediction> cycles;
-  apps::GpcMpcController controller(spec, 5, 0, &cycles);
-  VectorXd u(2);
+  const auto system = robotSystem();
+  gpc::GpcMpcController controller = robotController(system);
   const VectorXd x = vec({0.1, -0.05, 0.2});
-  controller.control(0, x, u);
-  // The same problem solved directly.
-  auto system = apps::makeGpcSystem(spec, apps::GermSet::RecedingHorizon);
-  apps::GpcPlanner planner(spec, system, spec.predictionHorizon, spec.mpcSolver, 5, nullptr,
-                           spec.mpcMargin());
-  planner.solver().options().maxIterations = spec.mpcFirstMaxIterations;
+  const VectorXd u = controller.control(x);
+  // The same problem solved directly, on the first cycle's budget.
+  gpc::GpcPlanner planner(gpc::GpcProblem(system, robotSettings(), 10),
+                          gpc::recedingHorizonSolverOptions());
+  planner.solver().options().maxIterations = mpc::RecedingHorizonOptions{}.firstMaxIterations;
   const ddp::SolverResult& r =
       planner.solve(system->deterministicCoefficients(x), MatrixXd::Zero(2, 10));
   EXPECT_EQ(u, r.controls.col(0));
-  ASSERT_EQ(cycles.size(), 1u);
   // The reset: the prediction starts at the measurement with no spread.
-  EXPECT_EQ(cycles[0].mean.col(0), x);
-  EXPECT_EQ(cycles[0].covariance[0].norm(), 0.0);
-  EXPECT_GT(cycles[0].covariance[10].trace(), 0.0);
+  EXPECT_EQ(system->mean(controller.predictedStates().col(0)), x);
+  EXPECT_EQ(predictedCovariance(controller, 0).norm(), 0.0);
+  EXPECT_GT(predictedCovariance(controller, 10).trace(), 0.0);
   // Second cycle from a new measurement: again zero spread at its start.
-  controller.control(1, vec({0.15, -0.04, 0.25}), u);
-  ASSERT_EQ(cycles.size(), 2u);
-  EXPECT_EQ(cycles[1].covariance[0].norm(), 0.0);
-  EXPECT_EQ(cycles[1].mean.col(0), vec({0.15, -0.04, 0.25}));
+  controller.control(vec({0.15, -0.04, 0.25}));
+  EXPECT_EQ(predictedCovariance(controller, 0).norm(), 0.0);
+  EXPECT_EQ(system->mean(controller.predictedStates().col(0)), vec({0.15, -0.04, 0.25}));
+  EXPECT_EQ(controller.loop().cycles(), 2);
 }
 
 // The plan made before the start refreshes s(p) along its own iterates (as the open-loop plan),
 // and the first cycle starts from its controls and multipliers: from the same state it then
 // converges at once. (Refreshed once, on the cold start's standstill, where s = 0, the plan
-// ignored the uncertainty and the first cycle took 12 iterations.)
+// ignored the uncertainty and the first cycle took 12 iterations.) A Monte Carlo s(p): one germ
+// table, shared by the plan's estimator and every controller's.
 TEST(RecedingHorizon, PlanBeforeStartWarmStartsTheFirstCycle) {
-  apps::ExperimentSpec spec = robotSpec();
-  spec.scaling = apps::ScalingSource::MonteCarlo;
-  spec.scalingOptions.samples = 4096;
-  spec.scalingOptions.randomizations = 16;
-  spec.scalingOptions.reuseTolerance = 1e-2;
-  spec.scalingOptions.varianceFloor = 1e-2;
-  spec.mpcPlanBeforeStart = true;
-  const apps::GpcMpcPolicy policy(spec, 5);
-  const auto instance = policy.start(0);
-  auto* controller = dynamic_cast<apps::GpcMpcController*>(instance.get());
-  ASSERT_NE(controller, nullptr);
-  VectorXd u(2);
-  controller->control(0, spec.x0, u);
-  EXPECT_EQ(controller->lastResult().status, ddp::SolverStatus::Converged);
-  EXPECT_LE(controller->lastResult().iterations, 3);
-  // Another realization's controller shares the policy's germ table: the same first control.
-  VectorXd v(2);
-  policy.start(1)->control(0, spec.x0, v);
-  EXPECT_EQ(u, v);
+  const auto system = robotSystem();
+  montecarlo::MonteCarloScalingOptions cycles;
+  cycles.samples = 4096;
+  cycles.randomizations = 16;
+  cycles.reuseTolerance = 1e-2;
+  cycles.varianceFloor = 1e-2;
+  cycles.parallel = false;
+  cycles.reuseNeighbours = true;  // a receding horizon's shift
+  cycles.reuseGenerations = 4;
+  const auto germs = std::make_shared<montecarlo::MonteCarloScaling>(*system, cycles, 5);
+  montecarlo::MonteCarloScalingOptions once = cycles;  // the plan refreshes at every step
+  once.reuseNeighbours = false;
+  once.reuseGenerations = montecarlo::MonteCarloScalingOptions{}.reuseGenerations;
+  gpc::GpcProblemSettings settings = robotSettings();
+  settings.scalingRelaxation = 0.3;
+  settings.scaling = std::make_shared<montecarlo::MonteCarloScaling>(*germs, once);
+  gpc::GpcProblem planProblem(system, settings, 10);
+  const ddp::SolverResult plan =
+      gpc::planBeforeStart(planProblem, VectorXd::Zero(3), MatrixXd::Zero(2, 10), cycleSolver(),
+                           mpc::RecedingHorizonOptions{}.firstMaxIterations);
+  VectorXd u[2];
+  for (int realization : {0, 1}) {
+    settings.scaling = std::make_shared<montecarlo::MonteCarloScaling>(*germs, cycles);
+    gpc::GpcMpcController controller = robotController(system, settings, &plan);
+    u[realization] = controller.control(VectorXd::Zero(3));
+    EXPECT_EQ(controller.lastResult().status, ddp::SolverStatus::Converged);
+    EXPECT_LE(controller.lastResult().iterations, 3);
+  }
+  // Another realization's controller shares the germ table: the same first control.
+  EXPECT_EQ(u[0], u[1]);
 }
 
 TEST(RecedingHorizon, MeasurementNoiseResetCarriesTheNoiseCovariance) {
-  apps::ExperimentSpec spec = robotSpec();
-  spec.measurementNoiseStd = vec({0.01, 0.02, 0.0});
-  std::vector<apps::CyclePrediction> cycles;
-  apps::GpcMpcController controller(spec, 5, 0, &cycles);
-  VectorXd u(2);
-  controller.control(0, vec({0.1, 0.1, 0.3}), u);
-  ASSERT_EQ(cycles.size(), 1u);
-  EXPECT_NEAR(cycles[0].covariance[0](0, 0), 1e-4, 1e-15);
-  EXPECT_NEAR(cycles[0].covariance[0](1, 1), 4e-4, 1e-15);
-  EXPECT_EQ(cycles[0].covariance[0](2, 2), 0.0);
+  const auto system = robotSystem(vec({0.01, 0.02, 0.0}));
+  ASSERT_EQ(system->germDimension(), 5);  // 3 parameters, 2 noisy states
+  gpc::GpcMpcController controller = robotController(system);
+  const VectorXd u = controller.control(vec({0.1, 0.1, 0.3}));
+  const MatrixXd cov = predictedCovariance(controller, 0);
+  EXPECT_NEAR(cov(0, 0), 1e-4, 1e-15);
+  EXPECT_NEAR(cov(1, 1), 4e-4, 1e-15);
+  EXPECT_EQ(cov(2, 2), 0.0);
   EXPECT_TRUE(u.allFinite());
 }
 
