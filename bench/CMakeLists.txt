@@ -20,9 +20,16 @@ if(GPCDDP_BUILD_IPOPT_BASELINE)
   target_compile_definitions(ipopt_vs_gpc_cddp PRIVATE GPCDDP_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 endif()
 
-# The receding-horizon benchmarks read the scenario files through the apps' experiment layer.
+# The receding-horizon benchmarks on the library's API (the scenarios' set-ups written out in
+# gpc_mpc_cases.hpp).
+add_executable(bench_mpc bench_mpc.cpp)
+target_link_libraries(bench_mpc PRIVATE gpcddp::gpc gpcddp::montecarlo benchmark::benchmark
+                      gpcddp_warnings)
+
+# The stress suite's layouts are generated from the scenario file by the apps' experiment layer.
 if(GPCDDP_BUILD_APPS)
-  add_executable(bench_mpc bench_mpc.cpp)
-  target_link_libraries(bench_mpc PRIVATE gpcddp::experiment benchmark::benchmark gpcddp_warnings)
-  target_compile_definitions(bench_mpc PRIVATE GPCDDP_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+  add_executable(bench_mpc_suite bench_mpc_suite.cpp)
+  target_link_libraries(bench_mpc_suite PRIVATE gpcddp::experiment benchmark::benchmark
+                        gpcddp_warnings)
+  target_compile_definitions(bench_mpc_suite PRIVATE GPCDDP_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 endif()

@@ -1,7 +1,10 @@
 // gPC MPC CDDP as it runs: per-control-step solve times inside real closed-loop runs of the
-// scenario files (true parameters sampled per realization, warm-started receding-horizon
+// scenario files' set-ups (true parameters sampled per realization, warm-started receding-horizon
 // solves), one open-loop gPC CDDP solve per experiment, the solver's components per knot, and
-// the scaling of the time per iteration with the expanded state size and the horizon.
+// the scaling of the time per iteration with the expanded state size and the horizon. On the
+// library's API only (gpcddp::gpc, mpc, montecarlo): the set-ups are written out in
+// gpc_mpc_cases.hpp; the robot's stress suite, generated from the scenario file, is in
+// bench_mpc_suite.cpp.
 //
 // Counters are in milliseconds (or microseconds where named _us). Run with
 //   bench_mpc --benchmark_out=bench_mpc.json --benchmark_out_format=json
@@ -9,34 +12,26 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <string>
 
 #include <unistd.h>
 
-#include "gpcddp/apps/gpc_planner.hpp"
-#include "gpcddp/apps/layout_generator.hpp"
-#include "gpcddp/apps/mpc_controllers.hpp"
-#include "gpcddp/apps/scenario.hpp"
-#include "gpcddp/ddp/models/quadrotor.hpp"
+#include "gpc_mpc_cases.hpp"
+#include "gpcddp/gpc/gpc_planner.hpp"
 #include "gpcddp/montecarlo/sample_validation.hpp"
 
 using namespace gpcddp;
 
 namespace {
 
-const apps::Scenario& scenario(const std::string& model) {
-  static const apps::Scenario robot =
-      apps::readScenario(std::string(GPCDDP_DATA_DIR) + "/wheeled_robot.json", "wheeled_robot");
-  static const apps::Scenario quadrotor =
-      apps::readScenario(std::string(GPCDDP_DATA_DIR) + "/quadrotor.json", "quadrotor");
+const bench::GpcMpcCase& scenario(const std::string& model) {
+  static const bench::GpcMpcCase robot = bench::robotCase();
+  static const bench::GpcMpcCase quadrotor = bench::quadrotorCase();
   // The robot with chi2inv for s(p) (the Gaussian reference) instead of the file's Monte Carlo.
-  static const apps::Scenario robotGaussian = [] {
-    apps::Scenario s = robot;
-    s.spec.scaling = apps::ScalingSource::Gaussian;
-    return s;
-  }();
+  static const bench::GpcMpcCase robotGaussian = bench::robotCase(false);
   if (model == "wheeled_robot_gaussian") return robotGaussian;
   return model == "quadrotor" ? quadrotor : robot;
 }
@@ -62,8 +57,10 @@ double stealSeconds() {
   return static_cast<double>(steal) / static_cast<double>(sysconf(_SC_CLK_TCK));
 }
 
-// The experiment's gPC MPC policy (with its plan before the start), recording, for every control
-// step of a realization, its solve's wall time and iterations and the solver's timing breakdown.
+// The gPC MPC policy of a case: one gPC system and one Monte Carlo germ table for all
+// realizations, the plan before the start solved once from x0; each realization's controller
+// (its own problem and estimator on that table) records, for every control step, its wall time
+// and iterations and the solver's timing breakdown.
 struct StepLog {
   std::vector<double> seconds;
   std::vector<int> iterations;
@@ -71,14 +68,34 @@ struct StepLog {
   int horizon = 0;
 };
 
+// The goal with its position replaced by the guide path's aim from x's position.
+Eigen::VectorXd guideTarget(const bench::GpcMpcCase& c, const Eigen::VectorXd& x,
+                            double& progress) {
+  const std::vector<int>& positions = c.problem.positions;
+  Eigen::VectorXd z(static_cast<Eigen::Index>(positions.size()));
+  for (Eigen::Index a = 0; a < z.size(); ++a) z[a] = x[positions[static_cast<std::size_t>(a)]];
+  const Eigen::VectorXd aim = c.guide->aimFrom(z, progress, c.problem.obstacles, c.guideSettings);
+  Eigen::VectorXd target = c.problem.target;
+  for (Eigen::Index a = 0; a < aim.size(); ++a)
+    target[positions[static_cast<std::size_t>(a)]] = aim[a];
+  return target;
+}
+
 class RecordingController final : public montecarlo::ControllerInstance {
  public:
-  RecordingController(std::unique_ptr<montecarlo::ControllerInstance> inner, StepLog& log)
-      : inner_(std::move(inner)),
-        controller_(dynamic_cast<apps::GpcMpcController&>(*inner_)),
+  RecordingController(const bench::GpcMpcCase& c, gpc::GpcProblem problem,
+                      const ddp::SolverResult* plan, StepLog& log)
+      : case_(c),
+        controller_(std::move(problem), c.solver,
+                    c.initialControl.replicate(1, c.predictionHorizon),
+                    c.safeControl.replicate(1, c.predictionHorizon), c.cycle, plan),
         log_(log) {}
-  double control(int k, const Eigen::VectorXd& x, Eigen::VectorXd& u) override {
-    const double t = controller_.control(k, x, u);
+  double control(int, const Eigen::VectorXd& x, Eigen::VectorXd& u) override {
+    const auto start = std::chrono::steady_clock::now();
+    if (case_.guide) controller_.setTarget(guideTarget(case_, x, progress_));
+    u = controller_.control(x);
+    const double t =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const ddp::SolverResult& r = controller_.lastResult();
     log_.seconds.push_back(t);
     log_.iterations.push_back(r.iterations);
@@ -88,22 +105,41 @@ class RecordingController final : public montecarlo::ControllerInstance {
   int status() const override { return controller_.status(); }
 
  private:
-  std::unique_ptr<montecarlo::ControllerInstance> inner_;
-  apps::GpcMpcController& controller_;
+  const bench::GpcMpcCase& case_;
+  gpc::GpcMpcController controller_;
   StepLog& log_;
+  double progress_ = 0.0;  // along the guide path
 };
 
 class RecordingPolicy final : public montecarlo::Policy {
  public:
-  RecordingPolicy(const apps::ExperimentSpec& spec, std::uint64_t seed, StepLog& log)
-      : inner_(spec, seed), log_(log) {}
-  std::unique_ptr<montecarlo::ControllerInstance> start(int realization) const override {
-    return std::make_unique<RecordingController>(inner_.start(realization), log_);
+  RecordingPolicy(const bench::GpcMpcCase& c, StepLog& log)
+      : case_(c), system_(bench::makeSystem(c)), log_(log) {
+    if (c.monteCarlo)  // the germ table every estimator shares
+      germs_ = std::make_shared<montecarlo::MonteCarloScaling>(*system_, c.scaling, c.seed);
+    // The plan before the start, on a problem of its own (s(p) refreshed at every step).
+    gpc::GpcProblemSettings settings = c.problem;
+    settings.scaling = bench::makeScaling(c, *system_, false, germs_.get());
+    gpc::GpcProblem problem(system_, settings, c.predictionHorizon);
+    double progress = 0.0;
+    if (c.guide) problem.setTarget(guideTarget(c, c.x0, progress));
+    plan_ = gpc::planBeforeStart(problem, c.x0, c.initialControl.replicate(1, c.predictionHorizon),
+                                 c.solver, c.cycle.firstMaxIterations);
   }
-  double planBeforeStartTime() const { return inner_.planBeforeStartTime(); }
+  std::unique_ptr<montecarlo::ControllerInstance> start(int) const override {
+    gpc::GpcProblemSettings settings = case_.problem;
+    settings.scaling = bench::makeScaling(case_, *system_, true, germs_.get());
+    return std::make_unique<RecordingController>(
+        case_, gpc::GpcProblem(system_, settings, case_.predictionHorizon), &plan_, log_);
+  }
+  double planBeforeStartTime() const { return plan_.wallTime; }
+  const ddp::GpcSystem& system() const { return *system_; }
 
  private:
-  apps::GpcMpcPolicy inner_;
+  const bench::GpcMpcCase& case_;
+  std::shared_ptr<const ddp::GpcSystem> system_;
+  std::shared_ptr<montecarlo::MonteCarloScaling> germs_;
+  ddp::SolverResult plan_;
   StepLog& log_;
 };
 
@@ -131,13 +167,11 @@ void setTimingCounters(benchmark::State& state, const ddp::SolverTiming& t, int 
 // One closed-loop realization per benchmark iteration (realizations 0, 1, 2, ...); the reported
 // time is the summed solve time of that realization's control steps.
 void BM_GpcMpcClosedLoop(benchmark::State& state, const std::string& model) {
-  const apps::Scenario& sc = scenario(model);
-  const apps::ExperimentSpec& spec = sc.spec;
-  const montecarlo::SimulationSetup setup{spec.model, spec.parameters, spec.x0, spec.horizon,
-                                         spec.initialStates};
+  const bench::GpcMpcCase& c = scenario(model);
+  const montecarlo::SimulationSetup setup{c.model, c.parameters, c.x0, c.horizon, {}};
   StepLog log;
-  log.horizon = spec.predictionHorizon;
-  RecordingPolicy policy(spec, sc.seed, log);
+  log.horizon = c.predictionHorizon;
+  RecordingPolicy policy(c, log);
   std::vector<double> firstSteps, laterSteps;  // each realization's first step, and the rest
   int realization = 0;
   const double stealBefore = stealSeconds();
@@ -145,7 +179,7 @@ void BM_GpcMpcClosedLoop(benchmark::State& state, const std::string& model) {
     const std::size_t before = log.seconds.size();
     const montecarlo::Realization r = montecarlo::simulateRealization(
         setup, policy, realization,
-        montecarlo::sampleParameters(spec.parameters, sc.seed, realization));
+        montecarlo::sampleParameters(c.parameters, c.seed, realization));
     benchmark::DoNotOptimize(r.states.data());
     double total = 0.0;
     for (std::size_t i = before; i < log.seconds.size(); ++i) total += log.seconds[i];
@@ -159,9 +193,8 @@ void BM_GpcMpcClosedLoop(benchmark::State& state, const std::string& model) {
   if (stealBefore >= 0.0 && stealAfter >= 0.0)
     state.counters["steal_ms"] = 1e3 * (stealAfter - stealBefore);  // all CPUs, whole run
   std::vector<double> iterations(log.iterations.begin(), log.iterations.end());
-  const auto system = apps::makeGpcSystem(spec, apps::GermSet::RecedingHorizon);
-  state.counters["expanded_state"] = system->expandedSize();
-  state.counters["H"] = spec.predictionHorizon;
+  state.counters["expanded_state"] = policy.system().expandedSize();
+  state.counters["H"] = c.predictionHorizon;
   state.counters["plan_before_start_ms"] = 1e3 * policy.planBeforeStartTime();
   setStepCounters(state, log.seconds);
   state.counters["max_first_step_ms"] =
@@ -170,7 +203,7 @@ void BM_GpcMpcClosedLoop(benchmark::State& state, const std::string& model) {
       1e3 * *std::max_element(laterSteps.begin(), laterSteps.end());
   state.counters["median_iterations"] = quantile(iterations, 0.5);
   state.counters["max_iterations"] = *std::max_element(iterations.begin(), iterations.end());
-  setTimingCounters(state, log.timing, spec.predictionHorizon);
+  setTimingCounters(state, log.timing, c.predictionHorizon);
 }
 BENCHMARK_CAPTURE(BM_GpcMpcClosedLoop, robot, std::string("wheeled_robot"))
     ->UseManualTime()
@@ -185,71 +218,36 @@ BENCHMARK_CAPTURE(BM_GpcMpcClosedLoop, quadrotor, std::string("quadrotor"))
     ->Iterations(3)
     ->Unit(benchmark::kMillisecond);
 
-// The per-step time over the robot's stress suite (apps/layout_generator.hpp, layout seed 1: the
-// shipped scenario with another goal and other obstacles, its defaults kept), on this thread:
-// `layouts` layouts x `realizations` closed-loop realizations each, Monte Carlo s(p) as shipped.
-// The reported time is the summed solve time; the counters give the median and largest step.
-void BM_GpcMpcStressSuite(benchmark::State& state) {
-  const int layouts = static_cast<int>(state.range(0)), realizations = 5;
-  std::ifstream in(std::string(GPCDDP_DATA_DIR) + "/wheeled_robot.json");
-  const nlohmann::json robot = nlohmann::json::parse(in);
-  std::vector<apps::Scenario> suite;
-  for (int i = 0; i < layouts; ++i)
-    suite.push_back(apps::parseScenario(apps::generateLayout(robot, 1, i).dump(), "wheeled_robot",
-                                        "layout " + std::to_string(i)));
-  StepLog log;
-  for (auto _ : state) {
-    log.seconds.clear();
-    double total = 0.0;
-    for (const apps::Scenario& sc : suite) {
-      const apps::ExperimentSpec& spec = sc.spec;
-      const montecarlo::SimulationSetup setup{spec.model, spec.parameters, spec.x0, spec.horizon,
-                                             spec.initialStates};
-      RecordingPolicy policy(spec, sc.seed, log);
-      for (int r = 0; r < realizations; ++r) {
-        const montecarlo::Realization run = montecarlo::simulateRealization(
-            setup, policy, r, montecarlo::sampleParameters(spec.parameters, sc.seed, r));
-        benchmark::DoNotOptimize(run.states.data());
-        for (Eigen::Index k = 0; k < run.solveTime.size(); ++k) total += run.solveTime[k];
-      }
-    }
-    state.SetIterationTime(total);
-  }
-  state.counters["layouts"] = layouts;
-  setStepCounters(state, log.seconds);
-}
-BENCHMARK(BM_GpcMpcStressSuite)
-    ->Arg(20)
-    ->UseManualTime()
-    ->Iterations(1)
-    ->Unit(benchmark::kMillisecond);
-
 // One open-loop gPC CDDP solve over the scenario's N from its initial controls (zero for both
 // scenarios), or, for the quadrotor, from its hover forces (a start the solve is rounding-
 // sensitive from: see the README's known limitations and the `converged` counter).
 void BM_GpcCddpOpenLoop(benchmark::State& state, const std::string& model, bool fromHover) {
-  const apps::Scenario& sc = scenario(model);
-  const apps::ExperimentSpec& spec = sc.spec;
-  const auto system = apps::makeGpcSystem(spec, apps::GermSet::OpenLoop);
-  apps::GpcPlanner planner(spec, system, spec.horizon, spec.openLoopSolver, sc.seed);
-  const Eigen::VectorXd X0 = system->initialCoefficients(spec.x0);
+  const bench::GpcMpcCase& c = scenario(model);
+  const auto system = bench::makeSystem(c);
+  // The plan's problem: s(p) without reuse on the open-loop M, the radii grown by the solver's
+  // tolerance only.
+  gpc::GpcProblemSettings settings = c.problem;
+  settings.scaling = bench::makeScaling(c, *system, false);
+  settings.margin = c.openLoopSolver.constraintTolerance;
+  gpc::GpcPlanner planner(gpc::GpcProblem(system, settings, c.horizon), c.openLoopSolver);
+  const Eigen::VectorXd X0 = system->initialCoefficients(c.x0);
   const Eigen::MatrixXd U0 = fromHover
-                                 ? Eigen::MatrixXd::Constant(spec.controlLower.size(), spec.horizon,
+                                 ? Eigen::MatrixXd::Constant(c.initialControl.size(), c.horizon,
                                                              ddp::Quadrotor::hoverForce())
-                                 : apps::initialControls(spec, spec.horizon);
+                                 : Eigen::MatrixXd(c.initialControl.replicate(1, c.horizon));
   for (auto _ : state) {
     const ddp::SolverResult& r = planner.solve(X0, U0);
     benchmark::DoNotOptimize(r.cost);
   }
   const ddp::SolverResult& r = planner.result();
   state.counters["expanded_state"] = system->expandedSize();
-  state.counters["N"] = spec.horizon;
+  state.counters["N"] = c.horizon;
   state.counters["iterations"] = r.iterations;
   state.counters["cost"] = r.cost;
   state.counters["max_violation"] = r.maxViolation;
   state.counters["converged"] = r.status == ddp::SolverStatus::Converged ? 1 : 0;
   state.counters["ms_per_iteration"] = 1e3 * r.wallTime / std::max(1, r.iterations);
-  setTimingCounters(state, r.timing, spec.horizon);
+  setTimingCounters(state, r.timing, c.horizon);
 }
 BENCHMARK_CAPTURE(BM_GpcCddpOpenLoop, robot, std::string("wheeled_robot"), false)
     ->Unit(benchmark::kMillisecond)
@@ -268,16 +266,19 @@ BENCHMARK_CAPTURE(BM_GpcCddpOpenLoop, quadrotor_from_hover, std::string("quadrot
 void BM_GpcIterationScaling(benchmark::State& state) {
   const int order = static_cast<int>(state.range(0));
   const int horizon = static_cast<int>(state.range(1));
-  apps::ExperimentSpec spec = scenario("wheeled_robot").spec;
-  spec.degree = order;
-  spec.quadraturePoints.assign(spec.parameters.size(), order + 1);
-  ddp::SolverOptions options = spec.mpcSolver;
+  bench::GpcMpcCase c = bench::robotCase();
+  c.gpc = ddp::GpcSettings{order, std::vector<int>(c.parameters.size(), order + 1)};
+  ddp::SolverOptions options = c.solver;
+  options.anytimeTolerance = 0.0;
   options.maxIterations = 15;
   options.stationarityTolerance = 1e-15;  // spend the whole budget
   options.innerToleranceInit = 1e-12;
-  const auto system = apps::makeGpcSystem(spec, apps::GermSet::RecedingHorizon);
-  apps::GpcPlanner planner(spec, system, horizon, options, 1);
-  const Eigen::VectorXd X0 = system->initialCoefficients(spec.x0);
+  const auto system = bench::makeSystem(c);
+  gpc::GpcProblemSettings settings = c.problem;
+  settings.scaling = bench::makeScaling(c, *system, true);
+  settings.margin = options.constraintTolerance;
+  gpc::GpcPlanner planner(gpc::GpcProblem(system, settings, horizon), options);
+  const Eigen::VectorXd X0 = system->initialCoefficients(c.x0);
   const Eigen::MatrixXd U0 = Eigen::MatrixXd::Constant(2, horizon, 5.0);
   double seconds = 0.0;
   long iterations = 0;

@@ -9,7 +9,7 @@ scripts/build.sh -DGPCDDP_BUILD_IPOPT_BASELINE=ON
 bin=${GPCDDP_BUILD_DIR:-build}/bin
 out=${GPCDDP_BENCH_DIR:-results/bench}
 mkdir -p "$out"
-for b in bench_uq bench_ddp bench_montecarlo bench_mpc; do
+for b in bench_uq bench_ddp bench_montecarlo bench_mpc bench_mpc_suite; do
   "$bin/$b" --benchmark_out="$out/$b.json" --benchmark_out_format=json
 done
 "$bin/ipopt_vs_gpc_cddp" --repeats 3 --json "$out/ipopt_vs_gpc_cddp.json"

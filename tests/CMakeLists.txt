@@ -100,6 +100,7 @@ add_test(NAME install_and_find_package
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR}
           -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
           -DWORK_DIR=${CMAKE_BINARY_DIR}/consumer_test
+          -DDOCS=${PROJECT_SOURCE_DIR}/docs/library.md
           -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
 endif()
 

@@ -10,9 +10,8 @@ ddp::SolverOptions recedingHorizonSolverOptions() {
   return o;
 }
 
-ddp::SolverResult planBeforeStart(GpcProblem& problem, const VectorXd& x0,
-                                  const MatrixXd& controls, ddp::SolverOptions solver,
-                                  int maxIterations) {
+ddp::SolverResult planBeforeStart(GpcProblem& problem, const VectorXd& x0, const MatrixXd& controls,
+                                  ddp::SolverOptions solver, int maxIterations) {
   solver.maxIterations = maxIterations;
   solver.refreshConstants = ddp::SolverOptions::ConstantsRefresh::EveryStep;
   ddp::ConstrainedDdpSolver ddp(problem.problem(), solver);

@@ -241,4 +241,22 @@ std::optional<GuidePath> GuidePath::plan(const VectorXd& start, const VectorXd& 
   return path;
 }
 
+Eigen::VectorXd GuidePath::aimFrom(const Eigen::Ref<const Eigen::VectorXd>& z, double& progress,
+                                   const std::vector<ddp::BallObstacle>& obstacles,
+                                   const GuidePathSettings& settings) const {
+  progress = project(z, progress);
+  const double ahead = visibleAhead(z, progress, obstacles, settings.clearance, settings.resolution,
+                                    settings.lookahead);
+  const Eigen::VectorXd carrot = pointAt(ahead);
+  // The aim lies in the carrot's direction at the whole remaining way's distance (through the
+  // carrot, then along the path): the quadratic cost then pulls as hard as the goal would at
+  // that distance, instead of slowing down for the corner; where the goal is in sight it is the
+  // goal itself. A lookahead bounds that distance as it bounds the carrot's.
+  const double sight = (carrot - z).norm();
+  double remaining = sight + length() - ahead;
+  if (settings.lookahead > 0.0)
+    remaining = std::min(remaining, std::max(sight, settings.lookahead));
+  return sight > 1e-9 ? Eigen::VectorXd(z + (remaining / sight) * (carrot - z)) : carrot;
+}
+
 }  // namespace gpcddp::mpc

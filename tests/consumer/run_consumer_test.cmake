@@ -1,5 +1,14 @@
 # Installs the build tree into a scratch prefix, then configures, builds and runs the consumer
-# against it. Invoked by ctest with -DBUILD_DIR=... -DSOURCE_DIR=... -DWORK_DIR=...
+# and the gPC MPC example against it. Invoked by ctest with -DBUILD_DIR=... -DSOURCE_DIR=...
+# -DWORK_DIR=... -DDOCS=<docs/library.md>, whose gPC MPC example must be the example's code.
+# The example's code (after its leading comment) must be a code block of the docs, verbatim.
+file(READ ${SOURCE_DIR}/gpc_mpc_example.cpp example)
+string(REGEX REPLACE "^(//[^\n]*\n)+" "" example "${example}")
+file(READ ${DOCS} docs)
+string(FIND "${docs}" "```cpp\n${example}```" at)
+if(at EQUAL -1)
+  message(FATAL_ERROR "${DOCS} does not show tests/consumer/gpc_mpc_example.cpp verbatim")
+endif()
 file(REMOVE_RECURSE ${WORK_DIR})
 execute_process(COMMAND ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${WORK_DIR}/prefix
                 RESULT_VARIABLE rc OUTPUT_QUIET)
@@ -26,3 +35,8 @@ if(rc)
   message(FATAL_ERROR "consumer returned ${rc}: ${out}")
 endif()
 message(STATUS "consumer printed ${out}")
+execute_process(COMMAND ${WORK_DIR}/build/gpc_mpc_example RESULT_VARIABLE rc OUTPUT_VARIABLE out)
+if(rc)
+  message(FATAL_ERROR "the gPC MPC example returned ${rc}: ${out}")
+endif()
+message(STATUS "the gPC MPC example printed ${out}")

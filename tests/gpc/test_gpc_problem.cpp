@@ -57,7 +57,7 @@ TEST(GpcProblem, AssemblesTheExpandedProblemWithTheBackOff) {
   const gpc::GpcProblem p(robot(), s, 12);
   EXPECT_NO_THROW(p.problem().validate());
   EXPECT_EQ(p.horizon(), 12);
-  EXPECT_EQ(p.problem().stateSize(), 30);  // n (K+1) = 3 x 10
+  EXPECT_EQ(p.problem().stateSize(), 30);         // n (K+1) = 3 x 10
   ASSERT_EQ(p.problem().constraints.size(), 2u);  // the obstacles, then the state bounds
   ASSERT_NE(p.constraints(), nullptr);
   EXPECT_EQ(p.problem().constraints[0], p.constraints());

@@ -105,22 +105,8 @@ std::shared_ptr<const mpc::GuidePath> makeGuidePath(const ExperimentSpec& spec) 
 
 VectorXd guideTarget(const ExperimentSpec& spec, const mpc::GuidePath& guide, const VectorXd& state,
                      double& progress) {
-  const mpc::GuidePathSettings& settings = spec.guideSettings;
-  const VectorXd z = spec.positionOf(state);
-  progress = guide.project(z, progress);
-  const double ahead = guide.visibleAhead(z, progress, spec.obstacles, settings.clearance,
-                                          settings.resolution, settings.lookahead);
-  const VectorXd carrot = guide.pointAt(ahead);
-  // The target lies in the carrot's direction at the whole remaining way's distance (through
-  // the carrot, then along the path): the quadratic cost then pulls as hard as the goal would
-  // at that distance, instead of slowing down for the corner; where the goal is in sight it is
-  // the goal itself.
-  // A lookahead bounds that distance as it bounds the carrot's.
-  const double sight = (carrot - z).norm();
-  double remaining = sight + guide.length() - ahead;
-  if (settings.lookahead > 0.0)
-    remaining = std::min(remaining, std::max(sight, settings.lookahead));
-  const VectorXd aim = sight > 1e-9 ? VectorXd(z + (remaining / sight) * (carrot - z)) : carrot;
+  const VectorXd aim =
+      guide.aimFrom(spec.positionOf(state), progress, spec.obstacles, spec.guideSettings);
   VectorXd target = spec.goal;
   for (Eigen::Index a = 0; a < aim.size(); ++a)
     target[spec.positions[static_cast<std::size_t>(a)]] = aim[a];

@@ -35,9 +35,8 @@ ddp::SolverOptions recedingHorizonSolverOptions();
 /// result as the controller's initialPlan. The problem is one of its own, not the controller's
 /// (a Monte Carlo s(p) source keeps a reuse history); several controllers from the same state
 /// (realizations) share one plan.
-ddp::SolverResult planBeforeStart(GpcProblem& problem, const VectorXd& x0,
-                                  const MatrixXd& controls, ddp::SolverOptions solver,
-                                  int maxIterations);
+ddp::SolverResult planBeforeStart(GpcProblem& problem, const VectorXd& x0, const MatrixXd& controls,
+                                  ddp::SolverOptions solver, int maxIterations);
 
 class GpcMpcController {
  public:

@@ -30,8 +30,8 @@ struct GpcProblemSettings {
   /// The expected cost E[l] = E[1/2 (x - x^d)^T A (x - x^d)] + 1/2 (u - u_r)^T R (u - u_r) at
   /// knots 0..N-1 and E[1/2 (x - x^d)^T A_f (x - x^d)] at N: A, A_f (n x n), R (m x m).
   MatrixXd stateWeight, terminalWeight, controlWeight;
-  VectorXd controlReference;  ///< u_r (m); empty: 0
-  VectorXd target;            ///< x^d (n) at every knot; GpcProblem::setTarget changes it
+  VectorXd controlReference;            ///< u_r (m); empty: 0
+  VectorXd target;                      ///< x^d (n) at every knot; GpcProblem::setTarget changes it
   VectorXd controlLower, controlUpper;  ///< bounds on u (m each), infinities allowed
   /// State indices of the position z (1 to 3 of them), the obstacles' coordinates.
   std::vector<int> positions;

@@ -63,6 +63,17 @@ class GuidePath {
   double visibleAhead(const Eigen::Ref<const Eigen::VectorXd>& z, double from,
                       const std::vector<ddp::BallObstacle>& obstacles, double clearance,
                       double step, double lookahead = 0.0) const;
+  /// Where a receding-horizon cycle at position z aims (a cycle's target position): advances
+  /// `progress` (arc length, never decreasing) to z's projection, finds the farthest point z
+  /// sees with settings.clearance (the carrot, visibleAhead in steps of settings.resolution up to
+  /// settings.lookahead: a gap the path did not pass through is not looked through), and returns
+  /// the point in the carrot's direction at the remaining way's length (to the carrot, then along
+  /// the path; at most max(that sight, lookahead) with a lookahead): a first-order model of the
+  /// squared path distance to the goal, so that a tracking cost pulls as the goal would at that
+  /// distance. Where the goal is in sight that point is the goal.
+  Eigen::VectorXd aimFrom(const Eigen::Ref<const Eigen::VectorXd>& z, double& progress,
+                          const std::vector<ddp::BallObstacle>& obstacles,
+                          const GuidePathSettings& settings) const;
   /// The smallest distance of the path from an obstacle's surface (negative: it enters one).
   double clearanceFrom(const std::vector<ddp::BallObstacle>& obstacles) const;
 

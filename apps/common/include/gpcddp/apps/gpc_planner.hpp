@@ -65,9 +65,9 @@ class GpcPlanner : public gpc::GpcPlanner {
   GpcPlanner(const ExperimentSpec& spec, std::shared_ptr<const ddp::GpcSystem> system, int horizon,
              const ddp::SolverOptions& options, std::uint64_t seed,
              const ddp::ConfidenceScaling* germs = nullptr, double margin = 0.0)
-      : gpc::GpcPlanner(makeGpcProblem(spec, std::move(system), horizon, options, seed, germs,
-                                       margin),
-                        options) {}
+      : gpc::GpcPlanner(
+            makeGpcProblem(spec, std::move(system), horizon, options, seed, germs, margin),
+            options) {}
 };
 
 /// The guide path of a spec (its start, goal, obstacles and guideSettings), or null when none
@@ -75,13 +75,9 @@ class GpcPlanner : public gpc::GpcPlanner {
 std::shared_ptr<const mpc::GuidePath> makeGuidePath(const ExperimentSpec& spec);
 
 /// The target of a receding-horizon cycle from state x along `guide` (one of the spec's):
-/// advances `progress` (arc length, never decreasing) to the projection of x's position, finds
-/// the farthest guide point that x's position sees with the guide's clearance (the carrot,
-/// GuidePath::visibleAhead: a gap the guide did not pass through is not looked through), and
-/// returns spec.goal with its positions replaced by the point in the carrot's direction at the
-/// remaining way's length (to the carrot, then along the path): a first-order model of the
-/// squared path distance to the goal, so that the tracking cost pulls as the goal would at that
-/// distance. Where the goal is in sight that point is the goal: the guide changes nothing there.
+/// spec.goal with its positions replaced by mpc::GuidePath::aimFrom of x's position with the
+/// spec's obstacles and guideSettings (advancing `progress`). Where the goal is in sight that
+/// point is the goal: the guide changes nothing there.
 VectorXd guideTarget(const ExperimentSpec& spec, const mpc::GuidePath& guide, const VectorXd& state,
                      double& progress);
 
