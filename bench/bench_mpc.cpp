@@ -68,31 +68,16 @@ struct StepLog {
   int horizon = 0;
 };
 
-// The goal with its position replaced by the guide path's aim from x's position.
-Eigen::VectorXd guideTarget(const bench::GpcMpcCase& c, const Eigen::VectorXd& x,
-                            double& progress) {
-  const std::vector<int>& positions = c.problem.positions;
-  Eigen::VectorXd z(static_cast<Eigen::Index>(positions.size()));
-  for (Eigen::Index a = 0; a < z.size(); ++a) z[a] = x[positions[static_cast<std::size_t>(a)]];
-  const Eigen::VectorXd aim = c.guide->aimFrom(z, progress, c.problem.obstacles, c.guideSettings);
-  Eigen::VectorXd target = c.problem.target;
-  for (Eigen::Index a = 0; a < aim.size(); ++a)
-    target[positions[static_cast<std::size_t>(a)]] = aim[a];
-  return target;
-}
-
 class RecordingController final : public montecarlo::ControllerInstance {
  public:
-  RecordingController(const bench::GpcMpcCase& c, gpc::GpcProblem problem,
-                      const ddp::SolverResult* plan, StepLog& log)
-      : case_(c),
-        controller_(std::move(problem), c.solver,
-                    c.initialControl.replicate(1, c.predictionHorizon),
-                    c.safeControl.replicate(1, c.predictionHorizon), c.cycle, plan),
-        log_(log) {}
+  RecordingController(const bench::GpcMpcCase& c,
+                      const std::shared_ptr<const ddp::GpcSystem>& system,
+                      const montecarlo::MonteCarloScaling* germs, const ddp::SolverResult* plan,
+                      StepLog& log)
+      : case_(c), controller_(bench::makeController(c, system, germs, plan)), log_(log) {}
   double control(int, const Eigen::VectorXd& x, Eigen::VectorXd& u) override {
     const auto start = std::chrono::steady_clock::now();
-    if (case_.guide) controller_.setTarget(guideTarget(case_, x, progress_));
+    if (case_.guide) controller_.setTarget(bench::guideTarget(case_, x, progress_));
     u = controller_.control(x);
     const double t =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -114,23 +99,13 @@ class RecordingController final : public montecarlo::ControllerInstance {
 class RecordingPolicy final : public montecarlo::Policy {
  public:
   RecordingPolicy(const bench::GpcMpcCase& c, StepLog& log)
-      : case_(c), system_(bench::makeSystem(c)), log_(log) {
-    if (c.monteCarlo)  // the germ table every estimator shares
-      germs_ = std::make_shared<montecarlo::MonteCarloScaling>(*system_, c.scaling, c.seed);
-    // The plan before the start, on a problem of its own (s(p) refreshed at every step).
-    gpc::GpcProblemSettings settings = c.problem;
-    settings.scaling = bench::makeScaling(c, *system_, false, germs_.get());
-    gpc::GpcProblem problem(system_, settings, c.predictionHorizon);
-    double progress = 0.0;
-    if (c.guide) problem.setTarget(guideTarget(c, c.x0, progress));
-    plan_ = gpc::planBeforeStart(problem, c.x0, c.initialControl.replicate(1, c.predictionHorizon),
-                                 c.solver, c.cycle.firstMaxIterations);
-  }
+      : case_(c),
+        system_(bench::makeSystem(c)),
+        germs_(bench::makeGerms(c, *system_)),
+        plan_(bench::planBeforeStart(c, system_, germs_.get())),
+        log_(log) {}
   std::unique_ptr<montecarlo::ControllerInstance> start(int) const override {
-    gpc::GpcProblemSettings settings = case_.problem;
-    settings.scaling = bench::makeScaling(case_, *system_, true, germs_.get());
-    return std::make_unique<RecordingController>(
-        case_, gpc::GpcProblem(system_, settings, case_.predictionHorizon), &plan_, log_);
+    return std::make_unique<RecordingController>(case_, system_, germs_.get(), &plan_, log_);
   }
   double planBeforeStartTime() const { return plan_.wallTime; }
   const ddp::GpcSystem& system() const { return *system_; }

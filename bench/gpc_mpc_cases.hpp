@@ -150,4 +150,49 @@ inline std::shared_ptr<ddp::ConfidenceScaling> makeScaling(
   return std::make_shared<montecarlo::MonteCarloScaling>(system, o, c.seed);
 }
 
+/// The germ table every estimator of a case shares (null for chi2inv).
+inline std::shared_ptr<montecarlo::MonteCarloScaling> makeGerms(const GpcMpcCase& c,
+                                                                const ddp::GpcSystem& system) {
+  if (!c.monteCarlo) return nullptr;
+  return std::make_shared<montecarlo::MonteCarloScaling>(system, c.scaling, c.seed);
+}
+
+/// The goal with its position replaced by the guide path's aim from x's position.
+inline VectorXd guideTarget(const GpcMpcCase& c, const VectorXd& x, double& progress) {
+  const std::vector<int>& positions = c.problem.positions;
+  VectorXd z(static_cast<Eigen::Index>(positions.size()));
+  for (Eigen::Index a = 0; a < z.size(); ++a) z[a] = x[positions[static_cast<std::size_t>(a)]];
+  const VectorXd aim = c.guide->aimFrom(z, progress, c.problem.obstacles, c.guideSettings);
+  VectorXd target = c.problem.target;
+  for (Eigen::Index a = 0; a < aim.size(); ++a)
+    target[positions[static_cast<std::size_t>(a)]] = aim[a];
+  return target;
+}
+
+/// The plan before the start from x0, on a problem of its own (s(p) refreshed at every step).
+inline ddp::SolverResult planBeforeStart(const GpcMpcCase& c,
+                                         const std::shared_ptr<const ddp::GpcSystem>& system,
+                                         const montecarlo::MonteCarloScaling* germs) {
+  gpc::GpcProblemSettings settings = c.problem;
+  settings.scaling = makeScaling(c, *system, false, germs);
+  gpc::GpcProblem problem(system, settings, c.predictionHorizon);
+  double progress = 0.0;
+  if (c.guide) problem.setTarget(guideTarget(c, c.x0, progress));
+  return gpc::planBeforeStart(problem, c.x0, c.initialControl.replicate(1, c.predictionHorizon),
+                              c.solver, c.cycle.firstMaxIterations);
+}
+
+/// One realization's controller: its own problem and estimator (on the shared germ table),
+/// warm-started from the plan before the start.
+inline gpc::GpcMpcController makeController(const GpcMpcCase& c,
+                                            const std::shared_ptr<const ddp::GpcSystem>& system,
+                                            const montecarlo::MonteCarloScaling* germs,
+                                            const ddp::SolverResult* plan) {
+  gpc::GpcProblemSettings settings = c.problem;
+  settings.scaling = makeScaling(c, *system, true, germs);
+  return gpc::GpcMpcController(gpc::GpcProblem(system, settings, c.predictionHorizon), c.solver,
+                               c.initialControl.replicate(1, c.predictionHorizon),
+                               c.safeControl.replicate(1, c.predictionHorizon), c.cycle, plan);
+}
+
 }  // namespace gpcddp::bench

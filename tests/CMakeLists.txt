@@ -87,7 +87,7 @@ if(GPCDDP_BUILD_APPS)
   gpcddp_add_test(test_app_layer SOURCES apps/test_fuzz_regressions.cpp apps/test_progress_bar.cpp
                   apps/test_layout_generator.cpp apps/test_scenario_schema.cpp
                   apps/test_command_line_text.cpp apps/test_gpc_validity.cpp
-                  apps/test_uncertain_initial_state.cpp
+                  apps/test_uncertain_initial_state.cpp apps/test_bench_cases.cpp
                   LIBS gpcddp::experiment nlohmann_json::nlohmann_json)
   target_compile_definitions(test_app_layer PRIVATE
     GPCDDP_FUZZ_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz"
