@@ -87,7 +87,7 @@ if(GPCDDP_BUILD_APPS)
   gpcddp_add_test(test_app_layer SOURCES apps/test_fuzz_regressions.cpp apps/test_progress_bar.cpp
                   apps/test_layout_generator.cpp apps/test_scenario_schema.cpp
                   apps/test_command_line_text.cpp apps/test_gpc_validity.cpp
-                  apps/test_uncertain_initial_state.cpp
+                  apps/test_uncertain_initial_state.cpp apps/test_bench_cases.cpp
                   LIBS gpcddp::experiment nlohmann_json::nlohmann_json)
   target_compile_definitions(test_app_layer PRIVATE
     GPCDDP_FUZZ_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz"
@@ -100,6 +100,7 @@ add_test(NAME install_and_find_package
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR}
           -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
           -DWORK_DIR=${CMAKE_BINARY_DIR}/consumer_test
+          -DDOCS=${PROJECT_SOURCE_DIR}/docs/library.md
           -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
 endif()
 
@@ -108,8 +109,10 @@ gpcddp_add_test(test_montecarlo
           montecarlo/test_scrambled_sobol.cpp
   LIBS gpcddp::montecarlo)
 
+# The library's receding horizon and gPC MPC, on the library API only (no apps).
 gpcddp_add_test(test_mpc SOURCES mpc/test_mpc.cpp mpc/test_guide_path.cpp
-                mpc/test_receding_horizon_controller.cpp LIBS gpcddp::experiment)
+                mpc/test_receding_horizon_controller.cpp gpc/test_gpc_problem.cpp
+                LIBS gpcddp::gpc gpcddp::montecarlo)
 
 # The Python package's tests (pytest, Debian's python3-pytest), on the package in the build tree.
 if(GPCDDP_BUILD_PYTHON)
