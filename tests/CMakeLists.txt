@@ -44,15 +44,16 @@ if(GPCDDP_BUILD_APPS)
   add_dependencies(test_apps_io uq_quadrature)
 
   gpcddp_add_test(test_experiment_apps SOURCES apps/test_experiment_apps.cpp
-                  apps/test_mpi_campaigns.cpp
+                  apps/test_mpi_campaigns.cpp apps/test_hdf5_units.cpp
                   LIBS gpcddp::ddp gpcddp::montecarlo gpcddp::h5io nlohmann_json::nlohmann_json
                   COST 100)
   target_compile_definitions(test_experiment_apps PRIVATE
     GPCDDP_WHEELED_ROBOT_PATH="$<TARGET_FILE:wheeled_robot>"
     GPCDDP_QUADROTOR_PATH="$<TARGET_FILE:quadrotor>"
     GPCDDP_SCENARIO_SWEEP_PATH="$<TARGET_FILE:scenario_sweep>"
+    GPCDDP_UQ_QUADRATURE_PATH="$<TARGET_FILE:uq_quadrature>"
     GPCDDP_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
-  add_dependencies(test_experiment_apps wheeled_robot quadrotor scenario_sweep)
+  add_dependencies(test_experiment_apps wheeled_robot quadrotor scenario_sweep uq_quadrature)
   if(GPCDDP_WITH_MPI)
     target_compile_definitions(test_experiment_apps PRIVATE GPCDDP_MPIRUN="${MPIEXEC_EXECUTABLE}")
   endif()

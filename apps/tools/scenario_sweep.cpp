@@ -169,6 +169,7 @@ std::optional<SweepOptions> parseOptions(int argc, char** argv) {
   if (!apps::parseCommandLine(app, argc, argv)) return std::nullopt;
   o.methods = apps::methodsFromOption(method);
   apps::requireWritableOutput("--out", o.out);
+  apps::requireNotInput("--out", o.out, "--config", o.config);
   if (!o.overwrite && apps::pathExists(o.out))
     throw apps::UsageError("--out '" + o.out + "' exists: pass --overwrite to replace it");
   if (app.count("--save-layouts")) {
@@ -176,6 +177,8 @@ std::optional<SweepOptions> parseOptions(int argc, char** argv) {
       throw apps::UsageError("--save-layouts '" + o.saveLayouts + "' is not a directory");
     // A directory where no file can be created is found now, not after the sweep.
     apps::requireWritableOutput("--save-layouts", layoutFile(o.saveLayouts, 0));
+    for (int i = 0; i < o.layouts; ++i)
+      apps::requireNotInput("--save-layouts", layoutFile(o.saveLayouts, i), "--config", o.config);
     for (int i = 0; i < o.layouts; ++i)
       if (!o.overwrite && apps::pathExists(layoutFile(o.saveLayouts, i)))
         throw apps::UsageError("--save-layouts: '" + layoutFile(o.saveLayouts, i).string() +

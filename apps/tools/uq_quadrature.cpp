@@ -90,7 +90,9 @@ int run(int argc, char** argv) {
 
   gpcddp::io::H5Writer writer(out);
   writer.writeVector("/nodes", rule.nodes);
+  writer.setAttribute("/nodes", "units", "1 (the family's variable)");
   writer.writeVector("/weights", rule.weights);
+  writer.setAttribute("/weights", "units", "1 (the weights of the family's probability measure)");
   gpcddp::apps::writeBuildAttributes(writer, "uq_quadrature");
   writer.setAttribute("/", "family", f.name());
   writer.setAttribute("/", "order", order);

@@ -99,6 +99,22 @@ double GuidePath::clearanceFrom(const std::vector<ddp::BallObstacle>& obstacles)
   return worst;
 }
 
+double GuidePath::gridCells(const VectorXd& start, const VectorXd& goal,
+                            const std::vector<ddp::BallObstacle>& obstacles,
+                            const GuidePathSettings& settings) {
+  VectorXd lo = start.cwiseMin(goal), hi = start.cwiseMax(goal);
+  for (const auto& o : obstacles) {
+    lo = lo.cwiseMin((o.center.array() - o.radius).matrix());
+    hi = hi.cwiseMax((o.center.array() + o.radius).matrix());
+  }
+  double cells = 1.0;
+  for (Eigen::Index a = 0; a < start.size(); ++a)
+    cells *= std::ceil((hi[a] - lo[a] + 2.0 * (settings.border + settings.clearance)) /
+                       settings.resolution) +
+             1.0;
+  return cells;
+}
+
 std::optional<GuidePath> GuidePath::plan(const VectorXd& start, const VectorXd& goal,
                                          const std::vector<ddp::BallObstacle>& obstacles,
                                          const GuidePathSettings& settings) {

@@ -259,6 +259,33 @@ TEST(ExperimentApps, BadInputExitsTwoNamingTheFieldAndWritesNothing) {
   std::string content((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_EQ(content, "precious");
   fs::remove(out);
+  // --out naming the scenario file itself, even with --overwrite (also by a link to it): the
+  // result would replace the scenario. Refused, the scenario kept.
+  const fs::path own = writeScenario(defaultScenario("wheeled_robot"), "own.json");
+  const std::string scenarioText = gpcddp::testing::slurpFile(own);
+  const fs::path ownLink = scratch() / "own_link.json";
+  fs::remove(ownLink);
+  fs::create_symlink(own, ownLink);
+  for (const fs::path& target : {own, ownLink}) {
+    o = runApp(
+        kRobot,
+        "--config " + own.string() + " --realizations 1 --overwrite --out " + target.string(),
+        scratch());
+    EXPECT_EQ(o.status, 2) << o.stderrText;
+    EXPECT_NE(o.stderrText.find("is the file --config '" + own.string() +
+                                "' reads: give the output another name"),
+              std::string::npos)
+        << o.stderrText;
+    EXPECT_EQ(gpcddp::testing::slurpFile(own), scenarioText);
+  }
+  o = runApp(kSweep,
+             "--config " + own.string() + " --layouts 1 --realizations 1 --overwrite --out " +
+                 own.string(),
+             scratch());
+  EXPECT_EQ(o.status, 2) << o.stderrText;
+  EXPECT_NE(o.stderrText.find("is the file --config"), std::string::npos) << o.stderrText;
+  EXPECT_EQ(gpcddp::testing::slurpFile(own), scenarioText);
+  fs::remove(ownLink);
   // No temporary file of this test's output (other tests stream into the same directory).
   for (const auto& e : fs::directory_iterator(scratch()))
     EXPECT_NE(e.path().filename().string().rfind("bad.h5.partial-", 0), 0u) << e.path();
@@ -369,10 +396,25 @@ TEST(ExperimentApps, UnreachableGoalsAreRefusedBeforeTheRun) {
                       " --realizations 1 --method mpc_cddp --out " + out.string(),
                   scratch());
   EXPECT_EQ(o.status, 2);
-  EXPECT_NE(o.stderrText.find("field 'N' = 60 knots (1.2 s) is too short to reach x_goal"),
+  EXPECT_NE(o.stderrText.find("field 'x_goal' is out of reach within N = 60 knots (1.2 s) at the "
+                              "model's limits"),
             std::string::npos)
       << o.stderrText;
-  EXPECT_NE(o.stderrText.find("at least 75 knots"), std::string::npos) << o.stderrText;
+  EXPECT_NE(o.stderrText.find("N must be at least 75 knots"), std::string::npos) << o.stderrText;
+  // A goal 424 m away (issue #34, item 8): refused the same way, before any solve "converged"
+  // standing still.
+  j["x_goal"] = {300.0, 300.0, 0.0};
+  o = runApp(kRobot,
+             "--config " + writeScenario(j, "unreachable.json").string() +
+                 " --realizations 1 --out " + out.string(),
+             scratch());
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.stderrText.find("field 'x_goal' is out of reach within N = 60 knots"),
+            std::string::npos)
+      << o.stderrText;
+  EXPECT_NE(o.stderrText.find("N must be at least 1061 knots"), std::string::npos) << o.stderrText;
+  EXPECT_FALSE(fs::exists(out));
+  j["x_goal"] = {30.0, 0.0, 0.0};
   EXPECT_FALSE(fs::exists(out));
   j["N"] = 75;
   o = runApp(kRobot,

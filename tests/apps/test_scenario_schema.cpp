@@ -4,6 +4,8 @@
 // UsageError naming the field; the data files themselves parse.
 #include <gtest/gtest.h>
 
+#include <boost/math/distributions/normal.hpp>
+
 #include <fstream>
 #include <functional>
 #include <iterator>
@@ -175,7 +177,7 @@ TEST(ScenarioSchema, DuplicateKeysAreRefusedAtAnyDepth) {
                 .find("field 'solver.penalty_init' is given twice"),
             std::string::npos);
   EXPECT_NE(refusal(replaced("\"radius\": ", "\"radius\": 0.1, \"radius\": "))
-                .find("field 'obstacles[].radius' is given twice"),
+                .find("field 'obstacles[0].radius' is given twice"),
             std::string::npos);
   // The same key in two different objects is no duplicate.
   EXPECT_EQ(refusal(robot), "");
@@ -395,7 +397,7 @@ TEST(ScenarioSchema, EveryDistributionIsReadResolvedAndChecked) {
          j["parameters"][0] = {
              {"name", "d"}, {"distribution", "lognormal"}, {"mu", -1.6}, {"sigma", 3}};
        },
-       "'parameters[0]' (lognormal): lognormal sigma = 3 is out of range: must be in (0, 2]"},
+       "'parameters[0].sigma' = 3 is out of range: allowed (0, 2]"},
       {[](json& j) {
          j["parameters"][0] = {{"name", "d"}, {"distribution", "truncated_normal"},
                                {"mean", 0.2}, {"std", 0.1},
@@ -568,5 +570,183 @@ TEST(ScenarioSchema, MethodVariantAndChanceConstraintKeysAreChecked) {
               j["guide"] = {{"clearnce", 0.1}};
             }).find("guide.clearnce"),
             std::string::npos);
+}
+}  // namespace
+
+namespace {
+// Degenerate inputs (issue #34, item 5): a distribution without spread, a truncated normal whose
+// interval holds none of its parent's mass, a bounded distribution whose support leaves the
+// model's domain and a start outside the (narrowed) state bounds are refused naming the field
+// and the allowed range.
+TEST(ScenarioSchema, DegenerateInputsAreRefusedNamingTheFieldAndRange) {
+  const auto parameter = [](json p) {
+    return [p](json& j) {
+      json q = p;
+      q["name"] = "d";
+      j["parameters"][0] = q;
+    };
+  };
+  const struct {
+    std::function<void(json&)> edit;
+    std::string expected;
+  } cases[] = {
+      {parameter({{"distribution", "normal"}, {"mean", 0.2}, {"variance", 0.0}}),
+       "'parameters[0].variance' = 0 is out of range: allowed (0, 1e+300] (no spread"},
+      {parameter({{"distribution", "normal"}, {"mean", 0.2}, {"std", 0.0}}),
+       "'parameters[0].std' = 0 is out of range: allowed (0, 1e+300] (no spread"},
+      {parameter({{"distribution", "uniform"}, {"low", 0.2}, {"high", 0.2}}),
+       "'parameters[0].high' = 0.2 must be greater than parameters[0].low = 0.2 (no spread"},
+      {parameter({{"distribution", "uniform"}, {"mean", 0.2}, {"delta", 0.0}}),
+       "'parameters[0].delta' = 0 is out of range: allowed (0, 1e+300] (no spread"},
+      // Within double, mean +- delta rounds to one value: no spread either.
+      {parameter({{"distribution", "uniform"}, {"mean", 0.2}, {"delta", 1e-20}}),
+       "'parameters[0].delta' = 1e-20 is out of range"},
+      // The parent N(0.2, 0.01^2) has 1.3e-198 of its mass beyond 30 std (erfc(30 / sqrt 2) / 2).
+      {parameter({{"distribution", "truncated_normal"},
+                  {"mean", 0.2},
+                  {"std", 0.01},
+                  {"low", 0.5},
+                  {"high", 0.6}}),
+       "'parameters[0]' (truncated_normal): [low, high] = [0.5, 0.6] holds "},
+      {parameter({{"distribution", "truncated_normal"},
+                  {"mean", 0.2},
+                  {"std", 0.01},
+                  {"low", 0.2},
+                  {"high", 0.2 + 1e-9}}),
+       "at least 1e-06 is needed"},
+      // A beta on [-0.1, 0.3] with its bulk above 0.1 (a = 200): the support leaves d > 1e-9.
+      {parameter(
+           {{"distribution", "beta"}, {"a", 200.0}, {"b", 1.0}, {"low", -0.1}, {"high", 0.3}}),
+       "'parameters[0]' (d) reaches d = -0.1 (its support [low, high], with quadrature_points "
+       "3): the model needs 1e-09 < d"},
+      {parameter({{"distribution", "triangular"}, {"low", -0.1}, {"mode", 0.25}, {"high", 0.3}}),
+       "(d) reaches d = -0.1 (its support [low, high]"},
+  };
+  for (const auto& c : cases) {
+    const std::string message = refusal(edited("wheeled_robot.json", c.edit));
+    EXPECT_NE(message.find(c.expected), std::string::npos) << c.expected << " | " << message;
+  }
+  // The mass the message reports, against boost's normal distribution.
+  const std::string far =
+      refusal(edited("wheeled_robot.json", parameter({{"distribution", "truncated_normal"},
+                                                      {"mean", 0.2},
+                                                      {"std", 0.01},
+                                                      {"low", 0.5},
+                                                      {"high", 0.6}})));
+  const auto holds = far.find("holds ");
+  ASSERT_NE(holds, std::string::npos) << far;
+  const boost::math::normal_distribution<double> parent(0.2, 0.01);
+  const double mass = boost::math::cdf(boost::math::complement(parent, 0.5)) -
+                      boost::math::cdf(boost::math::complement(parent, 0.6));
+  EXPECT_NEAR(std::stod(far.substr(holds + 6)), mass, 1e-9 * mass) << far;
+  EXPECT_LT(mass, 1e-190);
+  // The same beta inside the domain is accepted.
+  EXPECT_EQ(
+      refusal(edited(
+          "wheeled_robot.json",
+          parameter(
+              {{"distribution", "beta"}, {"a", 200.0}, {"b", 1.0}, {"low", 0.1}, {"high", 0.3}}))),
+      "");
+  // A quadrotor started tilted beyond its tilt bounds (roll 1.2 > 1.0472 rad), or inside them
+  // but beyond the bounds narrowed by the margin 0.01, as a start inside a grown obstacle is.
+  const std::string tilted = refusal(edited("quadrotor.json", [](json& j) { j["x0"][3] = 1.2; }));
+  EXPECT_NE(tilted.find("'state_bounds[0]' excludes the start x0 (phi = 1.2, outside [-1.0472, "
+                        "1.0472])"),
+            std::string::npos)
+      << tilted;
+  const std::string edge = refusal(edited("quadrotor.json", [](json& j) { j["x0"][4] = -1.04; }));
+  EXPECT_NE(edge.find("'state_bounds[1]' narrowed by the solvers' constraint tolerance or margin "
+                      "0.01 to [-1.0372"),
+            std::string::npos)
+      << edge;
+  EXPECT_NE(edge.find("excludes the start x0 (theta = -1.04)"), std::string::npos) << edge;
+  EXPECT_EQ(refusal(edited("quadrotor.json", [](json& j) { j["x0"][4] = -1.03; })), "");
+}
+
+// Messages that name the field and give the value as written (issue #34, item 10).
+TEST(ScenarioSchema, MessagesNameTheFieldAndTheExactValue) {
+  const std::string robot = dataFile("wheeled_robot.json");
+  const auto replaced = [&](const std::string& from, const std::string& to) {
+    std::string s = robot;
+    const auto at = s.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return s.replace(at, from.size(), to);
+  };
+  // Numbers beyond double: JSON has no infinity, the parser names only the text.
+  EXPECT_NE(refusal(replaced("\"dt\": 0.02", "\"dt\": 1e400"))
+                .find("field 'dt' = 1e400 is beyond the range of double"),
+            std::string::npos);
+  EXPECT_NE(refusal(replaced("\"x_goal\": [3.0, 3.0, 0.0]", "\"x_goal\": [3.0, -1e999, 0.0]"))
+                .find("field 'x_goal[1]' = -1e999 is beyond the range of double"),
+            std::string::npos);
+  EXPECT_NE(refusal(replaced("\"radius\": 0.25", "\"radius\": 2e308"))
+                .find("field 'obstacles[2].radius' = 2e308 is beyond"),
+            std::string::npos);
+  // A key given twice, by its path with the array index.
+  EXPECT_NE(refusal(replaced("\"radius\": 0.25", "\"radius\": 0.25, \"radius\": 0.3"))
+                .find("field 'obstacles[2].radius' is given twice"),
+            std::string::npos);
+  // A NUL byte ended the input silently: what followed it was ignored.
+  std::string nul = robot;
+  nul.insert(robot.find("\"seed\""), std::string("\0", 1));
+  const std::string nulMessage = refusal(nul);
+  EXPECT_NE(nulMessage.find("not valid JSON (a NUL byte at line"), std::string::npos) << nulMessage;
+  std::string trailing = robot + std::string("\0garbage", 8);
+  EXPECT_NE(refusal(trailing).find("a NUL byte at line"), std::string::npos);
+  const auto parameter = [](json p) {
+    return [p](json& j) {
+      json q = p;
+      q["name"] = "d";
+      j["parameters"][0] = q;
+    };
+  };
+  const struct {
+    std::function<void(json&)> edit;
+    std::string expected;
+  } cases[] = {
+      // The value as given, not rounded to 6 digits ("sigma = 2").
+      {parameter({{"distribution", "lognormal"}, {"mu", -1.6}, {"sigma", 2.0000001}}),
+       "'parameters[0].sigma' = 2.0000001 is out of range: allowed (0, 2]"},
+      {parameter(
+           {{"distribution", "triangular"}, {"low", 0.1}, {"mode", 0.30000001}, {"high", 0.3}}),
+       "triangular mode = 0.30000001 is out of range"},
+      // Beta shapes by their names, not as the Jacobi family's alpha and beta.
+      {parameter(
+           {{"distribution", "beta"}, {"a", 1e-300}, {"b", 2.0}, {"low", 0.1}, {"high", 0.3}}),
+       "'parameters[0].a' = 1e-300 is out of range: allowed [0.01, 10000]"},
+      {parameter({{"distribution", "beta"}, {"a", 2.0}, {"b", 2e4}, {"low", 0.1}, {"high", 0.3}}),
+       "'parameters[0].b' = 20000 is out of range: allowed [0.01, 10000]"},
+      {parameter({{"distribution", "gamma"}, {"shape", 1e-300}, {"scale", 0.01}}),
+       "'parameters[0].shape' = 1e-300 is out of range: allowed [0.01, 10000]"},
+      {parameter({{"distribution", "weibull"}, {"shape", 0.4}, {"scale", 0.2}}),
+       "'parameters[0].shape' = 0.4 is out of range: allowed [0.5, 50]"},
+      // A guide clearance that pads the planning grid beyond its cells, named as such.
+      {[](json& j) {
+         j["guide"] = {{"clearance", 1000.0}};
+       },
+       "field 'guide.clearance' = 1000 pads the planning grid"},
+  };
+  for (const auto& c : cases) {
+    const std::string message = refusal(edited("wheeled_robot.json", c.edit));
+    EXPECT_NE(message.find(c.expected), std::string::npos) << c.expected << " | " << message;
+  }
+  // A 1 MB name is not echoed whole; a right-to-left override is shown as its code.
+  const std::string huge = refusal(edited("wheeled_robot.json", [](json& j) {
+    j["parameters"][0]["name"] = std::string(1 << 20, 'n');
+  }));
+  EXPECT_NE(huge.find("'parameters[0].name' is 'nnnn"), std::string::npos) << huge.substr(0, 200);
+  EXPECT_NE(huge.find("...' (1048576 bytes), expected 'd'"), std::string::npos)
+      << huge.substr(0, 200);
+  EXPECT_LT(huge.size(), 400u);
+  const std::string rlo = refusal(
+      edited("wheeled_robot.json", [](json& j) { j["parameters"][0]["name"] = "d\u202eevil"; }));
+  EXPECT_NE(rlo.find("is 'd\\u202eevil'"), std::string::npos) << rlo;
+  EXPECT_EQ(rlo.find("\u202e"), std::string::npos) << rlo;
+  EXPECT_EQ(gpcddp::apps::printable("a\u2067b\u200fc\u2028d"), "a\\u2067b\\u200fc\\u2028d");
+  EXPECT_EQ(gpcddp::apps::printable("caf\u00e9 \u4e2d"), "caf\u00e9 \u4e2d");  // other text passes
+  const std::string unknownKey = refusal(
+      edited("wheeled_robot.json", [](json& j) { j["solver"][std::string(100000, 'k')] = 1; }));
+  EXPECT_LT(unknownKey.size(), 2000u);
+  EXPECT_NE(unknownKey.find("(100000 bytes)"), std::string::npos);
 }
 }  // namespace

@@ -1,14 +1,17 @@
 // The solver's first-order tests against independent computations: the reported stationarity is
 // the projected gradient of the augmented-Lagrangian merit (checked by central differences of a
-// merit evaluated here from the problem's parts), a Converged result meets both tolerances, and a
-// solve that cannot make progress ends Stalled, not Converged.
+// merit evaluated here from the problem's parts), a Converged result meets both tolerances, a
+// solve that cannot make progress ends Stalled, not Converged, and a first iterate whose gradient
+// is small only relative to a huge cost (a goal far out of reach) is not Converged.
 #include <gtest/gtest.h>
 
+#include <numbers>
 #include <random>
 
 #include "../support/forwarding_dynamics.hpp"
 #include "../support/reference_problems.hpp"
 #include "gpcddp/ddp/constrained_ddp_solver.hpp"
+#include "gpcddp/ddp/linear_dynamics.hpp"
 #include "gpcddp/ddp/phr_penalty.hpp"
 
 using namespace gpcddp::ddp;
@@ -155,4 +158,74 @@ TEST(SolverFirstOrder, NoProgressEndsStalledNotConverged) {
   EXPECT_EQ(r.status, SolverStatus::Stalled) << toString(r.status);
   EXPECT_GT(r.relativeStationarity, SolverOptions{}.stationarityTolerance);
   EXPECT_EQ(r.costHistory.size(), 1u) << "no step can be accepted";
+}
+
+TEST(SolverFirstOrder, FarGoalFirstIterateIsNotDeclaredStationary) {
+  // x_{k+1} = x_k + b u_k, |u| <= 1, cost sum_k q (x_k - g)^2 / 2 + r u_k^2 / 2 + qf (x_N - g)^2 /
+  // 2 with a goal g far beyond the reach N b. The problem is convex; at u = 1 everywhere the
+  // gradient dJ/du_k = r + b (sum_{j=k+1}^{N-1} q (x_j - g) + qf (x_N - g)) < 0 pushes against
+  // the upper bound at every knot: u* = 1 is its solution (KKT). From u = 0 the cost is about
+  // 15 g^2 and the gradient 2.9 g: relative to 1 + |cost| below 1e-6 once g > 2e5, which
+  // "converged" the solve in 0 iterations, standing still.
+  const int N = 20;
+  const double b = 0.1, q = 1.0, qf = 10.0, r = 0.01;
+  for (const double g : {1e6, 1e9}) {
+    SCOPED_TRACE(g);
+    OptimalControlProblem p;
+    p.dynamics =
+        std::make_shared<LinearDynamics>(MatrixXd::Identity(1, 1), MatrixXd::Constant(1, 1, b));
+    p.cost = std::make_shared<QuadraticTrackingCost>(
+        MatrixXd::Constant(1, 1, q), MatrixXd::Constant(1, 1, qf), MatrixXd::Constant(1, 1, r),
+        MatrixXd::Constant(1, 1, g));
+    p.controlLower = VectorXd::Constant(1, -1.0);
+    p.controlUpper = VectorXd::Constant(1, 1.0);
+    p.horizon = N;
+    const VectorXd x0 = VectorXd::Zero(1);
+    // The trap: the initial nominal's gradient relative to 1 + |cost|.
+    SolverOptions once;
+    once.maxIterations = 0;
+    ConstrainedDdpSolver probe(p, once);
+    const SolverResult& start = probe.solve(x0, MatrixXd::Zero(1, N));
+    EXPECT_LT(start.relativeStationarity, 1e-6);
+    EXPECT_NE(start.status, SolverStatus::Converged);
+    // The KKT conditions at u = 1, computed here: every component pushes against the bound.
+    double costAtBound = 0.0;
+    for (int k = 0; k < N; ++k) {
+      double gradient = r;
+      for (int j = k + 1; j <= N; ++j) gradient += b * (j < N ? q : qf) * (b * j - g);
+      EXPECT_LT(gradient, 0.0) << k;
+      costAtBound += 0.5 * q * (b * k - g) * (b * k - g) + 0.5 * r;
+    }
+    costAtBound += 0.5 * qf * (b * N - g) * (b * N - g);
+    ConstrainedDdpSolver solver(p);
+    const SolverResult& res = solver.solve(x0, MatrixXd::Zero(1, N));
+    EXPECT_GT(res.iterations, 0);
+    EXPECT_EQ(res.status, SolverStatus::Converged) << toString(res.status);
+    EXPECT_EQ(res.controls, MatrixXd::Ones(1, N));
+    EXPECT_NEAR(res.cost, costAtBound, 1e-12 * costAtBound);
+    EXPECT_LT(res.cost, start.cost);
+  }
+}
+
+TEST(SolverFirstOrder, RobotFromStandstillTowardsAFarGoalTakesAStep) {
+  // The robot 1.2 s from a goal (10^4, 10^4) m away, at most 20 m/s: from standstill the
+  // gradient relative to the cost (~1e11) is 2e-7 and the solve "converged" in 0 iterations,
+  // standing still. It must take a step: its cost below the standstill's, computed here, and
+  // its end no farther than the 24 m its top speed allows.
+  const std::vector<gpcddp::testing::CircleObstacle> none = {};
+  const OptimalControlProblem p = gpcddp::testing::robotProblem(none, {1e4, 1e4, 0}, 100.0, 60);
+  const VectorXd x0 = Eigen::Vector3d::Zero();
+  const double standing = merit(p, x0, MatrixXd::Zero(2, 60), MatrixXd(), MatrixXd());
+  SolverOptions once;
+  once.maxIterations = 0;
+  ConstrainedDdpSolver probe(p, once);
+  const SolverResult& start = probe.solve(x0, MatrixXd::Zero(2, 60));
+  EXPECT_LT(start.relativeStationarity, 1e-6);  // the trap
+  EXPECT_NEAR(start.cost, standing, 1e-12 * standing);
+  ConstrainedDdpSolver solver(p);
+  const SolverResult& res = solver.solve(x0, MatrixXd::Zero(2, 60));
+  EXPECT_GT(res.iterations, 0) << toString(res.status);
+  EXPECT_LT(res.cost, standing);
+  EXPECT_GT(res.states.col(60).head(2).norm(), 0.0);
+  EXPECT_LE(res.states.col(60).head(2).norm(), 24.0 + 1e-9);
 }

@@ -6,10 +6,10 @@
 #include <boost/math/distributions/normal.hpp>
 #include <boost/math/distributions/triangular.hpp>
 #include <boost/math/distributions/weibull.hpp>
+#include <charconv>
 #include <cmath>
 #include <limits>
 #include <numeric>
-#include <sstream>
 #include <stdexcept>
 
 #include "gpcddp/uq/gauss_quadrature.hpp"
@@ -18,10 +18,12 @@
 namespace gpcddp::uq {
 namespace {
 
+// The value as the shortest text that reads back to it (2.0000001 is not printed as 2).
 [[noreturn]] void fail(const std::string& what, double value, const std::string& range) {
-  std::ostringstream msg;
-  msg << what << " = " << value << " is out of range: " << range;
-  throw std::invalid_argument(msg.str());
+  char text[32];
+  const auto [end, error] = std::to_chars(text, text + sizeof text, value);
+  throw std::invalid_argument(what + " = " + (error == std::errc() ? std::string(text, end) : "?") +
+                              " is out of range: " + range);
 }
 
 void requireFinite(const char* what, double value) {

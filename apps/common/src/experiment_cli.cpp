@@ -78,6 +78,7 @@ std::optional<ExperimentOptions> parseExperimentOptions(int argc, const char* co
   // given with --out must exist.
   if (!app.count("--out")) std::filesystem::create_directories("results");
   requireWritableOutput("--out", o.out);
+  requireNotInput("--out", o.out, "--config", o.config);
   if (!o.overwrite && pathExists(o.out))
     throw UsageError("--out '" + o.out + "' exists: pass --overwrite to replace it");
   return o;

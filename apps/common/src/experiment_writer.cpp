@@ -114,7 +114,9 @@ ExperimentWriter::ExperimentWriter(const std::string& path, const Scenario& scen
   std::vector<const uq::RandomVariable*> parameters;
   for (const auto& v : spec.parameters) parameters.push_back(&v);
   writeDistributions("/scenario/param", parameters);
-  w.setAttribute("/scenario/param_a", "units", "per parameter: /scenario/param_units");
+  // A gamma's param_a is its shape, dimensionless; the others' a and b are the parameter's.
+  w.setAttribute("/scenario/param_a", "units",
+                 "per parameter: /scenario/param_units (a gamma's shape: 1)");
   w.setAttribute("/scenario/param_b", "units", "per parameter: /scenario/param_units");
   // Uncertain initial states (germs after the parameters'): x(0) = x0 + offset.
   if (!spec.initialStates.empty()) {
@@ -127,7 +129,10 @@ ExperimentWriter::ExperimentWriter(const std::string& path, const Scenario& scen
     w.writeStrings("/scenario/initial_state_names", names);
     writeDistributions("/scenario/initial_state", offsets);
     w.setAttribute("/scenario/initial_state_a", "units",
-                   "the state's (/scenario/state_units); an offset added to /scenario/x0");
+                   "per entry: its state's (/scenario/state_units; a gamma's shape: 1); an offset "
+                   "added to /scenario/x0");
+    w.setAttribute("/scenario/initial_state_b", "units",
+                   "per entry: its state's (/scenario/state_units)");
   }
 }
 
@@ -217,6 +222,7 @@ void ExperimentWriter::finish(const ExperimentResult& res, bool replaceExisting)
   io::H5Writer& w = *writer_;
   w.writeIntegerMatrix("/basis/multi_indices", sys.basis().multiIndices().indices());
   w.writeVector("/basis/norms", sys.basis().norms());
+  w.setAttribute("/basis/norms", "units", "1 (<Psi_j^2> of the germs' polynomials)");
   std::string families;
   for (const auto& f : sys.basis().families()) {
     if (!families.empty()) families += ",";

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -13,6 +14,7 @@
 
 #include "gpcddp/apps/gpc_planner.hpp"
 #include "gpcddp/apps/model_registry.hpp"
+#include "gpcddp/mpc/guide_path.hpp"
 #include "gpcddp/uq/gauss_quadrature.hpp"
 
 namespace gpcddp::apps {
@@ -73,7 +75,7 @@ class Reader {
         const std::size_t d = editDistance(key, a);
         if (d < best) best = d, nearest = a;
       }
-      const std::string field = path.empty() ? key : path + "." + key;
+      const std::string field = path.empty() ? excerpt(key) : path + "." + excerpt(key);
       if (best <= std::max<std::size_t>(2, key.size() / 3))
         fail(field, "is not a known field: did you mean '" + nearest + "'?");
       fail(field, "is not a known field: allowed " + list);
@@ -147,7 +149,7 @@ class Reader {
     const std::string t = v.get<std::string>();
     for (std::size_t i = 0; i < allowed.size(); ++i)
       if (allowed[i] == t) return i;
-    fail(path, "is '" + t + "': " + allowedList(allowed));
+    fail(path, "is " + inQuotes(t) + ": " + allowedList(allowed));
   }
   Eigen::VectorXd vector(const json& obj, const std::string& key, const std::string& path,
                          long size, double lo = -1e300, double hi = 1e300) const {
@@ -192,60 +194,77 @@ void requireRulePoints(const Reader& in, const std::string& field, const uq::Ran
                        std::to_string(points));
 }
 
+// Where a parameter's distribution reaches: the interval the model is evaluated on, and what
+// spans it (for the message).
+struct Reach {
+  double lo, hi;
+  const char* what;
+};
+
 // Every quadrature node of a parameter (where the gPC propagation evaluates the model) and its
-// bulk (a normal's mean +- 4.89 std: all but 1e-6 of its mass; a uniform's support) must lie in
-// the model's domain, else the model is evaluated where it means nothing (a wheel base <= 0
-// wrote NaN into the plan). Samples beyond the bulk are redrawn (montecarlo::sampleParameters).
+// bulk (a normal's mean +- 4.89 std: all but 1e-6 of its mass), and a bounded distribution's
+// whole support (uniform, beta, triangular, empirical: the draws come from all of it), must lie
+// in the model's domain, else the model is evaluated where it means nothing (a wheel base <= 0
+// wrote NaN into the plan). Samples beyond a normal's bulk are redrawn
+// (montecarlo::sampleParameters).
+Reach parameterReach(const Reader& in, const std::string& field, const uq::RandomVariable& v,
+                     const apps::ExperimentSpec& s, int points) {
+  constexpr double kBulkStd = 4.891638475699;  // two-sided normal tail 1e-6
+  // The 1-D rule whose nodes reach farthest: the tensor rule's, or the sparse grid's top level.
+  auto farthestRule = [&] {
+    return s.quadratureRule == ddp::QuadratureKind::Smolyak
+               ? uq::sparseRule(v.family(), s.sparseLevel, s.sparseSequence)
+               : uq::gaussQuadrature(v.family(), points);
+  };
+  switch (v.distribution()) {
+    case uq::Distribution::Normal: {
+      // The outermost node is at mean +- x_max std, beyond the bulk for more than 12 points.
+      const uq::QuadratureRule rule = farthestRule();
+      const double reach = std::max(kBulkStd, rule.nodes.cwiseAbs().maxCoeff()) * v.parameterB();
+      return {v.parameterA() - reach, v.parameterA() + reach,
+              "its quadrature nodes or mean +- 4.89 std"};
+    }
+    case uq::Distribution::Uniform:  // its nodes lie inside its support
+      return {v.parameterA(), v.parameterB(), "its support or quadrature nodes"};
+    case uq::Distribution::Beta:
+      return {v.parameterA(), v.parameterB(), "its support [low, high]"};
+    case uq::Distribution::Triangular:
+      return {v.definition()[0], v.definition()[2], "its support [low, high]"};
+    case uq::Distribution::Empirical:
+      return {v.definition().front(), v.definition().back(), "its smallest or largest sample"};
+    default:
+      break;
+  }
+  // Every other distribution: its quadrature nodes and its bulk (all but 1e-6 of its mass).
+  try {
+    const uq::QuadratureRule nodes = farthestRule();
+    return {std::min(v.quantile(5e-7), v.toPhysical(nodes.nodes.minCoeff())),
+            std::max(v.quantile(1.0 - 5e-7), v.toPhysical(nodes.nodes.maxCoeff())),
+            "its quadrature nodes or the quantiles 5e-7, 1 - 5e-7"};
+  } catch (const std::exception& e) {
+    in.fail(field, "(" + v.distributionName() +
+                       "): its quadrature nodes or quantiles cannot be computed (" + e.what() +
+                       ")");
+  }
+}
+
 void checkParameterDomains(const Reader& in, const ddp::ParametricModel& model,
                            const apps::ExperimentSpec& s) {
-  constexpr double kBulkStd = 4.891638475699;  // two-sided normal tail 1e-6
   const auto names = model.parameterNames();
   for (int i = 0; i < model.parameterSize(); ++i) {
     const uq::RandomVariable& v = s.parameters[static_cast<std::size_t>(i)];
     const ddp::ParameterDomain domain = model.parameterDomain(i);
-    const bool normal = v.distribution() == uq::Distribution::Normal;
-    // A uniform's nodes lie inside its support [low, high]; a normal's outermost node is at
-    // mean +- x_max std, beyond the bulk for more than about 12 points.
-    const bool uniform = v.distribution() == uq::Distribution::Uniform;
-    double lo = v.parameterA(), hi = v.parameterB();
     const int points = s.quadraturePoints[static_cast<std::size_t>(i)];
     const std::string field = "parameters[" + std::to_string(i) + "]";
     const std::string rule = ruleName(s, points);
     requireRulePoints(in, field, v, points, rule);
-    // The 1-D rule whose nodes reach farthest: the tensor rule's, or the sparse grid's top level.
-    auto farthestRule = [&] {
-      return s.quadratureRule == ddp::QuadratureKind::Smolyak
-                 ? uq::sparseRule(v.family(), s.sparseLevel, s.sparseSequence)
-                 : uq::gaussQuadrature(v.family(), points);
-    };
-    if (!normal && !uniform) {
-      // Every other distribution: its quadrature nodes and its bulk (all but 1e-6 of its mass).
-      try {
-        const uq::QuadratureRule nodes = farthestRule();
-        lo = std::min(v.quantile(5e-7), v.toPhysical(nodes.nodes.minCoeff()));
-        hi = std::max(v.quantile(1.0 - 5e-7), v.toPhysical(nodes.nodes.maxCoeff()));
-      } catch (const std::exception& e) {
-        in.fail(field, "(" + v.distributionName() +
-                           "): its quadrature nodes or quantiles cannot "
-                           "be computed (" +
-                           e.what() + ")");
-      }
-    }
-    if (normal) {
-      const uq::QuadratureRule rule = farthestRule();
-      const double reach = std::max(kBulkStd, rule.nodes.cwiseAbs().maxCoeff()) * v.parameterB();
-      lo = v.parameterA() - reach;
-      hi = v.parameterA() + reach;
-    }
-    if (!domain.contains(lo) || !domain.contains(hi)) {
+    const Reach reach = parameterReach(in, field, v, s, points);
+    if (!domain.contains(reach.lo) || !domain.contains(reach.hi)) {
       const std::string name = names[static_cast<std::size_t>(i)];
-      in.fail("parameters[" + std::to_string(i) + "]",
-              "(" + name + ") reaches " + name + " = " + str(domain.contains(lo) ? hi : lo) +
-                  (normal    ? " (its quadrature nodes or mean +- 4.89 std"
-                   : uniform ? " (its support or quadrature nodes"
-                             : " (its quadrature nodes or the quantiles 5e-7, 1 - 5e-7") +
-                  ", with " + rule + ")" + ": the model needs " + str(domain.lower) + " < " + name +
-                  " < " + str(domain.upper));
+      in.fail(field, "(" + name + ") reaches " + name + " = " +
+                         str(domain.contains(reach.lo) ? reach.hi : reach.lo) + " (" + reach.what +
+                         ", with " + rule + "): the model needs " + str(domain.lower) + " < " +
+                         name + " < " + str(domain.upper));
     }
   }
   // An uncertain initial state's family (an empirical sample's) must carry its rule too.
@@ -257,95 +276,163 @@ void checkParameterDomains(const Reader& in, const ddp::ParametricModel& model,
   }
 }
 
+// A distribution's shape parameters (beta a and b, gamma's shape): below 10^-2 nearly all of
+// the mass sits at the ends of the support (a - 1 = -1 in double from 1e-16 on, where the
+// Jacobi and Laguerre families are not defined), beyond 10^4 it is a normal to 1e-2 and its
+// quantiles cost seconds.
+constexpr double kMinShape = 1e-2, kMaxShape = 1e4;
+// The least share of its parent normal's mass a truncated normal's [low, high] must hold: a
+// sliver in the far tail is a point mass that the discretization cannot resolve.
+constexpr double kMinTruncatedMass = 1e-6;
+
+// What a distribution without spread is told (the parameter's or the initial state's words).
+std::string noSpread(const std::string& own) {
+  return own == "state" ? " (no spread: an offset known exactly belongs in x0)"
+                        : " (no spread: a parameter known exactly is no uncertain input; give "
+                          "it the spread of its uncertainty)";
+}
+
+uq::RandomVariable readNormal(const Reader& in, const json& p, const std::string& path,
+                              const std::string& own) {
+  if (in.has(p, "variance") && in.has(p, "std"))
+    in.fail(path, "gives both 'variance' and 'std': give one");
+  const double mean = in.number(p, "mean", path + ".mean", -1e300, 1e300);
+  const char* key = in.has(p, "variance") ? "variance" : "std";
+  if (!in.has(p, "variance") && !in.has(p, "std"))
+    in.fail(path, "is normal: give 'variance' or 'std'");
+  const double value = in.number(p, key, path + "." + key, 0.0, 1e300);
+  if (value == 0.0)
+    in.fail(path + "." + key, "= 0 is out of range: allowed (0, 1e+300]" + noSpread(own));
+  return uq::RandomVariable::normal(mean, key == std::string("std") ? value : std::sqrt(value));
+}
+
+uq::RandomVariable readUniform(const Reader& in, const json& p, const std::string& path,
+                               const std::string& own) {
+  if ((in.has(p, "mean") || in.has(p, "delta")) && (in.has(p, "low") || in.has(p, "high")))
+    in.fail(path, "mixes 'mean'/'delta' with 'low'/'high': give one pair");
+  double low, high;
+  if (in.has(p, "delta") || in.has(p, "mean")) {
+    const double mean = in.number(p, "mean", path + ".mean", -1e300, 1e300);
+    const double delta = in.number(p, "delta", path + ".delta", 0.0, 1e300);
+    low = mean - delta;
+    high = mean + delta;
+    if (!(high > low))
+      in.fail(path + ".delta", "= " + str(delta) + " is out of range: allowed (0, 1e+300]" +
+                                   (delta > 0.0 ? ", and large enough that mean - delta < mean + "
+                                                  "delta in double"
+                                                : "") +
+                                   noSpread(own));
+  } else {
+    low = in.number(p, "low", path + ".low", -1e300, 1e300);
+    high = in.number(p, "high", path + ".high", low, 1e300);
+    if (!(high > low))
+      in.fail(path + ".high", "= " + str(high) + " must be greater than " + path +
+                                  ".low = " + str(low) + noSpread(own));
+  }
+  return uq::RandomVariable::uniform(low, high);
+}
+
+// The share of N(mean, std^2) in [low, high], in full precision in either tail.
+double normalMass(double mean, double std, double low, double high) {
+  const double a = (low - mean) / std, b = (high - mean) / std, r = 1.0 / std::sqrt(2.0);
+  if (a > 0.0) return 0.5 * (std::erfc(a * r) - std::erfc(b * r));
+  if (b < 0.0) return 0.5 * (std::erfc(-b * r) - std::erfc(-a * r));
+  return 1.0 - 0.5 * std::erfc(b * r) - 0.5 * std::erfc(-a * r);
+}
+
+uq::RandomVariable readTruncatedNormal(const Reader& in, const json& p, const std::string& path) {
+  const double mean = in.number(p, "mean", path + ".mean", -1e300, 1e300);
+  const double std = in.number(p, "std", path + ".std", 0.0, 1e300, true);
+  const double low = in.number(p, "low", path + ".low", -1e300, 1e300);
+  const double high = in.number(p, "high", path + ".high", -1e300, 1e300);
+  if (!(high > low))
+    in.fail(path + ".high",
+            "= " + str(high) + " must be greater than " + path + ".low = " + str(low));
+  const double mass = normalMass(mean, std, low, high);
+  if (!(mass >= kMinTruncatedMass))
+    in.fail(path, "(truncated_normal): [low, high] = [" + str(low) + ", " + str(high) + "] holds " +
+                      str(mass) + " of the parent normal's mass (mean " + str(mean) + ", std " +
+                      str(std) + "): at least " + str(kMinTruncatedMass) +
+                      " is needed (an interval in the far tail is a point mass the "
+                      "discretization cannot resolve: move mean and std to it)");
+  return uq::RandomVariable::truncatedNormal(mean, std, low, high);
+}
+
+// The distributions beyond normal and uniform: their defining numbers, each checked against its
+// range by the reader (the message names the field and its exact value); the library's
+// constructor checks the relations between them.
+uq::RandomVariable readOtherDistribution(const Reader& in, const json& p, const std::string& path,
+                                         const std::string& dist) {
+  const auto number = [&](const char* key, double lo = -1e300, double hi = 1e300,
+                          bool loOpen = false) {
+    return in.number(p, key, path + "." + key, lo, hi, loOpen);
+  };
+  if (dist == "lognormal") {
+    const double mu = number("mu");
+    return uq::RandomVariable::lognormal(mu, number("sigma", 0.0, 2.0, true));
+  } else if (dist == "truncated_normal") {
+    return readTruncatedNormal(in, p, path);
+  } else if (dist == "triangular") {
+    const double low = number("low"), mode = number("mode");
+    return uq::RandomVariable::triangular(low, mode, number("high"));
+  } else if (dist == "weibull") {
+    const double shape = number("shape", 0.5, 50.0);
+    return uq::RandomVariable::weibull(shape, number("scale", 0.0, 1e300, true));
+  } else if (dist == "beta") {
+    const double a = number("a", kMinShape, kMaxShape), b = number("b", kMinShape, kMaxShape);
+    const double low = number("low");
+    return uq::RandomVariable::beta(a, b, low, number("high"));
+  } else if (dist == "gamma") {
+    const double shape = number("shape", kMinShape, kMaxShape);
+    return uq::RandomVariable::gamma(shape, number("scale", 0.0, 1e300, true));
+  }
+  // empirical
+  const json& values = p.contains("samples") ? p["samples"] : json();
+  if (!values.is_array() || values.size() < 2 || values.size() > 1000000)
+    in.fail(path + ".samples", "must be an array of 2 .. 10^6 numbers");
+  std::vector<double> samples;
+  for (std::size_t k = 0; k < values.size(); ++k) {
+    if (!values[k].is_number())
+      in.fail(path + ".samples[" + std::to_string(k) + "]", "must be a number");
+    samples.push_back(values[k].get<double>());
+  }
+  return uq::RandomVariable::empirical(std::move(samples));
+}
+
 // The distribution of a parameter or an initial-state offset: the object p at `path`, which may
 // hold `own` keys (its name or state) besides the distribution's.
 uq::RandomVariable readDistribution(const Reader& in, const json& p, const std::string& path,
                                     const std::string& own) {
-  const auto keys = [&](std::vector<std::string> list) {
-    list.insert(list.begin(), own);
-    return list;
-  };
+  static const std::map<std::string, std::vector<std::string>> kKeys = {
+      {"normal", {"mean", "variance", "std"}},
+      {"uniform", {"low", "high", "mean", "delta"}},
+      {"lognormal", {"mu", "sigma"}},
+      {"truncated_normal", {"mean", "std", "low", "high"}},
+      {"triangular", {"low", "mode", "high"}},
+      {"weibull", {"shape", "scale"}},
+      {"beta", {"a", "b", "low", "high"}},
+      {"gamma", {"shape", "scale"}},
+      {"empirical", {"samples"}}};
   const std::string dist = in.text(p, "distribution", path + ".distribution");
-  if (dist == "normal") {
-    in.onlyKeys(p, path, keys({"distribution", "mean", "variance", "std"}));
-    if (in.has(p, "variance") && in.has(p, "std"))
-      in.fail(path, "gives both 'variance' and 'std': give one");
-    const double mean = in.number(p, "mean", path + ".mean", -1e300, 1e300);
-    double std = 0;
-    if (in.has(p, "variance"))
-      std = std::sqrt(in.number(p, "variance", path + ".variance", 0.0, 1e300));
-    else if (in.has(p, "std"))
-      std = in.number(p, "std", path + ".std", 0.0, 1e300);
-    else
-      in.fail(path, "is normal: give 'variance' or 'std'");
-    return uq::RandomVariable::normal(mean, std);
-  } else if (dist == "uniform") {
-    in.onlyKeys(p, path, keys({"distribution", "low", "high", "mean", "delta"}));
-    if ((in.has(p, "mean") || in.has(p, "delta")) && (in.has(p, "low") || in.has(p, "high")))
-      in.fail(path, "mixes 'mean'/'delta' with 'low'/'high': give one pair");
-    double low, high;
-    if (in.has(p, "delta") || in.has(p, "mean")) {
-      const double mean = in.number(p, "mean", path + ".mean", -1e300, 1e300);
-      const double delta = in.number(p, "delta", path + ".delta", 0.0, 1e300);
-      low = mean - delta;
-      high = mean + delta;
-    } else {
-      low = in.number(p, "low", path + ".low", -1e300, 1e300);
-      high = in.number(p, "high", path + ".high", low, 1e300);
-    }
-    return uq::RandomVariable::uniform(low, high);
-  } else {
-    // The other distributions: their defining numbers, the library's constructor checks the
-    // ranges (its message names the number and the range).
-    const auto number = [&](const char* key, double lo = -1e300, double hi = 1e300) {
-      return in.number(p, key, path + "." + key, lo, hi);
-    };
-    try {
-      if (dist == "lognormal") {
-        in.onlyKeys(p, path, keys({"distribution", "mu", "sigma"}));
-        return uq::RandomVariable::lognormal(number("mu"), number("sigma"));
-      } else if (dist == "truncated_normal") {
-        in.onlyKeys(p, path, keys({"distribution", "mean", "std", "low", "high"}));
-        return uq::RandomVariable::truncatedNormal(number("mean"), number("std"), number("low"),
-                                                   number("high"));
-      } else if (dist == "triangular") {
-        in.onlyKeys(p, path, keys({"distribution", "low", "mode", "high"}));
-        return uq::RandomVariable::triangular(number("low"), number("mode"), number("high"));
-      } else if (dist == "weibull") {
-        in.onlyKeys(p, path, keys({"distribution", "shape", "scale"}));
-        return uq::RandomVariable::weibull(number("shape"), number("scale"));
-      } else if (dist == "beta") {
-        in.onlyKeys(p, path, keys({"distribution", "a", "b", "low", "high"}));
-        return uq::RandomVariable::beta(number("a"), number("b"), number("low"), number("high"));
-      } else if (dist == "gamma") {
-        in.onlyKeys(p, path, keys({"distribution", "shape", "scale"}));
-        // Beyond a shape of 10^4 a gamma is a normal to 1e-2 and its quantiles cost seconds.
-        return uq::RandomVariable::gamma(number("shape", 0.0, 1e4), number("scale"));
-      } else if (dist == "empirical") {
-        in.onlyKeys(p, path, keys({"distribution", "samples"}));
-        const json& values = p.contains("samples") ? p["samples"] : json();
-        if (!values.is_array() || values.size() < 2 || values.size() > 1000000)
-          in.fail(path + ".samples", "must be an array of 2 .. 10^6 numbers");
-        std::vector<double> samples;
-        for (std::size_t k = 0; k < values.size(); ++k) {
-          if (!values[k].is_number())
-            in.fail(path + ".samples[" + std::to_string(k) + "]", "must be a number");
-          samples.push_back(values[k].get<double>());
-        }
-        return uq::RandomVariable::empirical(std::move(samples));
-      } else {
-        in.fail(path + ".distribution",
-                "is '" + dist +
-                    "': allowed normal, uniform, lognormal, truncated_normal, triangular, "
-                    "weibull, beta, gamma, empirical");
-      }
-    } catch (const UsageError&) {
-      throw;  // a field's own message
-    } catch (const std::invalid_argument& e) {
-      in.fail(path, std::string("(") + dist + "): " + e.what());
-    } catch (const std::exception& e) {
-      in.fail(path, std::string("(") + dist + "): cannot be computed in double: " + e.what());
-    }
+  const auto keys = kKeys.find(dist);
+  if (keys == kKeys.end())
+    in.fail(path + ".distribution",
+            "is " + inQuotes(dist) +
+                ": allowed normal, uniform, lognormal, truncated_normal, triangular, weibull, "
+                "beta, gamma, empirical");
+  std::vector<std::string> allowed{own, "distribution"};
+  allowed.insert(allowed.end(), keys->second.begin(), keys->second.end());
+  in.onlyKeys(p, path, allowed);
+  if (dist == "normal") return readNormal(in, p, path, own);
+  if (dist == "uniform") return readUniform(in, p, path, own);
+  try {
+    return readOtherDistribution(in, p, path, dist);
+  } catch (const UsageError&) {
+    throw;  // a field's own message
+  } catch (const std::invalid_argument& e) {
+    in.fail(path, std::string("(") + dist + "): " + e.what());
+  } catch (const std::exception& e) {
+    in.fail(path, std::string("(") + dist + "): cannot be computed in double: " + e.what());
   }
 }
 
@@ -364,7 +451,7 @@ void parseParameters(const Reader& in, const json& root, const ddp::ParametricMo
     const std::string name = in.text(p, "name", path + ".name");
     if (name != names[static_cast<std::size_t>(i)])
       in.fail(path + ".name",
-              "is '" + name + "', expected '" + names[static_cast<std::size_t>(i)] + "'");
+              "is " + inQuotes(name) + ", expected '" + names[static_cast<std::size_t>(i)] + "'");
     s.parameters.push_back(readDistribution(in, p, path, "name"));
   }
   // Uncertain initial states: offsets added to x0, one germ each after the parameters'.
@@ -380,7 +467,7 @@ void parseParameters(const Reader& in, const json& root, const ddp::ParametricMo
       const std::string name = in.text(p, "state", path + ".state");
       const auto it = std::find(stateNames.begin(), stateNames.end(), name);
       if (it == stateNames.end())
-        in.fail(path + ".state", "is '" + name + "': " + allowedList(stateNames));
+        in.fail(path + ".state", "is " + inQuotes(name) + ": " + allowedList(stateNames));
       const int index = static_cast<int>(it - stateNames.begin());
       for (const ddp::UncertainInitialState& other : s.initialStates)
         if (other.stateIndex == index) in.fail(path + ".state", "'" + name + "' is given twice");
@@ -494,7 +581,8 @@ void parseStateBounds(const Reader& in, const json& root, const ddp::ParametricM
                           std::string(s.initialStates.empty()
                                           ? ""
                                           : " + the mean of initial_state_uncertainty") +
-                          " (" + name + " = " + str(start) + ")");
+                          " (" + name + " = " + str(start) + ", outside [" + str(bound.lower) +
+                          ", " + str(bound.upper) + "])");
       for (std::size_t c = 0; c < s.stateBounds.size(); ++c)
         if (s.stateBounds[c].state == bound.state)
           in.fail(path + ".state", "'" + name + "' is bounded twice (also state_bounds[" +
@@ -659,7 +747,7 @@ bool parseMethodVariant(const Reader& in, const json& root, apps::ExperimentSpec
   if (!in.has(root, "method_variant")) return false;
   s.methodVariant = in.text(root, "method_variant", "method_variant");
   if (s.methodVariant != "gpcddp" && s.methodVariant != "paper")
-    in.fail("method_variant", "is '" + s.methodVariant + "': allowed gpcddp, paper");
+    in.fail("method_variant", "is " + inQuotes(s.methodVariant) + ": allowed gpcddp, paper");
   return s.methodVariant == "paper";
 }
 
@@ -683,6 +771,26 @@ void applyPaperScaling(apps::ExperimentSpec& s) {
   s.scalingOptions.reuseTolerance = 0.0;
   s.scalingOptions.varianceFloor = 0.0;
   s.scalingRelaxation = 1.0;
+}
+
+// A guide whose planning grid has too many cells: by the field that makes it so (a clearance
+// pads the grid on every side, so 1000 m exceed the grid at any resolution the layout allows).
+[[noreturn]] void refuseGuideGrid(const Reader& in, const apps::ExperimentSpec& s,
+                                  const std::string& why) {
+  const mpc::GuidePathSettings& g = s.guideSettings;
+  mpc::GuidePathSettings bare = g;
+  bare.clearance = 0.0;
+  const Eigen::VectorXd start = s.positionOf(s.x0), goal = s.positionOf(s.goal);
+  const double cells = mpc::GuidePath::gridCells(start, goal, s.obstacles, g);
+  if (g.clearance > 0.0 &&
+      mpc::GuidePath::gridCells(start, goal, s.obstacles, bare) <= double(g.maxCells))
+    in.fail("guide.clearance",
+            "= " + str(g.clearance) + " pads the planning grid by " + str(g.clearance) +
+                " m on every side: at guide.resolution = " + str(g.resolution) + " it would have " +
+                str(cells) + " cells, more than the " + std::to_string(g.maxCells) +
+                " allowed (a smaller clearance fits)");
+  in.fail("guide.resolution",
+          "= " + str(g.resolution) + " is too fine for this layout (" + why + ")");
 }
 
 // The guide path is part of the default gPC MPC: it changes a cycle's target only where the
@@ -730,9 +838,7 @@ void parseGuide(const Reader& in, const json& root, apps::ExperimentSpec& s, boo
     for (;;) try {
         return apps::makeGuidePath(s);
       } catch (const std::invalid_argument& e) {
-        if (given || s.guideSettings.resolution > 1e6)
-          in.fail("guide.resolution",
-                  std::string("is too fine for this layout (") + e.what() + ")");
+        if (given || s.guideSettings.resolution > 1e6) refuseGuideGrid(in, s, e.what());
         s.guideSettings.resolution *= 2.0;
       }
   };
@@ -767,71 +873,207 @@ void requireReachableWithinHorizon(const Reader& in, const apps::ExperimentSpec&
       guide ? guide->length() : (s.positionOf(s.goal) - s.positionOf(s.meanInitialState())).norm();
   const double time = s.horizon * s.dt;
   if (way > top * time)
-    in.fail("N", "= " + std::to_string(s.horizon) + " knots (" + str(time) +
-                     " s) is too short to reach x_goal: the way there is " + str(way) +
-                     " m long and the model's top speed within control_bounds is " + str(top) +
-                     " m/s at the mean parameters (at least " +
-                     std::to_string(static_cast<long>(std::ceil(way / (top * s.dt)))) +
-                     " knots are needed)");
+    in.fail("x_goal", "is out of reach within N = " + std::to_string(s.horizon) + " knots (" +
+                          str(time) + " s) at the model's limits: the way there is " + str(way) +
+                          " m long and the model's top speed within control_bounds is " + str(top) +
+                          " m/s at the mean parameters, " + str(top * time) +
+                          " m in N dt (N must be at least " +
+                          std::to_string(static_cast<long>(std::ceil(way / (top * s.dt)))) +
+                          " knots)");
 }
 
-// A parser callback that refuses a key given twice in one object (nlohmann keeps the last one
-// silently), naming it by its path of keys.
-json::parser_callback_t duplicateKeyGuard(const std::string& origin) {
-  struct Level {
-    std::set<std::string> keys;
-    std::string name;  // the key that opened this object ("" for the root or an array element)
-  };
-  auto levels = std::make_shared<std::vector<Level>>();
-  auto lastKey = std::make_shared<std::string>();
-  return [=](int, json::parse_event_t event, json& parsed) {
+// The planners narrow each bound by their constraint tolerance or margin
+// (ddp::tightenedStateBounds) and grow the obstacles by it: every bound must be wider than twice
+// it, and the start inside every narrowed bound and outside every grown obstacle, the goal
+// outside every grown obstacle.
+void checkAgainstMargins(const Reader& in, const apps::ExperimentSpec& s) {
+  const double tolerance = std::max(s.openLoopSolver.constraintTolerance, s.mpcMargin());
+  for (std::size_t b = 0; b < s.stateBounds.size(); ++b)
+    if (!(s.stateBounds[b].upper - s.stateBounds[b].lower > 2.0 * tolerance))
+      in.fail("state_bounds[" + std::to_string(b) + "]",
+              "must be wider than twice the solvers' constraint tolerance or margin " +
+                  str(tolerance) + " (upper - lower > " + str(2.0 * tolerance) + ")");
+  // Start and goal outside the grown obstacles. With uncertain initial states, the mean start
+  // (draws inside an obstacle count as collisions).
+  const Eigen::VectorXd start = s.positionOf(s.meanInitialState()), goal = s.positionOf(s.goal);
+  const std::string startName = s.initialStates.empty()
+                                    ? "the start x0"
+                                    : "the mean start x0 + the mean of initial_state_uncertainty";
+  // The start must satisfy the narrowed bounds as it must lie outside the grown obstacles: a
+  // quadrotor started tilted past them begins in violation of its chance constraints.
+  for (std::size_t b = 0; b < s.stateBounds.size(); ++b) {
+    const ddp::StateBound& bound = s.stateBounds[b];
+    const double lo = bound.lower + tolerance, hi = bound.upper - tolerance;
+    const double x = s.meanInitialState()[bound.state];
+    if (x < lo || x > hi)
+      in.fail("state_bounds[" + std::to_string(b) + "]",
+              "narrowed by the solvers' constraint tolerance or margin " + str(tolerance) +
+                  " to [" + str(lo) + ", " + str(hi) + "] excludes " + startName + " (" +
+                  s.model->stateNames()[static_cast<std::size_t>(bound.state)] + " = " + str(x) +
+                  ")");
+  }
+  for (std::size_t o = 0; o < s.obstacles.size(); ++o) {
+    const double grown = s.obstacles[o].radius + tolerance;
+    const std::string path = "obstacles[" + std::to_string(o) + "]";
+    if ((start - s.obstacles[o].center).norm() <= grown)
+      in.fail(path, "grown by the solvers' constraint tolerance or margin " + str(tolerance) +
+                        " (radius " + str(grown) + ") contains " + startName);
+    if ((goal - s.obstacles[o].center).norm() <= grown)
+      in.fail(path, "grown by the solvers' constraint tolerance or margin " + str(tolerance) +
+                        " (radius " + str(grown) + ") contains the goal x_goal");
+  }
+}
+
+void parseScaling(const Reader& in, const json& root, apps::ExperimentSpec& s, bool paper) {
+  if (!in.has(root, "scaling")) return;
+  const json& sp = root["scaling"];
+  in.onlyKeys(sp, "scaling",
+              {"source", "samples", "sampling", "randomizations", "reuse_tolerance",
+               "variance_floor", "relaxation", "open_loop_samples"});
+  s.scaling = in.choice(sp, "source", "scaling.source",
+                        {scalingSourceName(apps::ScalingSource::Gaussian),
+                         scalingSourceName(apps::ScalingSource::MonteCarlo)}) == 0
+                  ? apps::ScalingSource::Gaussian
+                  : apps::ScalingSource::MonteCarlo;
+  montecarlo::MonteCarloScalingOptions& o = s.scalingOptions;
+  if (in.has(sp, "sampling"))
+    o.sampling = in.choice(sp, "sampling", "scaling.sampling",
+                           {germSamplingName(montecarlo::GermSampling::ScrambledSobol),
+                            germSamplingName(montecarlo::GermSampling::Random)}) == 0
+                     ? montecarlo::GermSampling::ScrambledSobol
+                     : montecarlo::GermSampling::Random;
+  if (in.has(sp, "samples")) o.samples = in.integer(sp, "samples", "scaling.samples", 100, 1000000);
+  if (in.has(sp, "randomizations"))
+    o.randomizations =
+        static_cast<int>(in.integer(sp, "randomizations", "scaling.randomizations", 2, 1024));
+  if (in.has(sp, "reuse_tolerance"))
+    o.reuseTolerance = in.number(sp, "reuse_tolerance", "scaling.reuse_tolerance", 0.0, 0.1);
+  if (in.has(sp, "relaxation"))
+    s.scalingRelaxation = in.number(sp, "relaxation", "scaling.relaxation", 0.0, 1.0, true);
+  if (in.has(sp, "variance_floor"))
+    o.varianceFloor = in.number(sp, "variance_floor", "scaling.variance_floor", 0.0, 1.0);
+  if (in.has(sp, "open_loop_samples"))
+    s.openLoopScalingSamples =
+        in.integer(sp, "open_loop_samples", "scaling.open_loop_samples", 100, 1000000);
+  if (paper) applyPaperScaling(s);
+  if (o.sampling == montecarlo::GermSampling::ScrambledSobol) {
+    // Each randomization is a whole Sobol' net: samples / randomizations rounds up to a power
+    // of two (at least 16); the file records the count used.
+    auto whole = [&](long samples) {
+      long m = 16;
+      while (m * o.randomizations < samples) m *= 2;
+      return m * o.randomizations;
+    };
+    o.samples = whole(o.samples);
+    if (s.openLoopScalingSamples > 0) s.openLoopScalingSamples = whole(s.openLoopScalingSamples);
+  }
+}
+
+// Where the parser is in the document: the path of keys and array indices of the value being
+// read (e.g. "obstacles[1].center[0]"), for the messages of a key given twice (nlohmann keeps
+// the last one silently) and of a number beyond double (the parser names only its text).
+class ParsePosition {
+ public:
+  explicit ParsePosition(std::string origin) : origin_(std::move(origin)) {}
+
+  std::string path() const {
+    std::string out;
+    for (const Frame& f : frames_) {
+      if (f.array)
+        out += "[" + std::to_string(f.elements) + "]";
+      else if (!f.key.empty())
+        out += (out.empty() ? "" : ".") + excerpt(f.key);
+    }
+    return out;
+  }
+
+  // The parser callback's work: refuses a key given twice in one object.
+  void onEvent(json::parse_event_t event, const json& parsed) {
     switch (event) {
       case json::parse_event_t::object_start:
-        levels->push_back({{}, *lastKey});
-        lastKey->clear();
+      case json::parse_event_t::array_start:
+        frames_.push_back({event == json::parse_event_t::array_start, {}, {}, 0});
         break;
       case json::parse_event_t::object_end:
-        // The next element of an enclosing array is named like this one.
-        if (!levels->empty()) {
-          *lastKey = levels->back().name;
-          levels->pop_back();
-        }
-        break;
-      case json::parse_event_t::array_start:
-        if (!lastKey->empty()) *lastKey += "[]";
-        break;
       case json::parse_event_t::array_end:
-        lastKey->clear();
+        if (!frames_.empty()) frames_.pop_back();
+        endOfValue();
         break;
-      case json::parse_event_t::key: {
-        const std::string key = parsed.get<std::string>();
-        if (!levels->empty() && !levels->back().keys.insert(key).second) {
-          std::string path;
-          for (const Level& l : *levels)
-            if (!l.name.empty()) path += l.name + ".";
-          throw UsageError(origin + ": field '" + path + key + "' is given twice");
+      case json::parse_event_t::key:
+        if (!frames_.empty()) {
+          Frame& f = frames_.back();
+          f.key = parsed.get<std::string>();
+          if (!f.keys.insert(f.key).second)
+            throw UsageError(origin_ + ": field '" + path() + "' is given twice");
         }
-        *lastKey = key;
         break;
-      }
       case json::parse_event_t::value:
+        endOfValue();
         break;
     }
-    return true;
+  }
+
+ private:
+  struct Frame {
+    bool array;
+    std::set<std::string> keys;  // an object's keys so far
+    std::string key;             // an object's current key
+    long elements;               // an array's complete elements so far: the current one's index
   };
+  void endOfValue() {
+    if (!frames_.empty() && frames_.back().array) ++frames_.back().elements;
+  }
+
+  std::string origin_;
+  std::vector<Frame> frames_;
+};
+
+// The text of the number nlohmann's overflow message quotes ("number overflow parsing '1e400'").
+std::string overflowingNumber(const std::string& message) {
+  const std::string marker = "parsing '";
+  const auto from = message.find(marker);
+  if (from == std::string::npos) return "";
+  const auto begin = from + marker.size(), to = message.find('\'', begin);
+  return message.substr(begin, to == std::string::npos ? std::string::npos : to - begin);
+}
+
+// A NUL byte ends nlohmann's input silently (what follows it was ignored): a scenario file is
+// text, so any NUL is refused, by its line and column.
+void refuseNulBytes(const std::string& text, const std::string& origin) {
+  const auto at = text.find('\0');
+  if (at == std::string::npos) return;
+  const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<long>(at), '\n');
+  const auto lineStart = text.rfind('\n', at);
+  const auto column = at - (lineStart == std::string::npos ? 0 : lineStart + 1) + 1;
+  throw UsageError(origin + ": not valid JSON (a NUL byte at line " + std::to_string(line) +
+                   ", column " + std::to_string(column) + ": a scenario file is text)");
+}
+
+json parseJson(const std::string& text, const std::string& origin) {
+  refuseNulBytes(text, origin);
+  auto position = std::make_shared<ParsePosition>(origin);
+  try {
+    return json::parse(text, [position](int, json::parse_event_t event, json& parsed) {
+      position->onEvent(event, parsed);
+      return true;
+    });
+  } catch (const json::out_of_range& e) {
+    // A number beyond double (e.g. 1e400: JSON has no inf), by the field it was given for.
+    if (e.id == 406)
+      throw UsageError(origin + ": field '" + position->path() +
+                       "' = " + excerpt(overflowingNumber(e.what())) +
+                       " is beyond the range of double (|x| < 1.8e308)");
+    throw UsageError(origin + ": not valid JSON (" + excerpt(e.what(), 200) + ")");
+  } catch (const json::exception& e) {
+    throw UsageError(origin + ": not valid JSON (" + excerpt(e.what(), 200) + ")");
+  }
 }
 
 }  // namespace
 
 Scenario parseScenario(const std::string& textIn, const std::string& expectedModel,
                        const std::string& origin) {
-  json root;
-  try {
-    root = json::parse(textIn, duplicateKeyGuard(origin));
-  } catch (const json::exception& e) {
-    // parse_error, and out_of_range for numbers beyond double (e.g. 1e999: no inf in JSON).
-    throw UsageError(origin + ": not valid JSON (" + std::string(e.what()) + ")");
-  }
+  const json root = parseJson(textIn, origin);
   Reader in(origin);
   if (!root.is_object()) in.fail("(root)", "must be a JSON object");
   // "layout": the stress-suite generator's provenance record (seed, index, guide length), read
@@ -869,7 +1111,7 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
   apps::ExperimentSpec& s = sc.spec;
   s.modelName = in.text(root, "model", "model");
   if (!expectedModel.empty() && s.modelName != expectedModel)
-    in.fail("model", "is '" + s.modelName + "': this program runs '" + expectedModel + "'");
+    in.fail("model", "is " + inQuotes(s.modelName) + ": this program runs '" + expectedModel + "'");
   s.dt = in.number(root, "dt", "dt", 0.0, 1.0, true);
   s.horizon = in.integer(root, "N", "N", 1, 100000);
   s.predictionHorizon = in.integer(root, "H", "H", 1, s.horizon);
@@ -881,7 +1123,7 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
     std::string allowed;
     for (const std::string& name : registeredModelNames())
       allowed += (allowed.empty() ? "" : ", ") + name;
-    in.fail("model", "'" + s.modelName + "' is unknown: allowed " + allowed);
+    in.fail("model", inQuotes(s.modelName) + " is unknown: allowed " + allowed);
   }
   std::shared_ptr<const ddp::ParametricModel> model;
   try {
@@ -923,74 +1165,8 @@ Scenario parseScenario(const std::string& textIn, const std::string& expectedMod
   parseChanceConstraint(in, root, s);
   const bool paper = parseMethodVariant(in, root, s);
   if (paper) applyPaperSolver(s);
-  // The planners narrow each bound by their constraint tolerance or margin
-  // (ddp::tightenedStateBounds).
-  const double tolerance = std::max(s.openLoopSolver.constraintTolerance, s.mpcMargin());
-  for (std::size_t b = 0; b < s.stateBounds.size(); ++b)
-    if (!(s.stateBounds[b].upper - s.stateBounds[b].lower > 2.0 * tolerance))
-      in.fail("state_bounds[" + std::to_string(b) + "]",
-              "must be wider than twice the solvers' constraint tolerance or margin " +
-                  str(tolerance) + " (upper - lower > " + str(2.0 * tolerance) + ")");
-  // ... and grow the obstacles by it: start and goal must stay outside the grown spheres too.
-  // With uncertain initial states, the mean start (draws inside an obstacle count as collisions).
-  const Eigen::VectorXd start = s.positionOf(s.meanInitialState()), goal = s.positionOf(s.goal);
-  const std::string startName = s.initialStates.empty()
-                                    ? "the start x0"
-                                    : "the mean start x0 + the mean of initial_state_uncertainty";
-  for (std::size_t o = 0; o < s.obstacles.size(); ++o) {
-    const double grown = s.obstacles[o].radius + tolerance;
-    const std::string path = "obstacles[" + std::to_string(o) + "]";
-    if ((start - s.obstacles[o].center).norm() <= grown)
-      in.fail(path, "grown by the solvers' constraint tolerance or margin " + str(tolerance) +
-                        " (radius " + str(grown) + ") contains " + startName);
-    if ((goal - s.obstacles[o].center).norm() <= grown)
-      in.fail(path, "grown by the solvers' constraint tolerance or margin " + str(tolerance) +
-                        " (radius " + str(grown) + ") contains the goal x_goal");
-  }
-  if (in.has(root, "scaling")) {
-    const json& sp = root["scaling"];
-    in.onlyKeys(sp, "scaling",
-                {"source", "samples", "sampling", "randomizations", "reuse_tolerance",
-                 "variance_floor", "relaxation", "open_loop_samples"});
-    s.scaling = in.choice(sp, "source", "scaling.source",
-                          {scalingSourceName(apps::ScalingSource::Gaussian),
-                           scalingSourceName(apps::ScalingSource::MonteCarlo)}) == 0
-                    ? apps::ScalingSource::Gaussian
-                    : apps::ScalingSource::MonteCarlo;
-    montecarlo::MonteCarloScalingOptions& o = s.scalingOptions;
-    if (in.has(sp, "sampling"))
-      o.sampling = in.choice(sp, "sampling", "scaling.sampling",
-                             {germSamplingName(montecarlo::GermSampling::ScrambledSobol),
-                              germSamplingName(montecarlo::GermSampling::Random)}) == 0
-                       ? montecarlo::GermSampling::ScrambledSobol
-                       : montecarlo::GermSampling::Random;
-    if (in.has(sp, "samples"))
-      o.samples = in.integer(sp, "samples", "scaling.samples", 100, 1000000);
-    if (in.has(sp, "randomizations"))
-      o.randomizations =
-          static_cast<int>(in.integer(sp, "randomizations", "scaling.randomizations", 2, 1024));
-    if (in.has(sp, "reuse_tolerance"))
-      o.reuseTolerance = in.number(sp, "reuse_tolerance", "scaling.reuse_tolerance", 0.0, 0.1);
-    if (in.has(sp, "relaxation"))
-      s.scalingRelaxation = in.number(sp, "relaxation", "scaling.relaxation", 0.0, 1.0, true);
-    if (in.has(sp, "variance_floor"))
-      o.varianceFloor = in.number(sp, "variance_floor", "scaling.variance_floor", 0.0, 1.0);
-    if (in.has(sp, "open_loop_samples"))
-      s.openLoopScalingSamples =
-          in.integer(sp, "open_loop_samples", "scaling.open_loop_samples", 100, 1000000);
-    if (paper) applyPaperScaling(s);
-    if (o.sampling == montecarlo::GermSampling::ScrambledSobol) {
-      // Each randomization is a whole Sobol' net: samples / randomizations rounds up to a power
-      // of two (at least 16); the file records the count used.
-      auto whole = [&](long samples) {
-        long m = 16;
-        while (m * o.randomizations < samples) m *= 2;
-        return m * o.randomizations;
-      };
-      o.samples = whole(o.samples);
-      if (s.openLoopScalingSamples > 0) s.openLoopScalingSamples = whole(s.openLoopScalingSamples);
-    }
-  }
+  checkAgainstMargins(in, s);
+  parseScaling(in, root, s, paper);
   if (paper) applyPaperScaling(s);  // also without a scaling section
   s.measurementNoiseStd =
       in.has(root, "measurement_noise_std")

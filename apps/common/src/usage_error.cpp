@@ -42,6 +42,51 @@ void requireWritableOutput(const std::string& option, const std::filesystem::pat
   }
 }
 
+namespace {
+
+// The code point of a valid UTF-8 sequence of 2 or 3 bytes (0 for longer ones: none reorders).
+unsigned decode(const unsigned char* s, std::size_t len) {
+  if (len == 2) return ((s[0] & 0x1fu) << 6) | (s[1] & 0x3fu);
+  if (len == 3) return ((s[0] & 0x0fu) << 12) | ((s[1] & 0x3fu) << 6) | (s[2] & 0x3fu);
+  return 0;
+}
+
+// The bidirectional formatting characters (a U+202E in a message shows the rest reversed) and
+// the line and paragraph separators.
+bool reordersText(unsigned cp) {
+  return cp == 0x061c || cp == 0x200e || cp == 0x200f || (cp >= 0x2028 && cp <= 0x202e) ||
+         (cp >= 0x2066 && cp <= 0x2069);
+}
+
+// The first bytes of the text up to `limit`, not cutting a UTF-8 sequence.
+std::string head(const std::string& text, std::size_t limit) {
+  std::size_t cut = limit;
+  while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xc0) == 0x80) --cut;
+  return text.substr(0, cut);
+}
+
+}  // namespace
+
+std::string excerpt(const std::string& text, std::size_t limit) {
+  if (text.size() <= limit) return text;
+  return head(text, limit) + "... (" + std::to_string(text.size()) + " bytes)";
+}
+
+std::string inQuotes(const std::string& text) {
+  constexpr std::size_t kLimit = 64;
+  if (text.size() <= kLimit) return "'" + text + "'";
+  return "'" + head(text, kLimit) + "...' (" + std::to_string(text.size()) + " bytes)";
+}
+
+void requireNotInput(const std::string& option, const std::filesystem::path& path,
+                     const std::string& inputOption, const std::filesystem::path& input) {
+  std::error_code error;
+  if (std::filesystem::exists(path, error) && std::filesystem::exists(input, error) &&
+      std::filesystem::equivalent(path, input, error))
+    throw UsageError(option + " '" + path.string() + "' is the file " + inputOption + " '" +
+                     input.string() + "' reads: give the output another name");
+}
+
 std::string printable(const std::string& text) {
   // Valid UTF-8 passes; any other byte, and control characters but tab, become \xNN.
   std::string out;
@@ -79,6 +124,13 @@ std::string printable(const std::string& text) {
     if (!valid || c1 || (len == 1 && (c < 0x20 || c == 0x7f))) {
       hex(c);
       ++i;
+      continue;
+    }
+    if (valid && len >= 2 && reordersText(decode(s + i, len))) {
+      char code[16];
+      std::snprintf(code, sizeof code, "\\u%04x", decode(s + i, len));
+      out += code;
+      i += len;
       continue;
     }
     out.append(text, i, len);

@@ -1,6 +1,8 @@
 // The backward pass of control-limited DDP (Tassa, Mansard & Todorov 2014): the Gauss–Newton
 // expansion of Q at every knot, the box QP for the feedforward, the feedback gain on the free
 // subspace, and the value function's update (Tassa 2012 form, valid for any gains).
+#include <limits>
+
 #include "solver_workspace.hpp"
 
 namespace gpcddp::ddp {
@@ -60,6 +62,11 @@ bool ConstrainedDdpSolver::backwardPass(bool secondOrder) {
     // Feedforward: the box QP on the control's deviation, warm-started from the last one.
     w.lowerDu = p.controlLower - w.U.col(k);
     w.upperDu = p.controlUpper - w.U.col(k);
+    if (w.tangentCone)  // only the bounds a control sits on hold, and only from it outwards
+      for (int i = 0; i < w.m; ++i) {
+        w.lowerDu[i] = w.lowerDu[i] >= 0.0 ? 0.0 : -std::numeric_limits<double>::infinity();
+        w.upperDu[i] = w.upperDu[i] <= 0.0 ? 0.0 : std::numeric_limits<double>::infinity();
+      }
     w.du = w.feedforward.col(k);
     const BoxQpResult qp = w.qp.solve(w.QuuReg, w.Qu, w.lowerDu, w.upperDu, w.du);
     if (qp.status == BoxQpResult::Status::HessianNotPositiveDefinite || !w.du.allFinite()) {

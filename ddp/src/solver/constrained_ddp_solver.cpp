@@ -35,7 +35,7 @@ ConstrainedDdpSolver::Workspace::Workspace(const OptimalControlProblem& p)
     constraintDerivativesCurrent.emplace_back(constraints.size(), 0);
   }
   gains.assign(horizon, MatrixXd::Zero(m, n));
-  feedforward = MatrixXd::Zero(m, horizon);
+  feedforward = savedFeedforward = MatrixXd::Zero(m, horizon);
   Vx = Qx = VectorXd::Zero(n);
   Qu = VectorXd::Zero(m);
   Vxx = Qxx = VxxFx = VxxFxT = KtCoupling = MatrixXd::Zero(n, n);
@@ -157,6 +157,37 @@ bool ConstrainedDdpSolver::backwardPassWithFallback() {
   return backwardPass(false);
 }
 
+bool ConstrainedDdpSolver::regularizedBackwardPass() {
+  Workspace& w = *ws_;
+  bool ok = backwardPassWithFallback();
+  while (!ok && w.regularization < options_.regularizationMax) {
+    increaseRegularization();
+    ok = backwardPassWithFallback();
+  }
+  return ok;
+}
+
+ConstrainedDdpSolver::Confirmation ConstrainedDdpSolver::firstIterateStationary(double tolerance) {
+  Workspace& w = *ws_;
+  // The Newton step on the tangent cone of the box: where the box's own step is cut short by
+  // the bounds (a goal out of reach), its predicted decrease would be as small as the gradient
+  // relative to the huge cost; the cone's is the decrease the model sees if the controls could
+  // move, zero at a first-order point (the projected gradient zero) as the box's is.
+  const double regularization = w.regularization, step = w.regularizationStep;
+  w.savedFeedforward = w.feedforward;
+  w.tangentCone = true;
+  const bool ok = regularizedBackwardPass();
+  w.tangentCone = false;
+  const double predictedDecrease = -(w.expected1 + w.expected2);
+  // The iteration's own backward pass starts from where this one did.
+  w.regularization = regularization;
+  w.regularizationStep = step;
+  w.feedforward = w.savedFeedforward;
+  if (!ok) return Confirmation::NoBackwardPass;
+  return predictedDecrease <= tolerance * w.merit.scale() ? Confirmation::Stationary
+                                                          : Confirmation::NotStationary;
+}
+
 ConstrainedDdpSolver::InnerOutcome ConstrainedDdpSolver::solveSubproblem(const ConstVectorRef& x0,
                                                                          int outer,
                                                                          double tolerance) {
@@ -165,8 +196,13 @@ ConstrainedDdpSolver::InnerOutcome ConstrainedDdpSolver::solveSubproblem(const C
   SolverResult& r = result_;
   int stalledSteps = 0;
   for (int inner = 0;; ++inner) {
-    if (r.stationarity <= tolerance * w.merit.scale())
-      return InnerOutcome::Stationary;
+    // A nominal the solve started from is confirmed by the model.
+    if (r.stationarity <= tolerance * w.merit.scale()) {
+      if (w.stepAccepted) return InnerOutcome::Stationary;
+      const Confirmation c = firstIterateStationary(tolerance);
+      if (c == Confirmation::Stationary) return InnerOutcome::Stationary;
+      if (c == Confirmation::NoBackwardPass) return InnerOutcome::Stalled;
+    }
     if (r.iterations >= o.maxIterations) return InnerOutcome::Budget;
     if (o.maxWallTime > 0.0 &&
         std::chrono::duration<double>(std::chrono::steady_clock::now() - w.start).count() >=
@@ -174,12 +210,7 @@ ConstrainedDdpSolver::InnerOutcome ConstrainedDdpSolver::solveSubproblem(const C
       return InnerOutcome::Budget;
     if (inner >= o.maxInnerIterations) return InnerOutcome::InnerBudget;
     // Backward pass, raising the regularization until Q_uu is positive definite.
-    bool ok = backwardPassWithFallback();
-    while (!ok && w.regularization < o.regularizationMax) {
-      increaseRegularization();
-      ok = backwardPassWithFallback();
-    }
-    if (!ok) return InnerOutcome::Stalled;
+    if (!regularizedBackwardPass()) return InnerOutcome::Stalled;
     ++r.iterations;
     Merit trial;
     const double alpha = lineSearch(x0, trial);
@@ -195,12 +226,12 @@ ConstrainedDdpSolver::InnerOutcome ConstrainedDdpSolver::solveSubproblem(const C
       w.merit = evaluateMerit(false);  // the constraints' constants may have changed
       if (!std::isfinite(w.merit.total()) || !linearize(true))
         return InnerOutcome::NumericalFailure;
+      w.stepAccepted = true;
       rememberAnytime();
       r.stationarity = stationarity();
       decreaseRegularization();
       r.costHistory.push_back(w.merit.cost);
-      stalledSteps =
-          reduction <= o.stallReduction * w.merit.scale() ? stalledSteps + 1 : 0;
+      stalledSteps = reduction <= o.stallReduction * w.merit.scale() ? stalledSteps + 1 : 0;
       info.stepSize = alpha;
     } else {
       increaseRegularization();
@@ -235,6 +266,7 @@ const SolverResult& ConstrainedDdpSolver::solve(const ConstVectorRef& x0,
   }
   w.warmMultipliers = false;
   w.hasAnytime = false;
+  w.stepAccepted = false;
   w.secondOrder = o.secondOrderDynamics && problem_.dynamics->hasHessianProduct();
   w.previousG.setZero();
   w.regularization = o.regularizationInit;
@@ -284,8 +316,11 @@ const SolverResult& ConstrainedDdpSolver::solve(const ConstVectorRef& x0,
     }
     const double violation = maxViolation(false);
     const bool feasible = violation <= o.constraintTolerance;
-    const bool stationary =
-        r.stationarity <= o.stationarityTolerance * w.merit.scale();
+    // The solve's initial nominal, confirmed as in the inner loop (at the final tolerance).
+    const bool stationary = feasible &&
+                            r.stationarity <= o.stationarityTolerance * w.merit.scale() &&
+                            (w.stepAccepted || firstIterateStationary(o.stationarityTolerance) ==
+                                                   Confirmation::Stationary);
     if (feasible && stationary) {
       status = SolverStatus::Converged;
       break;

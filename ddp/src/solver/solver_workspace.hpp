@@ -40,6 +40,13 @@ struct ConstrainedDdpSolver::Workspace {
   MatrixXd anytimeX, anytimeU;
   bool hasAnytime = false;
   Merit merit;  // of the nominal with the current multipliers and penalties
+  // Whether the solve has accepted a step yet: its initial nominal's first-order test is
+  // confirmed by the backward pass's predicted decrease (firstIterateStationary).
+  bool stepAccepted = false;
+  // The backward pass's QP on the tangent cone of the control box (firstIterateStationary), and
+  // what it leaves as the next QP's warm start and regularization.
+  bool tangentCone = false;
+  MatrixXd savedFeedforward;
 
   // Derivatives along the nominal.
   std::vector<std::unique_ptr<DynamicsData>> dynamics;  // knots 0..N-1

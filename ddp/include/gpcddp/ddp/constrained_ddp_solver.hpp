@@ -68,6 +68,9 @@ class ConstrainedDdpSolver {
     double scale() const { return 1.0 + std::abs(cost); }
   };
   enum class InnerOutcome { Stationary, Stalled, InnerBudget, Budget, NumericalFailure };
+  /// The first-order test of an initial nominal, confirmed by the model: see
+  /// firstIterateStationary.
+  enum class Confirmation { Stationary, NotStationary, NoBackwardPass };
 
   // Trajectories and their merit.
   bool rollout(const ConstVectorRef& x0, double alpha, bool closedLoop);
@@ -84,6 +87,16 @@ class ConstrainedDdpSolver {
   /// The backward pass at the current regularization: with the dynamics' second-order terms
   /// where enabled, and where that expansion is not convex in u, by Gauss–Newton.
   bool backwardPassWithFallback();
+  /// backwardPassWithFallback, raising the regularization until it succeeds or reaches its
+  /// maximum (false then).
+  bool regularizedBackwardPass();
+  /// Whether a nominal that no accepted step has reached (the solve's initial one) and whose
+  /// projected gradient passed the test relative to 1 + |cost| is stationary: the test relative
+  /// to the cost is met by any gradient where the cost is huge (a goal 10^4 m away: cost ~ d^2,
+  /// gradient ~ d, and a first iterate "converged" in 0 iterations), so the decrease that a
+  /// backward pass on the tangent cone of the control box predicts for its full step must be
+  /// within the same tolerance of 1 + |cost| too (zero at a first-order point).
+  Confirmation firstIterateStationary(double tolerance);
   double lineSearch(const ConstVectorRef& x0, Merit& trialMerit);
   InnerOutcome solveSubproblem(const ConstVectorRef& x0, int outer, double tolerance);
   /// Returns false when the violated rows' penalties are all at their maximum.

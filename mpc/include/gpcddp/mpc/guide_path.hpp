@@ -46,6 +46,13 @@ class GuidePath {
                                        const std::vector<ddp::BallObstacle>& obstacles,
                                        const GuidePathSettings& settings = {});
 
+  /// The cells of the grid plan() would search (its bounding box of start, goal and obstacles,
+  /// padded by border + clearance, at the resolution), as a double (no overflow): plan() refuses
+  /// more than maxCells.
+  static double gridCells(const Eigen::VectorXd& start, const Eigen::VectorXd& goal,
+                          const std::vector<ddp::BallObstacle>& obstacles,
+                          const GuidePathSettings& settings);
+
   /// A path through the given waypoints (dim x M, M >= 1).
   explicit GuidePath(Eigen::MatrixXd waypoints);
 

@@ -19,8 +19,17 @@ inline constexpr int kUsageExitCode = 2;
 inline constexpr int kStdoutFailedExitCode = 3;
 
 /// The text with every byte that is not valid UTF-8, and every control character (C0, DEL, C1,
-/// tab), written as \xNN: what the programs print of user input (file names, values).
+/// tab), written as \xNN, and the characters that reorder or break a terminal's line (the
+/// bidirectional marks, embeddings, overrides and isolates U+061C, U+200E, U+200F,
+/// U+202A..U+202E, U+2066..U+2069, and U+2028, U+2029) as \uNNNN: what the programs print of
+/// user input (file names, values).
 std::string printable(const std::string& text);
+
+/// At most `limit` bytes of a text the user gave, cut at a character boundary and followed by
+/// "... (<size> bytes)" when cut: a value echoed in a message (a 1 MB name is not printed whole).
+std::string excerpt(const std::string& text, std::size_t limit = 64);
+/// The text in single quotes, cut as excerpt() does at 64 bytes: "'abc...' (1048576 bytes)".
+std::string inQuotes(const std::string& text);
 
 /// Its message is printable() of the one it is given (a NUL in a JSON key cannot cut it short).
 class UsageError : public std::runtime_error {
@@ -31,6 +40,12 @@ class UsageError : public std::runtime_error {
 /// Throws UsageError unless the output path's directory exists and is writable, and the path is
 /// not itself a directory. `option` names the flag (e.g. "--out").
 void requireWritableOutput(const std::string& option, const std::filesystem::path& path);
+
+/// Throws UsageError when the output `path` (of `option`) is the file the program reads as
+/// `inputOption` (the same file under any name: a link, another path): with --overwrite it
+/// would replace the scenario with its own result.
+void requireNotInput(const std::string& option, const std::filesystem::path& path,
+                     const std::string& inputOption, const std::filesystem::path& input);
 
 /// A CLI11 check for integer options: "" when text is a plain decimal integer (optional '-')
 /// within the 64-bit range, else the reason (hexadecimal, binary, octal prefixes, spaces, empty
