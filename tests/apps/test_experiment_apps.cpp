@@ -99,6 +99,14 @@ TEST(ExperimentApps, BadInputExitsTwoNamingTheFieldAndWritesNothing) {
       {"p = 0", "p", [](json& j) { j["p"] = 0.0; }},
       {"negative variance", "parameters[1].variance",
        [](json& j) { j["parameters"][1]["variance"] = -1e-3; }},
+      // Degenerate inputs (issue #34, item 5): a parameter without spread.
+      {"variance 0", "'parameters[1].variance' = 0 is out of range: allowed (0, 1e+300]",
+       [](json& j) { j["parameters"][1]["variance"] = 0.0; }},
+      {"uniform of one value", "'parameters[2].high' = 0.2 must be greater than",
+       [](json& j) {
+         j["parameters"][2] = {
+             {"name", "r_L"}, {"distribution", "uniform"}, {"low", 0.2}, {"high", 0.2}};
+       }},
       {"unknown distribution", "parameters[0].distribution",
        [](json& j) { j["parameters"][0]["distribution"] = "cauchy"; }},
       {"wrong parameter name", "parameters[2].name",
@@ -191,6 +199,23 @@ TEST(ExperimentApps, BadInputExitsTwoNamingTheFieldAndWritesNothing) {
     EXPECT_EQ(o.status, 2) << c.label << ": " << o.stderrText;
     EXPECT_NE(o.stderrText.find(c.mentions), std::string::npos) << c.label << ": " << o.stderrText;
     EXPECT_FALSE(fs::exists(out)) << c.label;
+  }
+  // A quadrotor started tilted past its tilt bounds is refused like a start inside an obstacle.
+  for (const double roll : {1.2, 1.04}) {
+    json j = defaultScenario("quadrotor");
+    j["x0"][3] = roll;
+    fs::remove(out);
+    const auto o = runApp(kQuadrotor,
+                          "--config " + writeScenario(j, "tilted.json").string() +
+                              " --realizations 1 --out " + out.string(),
+                          scratch());
+    EXPECT_EQ(o.status, 2) << roll << ": " << o.stderrText;
+    EXPECT_NE(o.stderrText.find("field 'state_bounds[0]'"), std::string::npos) << o.stderrText;
+    EXPECT_NE(o.stderrText.find("excludes the start x0 (phi = " +
+                                std::string(roll == 1.2 ? "1.2" : "1.04")),
+              std::string::npos)
+        << o.stderrText;
+    EXPECT_FALSE(fs::exists(out));
   }
   const fs::path good = writeScenario(defaultScenario("wheeled_robot"), "good.json");
   const std::vector<std::pair<std::string, std::string>> options = {
