@@ -98,3 +98,33 @@ TEST(RandomVariable, RejectsInvalidParametersNamingThem) {
   EXPECT_THROW(RandomVariable::gamma(1.0, 1e300), std::invalid_argument);
   EXPECT_TRUE(std::isfinite(RandomVariable::uniform(-1e150, 1e150).variance()));
 }
+
+// Quantiles of truncated normals far in a tail, against the distribution function integrated
+// numerically (Simpson, the density scaled by its value at the bound nearer the mean so that
+// nothing underflows): the distribution function itself rounds to 1 beyond about 8 sigma.
+TEST(RandomVariable, TruncatedNormalQuantilesFarInATail) {
+  struct Case {
+    double low, high;
+  };
+  for (const Case c : {Case{10.0, 12.0}, Case{8.0, INFINITY}, Case{-12.0, -10.0}, Case{3.0, 4.0}}) {
+    const RandomVariable v = RandomVariable::truncatedNormal(0.0, 1.0, c.low, c.high);
+    const double nearest = std::min(std::abs(c.low), std::abs(c.high));
+    const double lo = c.low, hi = std::isinf(c.high) ? c.low + 12.0 : c.high;
+    const auto mass = [&](double x) {  // integral of exp(-(t^2 - nearest^2) / 2) over [lo, x]
+      const int n = 20000;
+      const double h = (x - lo) / n;
+      double sum = 0.0;
+      for (int i = 0; i <= n; ++i) {
+        const double t = lo + i * h;
+        const double w = (i == 0 || i == n) ? 1.0 : (i % 2 ? 4.0 : 2.0);
+        sum += w * std::exp(-(t * t - nearest * nearest) / 2.0);
+      }
+      return sum * h / 3.0;
+    };
+    const double total = mass(hi);
+    for (double u : {0.1, 0.5, 0.9}) {
+      const double x = v.quantile(u);
+      EXPECT_NEAR(mass(x) / total, u, 1e-9) << c.low << " " << c.high << " u " << u;
+    }
+  }
+}

@@ -290,6 +290,15 @@ double RandomVariable::physicalQuantile(double u) const {
       return std::exp(d[0] + d[1] * boost::math::quantile(boost::math::normal_distribution<>(), u));
     case Distribution::TruncatedNormal: {
       const boost::math::normal_distribution<> parent(d[0], d[1]);
+      if (d[2] > d[0]) {
+        // Both bounds above the mean: in survival probabilities, which keep their relative
+        // accuracy in the upper tail (the distribution function rounds to 1 there).
+        const double lo = boost::math::cdf(boost::math::complement(parent, d[2]));
+        const double hi =
+            std::isinf(d[3]) ? 0.0 : boost::math::cdf(boost::math::complement(parent, d[3]));
+        const double q = std::max(lo - u * (lo - hi), std::numeric_limits<double>::min());
+        return std::clamp(boost::math::quantile(boost::math::complement(parent, q)), d[2], d[3]);
+      }
       const double lo = std::isinf(d[2]) ? 0.0 : boost::math::cdf(parent, d[2]);
       const double hi = std::isinf(d[3]) ? 1.0 : boost::math::cdf(parent, d[3]);
       const double q = lo + u * (hi - lo);
