@@ -14,7 +14,9 @@ using namespace gpcddp;
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
-namespace {
+// A named namespace: the unity build (sanitized CI) joins this file with tests/mpc/test_mpc.cpp,
+// whose anonymous namespace has its own vec().
+namespace gpc_problem_test {
 
 // Dynamic vectors from a list (assigning fixed-size temporaries to VectorXd trips a GCC 12
 // -Warray-bounds false positive under AVX).
@@ -47,7 +49,6 @@ gpc::GpcProblemSettings settings() {
   return s;
 }
 
-}  // namespace
 
 TEST(GpcProblem, AssemblesTheExpandedProblemWithTheBackOff) {
   gpc::GpcProblemSettings s = settings();
@@ -104,3 +105,5 @@ TEST(GpcProblem, MeasurementNoiseGermsForTheNoisyStatesOnly) {
   EXPECT_EQ(states[0].variable.mean(), 0.0);
   EXPECT_TRUE(gpc::measurementNoiseStates(VectorXd()).empty());
 }
+
+}  // namespace gpc_problem_test
