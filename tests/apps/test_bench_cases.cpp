@@ -13,7 +13,9 @@ using namespace gpcddp;
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
-namespace {
+// A named namespace, not an anonymous one: the sanitized CI's unity build joins this file with
+// the other sources of its test target.
+namespace bench_cases_test {
 
 apps::Scenario scenarioFile(const std::string& model) {
   const std::string file = model == "quadrotor" ? "/quadrotor.json" : "/wheeled_robot.json";
@@ -50,7 +52,6 @@ void expectSameCycles(const bench::GpcMpcCase& c, const apps::Scenario& sc, int 
   }
 }
 
-}  // namespace
 
 TEST(BenchCases, TheRobotsOpenLoopPlanIsTheScenarioFiles) {
   const apps::Scenario sc = scenarioFile("wheeled_robot");
@@ -79,3 +80,5 @@ TEST(BenchCases, TheQuadrotorsGpcMpcCyclesAreTheScenarioFiles) {
   ASSERT_NE(c.guide, nullptr);
   expectSameCycles(c, scenarioFile("quadrotor"), 4, 4);
 }
+
+}  // namespace bench_cases_test

@@ -15,7 +15,9 @@
 
 namespace fs = std::filesystem;
 
-namespace {
+// A named namespace, not an anonymous one: the sanitized CI's unity build joins this file with
+// the other sources of its test target.
+namespace hdf5_units_test {
 
 fs::path scratch() {
   return gpcddp::testing::scratchDirectory("gpcddp_test_hdf5_units");
@@ -113,4 +115,4 @@ TEST(Hdf5Units, EveryFloatDatasetOfASweepAndARuleFileHasUnits) {
   fs::remove(rule);
 }
 
-}  // namespace
+}  // namespace hdf5_units_test
