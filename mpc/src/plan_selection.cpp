@@ -94,8 +94,7 @@ CycleOutcome PlanSelector::takeSolve(const ddp::ConstrainedDdpSolver& solver, do
   states_ = r.states;
   violation_ = r.maxViolation;
   plannedKnots_ = static_cast<int>(controls_.cols());
-  if (r.status == ddp::SolverStatus::NumericalFailure || !(r.maxViolation <= tolerance))
-    return CycleOutcome::LeastViolation;
+  if (!withinTolerance(r, tolerance)) return CycleOutcome::LeastViolation;
   return r.status == ddp::SolverStatus::Converged ? CycleOutcome::Converged
                                                   : CycleOutcome::FeasibleAtBudget;
 }

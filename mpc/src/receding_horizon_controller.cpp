@@ -57,10 +57,6 @@ void WarmStart::shiftFrom(const MatrixXd& applied, int plannedKnots, const Matri
 }
 
 namespace {
-bool withinTolerance(const ddp::SolverResult& r, double tolerance) {
-  return r.status != ddp::SolverStatus::NumericalFailure && r.maxViolation <= tolerance;
-}
-
 const MatrixXd& checkedControls(const MatrixXd& controls, const ddp::OptimalControlProblem& p,
                                 const char* what) {
   if (controls.rows() != p.controlSize() || controls.cols() != p.horizon)

@@ -57,14 +57,6 @@ BatchFunction pythonModel(const py::function& f) {
   };
 }
 
-RowMatrix physicalNodes(const QuadratureGrid& rule, const std::vector<RandomVariable>& inputs) {
-  RowMatrix x(rule.size(), rule.dimension());
-  for (int q = 0; q < rule.size(); ++q)
-    for (int k = 0; k < rule.dimension(); ++k)
-      x(q, k) = inputs[static_cast<std::size_t>(k)].toPhysical(rule.nodes()(k, q));
-  return x;
-}
-
 template <class Rule>
 void bindRule(py::class_<Rule, QuadratureGrid>& c) {
   c.def_property_readonly(
@@ -134,7 +126,12 @@ void bindQuadrature(py::module_& m) {
       .def_property_readonly("size", &QuadratureGrid::size)
       .def_property_readonly("dimension", &QuadratureGrid::dimension)
       .def_property_readonly("description", &QuadratureGrid::description)
-      .def("physical_nodes", &physicalNodes, py::arg("inputs"));
+      .def(
+          "physical_nodes",
+          [](const QuadratureGrid& rule, const std::vector<RandomVariable>& inputs) {
+            return RowMatrix(physicalNodes(rule, inputs));
+          },
+          py::arg("inputs"));
   py::class_<TensorQuadrature, QuadratureGrid> tensor(m, "TensorQuadrature");
   tensor.def(py::init([](const std::vector<RandomVariable>& inputs, std::vector<int> points) {
                py::gil_scoped_release release;

@@ -58,6 +58,18 @@ std::vector<PolynomialFamily> germFamilies(const std::vector<RandomVariable>& in
   return families;
 }
 
+Eigen::MatrixXd physicalNodes(const QuadratureGrid& rule, const std::vector<RandomVariable>& inputs) {
+  if (rule.dimension() != static_cast<int>(inputs.size()))
+    throw std::invalid_argument("physicalNodes: the rule has dimension " +
+                                std::to_string(rule.dimension()) + ", the inputs " +
+                                std::to_string(inputs.size()));
+  Eigen::MatrixXd physical(rule.size(), rule.dimension());
+  for (int q = 0; q < rule.size(); ++q)
+    for (int k = 0; k < rule.dimension(); ++k)
+      physical(q, k) = inputs[static_cast<std::size_t>(k)].toPhysical(rule.nodes()(k, q));
+  return physical;
+}
+
 PolynomialChaos::PolynomialChaos(std::vector<RandomVariable> inputs, int order,
                                  Eigen::MatrixXd coefficients)
     : inputs_((checkedInputs(inputs), std::move(inputs))),
@@ -92,11 +104,7 @@ PolynomialChaos PolynomialChaos::project(const BatchFunction& f, std::vector<Ran
       throw std::invalid_argument("PolynomialChaos::project: order " + std::to_string(order) +
                                   " is beyond what double represents for these inputs' "
                                   "polynomials (a norm overflows); lower the order");
-  Eigen::MatrixXd physical(rule.size(), basis.dimension());
-  for (int q = 0; q < rule.size(); ++q)
-    for (int k = 0; k < basis.dimension(); ++k)
-      physical(q, k) = inputs[static_cast<std::size_t>(k)].toPhysical(rule.nodes()(k, q));
-  const Eigen::MatrixXd values = valuesAtNodes(f, physical);
+  const Eigen::MatrixXd values = valuesAtNodes(f, physicalNodes(rule, inputs));
   const GalerkinProjector projector(basis, rule);
   Eigen::MatrixXd coefficients = projector.project(values.transpose());
   if (!coefficients.allFinite())

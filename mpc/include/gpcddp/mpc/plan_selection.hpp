@@ -40,6 +40,11 @@ inline bool isFallback(CycleOutcome outcome) {
          outcome == CycleOutcome::LeastViolation;
 }
 
+/// A solve whose plan a cycle may apply: finite, its predicted violation within the tolerance.
+inline bool withinTolerance(const ddp::SolverResult& result, double tolerance) {
+  return result.status != ddp::SolverStatus::NumericalFailure && result.maxViolation <= tolerance;
+}
+
 /// The share of fallback cycles (isFallback) among counts per CycleOutcome code; 0 without cycles.
 double fallbackShare(const std::array<long, kCycleOutcomes>& counts);
 

@@ -78,4 +78,8 @@ class PolynomialChaos {
 /// The inputs' germ families, in order.
 std::vector<PolynomialFamily> germFamilies(const std::vector<RandomVariable>& inputs);
 
+/// A rule's nodes in physical units, one a row (Q x d): zeta_k = inputs[k].toPhysical(xi_k).
+/// Throws std::invalid_argument when the rule's dimension is not the number of inputs.
+Eigen::MatrixXd physicalNodes(const QuadratureGrid& rule, const std::vector<RandomVariable>& inputs);
+
 }  // namespace gpcddp::uq
