@@ -19,6 +19,7 @@
 
 #include <unistd.h>
 
+#include "step_quantile.hpp"
 #include "gpc_mpc_cases.hpp"
 #include "gpcddp/gpc/gpc_planner.hpp"
 #include "gpcddp/montecarlo/sample_validation.hpp"
@@ -36,13 +37,7 @@ const bench::GpcMpcCase& scenario(const std::string& model) {
   return model == "quadrotor" ? quadrotor : robot;
 }
 
-double quantile(std::vector<double> v, double q) {
-  std::sort(v.begin(), v.end());
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const std::size_t lo = static_cast<std::size_t>(std::floor(pos));
-  const std::size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
+using gpcddp::bench::quantile;
 
 // The machine's steal time so far (seconds; the hypervisor ran something else while a virtual CPU
 // wanted to run), from /proc/stat; negative where it cannot be read. A step that a steal hit takes

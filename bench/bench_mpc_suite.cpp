@@ -9,6 +9,7 @@
 #include <fstream>
 #include <string>
 
+#include "step_quantile.hpp"
 #include "gpcddp/apps/layout_generator.hpp"
 #include "gpcddp/apps/mpc_controllers.hpp"
 #include "gpcddp/apps/scenario.hpp"
@@ -18,13 +19,7 @@ using namespace gpcddp;
 
 namespace {
 
-double quantile(std::vector<double> v, double q) {
-  std::sort(v.begin(), v.end());
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const std::size_t lo = static_cast<std::size_t>(std::floor(pos));
-  const std::size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
+using gpcddp::bench::quantile;
 
 // The experiment's gPC MPC policy, recording every control step's wall time.
 class RecordingController final : public montecarlo::ControllerInstance {
